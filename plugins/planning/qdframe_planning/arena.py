@@ -1,0 +1,279 @@
+"""Arenas described in YAML: size, walls, uneven-terrain regions, start pose, goals.
+
+All lengths are metres, yaw is radians (counter-clockwise from +x). Example::
+
+    size: [4.0, 3.0]          # width (x), height (y)
+    origin: corner            # corner: the arena is [0, w] x [0, h]; centre: [-w/2, w/2] x [-h/2, h/2]
+    walls:                    # axis-aligned rectangles; height (default 0.5) is for the physics plugin
+      - {min: [1.8, 0.0], max: [2.2, 2.0], height: 0.5}
+    terrain:                  # rectangles filled with small static boxes of irregular heights
+      - {min: [0.0, 2.2], max: [4.0, 3.0], spacing: 0.1, size: [0.03, 0.07],
+         height: [0.01, 0.05], fill: 0.8, seed: 1}
+    start: [0.5, 0.5, 0.0]    # x, y, yaw
+    goals: [[3.5, 0.5]]
+    goal_radius: 0.25
+
+Walls may overlap each other (to build L or T shapes); terrain regions may not overlap each other or a
+wall. Starts and goals must lie inside the arena and outside every wall. Any problem raises ArenaError
+naming the file and the key.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from qdframe.errors import UserError
+
+from .geometry import boxes_overlap, points_in_boxes
+from .grid import OccupancyGrid
+
+DEFAULT_WALL_HEIGHT = 0.5
+DEFAULT_GOAL_RADIUS = 0.25
+
+
+class ArenaError(UserError):
+    """An arena description that cannot be used; the message names the file and key."""
+
+
+@dataclass(frozen=True)
+class TerrainRegion:
+    """A rectangle (xmin, ymin, xmax, ymax) filled with boxes on a jittered grid of pitch spacing.
+
+    Each grid cell holds a box with probability fill; its sides are uniform in size (m), its height
+    uniform in height (m), its centre jittered so that it stays inside its cell (boxes never overlap).
+    """
+
+    box: tuple[float, float, float, float]
+    spacing: float = 0.1
+    size: tuple[float, float] = (0.03, 0.07)
+    height: tuple[float, float] = (0.01, 0.05)
+    fill: float = 1.0
+    seed: int = 0
+
+    def obstacles(self) -> tuple[np.ndarray, np.ndarray]:
+        """(centres (m, 3), half_extents (m, 3)) of the boxes, z up from the floor; same seed, same boxes."""
+        rng = np.random.default_rng(self.seed)
+        x0, y0, x1, y1 = self.box
+        nx, ny = int((x1 - x0) // self.spacing), int((y1 - y0) // self.spacing)
+        ox = x0 + ((x1 - x0) - nx * self.spacing) / 2 + (np.arange(nx) + 0.5) * self.spacing
+        oy = y0 + ((y1 - y0) - ny * self.spacing) / 2 + (np.arange(ny) + 0.5) * self.spacing
+        gx, gy = (a.ravel() for a in np.meshgrid(ox, oy))
+        n = gx.size
+        keep = rng.random(n) < self.fill
+        sides = rng.uniform(self.size[0], self.size[1], size=(n, 2))
+        heights = rng.uniform(self.height[0], self.height[1], size=n)
+        slack = (self.spacing - sides) / 2
+        jitter = rng.uniform(-1.0, 1.0, size=(n, 2)) * slack
+        centres = np.column_stack([gx + jitter[:, 0], gy + jitter[:, 1], heights / 2])[keep]
+        half = np.column_stack([sides / 2, heights / 2])[keep]
+        return centres, half
+
+
+@dataclass(frozen=True)
+class Arena:
+    """A validated arena. walls: (w, 4) boxes; wall_heights: (w,); start: (3,); goals: (g, 2)."""
+
+    source: str
+    width: float
+    height: float
+    origin: str
+    walls: np.ndarray
+    wall_heights: np.ndarray
+    terrain: tuple[TerrainRegion, ...]
+    start: np.ndarray
+    goals: np.ndarray
+    goal_radius: float
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) in metres."""
+        if self.origin == "centre":
+            return (-self.width / 2, -self.height / 2, self.width / 2, self.height / 2)
+        return (0.0, 0.0, self.width, self.height)
+
+    def terrain_obstacles(self) -> tuple[np.ndarray, np.ndarray]:
+        """(centres (m, 3), half_extents (m, 3)) of every terrain box, for a physics plugin to build."""
+        parts = [r.obstacles() for r in self.terrain]
+        if not parts:
+            return np.zeros((0, 3)), np.zeros((0, 3))
+        return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+
+    def wall_solids(self) -> tuple[np.ndarray, np.ndarray]:
+        """(centres (w, 3), half_extents (w, 3)) of the walls as boxes standing on the floor."""
+        c = (self.walls[:, :2] + self.walls[:, 2:]) / 2
+        h = (self.walls[:, 2:] - self.walls[:, :2]) / 2
+        z = self.wall_heights[:, None] / 2
+        return np.hstack([c, z]), np.hstack([h, z])
+
+    def occupancy(self, cells=(10, 10), robot_radius: float = 0.2) -> OccupancyGrid:
+        """Occupancy grid of cells = (nx, ny) with walls inflated by robot_radius (m); see grid.py."""
+        return OccupancyGrid.from_walls(self.walls, self.bounds, cells, robot_radius)
+
+
+def load_arena(path: str | Path) -> Arena:
+    """Read and validate an arena YAML file."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ArenaError(f"{path}: cannot read arena file: {exc.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ArenaError(f"{path}: not valid YAML: {exc}") from None
+    return arena_from_dict(data, source=str(path))
+
+
+_TOP_KEYS = {"size", "origin", "walls", "terrain", "start", "goals", "goal_radius"}
+_WALL_KEYS = {"min", "max", "height"}
+_TERRAIN_KEYS = {"min", "max", "spacing", "size", "height", "fill", "seed"}
+
+
+def arena_from_dict(data: Any, source: str = "<arena>") -> Arena:
+    """Validate a parsed arena description (see the module docstring); source names it in errors."""
+    v = _Validator(source)
+    if not isinstance(data, dict):
+        v.fail("", f"the arena must be a mapping of keys, got {type(data).__name__}")
+    v.keys("", data, _TOP_KEYS, required={"size", "start", "goals"})
+    width, height = v.vector("size", data["size"], 2)
+    if width <= 0 or height <= 0:
+        v.fail("size", f"width and height must be positive, got [{width}, {height}]")
+    origin = data.get("origin", "corner")
+    if origin not in ("corner", "centre"):
+        v.fail("origin", f"must be 'corner' or 'centre', got {origin!r}")
+    bounds = (0.0, 0.0, width, height) if origin == "corner" else (-width / 2, -height / 2, width / 2, height / 2)
+    v.bounds = bounds
+
+    walls, wall_heights = [], []
+    for i, w in enumerate(v.sequence("walls", data.get("walls", []) or [])):
+        key = f"walls[{i}]"
+        v.keys(key, w, _WALL_KEYS, required={"min", "max"})
+        walls.append(v.box(key, w))
+        wall_heights.append(v.positive(f"{key}.height", w.get("height", DEFAULT_WALL_HEIGHT)))
+    walls_arr = np.array(walls, dtype=float).reshape(-1, 4)
+
+    regions = []
+    for i, t in enumerate(v.sequence("terrain", data.get("terrain", []) or [])):
+        key = f"terrain[{i}]"
+        v.keys(key, t, _TERRAIN_KEYS, required={"min", "max"})
+        box = v.box(key, t)
+        spacing = v.positive(f"{key}.spacing", t.get("spacing", TerrainRegion.spacing))
+        size = v.range(f"{key}.size", t.get("size", list(TerrainRegion.size)))
+        if size[1] > spacing:
+            v.fail(f"{key}.size", f"the largest box side {size[1]} must not exceed spacing {spacing}")
+        hrange = v.range(f"{key}.height", t.get("height", list(TerrainRegion.height)))
+        fill = v.number(f"{key}.fill", t.get("fill", TerrainRegion.fill))
+        if not 0 < fill <= 1:
+            v.fail(f"{key}.fill", f"must be in (0, 1], got {fill}")
+        seed = t.get("seed", 0)
+        if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+            v.fail(f"{key}.seed", f"must be a non-negative integer, got {seed!r}")
+        if min(box[2] - box[0], box[3] - box[1]) < spacing:
+            v.fail(key, f"the region is narrower than spacing {spacing}, it would hold no obstacle")
+        regions.append(TerrainRegion(tuple(box), spacing, tuple(size), tuple(hrange), fill, seed))
+    if regions:
+        tboxes = np.array([r.box for r in regions])
+        over = boxes_overlap(tboxes, tboxes) & ~np.eye(len(regions), dtype=bool)
+        if over.any():
+            i, j = sorted(np.argwhere(over)[0])
+            v.fail(f"terrain[{j}]", f"overlaps terrain[{i}]; terrain regions must not overlap")
+        if len(walls_arr):
+            over = boxes_overlap(tboxes, walls_arr)
+            if over.any():
+                i, j = np.argwhere(over)[0]
+                v.fail(f"terrain[{i}]", f"overlaps walls[{j}]; shrink the region to leave the wall out")
+
+    start = v.vector("start", data["start"], 3)
+    v.free_point("start", start[:2], walls_arr)
+    goals_raw = v.sequence("goals", data["goals"])
+    if not goals_raw:
+        v.fail("goals", "needs at least one goal [x, y]")
+    goals = np.array([v.vector(f"goals[{i}]", g, 2) for i, g in enumerate(goals_raw)], dtype=float)
+    for i, g in enumerate(goals):
+        v.free_point(f"goals[{i}]", g, walls_arr)
+    goal_radius = v.positive("goal_radius", data.get("goal_radius", DEFAULT_GOAL_RADIUS))
+
+    return Arena(
+        source=source, width=width, height=height, origin=origin, walls=walls_arr,
+        wall_heights=np.array(wall_heights, dtype=float), terrain=tuple(regions),
+        start=np.array(start, dtype=float), goals=goals, goal_radius=goal_radius,
+    )
+
+
+class _Validator:
+    """Type and range checks that raise ArenaError('<source>: <key>: <problem>')."""
+
+    def __init__(self, source: str):
+        self.source = source
+        self.bounds = (0.0, 0.0, 0.0, 0.0)
+
+    def fail(self, key: str, message: str):
+        where = f"{self.source}: {key}" if key else self.source
+        raise ArenaError(f"{where}: {message}")
+
+    def keys(self, key: str, mapping: Any, allowed: set[str], required: set[str]) -> None:
+        if not isinstance(mapping, dict):
+            self.fail(key, f"must be a mapping, got {type(mapping).__name__}")
+        for k in mapping:
+            if k not in allowed:
+                close = difflib.get_close_matches(str(k), sorted(allowed), n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else f"; known keys: {', '.join(sorted(allowed))}"
+                self.fail(f"{key}.{k}" if key else str(k), f"unknown key{hint}")
+        for k in sorted(required - set(mapping)):
+            self.fail(f"{key}.{k}" if key else k, "missing required key")
+
+    def number(self, key: str, value: Any) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+            self.fail(key, f"must be a number, got {value!r}")
+        return float(value)
+
+    def positive(self, key: str, value: Any) -> float:
+        x = self.number(key, value)
+        if x <= 0:
+            self.fail(key, f"must be positive, got {x}")
+        return x
+
+    def sequence(self, key: str, value: Any) -> list:
+        if not isinstance(value, list):
+            self.fail(key, f"must be a list, got {type(value).__name__}")
+        return value
+
+    def vector(self, key: str, value: Any, n: int) -> list[float]:
+        if not isinstance(value, list) or len(value) != n:
+            self.fail(key, f"must be a list of {n} numbers, got {value!r}")
+        return [self.number(key, x) for x in value]
+
+    def range(self, key: str, value: Any) -> list[float]:
+        lo, hi = self.vector(key, value, 2)
+        if not 0 < lo <= hi:
+            self.fail(key, f"must be [min, max] with 0 < min <= max, got {value!r}")
+        return [lo, hi]
+
+    def box(self, key: str, mapping: dict) -> list[float]:
+        lo = self.vector(f"{key}.min", mapping["min"], 2)
+        hi = self.vector(f"{key}.max", mapping["max"], 2)
+        if hi[0] <= lo[0] or hi[1] <= lo[1]:
+            self.fail(key, f"max {hi} must be greater than min {lo} in x and y (a positive size)")
+        x0, y0, x1, y1 = self.bounds
+        if lo[0] < x0 or lo[1] < y0 or hi[0] > x1 or hi[1] > y1:
+            self.fail(key, f"[{lo}, {hi}] is not inside the arena {self._bounds_text()}")
+        return [lo[0], lo[1], hi[0], hi[1]]
+
+    def free_point(self, key: str, xy, walls: np.ndarray) -> None:
+        x0, y0, x1, y1 = self.bounds
+        if not (x0 < xy[0] < x1 and y0 < xy[1] < y1):
+            self.fail(key, f"({xy[0]}, {xy[1]}) is outside the arena {self._bounds_text()}")
+        if len(walls):
+            inside = points_in_boxes(np.asarray(xy), walls)
+            if inside.any():
+                self.fail(key, f"({xy[0]}, {xy[1]}) is inside walls[{int(np.argmax(inside))}]")
+
+    def _bounds_text(self) -> str:
+        x0, y0, x1, y1 = self.bounds
+        return f"x in [{x0}, {x1}], y in [{y0}, {y1}]"
