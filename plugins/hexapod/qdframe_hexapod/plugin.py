@@ -5,4 +5,9 @@ from qdframe.plugins import hookimpl
 
 @hookimpl
 def qdframe_register(registry):
-    """Hexapod tasks are added here as they are built."""
+    """Tasks: hexapod_primitive (layer 1), hexapod_walk (layer 2), hexapod_single_layer (baseline)."""
+    from .tasks import HexapodPrimitiveTask, HexapodSingleLayerTask, HexapodWalkTask
+
+    registry.add("task", "hexapod_primitive", HexapodPrimitiveTask)
+    registry.add("task", "hexapod_walk", HexapodWalkTask)
+    registry.add("task", "hexapod_single_layer", HexapodSingleLayerTask)

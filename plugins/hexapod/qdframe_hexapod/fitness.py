@@ -1,0 +1,41 @@
+"""Layer-2 descriptor and fitness (thesis section 3.3.2), vectorised.
+
+The robot starts at the origin facing +x. The desired arrival orientation beta at the final point
+(x, y) is the tangent of the circle through the origin and (x, y) tangent to +x there (centre on the
+lateral y axis): by the tangent-chord angle, beta = 2 atan2(y, x). This covers every case without
+special-casing: y = 0, x > 0 (straight ahead) and y = 0, x < 0 (straight back) give beta = 0; a purely
+lateral point (x = 0, y != 0), a half circle, gives beta = +-pi (both signs are the same direction).
+theta = wrap(lambda - beta) to (-pi, pi]; fitness = -|theta| in [-pi, 0].
+
+Runs ending within ``min_distance`` (default 0.1 m) of the start have no meaningful tangent
+(beta would be noise): for them beta is taken as 0, i.e. fitness = -|lambda| rewards ending with the
+starting orientation, which is what a planner assumes of a controller that barely moves.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+MIN_DISTANCE = 0.1
+
+
+def wrap_angle(a) -> np.ndarray:
+    """Wrap angles (any shape) to (-pi, pi]."""
+    return np.pi - np.mod(np.pi - np.asarray(a, dtype=float), 2 * np.pi)
+
+
+def desired_orientation(x, y, min_distance: float = MIN_DISTANCE) -> np.ndarray:
+    """beta (n,) rad: arc tangent at final points x, y (n,) m; 0 within min_distance of the start."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    beta = wrap_angle(2.0 * np.arctan2(y, x))
+    return np.where(np.hypot(x, y) < min_distance, 0.0, beta)
+
+
+def orientation_error(x, y, yaw, min_distance: float = MIN_DISTANCE) -> np.ndarray:
+    """theta (n,) in (-pi, pi]: arrival yaw (n,) rad minus the desired orientation at (x, y)."""
+    return wrap_angle(np.asarray(yaw, dtype=float) - desired_orientation(x, y, min_distance))
+
+
+def arc_fitness(x, y, yaw, min_distance: float = MIN_DISTANCE) -> np.ndarray:
+    """fitness (n,) = -|theta| in [-pi, 0] for final poses x, y (m), yaw (rad) in the start frame."""
+    return -np.abs(orientation_error(x, y, yaw, min_distance))

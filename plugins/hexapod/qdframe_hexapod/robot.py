@@ -1,0 +1,158 @@
+"""The hexapod: one table of dimensions and a procedural URDF generated from it.
+
+Conventions used everywhere in this package:
+  * x forward, y left, z up; lengths in m, masses in kg, angles in rad, torques in N m.
+  * Leg order: 0 left-front, 1 left-middle, 2 left-rear, 3 right-front, 4 right-middle, 5 right-rear.
+  * Joint vector (18,): leg-major [leg0 yaw, leg0 elevation, leg0 extension, leg1 yaw, ...].
+  * Joint signs: yaw > 0 swings the foot forward (+x) on both sides; elevation > 0 pushes the femur
+    down (towards the ground), elevation < 0 lifts it; extension rotates the tibia about the same
+    axis as the elevation, so extension = -elevation keeps the tibia vertical.
+  * At the all-zero pose the femur is horizontal and the tibia vertical.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import tempfile
+from dataclasses import astuple, dataclass
+from pathlib import Path
+
+N_LEGS = 6
+N_JOINTS = 18
+LEFT_LEGS = (0, 1, 2)
+
+
+@dataclass(frozen=True)
+class HexapodSpec:
+    """Dimensions, masses, limits and servo torque of an 18-DoF hexapod (pexod-like numbers).
+
+    hips: (6,) hip positions (x, y) on the body, leg order above.
+    splay: rest yaw of the front legs forward and the rear legs backward, rad.
+    """
+
+    body_size: tuple[float, float, float] = (0.24, 0.20, 0.04)
+    body_mass: float = 1.0
+    hips: tuple[tuple[float, float], ...] = (
+        (0.11, 0.04), (-0.01, 0.08), (-0.13, 0.04),
+        (0.11, -0.04), (-0.01, -0.08), (-0.13, -0.04),
+    )
+    splay: float = 0.3
+    coxa_length: float = 0.06
+    femur_length: float = 0.085
+    tibia_length: float = 0.14
+    segment_radius: float = 0.01
+    foot_radius: float = 0.02
+    coxa_mass: float = 0.02
+    femur_mass: float = 0.08
+    tibia_mass: float = 0.04
+    yaw_limit: float = math.pi / 2
+    elevation_limit: float = math.pi / 4
+    extension_limit: float = math.pi / 4
+    servo_torque: float = 2.5
+    servo_max_velocity: float = 8.0
+    foot_friction: float = 1.0
+
+    @property
+    def total_mass(self) -> float:
+        return self.body_mass + N_LEGS * (self.coxa_mass + self.femur_mass + self.tibia_mass)
+
+    @property
+    def standing_height(self) -> float:
+        """Body-centre height when standing at the zero pose on flat ground."""
+        return self.tibia_length + self.foot_radius
+
+    def leg_direction(self, leg: int) -> float:
+        """Rest direction of a leg in the body frame (angle from +x), rad."""
+        side = math.pi / 2 if leg in LEFT_LEGS else -math.pi / 2
+        offset = (-self.splay, 0.0, self.splay)[leg % 3]  # front legs towards +x, rear towards -x
+        return side + offset if leg in LEFT_LEGS else side - offset
+
+
+PEXOD = HexapodSpec()
+
+
+def _inertia_cylinder(mass: float, radius: float, length: float) -> tuple[float, float]:
+    """(about the axis, about a transverse axis through the centre)."""
+    return mass * radius**2 / 2, mass * (3 * radius**2 + length**2) / 12
+
+
+def _link(name: str, mass: float, axis: str, length: float, radius: float, foot: float = 0.0) -> str:
+    """A cylinder link along local +x (axis 'x') or -z (axis 'z'), optionally with a sphere foot."""
+    ia, it = _inertia_cylinder(mass, radius, length)
+    if axis == "x":
+        centre, rpy, inertia = f"{length / 2} 0 0", "0 1.5707963267948966 0", (ia, it, it)
+    else:
+        centre, rpy, inertia = f"0 0 {-length / 2}", "0 0 0", (it, it, ia)
+    geometry = f'<geometry><cylinder radius="{radius}" length="{length}"/></geometry>'
+    shapes = (
+        f'<visual><origin xyz="{centre}" rpy="{rpy}"/>{geometry}</visual>'
+        f'<collision><origin xyz="{centre}" rpy="{rpy}"/>{geometry}</collision>'
+    )
+    if foot:
+        sphere = f'<geometry><sphere radius="{foot}"/></geometry>'
+        shapes += (
+            f'<visual><origin xyz="0 0 {-length}"/>{sphere}</visual>'
+            f'<collision><origin xyz="0 0 {-length}"/>{sphere}</collision>'
+        )
+    return (
+        f'<link name="{name}"><inertial><origin xyz="{centre}"/><mass value="{mass}"/>'
+        f'<inertia ixx="{inertia[0]}" ixy="0" ixz="0" iyy="{inertia[1]}" iyz="0" izz="{inertia[2]}"/>'
+        f"</inertial>{shapes}</link>"
+    )
+
+
+def _joint(name: str, parent: str, child: str, xyz: str, rpy: str, axis: str, limit: float,
+           spec: HexapodSpec) -> str:
+    return (
+        f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/>'
+        f'<limit lower="{-limit}" upper="{limit}" effort="{spec.servo_torque}" '
+        f'velocity="{spec.servo_max_velocity}"/></joint>'
+    )
+
+
+def urdf_text(spec: HexapodSpec = PEXOD) -> str:
+    """The URDF of the hexapod; link indices in pybullet equal joint indices 0..17 (leg-major)."""
+    bx, by, bz = spec.body_size
+    ixx = spec.body_mass * (by**2 + bz**2) / 12
+    iyy = spec.body_mass * (bx**2 + bz**2) / 12
+    izz = spec.body_mass * (bx**2 + by**2) / 12
+    box = f'<geometry><box size="{bx} {by} {bz}"/></geometry>'
+    parts = [
+        '<?xml version="1.0"?><robot name="hexapod">',
+        f'<link name="body"><inertial><mass value="{spec.body_mass}"/>'
+        f'<inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial>'
+        f"<visual>{box}</visual><collision>{box}</collision></link>",
+    ]
+    r = spec.segment_radius
+    for leg, (hx, hy) in enumerate(spec.hips):
+        yaw_axis = "0 0 -1" if leg in LEFT_LEGS else "0 0 1"  # positive yaw = foot forward
+        coxa, femur, tibia = f"leg{leg}_coxa", f"leg{leg}_femur", f"leg{leg}_tibia"
+        parts += [
+            _joint(f"leg{leg}_yaw", "body", coxa, f"{hx} {hy} 0", f"0 0 {spec.leg_direction(leg)}",
+                   yaw_axis, spec.yaw_limit, spec),
+            _link(coxa, spec.coxa_mass, "x", spec.coxa_length, r),
+            _joint(f"leg{leg}_elevation", coxa, femur, f"{spec.coxa_length} 0 0", "0 0 0",
+                   "0 1 0", spec.elevation_limit, spec),
+            _link(femur, spec.femur_mass, "x", spec.femur_length, r),
+            _joint(f"leg{leg}_extension", femur, tibia, f"{spec.femur_length} 0 0", "0 0 0",
+                   "0 1 0", spec.extension_limit, spec),
+            _link(tibia, spec.tibia_mass, "z", spec.tibia_length, r, foot=spec.foot_radius),
+        ]
+    parts.append("</robot>")
+    return "".join(parts)
+
+
+def urdf_path(spec: HexapodSpec = PEXOD) -> Path:
+    """Write the URDF once into a cache folder (keyed by the spec) and return its path."""
+    digest = hashlib.sha1(repr(astuple(spec)).encode()).hexdigest()[:12]
+    folder = Path(tempfile.gettempdir()) / "qdframe_hexapod"
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"hexapod_{digest}.urdf"
+    if not path.exists():
+        tmp = folder / f".{path.name}.{os.getpid()}"
+        tmp.write_text(urdf_text(spec))
+        os.replace(tmp, path)  # atomic: concurrent workers never read a half-written file
+    return path

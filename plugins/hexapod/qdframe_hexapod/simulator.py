@@ -1,0 +1,238 @@
+"""The pybullet world: built once, reset by restoreState, deterministic, servo behaviour independent of dt.
+
+A run: restore the saved world, place the robot at a world pose (x, y, yaw), set the joints to the
+trajectory's first row (the controller's t = 0 pose), hold it for ``settle_time`` s, then command
+trajectory[k] during step k. The start frame is the settled body pose at that moment (x forward
+along its heading); the final pose (x, y, yaw) is returned in it and in the world.
+
+Safety flags (either makes the run invalid, never a walk; both stop it early):
+  flipped:  tilt of the body (angle between body z and world z) reaching 90 deg, equivalent to
+            |roll| or |pitch| reaching 90 deg;
+  launched: the body rising ``launch_height`` m above its settled height, or no robot contact
+            with anything for ``airborne_time`` s (checked every ``contact_check_every`` steps).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import pybullet
+from pybullet_utils.bullet_client import BulletClient
+
+from .fitness import wrap_angle
+from .robot import N_JOINTS, PEXOD, HexapodSpec, urdf_path
+
+
+@dataclass(frozen=True)
+class Box:
+    """A static box obstacle: centre (x, y, z) m, half extents (hx, hy, hz) m, yaw rad."""
+
+    centre: tuple[float, float, float]
+    half_extents: tuple[float, float, float]
+    yaw: float = 0.0
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """Outcome of one run.
+
+    pose: (3,) final (x, y, yaw) in the start frame (m, m, rad in (-pi, pi]).
+    world_pose / start_world_pose: (3,) final / settled-start (x, y, yaw) in the world.
+    max_tilt: largest body tilt, rad. max_rise: highest body rise above the settled height, m.
+    collisions: contact onsets between robot links and obstacles.
+    """
+
+    pose: np.ndarray
+    world_pose: np.ndarray
+    start_world_pose: np.ndarray
+    flipped: bool
+    launched: bool
+    max_tilt: float
+    max_rise: float
+    collisions: int
+    steps: int
+
+    @property
+    def valid(self) -> bool:
+        return not (self.flipped or self.launched)
+
+
+def _planar_pose(position, quaternion) -> np.ndarray:
+    qx, qy, qz, qw = quaternion
+    yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+    return np.array([position[0], position[1], yaw])
+
+
+class Simulator:
+    """One pybullet world with one hexapod on a plane and optional static box obstacles.
+
+    timestep: s per step. servo_tau: servo time constant s (positionGain = timestep / servo_tau,
+    velocityGain = 1, force = servo torque), so the servo response does not depend on timestep.
+    self_collision: collisions between links of different legs (and legs with the body are off).
+    """
+
+    def __init__(
+        self,
+        *,
+        spec: HexapodSpec = PEXOD,
+        timestep: float = 1 / 240,
+        servo_tau: float = 0.03,
+        settle_time: float = 0.5,
+        self_collision: bool = False,
+        obstacles: Sequence[Box] = (),
+        gui: bool = False,
+        spawn_clearance: float = 0.01,
+        launch_height: float = 0.3,
+        airborne_time: float = 0.25,
+        contact_check_every: int = 10,
+    ) -> None:
+        self.spec = spec
+        self.timestep = float(timestep)
+        self.settle_steps = round(settle_time / timestep)
+        self.launch_height = launch_height
+        self.airborne_steps = max(1, round(airborne_time / timestep))
+        self.contact_check_every = contact_check_every
+        self.spawn_height = spec.standing_height + spawn_clearance
+        self._p = BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        p = self._p
+        p.resetSimulation()
+        p.setPhysicsEngineParameter(fixedTimeStep=self.timestep, deterministicOverlappingPairs=1)
+        p.setGravity(0, 0, -9.81)
+        plane = p.createCollisionShape(p.GEOM_PLANE)
+        self.ground = p.createMultiBody(0, plane)
+        p.changeDynamics(self.ground, -1, lateralFriction=1.0)
+        flags = pybullet.URDF_USE_SELF_COLLISION | pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
+        self.robot = p.loadURDF(
+            str(urdf_path(spec)), [0, 0, self.spawn_height], flags=flags if self_collision else 0
+        )
+        self.joints = list(range(N_JOINTS))
+        for j in self.joints:
+            p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction)
+            p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0)
+        self.obstacle_ids = frozenset(self._add_box(b) for b in obstacles)
+        self._gains = dict(
+            positionGains=[self.timestep / servo_tau] * N_JOINTS,
+            velocityGains=[1.0] * N_JOINTS,
+            forces=[spec.servo_torque] * N_JOINTS,
+        )
+        self._state = p.saveState()
+
+    def _add_box(self, box: Box) -> int:
+        p = self._p
+        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=list(box.half_extents))
+        visual = p.createVisualShape(p.GEOM_BOX, halfExtents=list(box.half_extents),
+                                     rgbaColor=[0.6, 0.4, 0.3, 1])
+        return p.createMultiBody(
+            0, shape, visual, list(box.centre), p.getQuaternionFromEuler([0, 0, box.yaw]),
+            useMaximalCoordinates=True,
+        )
+
+    def _command(self, targets: np.ndarray) -> None:
+        self._p.setJointMotorControlArray(
+            self.robot, self.joints, pybullet.POSITION_CONTROL, targetPositions=targets, **self._gains
+        )
+
+    def _reset(self, initial: np.ndarray, start_pose: Sequence[float]) -> None:
+        p = self._p
+        p.restoreState(self._state)
+        x, y, yaw = start_pose
+        p.resetBasePositionAndOrientation(
+            self.robot, [x, y, self.spawn_height], p.getQuaternionFromEuler([0, 0, yaw])
+        )
+        for j, q in zip(self.joints, initial):
+            p.resetJointState(self.robot, j, float(q), 0.0)
+        self._command(initial)
+        for _ in range(self.settle_steps):
+            p.stepSimulation()
+
+    def run(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
+            on_step=None) -> RunResult:
+        """Run joint targets (steps, 18) rad from world pose (x, y, yaw); on_step(k) after step k."""
+        traj = np.asarray(trajectory, dtype=float)
+        if traj.ndim != 2 or traj.shape[1] != N_JOINTS:
+            raise ValueError(f"trajectory must be (steps, {N_JOINTS}), got {traj.shape}")
+        p, robot = self._p, self.robot
+        self._reset(traj[0], start_pose)
+        pos, quat = p.getBasePositionAndOrientation(robot)
+        start = _planar_pose(pos, quat)
+        z0 = pos[2]
+        ceiling = z0 + self.launch_height
+        obstacles, check_every = self.obstacle_ids, self.contact_check_every
+        min_up, max_z, collisions = 1.0, pos[2], 0
+        touching: set = set()
+        last_contact = 0
+        flipped = launched = False
+        targets = traj.tolist()
+        k = 0
+        for k, target in enumerate(targets):
+            self._command(target)
+            p.stepSimulation()
+            pos, quat = p.getBasePositionAndOrientation(robot)
+            up = 1.0 - 2.0 * (quat[0] * quat[0] + quat[1] * quat[1])  # world z of the body z axis
+            min_up = min(min_up, up)
+            max_z = max(max_z, pos[2])
+            if obstacles or k % check_every == 0:
+                contacts = p.getContactPoints(bodyA=robot)
+                if contacts:
+                    last_contact = k
+                if obstacles:
+                    now = {(c[3], c[2]) for c in contacts if c[2] in obstacles}
+                    collisions += len(now - touching)
+                    touching = now
+            if on_step is not None:
+                on_step(k)
+            if up <= 0.0:
+                flipped = True
+                break
+            if pos[2] > ceiling or k - last_contact >= self.airborne_steps:
+                launched = True
+                break
+        world = _planar_pose(pos, quat)
+        c, s = math.cos(start[2]), math.sin(start[2])
+        dx, dy = world[0] - start[0], world[1] - start[1]
+        pose = np.array([c * dx + s * dy, -s * dx + c * dy, float(wrap_angle(world[2] - start[2]))])
+        return RunResult(
+            pose=pose, world_pose=world, start_world_pose=start, flipped=flipped, launched=launched,
+            max_tilt=math.acos(max(-1.0, min(1.0, min_up))), max_rise=max_z - z0,
+            collisions=collisions, steps=k + 1,
+        )
+
+    def render(self, trajectory: np.ndarray, out_dir: str | Path, *, every: int = 8,
+               width: int = 480, height: int = 360, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
+               distance: float = 1.0) -> tuple[RunResult, list[Path]]:
+        """Run and save every ``every``-th step as a PNG (TinyRenderer, works headless)."""
+        from PIL import Image
+
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        frames: list[Path] = []
+        p = self._p
+        projection = p.computeProjectionMatrixFOV(60, width / height, 0.05, 20)
+
+        def grab(k: int) -> None:
+            if k % every:
+                return
+            pos, _ = p.getBasePositionAndOrientation(self.robot)
+            view = p.computeViewMatrixFromYawPitchRoll(pos, distance, 30, -30, 0, 2)
+            _, _, rgba, _, _ = p.getCameraImage(width, height, view, projection,
+                                                renderer=pybullet.ER_TINY_RENDERER)
+            path = out / f"frame_{len(frames):05d}.png"
+            Image.fromarray(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]).save(path)
+            frames.append(path)
+
+        return self.run(trajectory, start_pose=start_pose, on_step=grab), frames
+
+    def close(self) -> None:
+        if self._p is not None:
+            self._p.disconnect()
+            self._p = None
+
+    def __enter__(self) -> "Simulator":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

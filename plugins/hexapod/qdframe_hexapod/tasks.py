@@ -1,0 +1,188 @@
+"""qdframe tasks of the hexapod: layer-1 primitives, layer-2 walks and the single-layer baseline.
+
+All are deterministic (seeds are ignored). Walk and baseline evaluations are invalid when the robot
+flips over or leaves the ground; their fitness is then -pi and their descriptor the pose at the stop.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal, Optional
+
+import numpy as np
+from qdframe.task import Evaluation, Task
+
+from . import baseline, fitness, gait, primitives
+from .simulator import Simulator
+
+DEFAULT_TIMESTEP = 1 / 240
+# Reach of layer 2 and of the baseline in 5 cycles (docs/hexapod-physics.md): the 100 x 100 grid.
+WALK_DESCRIPTOR_LOW = np.array([-1.25, -0.8])
+WALK_DESCRIPTOR_HIGH = np.array([1.25, 0.8])
+_CHUNK = 64  # genomes whose trajectories are built at once (memory: 64 x 1200 x 18 floats)
+
+
+def load_repertoire(source) -> gait.Repertoire:
+    """A leg repertoire from a run folder (qdframe.results.load_archive), an .npz file with arrays
+    "genome" (m, 3) and "descriptor" (m, 3), a dict of those arrays, or a Repertoire."""
+    if isinstance(source, gait.Repertoire):
+        return source
+    if isinstance(source, (str, Path)):
+        path = Path(source)
+        if path.is_dir():
+            from qdframe.results import load_archive  # provided by the core
+
+            source = load_archive(path)
+        else:
+            with np.load(path) as data:
+                source = {k: data[k] for k in data.files}
+    return gait.Repertoire(source["genome"], source["descriptor"])
+
+
+class _PhysicsTask(Task):
+    """Shared part of the walking tasks: one Simulator per worker, trajectories -> Evaluation."""
+
+    def __init__(self, timestep: float, self_collision: bool, servo_tau: float,
+                 min_distance: float) -> None:
+        self.timestep = timestep
+        self.self_collision = self_collision
+        self.servo_tau = servo_tau
+        self.min_distance = min_distance
+        self.descriptor_dim = 2
+        self.descriptor_low = WALK_DESCRIPTOR_LOW.copy()
+        self.descriptor_high = WALK_DESCRIPTOR_HIGH.copy()
+        self.simulator: Simulator | None = None
+
+    def setup(self) -> None:
+        if self.simulator is None:
+            self.simulator = Simulator(timestep=self.timestep, self_collision=self.self_collision,
+                                       servo_tau=self.servo_tau)
+
+    def close(self) -> None:
+        if self.simulator is not None:
+            self.simulator.close()
+            self.simulator = None
+
+    def _trajectories(self, genomes: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def evaluate(self, genomes: np.ndarray, seeds: np.ndarray | None = None) -> Evaluation:
+        self.setup()
+        g = np.asarray(genomes, dtype=float).reshape(-1, self.genome_dim)
+        g = np.clip(g, self.genome_low, self.genome_high)
+        results = []
+        for start in range(0, len(g), _CHUNK):
+            for traj in self._trajectories(g[start:start + _CHUNK]):
+                results.append(self.simulator.run(traj))
+        pose = np.array([r.pose for r in results]).reshape(-1, 3)
+        valid = np.array([r.valid for r in results], dtype=bool)
+        theta = fitness.orientation_error(pose[:, 0], pose[:, 1], pose[:, 2], self.min_distance)
+        return Evaluation(
+            fitness=np.where(valid, -np.abs(theta), -math.pi),
+            descriptors=pose[:, :2],
+            valid=valid,
+            extras={
+                "yaw": pose[:, 2],
+                "orientation_error": theta,
+                "max_tilt": np.array([r.max_tilt for r in results]),
+                "flipped": np.array([r.flipped for r in results], dtype=bool),
+                "launched": np.array([r.launched for r in results], dtype=bool),
+            },
+        )
+
+
+class HexapodPrimitiveTask(Task):
+    """Layer 1 for one leg: genome (a1, a2, phi) in [-1, 1]^3 -> descriptor (p_s, p_e, h) in [0, 1]^3.
+
+    Kinematic (no physics), vectorised; fitness 0 (novelty search has no quality). Genotypes with
+    p_e outside [0, 1] are invalid (see primitives.py). All legs share the same kinematics; ``leg``
+    (0..5, order in robot.py) names the repertoire being built.
+    """
+
+    def __init__(self, *, leg: int = 0) -> None:
+        if not 0 <= leg < 6:
+            raise ValueError(f"leg must be in 0..5, got {leg}")
+        self.leg = leg
+        self.genome_dim = 3
+        self.genome_low = primitives.GENOME_LOW.copy()
+        self.genome_high = primitives.GENOME_HIGH.copy()
+        self.descriptor_dim = 3
+        self.descriptor_low = np.zeros(3)
+        self.descriptor_high = np.ones(3)
+
+    def evaluate(self, genomes: np.ndarray, seeds: np.ndarray | None = None) -> Evaluation:
+        g = np.asarray(genomes, dtype=float).reshape(-1, 3)
+        return Evaluation(fitness=np.zeros(len(g)), descriptors=primitives.descriptors(g),
+                          valid=primitives.is_valid(g))
+
+
+class HexapodWalkTask(_PhysicsTask):
+    """Layer 2: genome (12,) in [0, 1] (p_s of legs 0..5, then p_e) -> descriptor final (x, y) m in
+    the start frame, fitness -|theta| (fitness.py); extras yaw, orientation_error, max_tilt, flipped,
+    launched.
+
+    repertoires: 6 leg repertoires (run folders or .npz paths; in Python also dicts of arrays or
+    gait.Repertoire), leg order of robot.py; None uses the exact inverse map (an ideal repertoire).
+    swing_height, coupling: the swing-height parameter x in [0, 0.4] and its coupling (gait.py).
+    """
+
+    def __init__(
+        self,
+        *,
+        repertoires: Optional[list[str]] = None,
+        timestep: float = DEFAULT_TIMESTEP,
+        swing_height: float = 0.0,
+        coupling: Literal["swing_only", "thesis"] = "swing_only",
+        cycles: int = 5,
+        self_collision: bool = False,
+        servo_tau: float = 0.03,
+        min_distance: float = fitness.MIN_DISTANCE,
+    ) -> None:
+        super().__init__(timestep, self_collision, servo_tau, min_distance)
+        gait.primitive_queries(np.zeros((1, 12)), swing_height, coupling)  # validates both
+        if repertoires is not None and len(repertoires) != 6:
+            raise ValueError(f"repertoires must list 6 legs, got {len(repertoires)}")
+        primitives.steps_per(0.5, timestep)
+        self.repertoire_sources = repertoires
+        self.swing_height = swing_height
+        self.coupling = coupling
+        self.cycles = cycles
+        self.genome_dim = 12
+        self.genome_low = np.zeros(12)
+        self.genome_high = np.ones(12)
+        self.repertoires: list[gait.Repertoire] | None = None
+
+    def setup(self) -> None:
+        super().setup()
+        if self.repertoire_sources is not None and self.repertoires is None:
+            self.repertoires = [load_repertoire(s) for s in self.repertoire_sources]
+
+    def _trajectories(self, genomes: np.ndarray) -> np.ndarray:
+        return gait.walk_trajectories(genomes, self.timestep, repertoires=self.repertoires,
+                                      swing_height=self.swing_height, coupling=self.coupling,
+                                      cycles=self.cycles)
+
+
+class HexapodSingleLayerTask(_PhysicsTask):
+    """Baseline: genome (18,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py) -> the same descriptor,
+    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to +-pi/8."""
+
+    def __init__(
+        self,
+        *,
+        timestep: float = DEFAULT_TIMESTEP,
+        duration: float = 5.0,
+        self_collision: bool = False,
+        servo_tau: float = 0.03,
+        min_distance: float = fitness.MIN_DISTANCE,
+    ) -> None:
+        super().__init__(timestep, self_collision, servo_tau, min_distance)
+        primitives.steps_per(duration, timestep)
+        self.duration = duration
+        self.genome_dim = baseline.GENOME_DIM
+        self.genome_low = -np.ones(baseline.GENOME_DIM)
+        self.genome_high = np.ones(baseline.GENOME_DIM)
+
+    def _trajectories(self, genomes: np.ndarray) -> np.ndarray:
+        return baseline.baseline_trajectories(genomes, self.timestep, self.duration)

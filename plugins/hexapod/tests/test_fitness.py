@@ -1,0 +1,54 @@
+import math
+
+import numpy as np
+import pytest
+
+from qdframe_hexapod.fitness import arc_fitness, desired_orientation, orientation_error, wrap_angle
+
+
+def test_wrap():
+    np.testing.assert_allclose(wrap_angle([-math.pi, 3 * math.pi, 0.5, -7.0]),
+                               [math.pi, math.pi, 0.5, -7.0 + 2 * math.pi])
+
+
+@pytest.mark.parametrize("radius", [0.3, 1.0, 5.0, -0.4, -2.0])
+def test_analytic_arcs(radius):
+    alpha = np.linspace(-2.9, 2.9, 31)
+    alpha = alpha[np.abs(radius * alpha) > 0.15]  # arc length, keep points away from the start
+    x, y = radius * np.sin(alpha), radius * (1 - np.cos(alpha))  # centre (0, radius)
+    heading = alpha  # the tangent, walking forwards or backwards along the arc
+    np.testing.assert_allclose(arc_fitness(x, y, heading), 0.0, atol=1e-9)
+    np.testing.assert_allclose(orientation_error(x, y, heading + 0.2), 0.2, atol=1e-9)
+    np.testing.assert_allclose(arc_fitness(x, y, heading - 0.3), -0.3, atol=1e-9)
+
+
+def test_straight_lines():
+    x = np.array([1.0, 0.3, -0.5, -1.2])
+    np.testing.assert_allclose(desired_orientation(x, np.zeros(4)), 0.0)
+    np.testing.assert_allclose(arc_fitness(x, np.zeros(4), [0.0, 0.1, -0.2, math.pi]),
+                               [0.0, -0.1, -0.2, -math.pi])
+
+
+def test_lateral_edge_cases():
+    # a half circle: ends facing backwards; +pi and -pi are the same orientation
+    assert arc_fitness(0.0, 0.5, math.pi) == pytest.approx(0.0)
+    assert arc_fitness(0.0, 0.5, -math.pi) == pytest.approx(0.0)
+    assert arc_fitness(0.0, -0.5, math.pi) == pytest.approx(0.0)
+    assert arc_fitness(0.0, 0.5, 0.0) == pytest.approx(-math.pi)
+    # continuity across x = 0 on the side
+    assert abs(arc_fitness(-1e-6, 0.5, math.pi)) < 1e-5
+    assert abs(arc_fitness(1e-6, 0.5, math.pi)) < 1e-5
+
+
+def test_near_start_scored_against_start_orientation():
+    assert arc_fitness(0.05, 0.05, 0.1) == pytest.approx(-0.1)
+    assert arc_fitness(0.0, 0.0, -0.4) == pytest.approx(-0.4)
+    assert arc_fitness(0.05, 0.05, 0.1, min_distance=0.01) == pytest.approx(-(math.pi / 2 - 0.1))
+
+
+def test_vectorised_shapes():
+    rng = np.random.default_rng(0)
+    x, y, yaw = rng.uniform(-1, 1, (3, 500))
+    f = arc_fitness(x, y, yaw)
+    assert f.shape == (500,)
+    assert (f <= 0).all() and (f >= -math.pi).all()

@@ -1,0 +1,90 @@
+import math
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from conftest import BACKWARD, FORWARD, TURN_LEFT, bang_bang
+from qdframe_hexapod.gait import walk_trajectories
+from qdframe_hexapod.simulator import Box, Simulator
+
+
+def walk(sim, genome, **kw):
+    return sim.run(walk_trajectories(genome[None], sim.timestep)[0], **kw)
+
+
+def test_deterministic_across_resets_and_instances(sim):
+    a1 = walk(sim, FORWARD)
+    walk(sim, TURN_LEFT)
+    a2 = walk(sim, FORWARD)
+    assert np.array_equal(a1.pose, a2.pose) and np.array_equal(a1.world_pose, a2.world_pose)
+    with Simulator() as other:
+        a3 = walk(other, FORWARD)
+    assert np.array_equal(a1.pose, a3.pose)
+
+
+def test_forward_and_backward_walks(sim):
+    fwd = walk(sim, FORWARD)
+    assert fwd.valid
+    assert fwd.pose[0] > 0.5 and abs(fwd.pose[1]) < 0.1 and abs(fwd.pose[2]) < 0.15
+    back = walk(sim, BACKWARD)
+    assert back.valid and back.pose[0] < -0.5
+
+
+def test_turning_directions(sim):
+    left = walk(sim, TURN_LEFT)
+    assert left.valid and left.pose[2] > 1.5
+    mirrored = np.r_[TURN_LEFT[3:6], TURN_LEFT[0:3], TURN_LEFT[9:12], TURN_LEFT[6:9]]
+    right = walk(sim, mirrored)
+    assert right.pose[2] < -1.5
+
+
+def test_start_pose_in_world_and_start_frame(sim):
+    ref = walk(sim, FORWARD)
+    moved = walk(sim, FORWARD, start_pose=(1.0, -2.0, math.pi / 2))
+    np.testing.assert_allclose(moved.pose, ref.pose, atol=0.02)
+    np.testing.assert_allclose(moved.start_world_pose[:2], [1.0, -2.0], atol=0.01)
+    # facing +y in the world, walking forward moves +y
+    assert moved.world_pose[1] - moved.start_world_pose[1] > 0.5
+
+
+def test_flip_is_invalid_and_stops_early():
+    with Simulator(launch_height=10.0, airborne_time=10.0) as s:
+        r = s.run(bang_bang(1200, s.timestep, 2.0, math.pi / 4, -math.pi / 4, 1.0))
+    assert r.flipped and not r.valid and r.steps < 1200
+    assert r.max_tilt >= math.pi / 2
+
+
+def test_launch_is_invalid(sim):
+    r = sim.run(bang_bang(1200, sim.timestep, 3.0, math.pi / 4, math.pi / 4, 1.0))
+    assert r.launched and not r.valid and r.steps < 1200
+
+
+def test_falling_from_height_counts_as_airborne():
+    with Simulator(spawn_clearance=1.0, settle_time=0.01) as s:
+        r = s.run(np.zeros((240, 18)))
+    assert r.launched and not r.valid
+
+
+def test_obstacle_collisions_counted():
+    traj = walk_trajectories(FORWARD[None], 1 / 240)[0]
+    with Simulator(obstacles=[Box((0.45, 0.0, 0.05), (0.05, 0.4, 0.05))]) as s:
+        hit = s.run(traj)
+        away = s.run(traj, start_pose=(0.0, 3.0, 0.0))
+    assert hit.collisions > 0
+    assert away.collisions == 0
+
+
+def test_self_collision_world_builds_and_walks():
+    with Simulator(self_collision=True) as s:
+        r = walk(s, FORWARD)
+    assert r.valid and r.pose[0] > 0.5
+
+
+def test_render_frames(sim, tmp_path):
+    traj = walk_trajectories(FORWARD[None], sim.timestep)[0][:30]
+    result, frames = sim.render(traj, tmp_path, every=10, width=64, height=48)
+    assert len(frames) == 3 and result.steps == 30
+    img = Image.open(frames[0])
+    assert img.size == (64, 48)
+    assert np.asarray(img).std() > 0  # not a blank image

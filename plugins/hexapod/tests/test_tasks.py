@@ -1,0 +1,106 @@
+import inspect
+import math
+
+import numpy as np
+import pytest
+
+from conftest import FORWARD, TURN_LEFT
+from qdframe.plugins import load_registry
+from qdframe.task import TaskSpec
+from qdframe_hexapod import primitives as P
+from qdframe_hexapod.tasks import HexapodPrimitiveTask, HexapodSingleLayerTask, HexapodWalkTask
+
+NAMES = {"hexapod_primitive": HexapodPrimitiveTask, "hexapod_walk": HexapodWalkTask,
+         "hexapod_single_layer": HexapodSingleLayerTask}
+
+
+@pytest.mark.parametrize("name", sorted(NAMES))
+def test_registered_with_keyword_only_typed_parameters(name):
+    cls = load_registry().get("task", name)
+    assert cls is NAMES[name]
+    for param in list(inspect.signature(cls.__init__).parameters.values())[1:]:
+        assert param.kind is inspect.Parameter.KEYWORD_ONLY, param
+        assert param.annotation is not inspect.Parameter.empty, param
+        assert param.default is not inspect.Parameter.empty, param
+
+
+def test_primitive_task():
+    task = TaskSpec("hexapod_primitive", {"leg": 4}).build()
+    g = np.array([[0.5, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.2, -0.4]])
+    ev = task.evaluate(g, np.zeros(3, dtype=np.uint64))
+    assert ev.descriptors.shape == (3, 3) and ev.fitness.shape == (3,)
+    assert (ev.fitness == 0).all()
+    assert ev.valid.tolist() == [True, False, True]
+    np.testing.assert_allclose(ev.descriptors[0], [0.5, 1.0, 1.0])
+    assert task.genome_dim == 3 and task.descriptor_dim == 3
+    with pytest.raises(ValueError):
+        HexapodPrimitiveTask(leg=6)
+
+
+@pytest.fixture(scope="module")
+def walk_task():
+    task = HexapodWalkTask()
+    task.setup()
+    yield task
+    task.close()
+
+
+def test_walk_task(walk_task):
+    g = np.stack([FORWARD, TURN_LEFT, FORWARD])
+    ev = walk_task.evaluate(g, np.zeros(3, dtype=np.uint64))
+    assert ev.descriptors.shape == (3, 2) and ev.fitness.shape == (3,) and ev.valid.all()
+    for key in ("yaw", "orientation_error", "max_tilt", "flipped", "launched"):
+        assert ev.extras[key].shape == (3,)
+    assert ev.descriptors[0, 0] > 0.5
+    assert ev.fitness[0] > -0.15  # a straight walk keeps its heading
+    assert ev.extras["yaw"][1] > 1.5
+    assert np.array_equal(ev.descriptors[0], ev.descriptors[2])
+    assert ((ev.fitness <= 0) & (ev.fitness >= -math.pi)).all()
+
+
+def test_walk_task_from_npz_repertoires(tmp_path, walk_task):
+    rng = np.random.default_rng(0)
+    paths = []
+    for leg in range(6):
+        g = rng.uniform(-1, 1, (4000, 3))
+        g = g[P.is_valid(g)]
+        path = tmp_path / f"leg{leg}.npz"
+        np.savez(path, genome=g, descriptor=P.descriptors(g), fitness=np.zeros(len(g)))
+        paths.append(str(path))
+    task = HexapodWalkTask(repertoires=paths)
+    try:
+        task.setup()
+        assert len(task.repertoires) == 6
+        ev = task.evaluate(FORWARD[None], np.zeros(1, dtype=np.uint64))
+    finally:
+        task.close()
+    exact = walk_task.evaluate(FORWARD[None], np.zeros(1, dtype=np.uint64))
+    assert ev.valid[0] and ev.descriptors[0, 0] > 0.4
+    assert np.linalg.norm(ev.descriptors[0] - exact.descriptors[0]) < 0.1
+
+
+def test_walk_task_rejects_bad_parameters():
+    with pytest.raises(ValueError):
+        HexapodWalkTask(swing_height=0.6)
+    with pytest.raises(ValueError):
+        HexapodWalkTask(coupling="both")
+    with pytest.raises(ValueError):
+        HexapodWalkTask(repertoires=["a.npz"])
+    with pytest.raises(ValueError):
+        HexapodWalkTask(timestep=1 / 7)
+
+
+def test_single_layer_task():
+    task = HexapodSingleLayerTask()
+    try:
+        task.setup()
+        g = np.zeros((2, 18))
+        g[0, 0::3] = 0.5  # every leg swings its yaw, no lift: shuffles in place
+        g[1] = np.random.default_rng(3).uniform(-1, 1, 18)
+        ev = task.evaluate(g, np.zeros(2, dtype=np.uint64))
+    finally:
+        task.close()
+    assert task.genome_dim == 18
+    assert ev.descriptors.shape == (2, 2) and ev.valid.shape == (2,)
+    assert ev.valid[0] and np.hypot(*ev.descriptors[0]) < 0.1
+    assert np.isfinite(ev.fitness).all() and (ev.fitness <= 0).all()
