@@ -1,8 +1,30 @@
 """Registers qdframe's built-in components through the same plugin hook as any third party."""
 
+from . import containers, executors, scores, selectors, variation
 from .plugins import hookimpl
 
 
 @hookimpl
 def qdframe_register(registry):
-    """Built-in containers, scores, selectors, variation operators and executors."""
+    """Built-in containers, scores, selectors, variation operators, executors and commands."""
+    from . import commands
+
+    for name, cls in {"grid": containers.Grid, "cvt": containers.CVTGrid,
+                      "archive": containers.Archive, "population": containers.Population}.items():
+        registry.add("container", name, cls)
+    for name, cls in {"fitness": scores.Fitness, "novelty": scores.Novelty,
+                      "local_competition": scores.LocalCompetition,
+                      "curiosity": scores.Curiosity}.items():
+        registry.add("score", name, cls)
+    for name, cls in {"uniform": selectors.Uniform, "score_proportionate": selectors.ScoreProportionate,
+                      "tournament": selectors.Tournament, "pareto": selectors.Pareto,
+                      "from_population": selectors.FromPopulation, "random": selectors.Random}.items():
+        registry.add("selector", name, cls)
+    for name, cls in {"polynomial": variation.PolynomialMutation, "gaussian": variation.GaussianMutation,
+                      "iso_line": variation.IsoLine, "sbx": variation.SBX}.items():
+        registry.add("variation", name, cls)
+    for name, cls in {"serial": executors.SerialExecutor, "process": executors.ProcessExecutor,
+                      "dask": executors.DaskExecutor}.items():
+        registry.add("executor", name, cls)
+    for command in commands.BUILTIN:
+        registry.add("command", command.name, command)

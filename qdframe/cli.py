@@ -1,0 +1,48 @@
+"""The ``qdframe`` command line: subcommands come from the registry (kind ``command``).
+
+User errors (a bad recipe, a missing file, a corrupt checkpoint) print one line and exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .errors import UserError
+
+
+def main(argv: list[str] | None = None) -> int:
+    from . import __version__
+    from .plugins import load_registry
+
+    parser = argparse.ArgumentParser(prog="qdframe", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"qdframe {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    try:
+        registry = load_registry()
+    except UserError as exc:
+        print(f"qdframe: error: {exc}", file=sys.stderr)
+        return 2
+    commands = {}
+    for name in registry.names("command"):
+        command = registry.get("command", name)
+        p = sub.add_parser(name, help=command.help, description=command.help)
+        command.add_arguments(p)
+        commands[name] = command
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(commands[args.command].run(args) or 0)
+    except UserError as exc:
+        print(f"qdframe: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("qdframe: interrupted; `qdframe resume RUN_DIR` continues from the last checkpoint",
+              file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,129 @@
+"""The built-in command-line commands. A plugin adds its own the same way: register, under
+kind ``command``, an object with ``name``, ``help``, ``add_arguments(parser)`` and
+``run(args) -> int`` (the exit code)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+class Command:
+    name = ""
+    help = ""
+
+    def add_arguments(self, parser: argparse.ArgumentParser) -> None:
+        pass
+
+    def run(self, args: argparse.Namespace) -> int:
+        raise NotImplementedError
+
+
+def _add_set(parser):
+    parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a recipe value, e.g. --set container.shape=[50,50]")
+
+
+class Run(Command):
+    name, help = "run", "run a recipe into a run folder"
+
+    def add_arguments(self, parser):
+        parser.add_argument("recipe", help="the recipe YAML file")
+        _add_set(parser)
+        parser.add_argument("--out", help="run folder (default: runs/<recipe name>)")
+        parser.add_argument("--overwrite", action="store_true", help="replace an existing run folder")
+        parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    def run(self, args):
+        from .recipe import load_recipe
+        from .run import start_run
+
+        recipe = load_recipe(args.recipe, args.overrides)
+        out = Path(args.out) if args.out else Path("runs") / recipe["name"]
+        run = start_run(recipe, out, overwrite=args.overwrite, progress=not args.quiet)
+        print(f"run complete: {run.path}")
+        return 0
+
+
+class Resume(Command):
+    name, help = "resume", "continue an interrupted run from its newest checkpoint"
+
+    def add_arguments(self, parser):
+        parser.add_argument("run_dir")
+        parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+    def run(self, args):
+        from .run import resume_run
+
+        run = resume_run(args.run_dir, progress=not args.quiet)
+        print(f"run complete: {run.path}")
+        return 0
+
+
+class Validate(Command):
+    name, help = "validate", "check a recipe without running it"
+
+    def add_arguments(self, parser):
+        parser.add_argument("recipe")
+        _add_set(parser)
+
+    def run(self, args):
+        from .build import build
+        from .recipe import load_recipe
+
+        recipe = load_recipe(args.recipe, args.overrides)
+        build(recipe)
+        print(f"{args.recipe}: ok")
+        return 0
+
+
+class Plugins(Command):
+    name, help = "plugins", "list registered components and the plugin each comes from"
+
+    def run(self, args):
+        from .plugins import load_registry
+
+        entries = load_registry().entries()
+        width = max(len(e.name) for e in entries)
+        kind = None
+        for e in entries:
+            if e.kind != kind:
+                kind = e.kind
+                print(f"{kind}s:")
+            print(f"  {e.name:<{width}}  {e.source}")
+        return 0
+
+
+class Report(Command):
+    name, help = "report", "write PNG figures of a run (archive heat map or projections, metric curves)"
+
+    def add_arguments(self, parser):
+        parser.add_argument("run_dir")
+        parser.add_argument("--out", help="figure folder (default: RUN_DIR/report)")
+
+    def run(self, args):
+        from .report import report
+
+        for path in report(args.run_dir, args.out):
+            print(path)
+        return 0
+
+
+class Compare(Command):
+    name, help = "compare", "compare runs: a table and overlaid metric curves"
+
+    def add_arguments(self, parser):
+        parser.add_argument("run_dirs", nargs="+")
+        parser.add_argument("--out", default="comparison", help="output folder (default: comparison)")
+
+    def run(self, args):
+        from .report import compare
+
+        table, figures = compare(args.run_dirs, args.out)
+        print(table)
+        for path in figures:
+            print(path)
+        return 0
+
+
+BUILTIN = [Run(), Resume(), Validate(), Plugins(), Report(), Compare()]

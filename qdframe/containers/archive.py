@@ -1,0 +1,183 @@
+"""The unstructured archive of Novelty Search and of Cully & Demiris's framework."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..individuals import IMPROVED, NEW, AddResult, Individuals
+from ..neighbours import knn, mean_knn_distance
+from .base import Container, Store
+
+
+class Archive(Container):
+    """A growing set of individuals kept apart by a novelty threshold.
+
+    mode ``novelty`` (plain NS): a newcomer is added when its novelty, the mean distance to its
+    k nearest neighbours, exceeds ``threshold``. mode ``replace`` (Cully & Demiris 2017): added
+    when the distance to its nearest neighbour exceeds ``threshold``; otherwise it replaces that
+    neighbour when strictly fitter. Neighbours are the archive's members and, as insertion is
+    sequential, the newcomers of the same batch added before it; with ``include_batch`` every
+    other member of the batch counts as a neighbour too (added or not). A newcomer facing an
+    empty archive is infinitely novel. Coverage is measured on a passive grid
+    (``coverage_shape`` cells over ``coverage_bounds``, default: the task's descriptor range).
+    With ``adapt_threshold`` the threshold grows by 5 % after a batch that added more than
+    ``adapt_high`` and shrinks by 5 % after ``adapt_stall`` batches that added none.
+    """
+
+    context_params = ("genome_dim", "descriptor_low", "descriptor_high")
+
+    def __init__(
+        self,
+        *,
+        threshold: float,
+        k: int = 15,
+        mode: Literal["novelty", "replace"] = "novelty",
+        include_batch: bool = False,
+        coverage_shape: list[int] | None = None,
+        coverage_bounds: list[tuple[float, float]] | None = None,
+        adapt_threshold: bool = False,
+        adapt_high: int = 4,
+        adapt_stall: int = 10,
+        genome_dim: int = 0,
+        descriptor_low: list[float] | None = None,
+        descriptor_high: list[float] | None = None,
+    ):
+        if threshold < 0 or k < 1:
+            raise ValueError(f"archive: need threshold >= 0 and k >= 1, got {threshold}, {k}")
+        if coverage_bounds is None:
+            if descriptor_low is None:
+                raise ValueError("archive: coverage_bounds are required (the task gives no range)")
+            coverage_bounds = list(zip(descriptor_low, descriptor_high))
+        self.descriptor_dim = len(coverage_bounds)
+        from .grid import Grid
+
+        self.coverage_grid = Grid(
+            shape=coverage_shape or [10] * self.descriptor_dim, bounds=coverage_bounds
+        )
+        self.threshold = float(threshold)
+        self.k, self.mode, self.include_batch = int(k), mode, bool(include_batch)
+        self.adapt, self.adapt_high, self.adapt_stall = adapt_threshold, adapt_high, adapt_stall
+        self._stalled = 0
+        self.store = Store(0, genome_dim, self.descriptor_dim, growable=True)
+        self._size = 0
+
+    def __len__(self) -> int:
+        return self._size
+
+    def slots(self) -> np.ndarray:
+        return np.arange(self._size)
+
+    def add(self, batch: Individuals) -> AddResult:
+        n = len(batch)
+        status = np.zeros(n, dtype=np.int8)
+        slot = np.full(n, -1, dtype=np.int64)
+        ok = np.flatnonzero(np.all(np.isfinite(batch.descriptor), axis=1) & np.isfinite(batch.fitness))
+        if ok.size:
+            if self.mode == "novelty":
+                self._add_novel(batch, ok, status, slot)
+            else:
+                self._add_replace(batch, ok, status, slot)
+        self._adapt(int((status != 0).sum()))
+        return AddResult(status, slot)
+
+    def _reference_knn(self, desc: np.ndarray, k: int):
+        """kNN distances (q, k) of desc to the archive, merged with the batch if include_batch."""
+        ref = self.store.arrays["descriptor"][: self._size]
+        dist, _ = knn(desc, ref, k)
+        if self.include_batch and desc.shape[0] > 1:
+            dist_b, _ = knn(desc, desc, k, self_index=np.arange(desc.shape[0]))
+            dist = np.sort(np.hstack([dist, dist_b]), axis=1)[:, :k]
+        return dist
+
+    def _add_novel(self, batch, ok, status, slot) -> None:
+        desc = batch.descriptor[ok]
+        dist = self._reference_knn(desc, self.k)
+        novelty = mean_knn_distance(dist, empty=np.inf)
+        cand = np.flatnonzero(novelty > self.threshold)
+        accepted = np.zeros(ok.size, dtype=bool)
+        accepted[cand] = True
+        if cand.size > 1 and not self.include_batch:
+            # An earlier accepted newcomer changes a candidate's novelty only when it is closer
+            # than the candidate's k-th neighbour: resolve those few conflicts in batch order.
+            radius = dist[cand, -1]
+            tree = cKDTree(desc[cand])
+            finite_r = np.where(np.isfinite(radius), radius, np.inf)
+            for j, i in enumerate(cand):
+                near = tree.query_ball_point(desc[i], finite_r[j]) if np.isfinite(finite_r[j]) \
+                    else range(cand.size)
+                earlier = [cand[m] for m in near if m < j and accepted[cand[m]]]
+                if not earlier:
+                    continue
+                extra = np.linalg.norm(desc[earlier] - desc[i], axis=1)
+                d = np.sort(np.concatenate([dist[i][np.isfinite(dist[i])], extra]))[: self.k]
+                accepted[i] = d.mean() > self.threshold
+        rows = ok[accepted]
+        slots = np.arange(self._size, self._size + rows.size)
+        self.store.ensure_capacity(self._size + rows.size)
+        self.store.write(slots, batch, rows)
+        self._size += rows.size
+        status[rows] = NEW
+        slot[rows] = slots
+
+    def _add_replace(self, batch, ok, status, slot) -> None:
+        desc = batch.descriptor[ok]
+        ref = self.store.arrays["descriptor"][: self._size]
+        d_arch, i_arch = knn(desc, ref, 1)
+        d_arch, i_arch = d_arch[:, 0], i_arch[:, 0]
+        if self.include_batch and desc.shape[0] > 1:
+            d_b, _ = knn(desc, desc, 1, self_index=np.arange(desc.shape[0]))
+            blocked_by_batch = d_b[:, 0] <= self.threshold
+        else:
+            blocked_by_batch = np.zeros(desc.shape[0], dtype=bool)
+        fresh_rows: list[int] = []  # batch rows added as new entries so far (sequential)
+        fresh_slots: list[int] = []
+        for j, row in enumerate(ok):
+            d1, s1 = d_arch[j], i_arch[j]
+            if fresh_rows:
+                dd = np.linalg.norm(batch.descriptor[fresh_rows] - desc[j], axis=1)
+                m = int(dd.argmin())
+                if dd[m] < d1:
+                    d1, s1 = dd[m], fresh_slots[m]
+            if d1 > self.threshold and not blocked_by_batch[j]:
+                s = self._size
+                self.store.ensure_capacity(s + 1)
+                self.store.write(np.array([s]), batch, np.array([row]))
+                self._size += 1
+                fresh_rows.append(row)
+                fresh_slots.append(s)
+                status[row], slot[row] = NEW, s
+            elif d1 <= self.threshold and batch.fitness[row] > self.store.arrays["fitness"][s1]:
+                self.store.write(np.array([s1]), batch, np.array([row]))
+                status[row], slot[row] = IMPROVED, s1
+
+    def _adapt(self, added: int) -> None:
+        if not self.adapt:
+            return
+        self._stalled = 0 if added else self._stalled + 1
+        if added > self.adapt_high:
+            self.threshold *= 1.05
+        elif self._stalled >= self.adapt_stall:
+            self.threshold *= 0.95
+            self._stalled = 0
+
+    def coverage(self) -> float:
+        cells = self.coverage_grid.cell_index(self.store.arrays["descriptor"][: self._size])
+        return np.unique(cells[cells >= 0]).size / self.coverage_grid.n_cells
+
+    def state(self) -> dict[str, np.ndarray]:
+        s = self.store.state()
+        s = {k: v[: self._size] for k, v in s.items()}
+        s["_size"] = np.array(self._size)
+        s["_threshold"] = np.array(self.threshold)
+        s["_stalled"] = np.array(self._stalled)
+        return s
+
+    def load_state(self, state: dict[str, np.ndarray]) -> None:
+        state = dict(state)
+        self._size = int(state.pop("_size"))
+        self.threshold = float(state.pop("_threshold"))
+        self._stalled = int(state.pop("_stalled"))
+        self.store.load_state(state)

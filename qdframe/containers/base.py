@@ -1,0 +1,118 @@
+"""The container contract and the per-slot storage every container uses.
+
+A container holds individuals in slots. ``add(batch)`` inserts a batch and reports per
+individual whether it was new, improved an existing entry or was not added; scores (fitness,
+novelty, curiosity...) live beside the members and are refreshed by the loop each generation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..individuals import AddResult, Individuals
+
+CORE_FIELDS = ("genome", "descriptor", "fitness", "id", "parent_id")
+
+
+class Store:
+    """Column arrays indexed by slot: core fields, extras ("extra/NAME") and scores ("score/NAME").
+
+    capacity grows by doubling when ``growable``; ``occupied`` (capacity,) marks used slots.
+    """
+
+    def __init__(self, capacity: int, genome_dim: int, descriptor_dim: int, growable: bool):
+        self.growable = growable
+        self.arrays: dict[str, np.ndarray] = {
+            "genome": np.zeros((capacity, genome_dim)),
+            "descriptor": np.zeros((capacity, descriptor_dim)),
+            "fitness": np.full(capacity, np.nan),
+            "id": np.full(capacity, -1, dtype=np.int64),
+            "parent_id": np.full(capacity, -1, dtype=np.int64),
+        }
+        self.occupied = np.zeros(capacity, dtype=bool)
+
+    @property
+    def capacity(self) -> int:
+        return self.occupied.shape[0]
+
+    def ensure_capacity(self, needed: int) -> None:
+        if needed <= self.capacity:
+            return
+        if not self.growable:
+            raise ValueError(f"store of fixed capacity {self.capacity} cannot hold {needed}")
+        new = max(needed, 2 * self.capacity, 16)
+        for key, arr in self.arrays.items():
+            grown = np.zeros((new,) + arr.shape[1:], dtype=arr.dtype)
+            grown[: arr.shape[0]] = arr
+            self.arrays[key] = grown
+        occ = np.zeros(new, dtype=bool)
+        occ[: self.occupied.shape[0]] = self.occupied
+        self.occupied = occ
+
+    def write(self, slots: np.ndarray, batch: Individuals, rows: np.ndarray) -> None:
+        """Put batch[rows] into slots; scores of those slots restart at 0."""
+        a = self.arrays
+        for name in CORE_FIELDS:
+            a[name][slots] = getattr(batch, name)[rows]
+        for name, values in batch.extras.items():
+            key = "extra/" + name
+            if key not in a:
+                a[key] = np.zeros((self.capacity,) + values.shape[1:], dtype=values.dtype)
+            a[key][slots] = values[rows]
+        for key in a:
+            if key.startswith("score/"):
+                a[key][slots] = 0.0
+        self.occupied[slots] = True
+
+    def view(self, slots: np.ndarray) -> Individuals:
+        a = self.arrays
+        extras = {k[6:]: a[k][slots] for k in a if k.startswith("extra/")}
+        return Individuals(a["genome"][slots], a["descriptor"][slots], a["fitness"][slots],
+                           a["id"][slots], a["parent_id"][slots], extras)
+
+    def score(self, name: str) -> np.ndarray:
+        """The (capacity,) array of score NAME, created at 0."""
+        key = "score/" + name
+        if key not in self.arrays:
+            self.arrays[key] = np.zeros(self.capacity)
+        return self.arrays[key]
+
+    def state(self) -> dict[str, np.ndarray]:
+        return {"occupied": self.occupied.copy(), **{k: v.copy() for k, v in self.arrays.items()}}
+
+    def load_state(self, state: dict[str, np.ndarray]) -> None:
+        self.occupied = np.asarray(state["occupied"], dtype=bool).copy()
+        self.arrays = {k: np.asarray(v).copy() for k, v in state.items() if k != "occupied"}
+
+
+class Container:
+    """Base of every container. Subclasses implement ``add`` and set ``self.store``."""
+
+    store: Store
+    descriptor_dim: int
+
+    def add(self, batch: Individuals) -> AddResult:
+        """Insert batch (n individuals); statuses in batch order, as if inserted one by one."""
+        raise NotImplementedError
+
+    def slots(self) -> np.ndarray:
+        """(m,) indices of the occupied slots, ascending."""
+        return np.flatnonzero(self.store.occupied)
+
+    def members(self) -> Individuals:
+        """The m current members, in slot order."""
+        return self.store.view(self.slots())
+
+    def __len__(self) -> int:
+        return int(self.store.occupied.sum())
+
+    def coverage(self) -> float:
+        """Share of the descriptor space covered, in [0, 1]."""
+        raise NotImplementedError
+
+    def state(self) -> dict[str, np.ndarray]:
+        """Everything needed to restore the container exactly (arrays only, no pickle)."""
+        return self.store.state()
+
+    def load_state(self, state: dict[str, np.ndarray]) -> None:
+        self.store.load_state(state)

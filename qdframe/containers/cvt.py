@@ -1,0 +1,69 @@
+"""The centroidal Voronoi tessellation (CVT) of CVT-MAP-Elites."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .cells import CellContainer
+
+
+class CVTGrid(CellContainer):
+    """``cells`` Voronoi cells whose centroids come from k-means on uniform samples in bounds.
+
+    The centroids are computed once from ``seed`` and stored with the container's state, so a
+    resumed or reloaded archive uses exactly the same cells.
+    """
+
+    context_params = ("genome_dim", "descriptor_low", "descriptor_high")
+
+    def __init__(
+        self,
+        *,
+        cells: int,
+        bounds: list[tuple[float, float]] | None = None,
+        samples: int = 25000,
+        kmeans_iterations: int = 20,
+        seed: int = 0,
+        genome_dim: int = 0,
+        descriptor_low: list[float] | None = None,
+        descriptor_high: list[float] | None = None,
+    ):
+        if bounds is None:
+            if descriptor_low is None or descriptor_high is None:
+                raise ValueError("cvt: bounds are required (the task gives no descriptor range)")
+            bounds = list(zip(descriptor_low, descriptor_high))
+        b = np.asarray(bounds, dtype=float)
+        if cells < 1 or samples < cells:
+            raise ValueError(f"cvt: need 1 <= cells <= samples, got cells={cells}, samples={samples}")
+        self.low, self.high = b[:, 0], b[:, 1]
+        self.descriptor_dim = b.shape[0]
+        self.n_cells = int(cells)
+        self.centroids = self._kmeans(samples, kmeans_iterations, seed)
+        self._tree = cKDTree(self.centroids)
+        self._init_store(genome_dim)
+
+    def _kmeans(self, samples: int, iterations: int, seed: int) -> np.ndarray:
+        from sklearn.cluster import KMeans
+
+        rng = np.random.default_rng(seed)
+        x = rng.uniform(self.low, self.high, size=(samples, self.descriptor_dim))
+        km = KMeans(n_clusters=self.n_cells, n_init=1, max_iter=iterations, random_state=seed)
+        return km.fit(x).cluster_centers_
+
+    def cell_index(self, descriptors: np.ndarray) -> np.ndarray:
+        d = np.asarray(descriptors, dtype=float)
+        finite = np.all(np.isfinite(d), axis=1)
+        idx = np.full(d.shape[0], -1, dtype=np.int64)
+        if finite.any():
+            idx[finite] = self._tree.query(d[finite])[1]
+        return idx
+
+    def state(self) -> dict[str, np.ndarray]:
+        return {**super().state(), "centroids": self.centroids.copy()}
+
+    def load_state(self, state: dict[str, np.ndarray]) -> None:
+        state = dict(state)
+        self.centroids = np.asarray(state.pop("centroids"))
+        self._tree = cKDTree(self.centroids)
+        super().load_state(state)

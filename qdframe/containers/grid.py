@@ -1,0 +1,72 @@
+"""The N-dimensional grid of MAP-Elites."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+
+from .cells import CellContainer
+
+
+class Grid(CellContainer):
+    """A grid over the descriptor space: ``shape[i]`` cells of equal width on dimension i.
+
+    Cell i of a dimension covers [low + i w, low + (i + 1) w), the last one also includes high;
+    descriptors outside ``bounds`` are clipped into the edge cells on both sides
+    (``out_of_bounds: clip``) or not added (``reject``). bounds default to the task's range.
+    """
+
+    context_params = ("genome_dim", "descriptor_low", "descriptor_high")
+
+    def __init__(
+        self,
+        *,
+        shape: list[int],
+        bounds: list[tuple[float, float]] | None = None,
+        out_of_bounds: Literal["clip", "reject"] = "clip",
+        genome_dim: int = 0,
+        descriptor_low: list[float] | None = None,
+        descriptor_high: list[float] | None = None,
+    ):
+        if bounds is None:
+            if descriptor_low is None or descriptor_high is None:
+                raise ValueError("grid: bounds are required (the task gives no descriptor range)")
+            bounds = list(zip(descriptor_low, descriptor_high))
+        self.shape = tuple(int(s) for s in shape)
+        if any(s < 1 for s in self.shape):
+            raise ValueError(f"grid: every entry of shape must be >= 1, got {list(self.shape)}")
+        b = np.asarray(bounds, dtype=float)
+        if b.shape != (len(self.shape), 2):
+            raise ValueError(f"grid: bounds must give (low, high) for each of the {len(self.shape)} dimensions")
+        if np.any(b[:, 1] <= b[:, 0]):
+            raise ValueError(f"grid: every bound needs low < high, got {b.tolist()}")
+        self.low, self.high = b[:, 0], b[:, 1]
+        self.out_of_bounds = out_of_bounds
+        self.descriptor_dim = len(self.shape)
+        self.n_cells = int(np.prod(self.shape))
+        self._init_store(genome_dim)
+
+    def cell_coords(self, descriptors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(n, dim) integer cell coordinates and an (n,) mask of descriptors inside bounds."""
+        d = np.asarray(descriptors, dtype=float)
+        inside = np.all((d >= self.low) & (d <= self.high), axis=1) & np.all(np.isfinite(d), axis=1)
+        frac = (d - self.low) / (self.high - self.low)
+        dims = np.asarray(self.shape)
+        coords = np.floor(np.nan_to_num(frac) * dims).astype(np.int64)
+        return np.clip(coords, 0, dims - 1), inside
+
+    def cell_index(self, descriptors: np.ndarray) -> np.ndarray:
+        coords, inside = self.cell_coords(descriptors)
+        flat = np.ravel_multi_index(coords.T, self.shape).astype(np.int64)
+        if self.out_of_bounds == "reject":
+            flat[~inside] = -1
+        else:
+            flat[~np.all(np.isfinite(descriptors), axis=1)] = -1
+        return flat
+
+    def cell_centres(self) -> np.ndarray:
+        """(n_cells, dim) centre of every cell, in flat-index order."""
+        axes = [self.low[i] + (np.arange(s) + 0.5) * (self.high[i] - self.low[i]) / s
+                for i, s in enumerate(self.shape)]
+        return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(self.shape))

@@ -1,0 +1,57 @@
+"""Batches of individuals as dicts of arrays, and the per-individual insertion status."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+NOT_ADDED, IMPROVED, NEW = 0, 1, 2
+"""Insertion status codes (int8): not added, replaced/improved an existing entry, new entry."""
+
+
+@dataclass
+class Individuals:
+    """n individuals, batch-first.
+
+    genome: (n, genome_dim); descriptor: (n, descriptor_dim); fitness: (n,);
+    id: (n,) int64 unique per individual; parent_id: (n,) int64, -1 for random ones;
+    extras: name -> (n, ...) arrays stored with each individual.
+    """
+
+    genome: np.ndarray
+    descriptor: np.ndarray
+    fitness: np.ndarray
+    id: np.ndarray
+    parent_id: np.ndarray
+    extras: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return self.fitness.shape[0]
+
+    def take(self, index: np.ndarray) -> "Individuals":
+        """The subset at index (bool mask or integer indices), as a new batch."""
+        return Individuals(
+            self.genome[index],
+            self.descriptor[index],
+            self.fitness[index],
+            self.id[index],
+            self.parent_id[index],
+            {k: v[index] for k, v in self.extras.items()},
+        )
+
+
+@dataclass
+class AddResult:
+    """What an insertion did, per individual of the batch, in batch order.
+
+    status: (n,) int8 in {NOT_ADDED, IMPROVED, NEW}; slot: (n,) int64 index of the entry the
+    individual now occupies, -1 when not added.
+    """
+
+    status: np.ndarray
+    slot: np.ndarray
+
+    @property
+    def added(self) -> np.ndarray:
+        return self.status != NOT_ADDED

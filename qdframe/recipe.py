@@ -1,0 +1,258 @@
+"""Recipes: a YAML file that names every part of a run, validated before anything runs.
+
+``load_recipe(path, overrides)`` reads, applies ``--set key.path=value`` overrides, checks every
+key against the schema (top-level sections below, component parameters from the registry) and
+returns the resolved recipe: a plain dict with every default filled in, which is what a run
+folder saves and hashes. ``build(recipe)`` turns a resolved recipe into live objects.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import yaml
+
+from .errors import RecipeError, UserError
+from .plugins import Registry, load_registry
+from .schema import check, check_params
+
+# Top-level sections: name -> (annotation or a component kind, default, doc). REQUIRED marks
+# the ones a recipe must give. Component sections are mappings with a ``type`` key naming a
+# registered component plus that component's parameters.
+REQUIRED = object()
+
+
+@dataclass(frozen=True)
+class Component:
+    kind: str
+    optional: bool = False
+
+
+@dataclass(frozen=True)
+class Section:
+    fields: dict  # name -> (annotation, default, doc)
+
+
+TOP: dict[str, tuple[Any, Any, str]] = {
+    "name": (str | None, None, "A name for the run; defaults to the recipe file's stem."),
+    "seed": (int, 0, "Seed of the run's random generator: same recipe and seed, same result."),
+    "plugins": (list[str], [], "Extra plugin modules to import, beside the installed ones."),
+    "inputs": (dict[str, str | list[str]], {},
+               "Earlier run folders this run consumes, by name; ``${inputs.NAME}`` in task "
+               "parameters is replaced by the (absolute) path(s). Each must exist and be complete."),
+    "task": (Component("task"), REQUIRED, "What is evaluated."),
+    "container": (Component("container"), REQUIRED, "Where individuals are kept."),
+    "population": (Component("container", optional=True), None,
+                   "An optional second container parents can be drawn from (classic NS)."),
+    "scores": (dict[str, dict], {}, "Scores selectors may read, name -> parameters "
+               "(fitness is always available)."),
+    "selector": (Component("selector"), REQUIRED, "How parents are chosen."),
+    "variation": (list[dict], [], "Variation operators applied in order (each a mapping with "
+                  "``type``); an empty list copies parents."),
+    "batch_size": (int, REQUIRED, "Offspring per generation."),
+    "init_size": (int | None, None, "Size of the random initial batch (default: batch_size)."),
+    "budget": (Section({
+        "generations": (int | None, None, "Generations after the initial batch."),
+        "evaluations": (int | None, None, "Evaluations in all, initial batch included."),
+    }), REQUIRED, "When to stop: give exactly one of generations or evaluations."),
+    "executor": (Component("executor"), {"type": "serial"}, "Where evaluations run."),
+    "checkpoint": (Section({
+        "every": (int, 10, "Write a checkpoint every this many generations (0: only at the end)."),
+        "keep": (int, 2, "How many recent checkpoints to keep."),
+    }), {}, "Periodic checkpoints for resume."),
+    "outputs": (Section({
+        "metrics": (Literal["csv", "jsonl"], "csv", "Format of the per-generation metrics file."),
+        "qd_offset": (float, 0.0, "QD score = sum over members of (fitness - qd_offset)."),
+        "progress": (bool, True, "Show a progress bar when attached to a terminal."),
+    }), {}, "What the run writes."),
+}
+
+# Sections that do not change results: excluded from the recipe hash, so a run may be resumed
+# on another executor, with another checkpoint period or a longer budget.
+UNHASHED = ("executor", "checkpoint", "budget", "outputs")
+
+
+def recipe_hash(recipe: dict) -> str:
+    """sha256 of the result-relevant part of a resolved recipe."""
+    core = {k: v for k, v in recipe.items() if k not in UNHASHED}
+    return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def plain(value: Any) -> Any:
+    """value with tuples as lists and numpy scalars as Python ones, for YAML/JSON."""
+    if isinstance(value, dict):
+        return {k: plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """'container.shape=[50,50]' -> (['container', 'shape'], [50, 50]); values are YAML."""
+    if "=" not in text:
+        raise RecipeError(f"--set {text!r}: expected KEY.PATH=VALUE")
+    key, raw = text.split("=", 1)
+    try:
+        value = yaml.safe_load(raw)
+    except yaml.YAMLError as exc:
+        raise RecipeError(f"--set {text!r}: value is not valid YAML ({exc.problem})") from None
+    parts = [p for p in key.strip().split(".") if p]
+    if not parts:
+        raise RecipeError(f"--set {text!r}: empty key")
+    return parts, value
+
+
+def apply_override(recipe: dict, parts: list[str], value: Any) -> None:
+    node: Any = recipe
+    for i, part in enumerate(parts[:-1]):
+        if isinstance(node, list):
+            node = node[_index(part, parts, i)]
+        else:
+            node = node.setdefault(part, {})
+    last = parts[-1]
+    if isinstance(node, list):
+        node[_index(last, parts, len(parts) - 1)] = value
+    elif isinstance(node, dict):
+        node[last] = value
+    else:
+        raise RecipeError(f"--set {'.'.join(parts)}: {'.'.join(parts[:-1])} is not a mapping")
+
+
+def _index(part: str, parts: list[str], i: int) -> int:
+    try:
+        return int(part)
+    except ValueError:
+        raise RecipeError(f"--set {'.'.join(parts)}: {part!r} must be a list index") from None
+
+
+def read_yaml(path: Path) -> dict:
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise UserError(f"{path}: no such recipe file") from None
+    except OSError as exc:
+        raise UserError(f"{path}: cannot read ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise RecipeError(f"{path}: not valid YAML{at}: {getattr(exc, 'problem', exc)}") from None
+    if not isinstance(data, dict):
+        raise RecipeError(f"{path}: a recipe must be a mapping of sections, got {type(data).__name__}")
+    return data
+
+
+def load_recipe(path: str | Path, overrides: list[str] = ()) -> dict:
+    """The resolved recipe of the file at path with overrides applied (RecipeError if invalid)."""
+    path = Path(path)
+    raw = read_yaml(path)
+    for text in overrides:
+        apply_override(raw, *parse_override(text))
+    try:
+        recipe = resolve(raw)
+    except RecipeError as exc:
+        raise RecipeError(f"{path}: {exc}") from None
+    if recipe["name"] is None:
+        recipe["name"] = path.stem
+    return recipe
+
+
+def resolve(raw: dict, base: Path | None = None) -> dict:
+    """Validate a raw recipe mapping and fill in every default (RecipeError names the key)."""
+    unknown = [k for k in raw if k not in TOP]
+    if unknown:
+        import difflib
+
+        close = difflib.get_close_matches(unknown[0], list(TOP), n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise RecipeError(f"unknown key {unknown[0]!r}{hint} (sections: {', '.join(TOP)})")
+    plugins = check(raw.get("plugins", []), list[str], "plugins")
+    registry = load_registry(tuple(plugins))
+    out: dict[str, Any] = {}
+    for key, (ann, default, _doc) in TOP.items():
+        given = key in raw and raw[key] is not None
+        if not given and default is REQUIRED:
+            raise RecipeError(f"missing required section {key!r}")
+        value = raw[key] if given else copy.deepcopy(default)
+        if isinstance(ann, Component):
+            out[key] = None if value is None else component(registry, ann.kind, value, key)
+        elif isinstance(ann, Section):
+            out[key] = section(ann, value, key)
+        else:
+            out[key] = check(value, ann, key)
+    out["scores"] = {name: component(registry, "score", {"type": name, **(params or {})},
+                                     f"scores.{name}")
+                     for name, params in out["scores"].items()}
+    out["variation"] = [component(registry, "variation", v, f"variation[{i}]")
+                        for i, v in enumerate(out["variation"])]
+    budget = out["budget"]
+    if (budget["generations"] is None) == (budget["evaluations"] is None):
+        raise RecipeError("budget: give exactly one of 'generations' or 'evaluations'")
+    for key in ("generations", "evaluations"):
+        if budget[key] is not None and budget[key] < 0:
+            raise RecipeError(f"budget.{key}: must be >= 0, got {budget[key]}")
+    if out["batch_size"] < 1:
+        raise RecipeError(f"batch_size: must be >= 1, got {out['batch_size']}")
+    if out["init_size"] is None:
+        out["init_size"] = out["batch_size"]
+    out["inputs"] = {k: check_inputs(k, v) for k, v in out["inputs"].items()}
+    out["task"] = substitute_inputs(out["task"], out["inputs"])
+    return plain(out)
+
+
+def component(registry: Registry, kind: str, value: Any, where: str) -> dict:
+    """A component mapping checked: its type is registered and its parameters fit."""
+    if isinstance(value, str):
+        value = {"type": value}
+    if not isinstance(value, dict):
+        raise RecipeError(f"{where}: expected a mapping with 'type', got {value!r}")
+    if "type" not in value:
+        raise RecipeError(f"{where}: missing required key 'type' (the {kind} to use: "
+                          f"{', '.join(registry.names(kind))})")
+    name = value["type"]
+    cls = registry.get(kind, name, where=f"{where}.type")
+    params = check_params(cls, {k: v for k, v in value.items() if k != "type"}, where)
+    return {"type": name, **params}
+
+
+def section(spec: Section, value: Any, where: str) -> dict:
+    if not isinstance(value, dict):
+        raise RecipeError(f"{where}: expected a mapping, got {value!r}")
+    unknown = [k for k in value if k not in spec.fields]
+    if unknown:
+        raise RecipeError(f"{where}: unknown key {unknown[0]!r} (keys: {', '.join(spec.fields)})")
+    return {k: check(value[k], ann, f"{where}.{k}") if k in value else copy.deepcopy(d)
+            for k, (ann, d, _doc) in spec.fields.items()}
+
+
+def check_inputs(name: str, value: str | list[str]) -> str | list[str]:
+    """Input run folder(s) as absolute paths, each checked to exist and be complete."""
+    from .results import check_complete
+
+    paths = [value] if isinstance(value, str) else list(value)
+    resolved = [str(check_complete(Path(p), f"inputs.{name}")) for p in paths]
+    return resolved[0] if isinstance(value, str) else resolved
+
+
+def substitute_inputs(value: Any, inputs: dict) -> Any:
+    """Replace '${inputs.NAME}' strings anywhere in value by the input's path(s)."""
+    if isinstance(value, dict):
+        return {k: substitute_inputs(v, inputs) for k, v in value.items()}
+    if isinstance(value, list):
+        return [substitute_inputs(v, inputs) for v in value]
+    if isinstance(value, str) and value.startswith("${inputs.") and value.endswith("}"):
+        name = value[len("${inputs."):-1]
+        if name not in inputs:
+            raise RecipeError(f"task: {value} names no entry of 'inputs' "
+                              f"(inputs: {', '.join(inputs) or 'none'})")
+        return inputs[name]
+    return value

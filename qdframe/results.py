@@ -1,0 +1,106 @@
+"""The run folder: its layout, and reading what a run produced (for reports and later layers).
+
+    RUN/recipe.yaml        the resolved recipe
+    RUN/run.json           status (running | complete), recipe hash, versions, counters
+    RUN/metrics.csv|jsonl  one row per generation
+    RUN/checkpoints/       checkpoint-GGGGGG.{npz,json}, the newest few
+    RUN/container.{npz,json}  the final container, once complete
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from . import checkpoint
+from .errors import CheckpointError, UserError
+
+
+class RunDir:
+    """Paths inside a run folder."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.recipe = self.path / "recipe.yaml"
+        self.status = self.path / "run.json"
+        self.checkpoints = self.path / "checkpoints"
+        self.final = self.path / "container"
+
+    def metrics(self, fmt: str = "csv") -> Path:
+        return self.path / f"metrics.{fmt}"
+
+    def checkpoint_stems(self) -> list[Path]:
+        """Checkpoint stems, oldest first."""
+        if not self.checkpoints.is_dir():
+            return []
+        return sorted(p.with_suffix("") for p in self.checkpoints.glob("checkpoint-*.json"))
+
+    def read_status(self) -> dict:
+        try:
+            return json.loads(self.status.read_text())
+        except FileNotFoundError:
+            raise UserError(f"{self.path}: not a qdframe run folder (no run.json)") from None
+        except (OSError, ValueError) as exc:
+            raise CheckpointError(f"{self.status}: unreadable or corrupt ({exc})") from None
+
+    def read_recipe(self) -> dict:
+        try:
+            return yaml.safe_load(self.recipe.read_text())
+        except FileNotFoundError:
+            raise UserError(f"{self.path}: no recipe.yaml in the run folder") from None
+        except (OSError, yaml.YAMLError) as exc:
+            raise CheckpointError(f"{self.recipe}: unreadable or corrupt ({exc})") from None
+
+
+def check_complete(path: Path, where: str) -> Path:
+    """path as an absolute run folder that exists and finished; UserError otherwise."""
+    run = RunDir(path)
+    if not run.path.is_dir():
+        raise UserError(f"{where}: {path} does not exist")
+    status = run.read_status()
+    if status.get("status") != "complete" or not run.final.with_suffix(".npz").exists():
+        raise UserError(f"{where}: {path} is not a complete run (status: "
+                        f"{status.get('status', '?')}); finish it with `qdframe resume {path}`")
+    return run.path.resolve()
+
+
+def load_archive(path: str | Path) -> dict[str, np.ndarray]:
+    """The final container of a complete run, as arrays of its m members.
+
+    Keys: genome (m, genome_dim), descriptor (m, d), fitness (m,), id (m,), parent_id (m,),
+    slot (m,) (the cell index for grids), and each extra by its own name (m, ...).
+    """
+    run = RunDir(path)
+    check_complete(run.path, str(path))
+    _meta, arrays = checkpoint.load(run.final)
+    occupied = arrays["container/occupied"].astype(bool)
+    slots = np.flatnonzero(occupied)
+    out = {"slot": slots}
+    for key, value in arrays.items():
+        if not key.startswith("container/") or key == "container/occupied":
+            continue
+        name = key[len("container/"):]
+        if name.startswith("_") or name == "centroids":
+            continue
+        if name.startswith("extra/"):
+            name = name[len("extra/"):]
+        if value.ndim and value.shape[0] == occupied.shape[0]:
+            out[name] = value[slots]
+    return out
+
+
+def read_metrics(path: str | Path) -> list[dict]:
+    """The metrics rows of a run folder (numbers as floats)."""
+    run = RunDir(path)
+    for fmt in ("csv", "jsonl"):
+        p = run.metrics(fmt)
+        if p.exists():
+            if fmt == "csv":
+                with open(p, newline="") as f:
+                    return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+            return [json.loads(line) for line in p.read_text().splitlines() if line.strip()]
+    raise UserError(f"{path}: no metrics file in the run folder")

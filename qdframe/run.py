@@ -1,0 +1,182 @@
+"""Running a recipe into a run folder: the loop, metrics, checkpoints and resume.
+
+``start_run(recipe, out)`` refuses an existing folder unless ``overwrite``; ``resume_run(out)``
+continues from the newest checkpoint and, the executors being deterministic, ends exactly
+where the uninterrupted run would have.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+import yaml
+
+from . import __version__, checkpoint
+from .build import Built, build, make_executor
+from .checkpoint import atomic_write_text
+from .errors import CheckpointError, UserError
+from .metrics import MetricsFile, measure
+from .recipe import plain, recipe_hash
+from .results import RunDir
+
+
+def _now() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="seconds")
+
+
+class Runner:
+    """Drives one run: ask, evaluate on the executor, tell, record, checkpoint."""
+
+    def __init__(self, recipe: dict, run: RunDir, built: Built):
+        self.recipe, self.run, self.built = recipe, run, built
+        self.algo = built.algorithm
+        self.hash = recipe_hash(recipe)
+        out = recipe["outputs"]
+        self.metrics = MetricsFile(run.metrics(out["metrics"]), out["metrics"])
+        self.failed = 0
+        self.invalid = 0
+        self.elapsed = 0.0
+
+    # -- budget ------------------------------------------------------------------------------
+    def done(self) -> bool:
+        b = self.recipe["budget"]
+        if b["generations"] is not None:  # the initial batch is generation 0
+            return self.algo.generation > b["generations"]
+        return self.algo.evaluations >= b["evaluations"]
+
+    def limit(self) -> int | None:
+        """The most evaluations the next batch may use (None: no limit)."""
+        b = self.recipe["budget"]
+        return None if b["evaluations"] is None else b["evaluations"] - self.algo.evaluations
+
+    # -- files -------------------------------------------------------------------------------
+    def write_status(self, status: str, **extra) -> None:
+        doc = {"status": status, "qdframe_version": __version__, "recipe_hash": self.hash,
+               "name": self.recipe["name"], "generation": self.algo.generation,
+               "evaluations": self.algo.evaluations, "failed": self.failed,
+               "invalid": self.invalid, "elapsed_s": round(self.elapsed, 3), "updated": _now(),
+               **extra}
+        atomic_write_text(self.run.status, json.dumps(doc, indent=1))
+
+    def save_checkpoint(self) -> None:
+        meta, arrays = self.algo.state()
+        meta.update(recipe_hash=self.hash, failed=self.failed, invalid=self.invalid,
+                    elapsed_s=self.elapsed)
+        self.run.checkpoints.mkdir(exist_ok=True)
+        checkpoint.save(self.run.checkpoints / f"checkpoint-{self.algo.generation:06d}", meta, arrays)
+        keep = max(1, self.recipe["checkpoint"]["keep"])
+        for old in self.run.checkpoint_stems()[:-keep]:
+            old.with_suffix(".json").unlink(missing_ok=True)
+            old.with_suffix(".npz").unlink(missing_ok=True)
+        self.write_status("running")
+
+    def restore(self, stem: Path) -> None:
+        meta, arrays = checkpoint.load(stem)
+        if meta.get("recipe_hash") != self.hash:
+            raise CheckpointError(f"{stem}.json: made by a different recipe than "
+                                  f"{self.run.recipe} (recipe hash mismatch); refusing to resume")
+        try:
+            self.algo.load_state(meta, arrays)
+        except (KeyError, ValueError) as exc:
+            raise CheckpointError(f"{stem}.npz: does not fit this recipe's containers ({exc})") from None
+        self.failed, self.invalid = int(meta["failed"]), int(meta["invalid"])
+        self.elapsed = float(meta["elapsed_s"])
+        self.metrics.truncate(self.algo.generation - 1)
+
+    # -- loop --------------------------------------------------------------------------------
+    def loop(self, progress: bool = True) -> None:
+        every = self.recipe["checkpoint"]["every"]
+        bar = _progress(self.recipe, self.algo.generation, progress)
+        executor = make_executor(self.recipe, self.built.registry)
+        try:
+            executor.start(self.built.spec)
+            while not self.done():
+                t0 = time.perf_counter()
+                genomes = self.algo.ask(self.limit())
+                evaluation, status = executor.evaluate(genomes, self.algo.seeds)
+                result = self.algo.tell(evaluation, status)
+                dt = time.perf_counter() - t0
+                self.elapsed += dt
+                n_failed = int((status == 2).sum())
+                n_invalid = int((status == 1).sum())
+                self.failed += n_failed
+                self.invalid += n_invalid
+                row = {"generation": self.algo.generation - 1, "evaluations": self.algo.evaluations,
+                       **measure(self.algo.container, qd_offset=self.recipe["outputs"]["qd_offset"]),
+                       "new": int((result.status == 2).sum()),
+                       "improved": int((result.status == 1).sum()),
+                       "invalid": n_invalid, "failed": n_failed,
+                       "evals_per_s": round(len(genomes) / dt, 3) if dt > 0 else 0.0,
+                       "elapsed_s": round(self.elapsed, 3)}
+                self.metrics.append(row)
+                if bar is not None:
+                    bar.update(1)
+                    bar.set_postfix(evals_s=f"{row['evals_per_s']:.0f}", size=row["size"],
+                                    coverage=f"{row['coverage']:.1%}", refresh=False)
+                if every and self.algo.generation % every == 0 and not self.done():
+                    self.save_checkpoint()
+        finally:
+            executor.close()
+            if bar is not None:
+                bar.close()
+        meta, arrays = self.algo.state()
+        checkpoint.save(self.run.final, {**meta, "recipe_hash": self.hash}, arrays)
+        self.write_status("complete", finished=_now())
+
+
+def _progress(recipe: dict, initial: int, enabled: bool):
+    """A tqdm bar over generations, or None when disabled or not on a terminal."""
+    if not (enabled and recipe["outputs"]["progress"] and sys.stderr.isatty()):
+        return None
+    from tqdm import tqdm
+
+    b = recipe["budget"]
+    total = b["generations"] + 1 if b["generations"] is not None else None
+    return tqdm(total=total, initial=initial, desc=recipe["name"], unit="gen", dynamic_ncols=True)
+
+
+def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progress: bool = True) -> RunDir:
+    """Run a resolved recipe into a new run folder ``out``."""
+    run = RunDir(out)
+    built = build(recipe)  # every component is built before anything is written
+    if run.path.exists() and any(run.path.iterdir()):
+        if not overwrite:
+            raise UserError(f"{run.path}: run folder exists; use `qdframe resume {run.path}` to "
+                            f"continue it, --overwrite to replace it, or choose another --out")
+        shutil.rmtree(run.path)
+    run.path.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(run.recipe, yaml.safe_dump(plain(recipe), sort_keys=False))
+    runner = Runner(recipe, run, built)
+    runner.write_status("running", created=_now())
+    runner.loop(progress)
+    return run
+
+
+def resume_run(out: str | Path, *, progress: bool = True) -> RunDir:
+    """Continue the run folder ``out`` from its newest checkpoint (or from scratch if none)."""
+    from .recipe import resolve
+
+    run = RunDir(out)
+    if not run.path.is_dir():
+        raise UserError(f"{run.path}: no such run folder")
+    status = run.read_status()
+    if status.get("status") == "complete":
+        raise UserError(f"{run.path}: run is already complete")
+    recipe = resolve(run.read_recipe())
+    built = build(recipe)
+    runner = Runner(recipe, run, built)
+    if status.get("recipe_hash") != runner.hash:
+        raise CheckpointError(f"{run.recipe}: does not match the recipe this run was started with "
+                              f"(recipe hash mismatch)")
+    stems = run.checkpoint_stems()
+    if stems:
+        runner.restore(stems[-1])
+    else:
+        runner.metrics.path.unlink(missing_ok=True)
+    runner.loop(progress)
+    return run

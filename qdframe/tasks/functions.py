@@ -1,0 +1,55 @@
+"""Sphere and Rastrigin with linear-projection descriptors (Fontaine et al. 2020, pyribs)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..task import Evaluation, Task
+
+
+class _Projected(Task):
+    """Genome in [-bound, bound]^dim; optimum shifted to 0.4 * bound (pyribs's convention).
+
+    fitness: 100 * (f(x) - f_max) / (0 - f_max) mapped to [0, 100] (100 best), f the function at
+    x - shift; descriptors: sum of the clipped first and second halves of x, each in
+    [-bound * dim/2, bound * dim/2].
+    """
+
+    def __init__(self, *, dim: int = 100, bound: float = 5.12):
+        if dim < 2:
+            raise ValueError(f"dim must be >= 2, got {dim}")
+        self.genome_dim, self.descriptor_dim = int(dim), 2
+        self.bound = float(bound)
+        self.genome_low = np.full(dim, -self.bound)
+        self.genome_high = np.full(dim, self.bound)
+        half = self.bound * (dim // 2)
+        self.descriptor_low = np.array([-half, -half])
+        self.descriptor_high = np.array([half, half])
+        self.shift = 0.4 * self.bound
+        self._worst = self.raw(np.full((1, dim), -self.bound))[0]
+
+    def raw(self, x: np.ndarray) -> np.ndarray:
+        raise NotImplementedError
+
+    def evaluate(self, genomes, seeds):
+        x = np.asarray(genomes, dtype=float)
+        fitness = 100.0 * (self._worst - self.raw(x)) / self._worst
+        clipped = np.where(np.abs(x) <= self.bound, x, self.bound / x)
+        half = self.genome_dim // 2
+        desc = np.column_stack([clipped[:, :half].sum(axis=1), clipped[:, half:].sum(axis=1)])
+        return Evaluation(fitness, desc)
+
+
+class Sphere(_Projected):
+    """f(x) = sum((x - shift)^2)."""
+
+    def raw(self, x):
+        return np.sum((x - self.shift) ** 2, axis=1)
+
+
+class Rastrigin(_Projected):
+    """f(x) = 10 dim + sum((x - shift)^2 - 10 cos(2 pi (x - shift)))."""
+
+    def raw(self, x):
+        z = x - self.shift
+        return 10.0 * x.shape[1] + np.sum(z * z - 10.0 * np.cos(2 * np.pi * z), axis=1)
