@@ -84,9 +84,15 @@ class Registry:
 _cache: dict[tuple[str, ...], Registry] = {}
 
 
-def load_registry(extra_modules: tuple[str, ...] | list[str] = ()) -> Registry:
-    """Discover plugins (entry points plus extra module names) and return their registry."""
+def load_registry(extra_modules: tuple[str, ...] | list[str] = (), refresh: bool = False) -> Registry:
+    """Discover plugins (entry points plus extra module names) and return their registry.
+
+    Registries are cached per set of extra modules; ``refresh`` discovers again (after a plugin
+    was installed in a running process).
+    """
     key = tuple(extra_modules)
+    if refresh:
+        _cache.clear()
     if key in _cache:
         return _cache[key]
     pm = pluggy.PluginManager("qdframe")

@@ -176,6 +176,11 @@ def resolve(raw: dict, base: Path | None = None) -> dict:
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise RecipeError(f"unknown key {unknown[0]!r}{hint} (sections: {', '.join(TOP)})")
     plugins = check(raw.get("plugins", []), list[str], "plugins")
+    inputs = check(raw.get("inputs") or {}, TOP["inputs"][0], "inputs")
+    inputs = {k: check_inputs(k, v) for k, v in inputs.items()}
+    raw = {**raw, "inputs": inputs}
+    if isinstance(raw.get("task"), dict):
+        raw["task"] = substitute_inputs(raw["task"], inputs)
     registry = load_registry(tuple(plugins))
     out: dict[str, Any] = {}
     for key, (ann, default, _doc) in TOP.items():
@@ -204,8 +209,6 @@ def resolve(raw: dict, base: Path | None = None) -> dict:
         raise RecipeError(f"batch_size: must be >= 1, got {out['batch_size']}")
     if out["init_size"] is None:
         out["init_size"] = out["batch_size"]
-    out["inputs"] = {k: check_inputs(k, v) for k, v in out["inputs"].items()}
-    out["task"] = substitute_inputs(out["task"], out["inputs"])
     return plain(out)
 
 

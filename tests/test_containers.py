@@ -1,0 +1,153 @@
+import numpy as np
+import pytest
+
+from qdframe.containers import Archive, CVTGrid, Grid, Population
+from qdframe.individuals import IMPROVED, NEW, NOT_ADDED
+
+
+def grid(**kw):
+    return Grid(shape=kw.pop("shape", [4, 4]), bounds=[(0, 1), (0, 1)], genome_dim=2, **kw)
+
+
+class TestGrid:
+    def test_cells_have_equal_width_and_edges_are_included(self):
+        g = Grid(shape=[4], bounds=[(0, 1)])
+        d = np.array([[0.0], [0.2499], [0.25], [0.5], [0.75], [0.9999], [1.0]])
+        assert g.cell_index(d).tolist() == [0, 0, 1, 2, 3, 3, 3]
+
+    def test_out_of_bounds_clipped_on_both_sides(self):
+        g = Grid(shape=[4], bounds=[(0, 1)], out_of_bounds="clip")
+        assert g.cell_index(np.array([[-5.0], [7.0]])).tolist() == [0, 3]
+
+    def test_out_of_bounds_rejected(self, batch):
+        g = Grid(shape=[4], bounds=[(0, 1)], out_of_bounds="reject", genome_dim=2)
+        r = g.add(batch([[-0.1], [1.1], [0.5]], [1, 1, 1]))
+        assert r.status.tolist() == [NOT_ADDED, NOT_ADDED, NEW]
+
+    def test_statuses_follow_sequential_insertion(self, batch):
+        g = grid()
+        r = g.add(batch([[0.1, 0.1], [0.12, 0.1], [0.11, 0.1], [0.9, 0.9]], [1.0, 2.0, 1.5, 0.0]))
+        assert r.status.tolist() == [NEW, IMPROVED, NOT_ADDED, NEW]
+        assert len(g) == 2
+        m = g.members()
+        assert sorted(m.fitness.tolist()) == [0.0, 2.0]
+        assert 1 in m.id.tolist()  # the fitter of the cell won
+        r2 = g.add(batch([[0.1, 0.1], [0.1, 0.1]], [2.0, 3.0], start_id=10))
+        assert r2.status.tolist() == [NOT_ADDED, IMPROVED]  # a tie does not replace
+
+    def test_matches_one_by_one_insertion(self, batch):
+        rng = np.random.default_rng(0)
+        d = rng.random((300, 2))
+        f = rng.integers(0, 5, 300).astype(float)  # many ties
+        g1, g2 = grid(), grid()
+        r1 = g1.add(batch(d, f))
+        seq = [g2.add(batch(d[i:i + 1], f[i:i + 1], start_id=i)).status[0] for i in range(300)]
+        assert r1.status.tolist() == seq
+        assert np.array_equal(g1.store.arrays["id"], g2.store.arrays["id"])
+
+    def test_nan_rejected(self, batch):
+        g = grid()
+        r = g.add(batch([[np.nan, 0.1], [0.5, 0.5]], [1.0, np.nan]))
+        assert r.status.tolist() == [NOT_ADDED, NOT_ADDED]
+
+    def test_state_roundtrip(self, batch):
+        g = grid()
+        g.add(batch(np.random.default_rng(1).random((50, 2)), np.arange(50)))
+        h = grid()
+        h.load_state(g.state())
+        assert len(h) == len(g)
+        assert np.array_equal(h.members().fitness, g.members().fitness)
+
+
+class TestCVT:
+    def test_centroids_deterministic_and_restored(self, batch):
+        a = CVTGrid(cells=30, bounds=[(0, 1), (0, 1)], samples=1000, seed=3, genome_dim=2)
+        b = CVTGrid(cells=30, bounds=[(0, 1), (0, 1)], samples=1000, seed=3, genome_dim=2)
+        assert np.array_equal(a.centroids, b.centroids)
+        a.add(batch(np.random.default_rng(0).random((200, 2)), np.arange(200)))
+        c = CVTGrid(cells=30, bounds=[(0, 1), (0, 1)], samples=1000, seed=4, genome_dim=2)
+        c.load_state(a.state())
+        assert np.array_equal(c.centroids, a.centroids)
+        assert len(c) == len(a) and c.coverage() == a.coverage()
+
+    def test_nearest_centroid(self):
+        c = CVTGrid(cells=10, bounds=[(0, 1), (0, 1)], samples=500, genome_dim=2)
+        idx = c.cell_index(c.centroids + 1e-9)
+        assert idx.tolist() == list(range(10))
+
+
+class TestArchive:
+    def arch(self, **kw):
+        return Archive(threshold=kw.pop("threshold", 0.1), k=kw.pop("k", 1),
+                       descriptor_low=[0, 0], descriptor_high=[1, 1], genome_dim=2, **kw)
+
+    def test_novelty_threshold(self, batch):
+        a = self.arch()
+        a.add(batch([[0.5, 0.5]]))
+        r = a.add(batch([[0.55, 0.5], [0.8, 0.5]], start_id=1))
+        assert r.status.tolist() == [NOT_ADDED, NEW]
+
+    def test_duplicates_in_one_batch_added_once(self, batch):
+        a = self.arch(k=3)
+        r = a.add(batch([[0.2, 0.2], [0.2, 0.2], [0.2, 0.2]]))
+        assert r.status.tolist() == [NEW, NOT_ADDED, NOT_ADDED]
+
+    def test_sequential_semantics_vs_one_by_one(self, batch):
+        rng = np.random.default_rng(2)
+        d = rng.random((400, 2))
+        a, b = self.arch(threshold=0.05, k=3), self.arch(threshold=0.05, k=3)
+        a.add(batch(d[:50]))
+        b.add(batch(d[:50]))
+        r = a.add(batch(d[50:], start_id=50))
+        seq = [b.add(batch(d[i:i + 1], start_id=i)).status[0] for i in range(50, 400)]
+        assert r.status.tolist() == seq
+
+    def test_include_batch_counts_other_newcomers(self, batch):
+        # two close newcomers far from the archive: each sees the other when the batch counts
+        a = self.arch(threshold=0.1, k=1, include_batch=True)
+        a.add(batch([[0.0, 0.0]]))
+        r = a.add(batch([[0.9, 0.9], [0.92, 0.9]], start_id=1))
+        assert r.status.tolist() == [NOT_ADDED, NOT_ADDED]
+        b = self.arch(threshold=0.1, k=1, include_batch=False)
+        b.add(batch([[0.0, 0.0]]))
+        assert b.add(batch([[0.9, 0.9], [0.92, 0.9]], start_id=1)).status.tolist() == [NEW, NOT_ADDED]
+
+    def test_replace_mode(self, batch):
+        a = self.arch(mode="replace", threshold=0.1)
+        a.add(batch([[0.5, 0.5]], [1.0]))
+        r = a.add(batch([[0.52, 0.5], [0.51, 0.5], [0.9, 0.9]], [0.5, 2.0, 0.0], start_id=1))
+        assert r.status.tolist() == [NOT_ADDED, IMPROVED, NEW]
+        assert len(a) == 2 and sorted(a.members().fitness.tolist()) == [0.0, 2.0]
+
+    def test_passive_grid_coverage(self, batch):
+        a = Archive(threshold=0.0, k=1, coverage_shape=[2, 2], coverage_bounds=[(0, 1), (0, 1)],
+                    genome_dim=2)
+        a.add(batch([[0.1, 0.1], [0.2, 0.2], [0.9, 0.1]]))
+        assert a.coverage() == pytest.approx(0.5)
+
+    def test_threshold_adaptation(self, batch):
+        a = self.arch(threshold=0.01, adapt_threshold=True, adapt_high=2)
+        a.add(batch(np.random.default_rng(0).random((20, 2))))
+        assert a.threshold > 0.01
+
+    def test_state_roundtrip(self, batch):
+        a = self.arch(threshold=0.05)
+        a.add(batch(np.random.default_rng(0).random((100, 2))))
+        b = self.arch(threshold=0.5)
+        b.load_state(a.state())
+        assert len(b) == len(a) and b.threshold == a.threshold
+        assert np.array_equal(b.members().descriptor, a.members().descriptor)
+
+
+class TestPopulation:
+    def test_generational_replaces(self, batch):
+        p = Population(size=3, genome_dim=2, descriptor_dim=2)
+        p.add(batch([[0, 0], [1, 1], [2, 2], [3, 3]]))
+        assert p.members().id.tolist() == [0, 1, 2]
+        p.add(batch([[5, 5], [6, 6], [7, 7]], start_id=10))
+        assert p.members().id.tolist() == [10, 11, 12]
+
+    def test_plus_keeps_most_novel(self, batch):
+        p = Population(size=2, replacement="plus", k=1, genome_dim=2, descriptor_dim=2)
+        p.add(batch([[0, 0], [0.01, 0], [5, 5]]))
+        assert 2 in p.members().id.tolist() and len(p) == 2

@@ -1,0 +1,197 @@
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from qdframe import checkpoint
+from qdframe.errors import CheckpointError, RecipeError, UserError
+from qdframe.recipe import load_recipe
+from qdframe.results import RunDir, load_archive, read_metrics
+from qdframe.run import resume_run, start_run
+
+from conftest import REPO
+
+SLOW = """
+seed: 7
+plugins: [qdtest_tasks]
+task: {type: slow_sphere, sleep: %(sleep)s}
+container: {type: grid, shape: [10, 10]}
+selector: {type: uniform}
+variation: [{type: gaussian, sigma: 0.1}]
+batch_size: 20
+budget: {generations: %(gens)d}
+checkpoint: {every: 3, keep: 2}
+executor: {type: %(executor)s}
+"""
+
+
+def write(tmp_path, text, name="r.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def slow(tmp_path, sleep=0.0, gens=12, executor="serial", name="r.yaml"):
+    return write(tmp_path, SLOW % {"sleep": sleep, "gens": gens, "executor": executor}, name)
+
+
+def archive_equal(a, b):
+    a, b = load_archive(a), load_archive(b)
+    return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def test_run_writes_a_complete_folder(tmp_path):
+    run = start_run(load_recipe(slow(tmp_path)), tmp_path / "out", progress=False)
+    status = json.loads(run.status.read_text())
+    assert status["status"] == "complete" and status["evaluations"] == 13 * 20
+    rows = read_metrics(run.path)
+    assert [r["generation"] for r in rows] == list(range(13))
+    assert rows[-1]["evaluations"] == 260
+    arch = load_archive(run.path)
+    assert len(arch["fitness"]) == rows[-1]["size"] > 10
+    assert arch["seed_noise"].shape == arch["fitness"].shape
+    assert (run.path / "recipe.yaml").exists() and len(run.checkpoint_stems()) == 2
+
+
+def test_evaluation_budget_is_exact(tmp_path):
+    recipe = load_recipe(slow(tmp_path), ["budget.generations=null", "budget.evaluations=50"])
+    run = start_run(recipe, tmp_path / "out", progress=False)
+    assert read_metrics(run.path)[-1]["evaluations"] == 50
+
+
+def test_same_seed_same_result_different_seed_different(tmp_path):
+    r = slow(tmp_path)
+    a = start_run(load_recipe(r), tmp_path / "a", progress=False)
+    b = start_run(load_recipe(r), tmp_path / "b", progress=False)
+    c = start_run(load_recipe(r, ["seed=8"]), tmp_path / "c", progress=False)
+    assert archive_equal(a.path, b.path)
+    assert not archive_equal(a.path, c.path)
+
+
+def test_process_executor_gives_the_serial_result(tmp_path):
+    a = start_run(load_recipe(slow(tmp_path)), tmp_path / "a", progress=False)
+    b = start_run(load_recipe(slow(tmp_path, executor="process"), ["executor.workers=2"]),
+                  tmp_path / "b", progress=False)
+    assert archive_equal(a.path, b.path)
+
+
+def test_existing_folder_is_not_overwritten(tmp_path):
+    recipe = load_recipe(slow(tmp_path))
+    run = start_run(recipe, tmp_path / "out", progress=False)
+    before = run.status.read_text()
+    with pytest.raises(UserError, match="exists"):
+        start_run(recipe, tmp_path / "out", progress=False)
+    assert run.status.read_text() == before
+    start_run(recipe, tmp_path / "out", overwrite=True, progress=False)
+
+
+def test_failing_recipe_leaves_existing_folder_alone(tmp_path):
+    run = start_run(load_recipe(slow(tmp_path)), tmp_path / "out", progress=False)
+    before = sorted(p.name for p in run.path.iterdir())
+    with pytest.raises(RecipeError):
+        start_run(load_recipe(slow(tmp_path), ["container.shape=[0, 3]"]), tmp_path / "out",
+                  overwrite=True, progress=False)
+    assert sorted(p.name for p in run.path.iterdir()) == before
+
+
+def _qdframe(*args, **kw):
+    env = dict(os.environ)
+    return subprocess.Popen([sys.executable, "-m", "qdframe.cli", *map(str, args)], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, **kw)
+
+
+def test_sigkill_then_resume_is_bit_identical(tmp_path):
+    recipe = slow(tmp_path, sleep=0.15, gens=14)
+    ref = start_run(load_recipe(recipe, ["task.sleep=0.0"]), tmp_path / "ref", progress=False)
+    out = tmp_path / "killed"
+    proc = _qdframe("run", recipe, "--out", out, "--quiet")
+    deadline = time.time() + 60
+    while time.time() < deadline and len(RunDir(out).checkpoint_stems()) < 2:
+        time.sleep(0.05)
+    time.sleep(0.2)  # past a checkpoint, mid-way to the next
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert json.loads(RunDir(out).status.read_text())["status"] == "running"
+    # the sleep is not hashed into results... it is a task parameter, so resume the same recipe
+    resume_run(out, progress=False)
+    ref_recipe = RunDir(ref.path).read_recipe()
+    assert ref_recipe["task"]["sleep"] == 0.0
+    assert archive_equal(ref.path, out)
+    rows_ref, rows = read_metrics(ref.path), read_metrics(out)
+    cols = ("generation", "evaluations", "size", "coverage", "qd_score", "new", "improved")
+    assert [[r[c] for c in cols] for r in rows] == [[r[c] for c in cols] for r in rows_ref]
+
+
+def test_resume_refuses_a_corrupt_checkpoint(tmp_path):
+    out = tmp_path / "out"
+    recipe = load_recipe(slow(tmp_path))
+    run = start_run(recipe, out, progress=False)
+    status = json.loads(run.status.read_text())
+    status["status"] = "running"
+    run.status.write_text(json.dumps(status))
+    stem = run.checkpoint_stems()[-1]
+    data = bytearray(stem.with_suffix(".npz").read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    stem.with_suffix(".npz").write_bytes(bytes(data))
+    with pytest.raises(CheckpointError, match="corrupt"):
+        resume_run(out, progress=False)
+
+
+def test_resume_refuses_a_changed_recipe(tmp_path):
+    out = tmp_path / "out"
+    run = start_run(load_recipe(slow(tmp_path)), out, progress=False)
+    status = json.loads(run.status.read_text())
+    status["status"] = "running"
+    run.status.write_text(json.dumps(status))
+    run.recipe.write_text(run.recipe.read_text().replace("seed: 7", "seed: 9"))
+    with pytest.raises(CheckpointError, match="recipe"):
+        resume_run(out, progress=False)
+
+
+def test_checkpoint_files_are_versioned_json_and_npz(tmp_path):
+    checkpoint.save(tmp_path / "c", {"generation": 3}, {"x": np.arange(4)})
+    meta, arrays = checkpoint.load(tmp_path / "c")
+    assert meta["version"] == checkpoint.VERSION and meta["generation"] == 3
+    assert arrays["x"].tolist() == [0, 1, 2, 3]
+    (tmp_path / "c.json").write_text("{not json")
+    with pytest.raises(CheckpointError, match="corrupt"):
+        checkpoint.load(tmp_path / "c")
+
+
+def test_inputs_must_be_complete_runs(tmp_path):
+    run = start_run(load_recipe(slow(tmp_path)), tmp_path / "first", progress=False)
+    text = slow(tmp_path).read_text() + f"inputs: {{previous: {run.path}}}\n"
+    recipe = load_recipe(write(tmp_path, text, "second.yaml"))
+    assert recipe["inputs"]["previous"] == str(run.path.resolve())
+    missing = slow(tmp_path).read_text() + f"inputs: {{previous: {tmp_path / 'nope'}}}\n"
+    with pytest.raises(UserError, match="does not exist"):
+        load_recipe(write(tmp_path, missing, "third.yaml"))
+    status = json.loads(run.status.read_text())
+    status["status"] = "running"
+    run.status.write_text(json.dumps(status))
+    with pytest.raises(UserError, match="not a complete run"):
+        load_recipe(tmp_path / "second.yaml")
+
+
+def test_inputs_substituted_into_task_parameters(tmp_path):
+    first = start_run(load_recipe(slow(tmp_path)), tmp_path / "first", progress=False)
+    second = start_run(load_recipe(slow(tmp_path)), tmp_path / "second", progress=False)
+    text = f"""
+plugins: [qdtest_tasks]
+inputs: {{layers: [{first.path}, {second.path}]}}
+task: {{type: cube, sources: "${{inputs.layers}}"}}
+container: {{type: archive, threshold: 0.1}}
+selector: {{type: uniform}}
+batch_size: 5
+budget: {{generations: 1}}
+"""
+    recipe = load_recipe(write(tmp_path, text, "sub.yaml"))
+    assert recipe["task"]["sources"] == [str(first.path.resolve()), str(second.path.resolve())]
+    bad = text.replace("inputs.layers", "inputs.nothing")
+    with pytest.raises(RecipeError, match="names no entry"):
+        load_recipe(write(tmp_path, bad, "bad.yaml"))
