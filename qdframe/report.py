@@ -1,0 +1,252 @@
+"""Figures and tables of finished runs: ``qdframe report`` and ``qdframe compare``.
+
+``report(run_dir)`` draws the final archive (a fitness heat map for 2-D descriptors, the three
+pairwise projections for 3-D, the first two dimensions beyond) and the metric curves.
+``compare(run_dirs, out)`` tabulates the final metrics of several runs (Markdown) and overlays
+their curves. Figures are drawn on matplotlib's Agg canvas (no pyplot, no display needed).
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from .errors import UserError
+from .results import RunDir, check_complete, load_archive, read_metrics
+
+DPI = 120
+CMAP = "viridis"
+
+# metric column -> (name, unit or "", scale applied to the values for display)
+CURVES = {
+    "size": ("collection size", "individuals", 1.0),
+    "coverage": ("coverage", "%", 100.0),
+    "qd_score": ("QD score", "", 1.0),
+    "mean_fitness": ("mean fitness", "", 1.0),
+    "max_fitness": ("max fitness", "", 1.0),
+    "evaluations": ("evaluations", "", 1.0),
+}
+COMPARED = ("coverage", "size", "mean_fitness", "qd_score")
+
+
+# -- loading ---------------------------------------------------------------------------------
+def _load(run_dir: str | Path) -> tuple[Path, dict, list[dict]]:
+    """(absolute folder, recipe, metric rows) of a complete run; UserError otherwise."""
+    path = check_complete(Path(run_dir), str(run_dir))
+    rows = read_metrics(path)
+    if not rows:
+        raise UserError(f"{run_dir}: the metrics file has no rows")
+    return path, RunDir(path).read_recipe(), rows
+
+
+def _bounds(recipe: dict, descriptor: np.ndarray) -> np.ndarray:
+    """(d, 2) descriptor bounds: the container's, else the task's range, else the data's."""
+    conf = recipe["container"]
+    given = conf.get("bounds") or conf.get("coverage_bounds")
+    if given is not None:
+        return np.asarray(given, dtype=float)
+    from .build import make
+    from .plugins import load_registry
+
+    try:  # a task's constructor is cheap by contract (no simulator is started)
+        task = make(load_registry(tuple(recipe["plugins"])), "task", recipe["task"], "task")
+        return np.column_stack([task.descriptor_low, task.descriptor_high]).astype(float)
+    except (UserError, ValueError, TypeError, OSError):  # the task cannot be built here
+        if descriptor.shape[0] == 0:
+            return np.tile([0.0, 1.0], (descriptor.shape[1], 1))
+        low, high = descriptor.min(axis=0), descriptor.max(axis=0)
+        pad = np.where(high > low, 0.05 * (high - low), 0.5)
+        return np.column_stack([low - pad, high + pad])
+
+
+def _axis_label(key: str) -> str:
+    name, unit, _ = CURVES[key]
+    return f"{name} ({unit})" if unit else name
+
+
+def _curve(rows: list[dict], key: str) -> tuple[np.ndarray, np.ndarray]:
+    """(generations, values of key scaled for display)."""
+    scale = CURVES[key][2]
+    return (np.array([r["generation"] for r in rows], dtype=float),
+            np.array([r[key] for r in rows], dtype=float) * scale)
+
+
+def _figure(rows: int, cols: int, size: tuple, **kw) -> tuple[Figure, np.ndarray]:
+    """A figure of size (inches) on an Agg canvas and its (rows, cols) axes."""
+    fig = Figure(figsize=size)
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(rows, cols, squeeze=False, **kw)
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    return path
+
+
+# -- the archive -----------------------------------------------------------------------------
+def _grid_image(ax, arch: dict, shape: tuple, bounds: np.ndarray, i: int, j: int):
+    """imshow of the best fitness per cell over grid dimensions (i, j), the others maxed out."""
+    full = np.full(shape, np.nan)
+    full[np.unravel_index(arch["slot"], shape)] = arch["fitness"]
+    others = tuple(k for k in range(len(shape)) if k not in (i, j))
+    plane = np.fmax.reduce(full, axis=others) if others else full
+    cmap = matplotlib.colormaps[CMAP].with_extremes(bad="0.9")
+    return ax.imshow(plane.T, origin="lower", cmap=cmap, aspect="auto", interpolation="nearest",
+                     extent=(bounds[i, 0], bounds[i, 1], bounds[j, 0], bounds[j, 1]))
+
+
+def _scatter(ax, desc: np.ndarray, colour: np.ndarray, i: int, j: int, vrange):
+    """Points in dimensions (i, j), the highest colour values drawn on top."""
+    order = np.argsort(colour, kind="stable")
+    size = float(np.clip(4000 / max(len(colour), 1), 2, 40))
+    return ax.scatter(desc[order, i], desc[order, j], c=colour[order], s=size, cmap=CMAP,
+                      vmin=vrange[0], vmax=vrange[1], linewidths=0)
+
+
+def _yaw_marks(ax, arch: dict, recipe: dict, bounds: np.ndarray) -> None:
+    """Small black marks of each member's final orientation (extra "yaw", radians)."""
+    conf = recipe["container"]
+    width = bounds[:, 1] - bounds[:, 0]
+    if conf["type"] == "grid":
+        length = 0.8 * float(np.min(width / np.asarray(conf["shape"])))
+    else:
+        length = 0.03 * float(np.min(width))
+    yaw = np.asarray(arch["yaw"], dtype=float).reshape(-1)
+    d = arch["descriptor"]
+    ax.quiver(d[:, 0], d[:, 1], length * np.cos(yaw), length * np.sin(yaw), angles="xy",
+              scale_units="xy", scale=1, pivot="middle", width=0.002, headwidth=3,
+              headlength=3, headaxislength=2.5, color="black")
+    ax.set_aspect("equal")
+
+
+def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
+    desc, fit = arch["descriptor"], arch["fitness"]
+    m, dim = desc.shape
+    conf = recipe["container"]
+    bounds = _bounds(recipe, desc)
+    if dim == 1:
+        fig, axes = _figure(1, 1, (6, 4))
+        ax = axes[0, 0]
+        ax.scatter(desc[:, 0], fit, s=8)
+        ax.set(xlim=bounds[0], xlabel="descriptor 1", ylabel="fitness", title=title)
+        return fig
+    pairs = list(combinations(range(3), 2)) if dim == 3 else [(0, 1)]
+    fig, axes = _figure(1, len(pairs), (5.2 * len(pairs) + 0.6, 4.6))
+    constant = m == 0 or np.ptp(fit) == 0
+    for ax, (i, j) in zip(axes[0], pairs):
+        ax.set(xlim=bounds[i], ylim=bounds[j], xlabel=f"descriptor {i + 1}",
+               ylabel=f"descriptor {j + 1}")
+        if m == 0:
+            ax.text(0.5, 0.5, "empty archive", ha="center", va="center", transform=ax.transAxes)
+            continue
+        if conf["type"] == "grid" and not (constant and dim > 2):
+            mappable, label = _grid_image(ax, arch, tuple(conf["shape"]), bounds, i, j), "fitness"
+            if dim > 2:
+                label = "best fitness over the other dimensions"
+        elif constant and dim > 2:  # no quality to show (novelty search): show the hidden axis
+            k = next(k for k in range(dim) if k not in (i, j))
+            mappable = _scatter(ax, desc, desc[:, k], i, j, bounds[k])
+            label = f"descriptor {k + 1}"
+        else:
+            mappable, label = _scatter(ax, desc, fit, i, j, (fit.min(), fit.max())), "fitness"
+        fig.colorbar(mappable, ax=ax, label=label)
+        if dim == 2 and "yaw" in arch:
+            _yaw_marks(ax, arch, recipe, bounds)
+    note = f"{conf['type']}, {m} members"
+    if dim > 3:
+        note += f", dimensions 1-2 of {dim}"
+    fig.suptitle(f"{title} ({note})")
+    return fig
+
+
+def _metrics_figure(rows: list[dict], title: str) -> Figure:
+    fig, axes = _figure(2, 3, (13, 7), sharex=True)
+    panels = [("size",), ("coverage",), ("qd_score",), ("mean_fitness", "max_fitness"),
+              ("evaluations",)]
+    for ax, keys in zip(axes.flat, panels):
+        for key in keys:
+            ax.plot(*_curve(rows, key), label=CURVES[key][0])
+        if len(keys) > 1:
+            ax.set(title="fitness", ylabel="fitness")
+            ax.legend()
+        else:
+            ax.set(title=CURVES[keys[0]][0], ylabel=_axis_label(keys[0]))
+    ax = axes.flat[5]
+    for key in ("new", "improved"):
+        ax.plot([r["generation"] for r in rows], [r[key] for r in rows], label=key)
+    ax.set(title="additions", ylabel="individuals per generation")
+    ax.legend()
+    for ax in axes[1]:
+        ax.set_xlabel("generation")
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{title}: metrics")
+    return fig
+
+
+def report(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Write archive.png and metrics.png of a complete run into out (default RUN_DIR/report)."""
+    path, recipe, rows = _load(run_dir)
+    out = Path(out) if out is not None else path / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    name = recipe.get("name") or path.name
+    arch = load_archive(path)
+    return [_save(_archive_figure(arch, recipe, f"{name}: archive"), out / "archive.png"),
+            _save(_metrics_figure(rows, name), out / "metrics.png")]
+
+
+# -- comparison ------------------------------------------------------------------------------
+def _labels(paths: list[Path], recipes: list[dict], given: list[str]) -> list[str]:
+    """Run names; folder names if names collide; the paths as given if those collide too."""
+    for labels in ([r.get("name") or p.name for p, r in zip(paths, recipes)],
+                   [p.name for p in paths]):
+        if len(set(labels)) == len(labels):
+            return labels
+    return given
+
+
+def _number(value: float, fmt: str) -> str:
+    return "n/a" if not np.isfinite(value) else format(value, fmt)
+
+
+def _table(labels: list[str], finals: list[dict]) -> str:
+    head = ["run", "evaluations", "size", "coverage (%)", "QD score", "mean fitness",
+            "max fitness"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] + ["---:"] * 6) + "|"]
+    for label, r in zip(labels, finals):
+        cells = [label.replace("|", "\\|"), f"{int(r['evaluations'])}", f"{int(r['size'])}",
+                 _number(100 * r["coverage"], ".2f"), _number(r["qd_score"], ".6g"),
+                 _number(r["mean_fitness"], ".6g"), _number(r["max_fitness"], ".6g")]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def compare(run_dirs: list[str | Path], out: str | Path) -> tuple[str, list[Path]]:
+    """(Markdown table of final metrics, PNGs of overlaid curves) of complete runs; the table is
+    also written to out/comparison.md."""
+    if not run_dirs:
+        raise UserError("compare: give at least one run folder")
+    loaded = [_load(d) for d in run_dirs]
+    paths, recipes, all_rows = (list(x) for x in zip(*loaded))
+    labels = _labels(paths, recipes, [str(d) for d in run_dirs])
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    table = _table(labels, [rows[-1] for rows in all_rows])
+    (out / "comparison.md").write_text(table)
+    figures = []
+    for key in COMPARED:
+        fig, axes = _figure(1, 1, (7, 4.5))
+        ax = axes[0, 0]
+        for label, rows in zip(labels, all_rows):
+            ax.plot(*_curve(rows, key), label=label)
+        ax.set(xlabel="generation", ylabel=_axis_label(key), title=f"{CURVES[key][0]} per run")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        figures.append(_save(fig, out / f"compare-{key.replace('_', '-')}.png"))
+    return table, figures

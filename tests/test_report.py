@@ -1,0 +1,197 @@
+"""qdframe.report: figures of one run and the comparison of several."""
+
+import json
+from pathlib import Path
+
+import matplotlib.image
+import numpy as np
+import pytest
+import yaml
+from matplotlib.quiver import Quiver
+
+from qdframe import checkpoint, report as rp
+from qdframe.errors import UserError
+from qdframe.metrics import COLUMNS, MetricsFile
+from qdframe.recipe import load_recipe
+from qdframe.results import RunDir, read_metrics
+from qdframe.run import start_run
+
+QUICK = Path(__file__).resolve().parents[1] / "recipes" / "quick-sphere.yaml"
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def quick_run(path, *overrides):
+    recipe = load_recipe(QUICK, ["budget.generations=3", "batch_size=20", *overrides])
+    return start_run(recipe, path, progress=False).path
+
+
+def fake_run(path, descriptor, fitness, container, extras=None, name="fake", task=None,
+             generations=3, status="complete", slots=None, capacity=None):
+    """A run folder as the core writes it, from given final members in slots of a container of
+    capacity slots (default: all slots occupied)."""
+    run = RunDir(path)
+    run.path.mkdir(parents=True)
+    recipe = {"name": name, "plugins": [], "task": task or {"type": "sphere", "dim": 4},
+              "container": container}
+    run.recipe.write_text(yaml.safe_dump(recipe))
+    run.status.write_text(json.dumps({"status": status}))
+    m = len(fitness)
+    metrics = MetricsFile(run.metrics("csv"), "csv")
+    for g in range(generations + 1):
+        metrics.append({**{k: 0 for k in COLUMNS}, "generation": g, "evaluations": 10 * (g + 1),
+                        "size": m, "coverage": 0.5, "qd_score": float(np.sum(fitness)),
+                        "mean_fitness": float(np.mean(fitness)), "max_fitness": float(np.max(fitness))})
+    capacity = m if capacity is None else capacity
+    slots = np.arange(m) if slots is None else np.asarray(slots)
+    arrays = {"container/occupied": np.isin(np.arange(capacity), slots),
+              "container/descriptor": np.zeros((capacity, np.shape(descriptor)[1])),
+              "container/fitness": np.full(capacity, np.nan),
+              "container/genome": np.zeros((capacity, 2))}
+    arrays["container/descriptor"][slots] = descriptor
+    arrays["container/fitness"][slots] = fitness
+    for k, v in (extras or {}).items():
+        arrays[f"container/extra/{k}"] = np.zeros(capacity)
+        arrays[f"container/extra/{k}"][slots] = v
+    checkpoint.save(run.final, {}, arrays)
+    return run.path
+
+
+def png_shape(path):
+    assert Path(path).read_bytes()[:8] == PNG
+    return matplotlib.image.imread(path).shape
+
+
+def colorbar_labels(fig):
+    return [ax.get_ylabel() for ax in fig.axes if ax.get_label() == "<colorbar>"]
+
+
+def test_report_of_a_real_grid_run(tmp_path):
+    run = quick_run(tmp_path / "run")
+    paths = rp.report(run)
+    assert [p.name for p in paths] == ["archive.png", "metrics.png"]
+    assert all(p.parent == run / "report" for p in paths)
+    for p in paths:
+        h, w, channels = png_shape(p)
+        assert h > 300 and w > 400 and channels in (3, 4)
+    out = rp.report(run, tmp_path / "elsewhere")
+    assert all(p.parent == tmp_path / "elsewhere" and p.exists() for p in out)
+
+
+def test_grid_heat_map_puts_each_elite_in_its_cell(tmp_path):
+    # 4 x 2 grid over [0, 4] x [0, 2]: slot = 2 * i + j
+    desc = np.array([[0.5, 0.5], [3.5, 1.5]])
+    run = fake_run(tmp_path / "g", desc, [1.0, 7.0], {"type": "grid", "shape": [4, 2],
+                   "bounds": [[0, 4], [0, 2]]}, slots=[0, 7], capacity=8)
+    fig = rp._archive_figure(rp.load_archive(run), RunDir(run).read_recipe(), "t")
+    image = fig.axes[0].images[0].get_array()  # (dim 2, dim 1), origin lower
+    image = np.asarray(image, dtype=float)
+    assert image.shape == (2, 4) and image[0, 0] == 1.0 and image[1, 3] == 7.0
+    assert np.isnan(image).sum() == 6
+    assert list(fig.axes[0].images[0].get_extent()) == [0, 4, 0, 2]
+
+
+def test_three_dimensional_projections_and_constant_fitness(tmp_path):
+    rng = np.random.default_rng(0)
+    desc = rng.uniform(0, 1, (50, 3))
+    ns = fake_run(tmp_path / "ns", desc, np.zeros(50),
+                  {"type": "archive", "threshold": 0.1, "coverage_bounds": [[0, 1]] * 3})
+    fig = rp._archive_figure(rp.load_archive(ns), RunDir(ns).read_recipe(), "t")
+    # fitness is constant: each projection is coloured by the coordinate it hides
+    assert colorbar_labels(fig) == ["descriptor 3", "descriptor 2", "descriptor 1"]
+    for ax, hidden in zip(fig.axes[:3], (2, 1, 0)):
+        np.testing.assert_allclose(np.sort(ax.collections[0].get_array()), np.sort(desc[:, hidden]))
+    h, w, _ = png_shape(rp.report(ns)[0])
+    assert w > 2.5 * h  # three panels side by side
+
+    me = fake_run(tmp_path / "me", desc, rng.uniform(0, 1, 50),
+                  {"type": "cvt", "cells": 50, "bounds": [[0, 1]] * 3})
+    fig = rp._archive_figure(rp.load_archive(me), RunDir(me).read_recipe(), "t")
+    assert colorbar_labels(fig) == ["fitness"] * 3
+
+
+def test_grid_beyond_two_dimensions_shows_best_over_hidden_dims(tmp_path):
+    desc = np.array([[0.1, 0.1, 0.1, 0.1], [0.1, 0.1, 0.9, 0.9]])
+    shape = [2, 2, 2, 2]
+    slots = np.ravel_multi_index(np.array([[0, 0, 0, 0], [0, 0, 1, 1]]).T, shape)
+    run = fake_run(tmp_path / "g4", desc, [2.0, 5.0], {"type": "grid", "shape": shape,
+                   "bounds": [[0, 1]] * 4}, slots=slots, capacity=16)
+    fig = rp._archive_figure(rp.load_archive(run), RunDir(run).read_recipe(), "t")
+    assert len(fig.axes[0].images) == 1  # first two dimensions only, plus a colour bar
+    image = np.asarray(fig.axes[0].images[0].get_array(), dtype=float)
+    assert image[0, 0] == 5.0 and np.isnan(image[1, 1])
+    assert "dimensions 1-2 of 4" in fig._suptitle.get_text()
+
+
+def test_yaw_extra_draws_orientation_marks(tmp_path):
+    desc = np.array([[0.0, 0.0], [0.5, 0.2], [-0.5, -0.3]])
+    container = {"type": "grid", "shape": [10, 10], "bounds": [[-1, 1], [-1, 1]]}
+    run = fake_run(tmp_path / "hex", desc, [-0.1, -0.2, -0.3], container,
+                   extras={"yaw": [0.0, 1.0, -2.0]})
+    fig = rp._archive_figure(rp.load_archive(run), RunDir(run).read_recipe(), "t")
+    quivers = [c for c in fig.axes[0].collections if isinstance(c, Quiver)]
+    assert len(quivers) == 1 and quivers[0].N == 3
+    np.testing.assert_allclose(np.arctan2(quivers[0].V, quivers[0].U), [0.0, 1.0, -2.0])
+    plain = fake_run(tmp_path / "plain", desc, [-0.1, -0.2, -0.3], container)
+    fig = rp._archive_figure(rp.load_archive(plain), RunDir(plain).read_recipe(), "t")
+    assert not [c for c in fig.axes[0].collections if isinstance(c, Quiver)]
+
+
+def test_bounds_fall_back_to_the_task_range_then_to_the_data(tmp_path):
+    desc = np.array([[2.0, 3.0], [4.0, 7.0]])
+    sphere = fake_run(tmp_path / "s", desc, [1.0, 2.0], {"type": "cvt", "cells": 2, "bounds": None},
+                      task={"type": "sphere", "dim": 4, "bound": 1.0})
+    fig = rp._archive_figure(rp.load_archive(sphere), RunDir(sphere).read_recipe(), "t")
+    assert fig.axes[0].get_xlim() == (-2.0, 2.0)  # the sphere's descriptor range: +-bound*dim/2
+    unknown = fake_run(tmp_path / "u", desc, [1.0, 2.0], {"type": "archive", "threshold": 0.1},
+                       task={"type": "no_such_task"})
+    fig = rp._archive_figure(rp.load_archive(unknown), RunDir(unknown).read_recipe(), "t")
+    low, high = fig.axes[0].get_ylim()
+    assert low < 3.0 and high > 7.0 and high - low < 5.0
+
+
+def test_compare_table_and_curves(tmp_path):
+    a = quick_run(tmp_path / "a")
+    b = quick_run(tmp_path / "b", "name=wider", "container.shape=[40,40]")
+    table, figures = rp.compare([a, b], tmp_path / "cmp")
+    lines = table.strip().splitlines()
+    assert len(lines) == 4 and lines[0].startswith("| run | evaluations | size")
+    for run, label in ((a, "quick-sphere"), (b, "wider")):
+        final = read_metrics(run)[-1]
+        row = next(line for line in lines if line.startswith(f"| {label} |"))
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        assert cells[1] == str(int(final["evaluations"])) and cells[2] == str(int(final["size"]))
+    assert (tmp_path / "cmp" / "comparison.md").read_text() == table
+    assert len(figures) == 4
+    for p in figures:
+        png_shape(p)
+
+
+def test_compare_labels_runs_by_folder_when_names_collide(tmp_path):
+    runs = [quick_run(tmp_path / "first"), quick_run(tmp_path / "second", "seed=2")]
+    table, _ = rp.compare(runs, tmp_path / "cmp")
+    assert "| first |" in table and "| second |" in table and "quick-sphere" not in table
+    same = [fake_run(tmp_path / d / "run", [[0.0, 0.0]], [1.0], {"type": "archive",
+                     "threshold": 0.1, "coverage_bounds": [[0, 1], [0, 1]]}) for d in "xy"]
+    table, _ = rp.compare(same, tmp_path / "cmp2")
+    assert str(same[0]) in table and str(same[1]) in table
+
+
+def test_user_errors(tmp_path):
+    with pytest.raises(UserError, match="does not exist"):
+        rp.report(tmp_path / "missing")
+    container = {"type": "archive", "threshold": 0.1, "coverage_bounds": [[0, 1], [0, 1]]}
+    running = fake_run(tmp_path / "running", [[0.0, 0.0]], [1.0], container, status="running")
+    with pytest.raises(UserError, match="not a complete run"):
+        rp.report(running)
+    with pytest.raises(UserError, match="not a complete run"):
+        rp.compare([running], tmp_path / "cmp")
+    empty = fake_run(tmp_path / "empty", [[0.0, 0.0]], [1.0], container)
+    RunDir(empty).metrics("csv").write_text(",".join(COLUMNS) + "\n")
+    with pytest.raises(UserError, match="no rows"):
+        rp.report(empty)
+    RunDir(empty).metrics("csv").unlink()
+    with pytest.raises(UserError, match="no metrics"):
+        rp.report(empty)
+    with pytest.raises(UserError, match="at least one"):
+        rp.compare([], tmp_path / "cmp")
+    assert not (tmp_path / "cmp").exists()
