@@ -76,8 +76,8 @@ class QDAlgorithm:
             parents = np.full(n, -1, dtype=np.int64)
         else:
             members = source.members()
-            reference = self._reference()
-            values = {name: self.scores[name].compute(members, reference, source)
+            containers = [c for c in (self.container, self.population) if c is not None]
+            values = {name: self.scores[name].compute(members, source, containers)
                       for name in self.selector.needs}
             idx = self.selector.select(n, values, len(members), self.rng)
             genomes = members.genome[idx]
@@ -87,16 +87,6 @@ class QDAlgorithm:
         self.seeds = self.rng.integers(0, 2**63, size=genomes.shape[0], dtype=np.uint64)
         self._pending = (genomes, parents)
         return genomes
-
-    def _reference(self) -> Individuals:
-        """Every individual the loop holds: the container and the population together."""
-        parts = [self.container.members()]
-        if self.population is not None and len(self.population):
-            parts.append(self.population.members())
-        if len(parts) == 1:
-            return parts[0]
-        return Individuals(*(np.concatenate([getattr(p, f) for p in parts]) for f in
-                             ("genome", "descriptor", "fitness", "id", "parent_id")))
 
     # -- tell --------------------------------------------------------------------------------
     def tell(self, evaluation: Evaluation, status: np.ndarray | None = None) -> AddResult:

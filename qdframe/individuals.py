@@ -55,3 +55,12 @@ class AddResult:
     @property
     def added(self) -> np.ndarray:
         return self.status != NOT_ADDED
+
+
+def find_ids(ids: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """(w,) position of each wanted id inside ids (n,), -1 when absent."""
+    if ids.size == 0:
+        return np.full(wanted.shape, -1, dtype=np.int64)
+    order = np.argsort(ids, kind="stable")
+    pos = np.clip(np.searchsorted(ids[order], wanted), 0, ids.size - 1)
+    return np.where(ids[order][pos] == wanted, order[pos], -1)

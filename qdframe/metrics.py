@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import json
-import os
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +18,7 @@ wall-clock rate of the last generation; elapsed_s the run's wall-clock time so f
 
 def measure(container, *, qd_offset: float) -> dict:
     """Size, coverage, QD score, mean and max fitness of a container."""
-    fitness = container.members().fitness
+    fitness = container.store.arrays["fitness"][container.slots()]
     has = fitness.size > 0
     return {
         "size": int(fitness.size),
@@ -31,7 +30,8 @@ def measure(container, *, qd_offset: float) -> dict:
 
 
 class MetricsFile:
-    """Appends rows to metrics.csv or metrics.jsonl, flushed after each row."""
+    """Appends rows to metrics.csv or metrics.jsonl, flushed after each row (not fsynced: rows
+    past the last checkpoint are dropped and rewritten on resume anyway)."""
 
     def __init__(self, path: Path, fmt: str):
         self.path, self.fmt = Path(path), fmt
@@ -46,8 +46,6 @@ class MetricsFile:
                 w.writerow({k: row[k] for k in COLUMNS})
             else:
                 f.write(json.dumps({k: row[k] for k in COLUMNS}) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
 
     def truncate(self, generation: int) -> None:
         """Drop rows after ``generation`` (rows a killed run wrote past its last checkpoint)."""

@@ -1,9 +1,9 @@
 """Scores: per-member values that selectors rank by (Cully & Demiris's score axis).
 
-``compute(members, reference)`` returns one value per member of the container parents are
-drawn from, at selection time: ``members`` is that container's content and ``reference`` every
-individual the loop knows (container plus population), which novelty-like scores measure
-against. Curiosity is the one persistent score: it is credited after each insertion.
+``compute(members, source, containers)`` returns one value per member of ``source``, the
+container parents are drawn from, at selection time; novelty-like scores measure against
+``source`` alone or every container of the loop (container plus population). Curiosity is the
+one persistent score: it is credited after each insertion and stored beside the members.
 """
 
 from __future__ import annotations
@@ -13,37 +13,22 @@ from typing import Literal
 import numpy as np
 
 from .containers.base import Container
-from .individuals import Individuals
-from .neighbours import knn, mean_knn_distance
+from .individuals import Individuals, find_ids
+from .neighbours import knn_union, mean_knn_distance
 
 
 class Score:
-    persistent = False
-
-    def compute(self, members: Individuals, reference: Individuals, container: Container) -> np.ndarray:
-        """(m,) score of each member."""
+    def compute(self, members: Individuals, source: Container, containers: list[Container]) -> np.ndarray:
+        """(m,) score of each of the m members of ``source``; ``containers`` are all the
+        containers of the loop (the source among them)."""
         raise NotImplementedError
 
 
 class Fitness(Score):
     """The task's fitness."""
 
-    def compute(self, members, reference, container):
+    def compute(self, members, source, containers):
         return members.fitness.copy()
-
-
-def find_ids(ids: np.ndarray, wanted: np.ndarray) -> np.ndarray:
-    """(w,) position of each wanted id inside ids (n,), -1 when absent."""
-    if ids.size == 0:
-        return np.full(wanted.shape, -1, dtype=np.int64)
-    order = np.argsort(ids, kind="stable")
-    pos = np.clip(np.searchsorted(ids[order], wanted), 0, ids.size - 1)
-    return np.where(ids[order][pos] == wanted, order[pos], -1)
-
-
-def _neighbours(members, reference, k, against):
-    ref = reference if against == "all" else members
-    return knn(members.descriptor, ref.descriptor, k, self_index=find_ids(ref.id, members.id)), ref
 
 
 class Novelty(Score):
@@ -54,8 +39,9 @@ class Novelty(Score):
     def __init__(self, *, k: int = 15, against: Literal["all", "members"] = "all"):
         self.k, self.against = int(k), against
 
-    def compute(self, members, reference, container):
-        (dist, _), _ = _neighbours(members, reference, self.k, self.against)
+    def compute(self, members, source, containers):
+        dist, _ = knn_union(members.descriptor, members.id,
+                            containers if self.against == "all" else [source], self.k)
         return mean_knn_distance(dist)
 
 
@@ -66,10 +52,11 @@ class LocalCompetition(Score):
     def __init__(self, *, k: int = 15, against: Literal["all", "members"] = "all"):
         self.k, self.against = int(k), against
 
-    def compute(self, members, reference, container):
-        (dist, idx), ref = _neighbours(members, reference, self.k, self.against)
-        present = idx >= 0
-        beaten = present & (members.fitness[:, None] > ref.fitness[np.where(present, idx, 0)])
+    def compute(self, members, source, containers):
+        dist, fit = knn_union(members.descriptor, members.id,
+                              containers if self.against == "all" else [source], self.k)
+        present = np.isfinite(dist)
+        beaten = present & (members.fitness[:, None] > fit)
         count = present.sum(axis=1)
         return np.divide(beaten.sum(axis=1), count, out=np.zeros(len(members)), where=count > 0)
 
@@ -78,8 +65,6 @@ class Curiosity(Score):
     """Cully & Demiris's curiosity: a parent gains ``reward`` each time one of its offspring is
     added and loses ``penalty`` each time one is not; a new member starts at 0. Credit goes to
     the parent by individual id, never by position, so shuffled offspring credit the right one."""
-
-    persistent = True
 
     def __init__(self, *, reward: float = 1.0, penalty: float = 0.5):
         self.reward, self.penalty = float(reward), float(penalty)
@@ -93,5 +78,5 @@ class Curiosity(Score):
         delta = np.where(added, self.reward, -self.penalty)
         np.add.at(values, slots[where[hit]], delta[hit])
 
-    def compute(self, members, reference, container):
-        return container.store.score("curiosity")[container.slots()].copy()
+    def compute(self, members, source, containers):
+        return source.store.score("curiosity")[source.slots()].copy()

@@ -85,8 +85,7 @@ class Archive(Container):
 
     def _reference_knn(self, desc: np.ndarray, k: int):
         """kNN distances (q, k) of desc to the archive, merged with the batch if include_batch."""
-        ref = self.store.arrays["descriptor"][: self._size]
-        dist, _ = knn(desc, ref, k)
+        dist, _ = self.knn(desc, k)
         if self.include_batch and desc.shape[0] > 1:
             dist_b, _ = knn(desc, desc, k, self_index=np.arange(desc.shape[0]))
             dist = np.sort(np.hstack([dist, dist_b]), axis=1)[:, :k]
@@ -124,8 +123,7 @@ class Archive(Container):
 
     def _add_replace(self, batch, ok, status, slot) -> None:
         desc = batch.descriptor[ok]
-        ref = self.store.arrays["descriptor"][: self._size]
-        d_arch, i_arch = knn(desc, ref, 1)
+        d_arch, i_arch = self.knn(desc, 1)
         d_arch, i_arch = d_arch[:, 0], i_arch[:, 0]
         if self.include_batch and desc.shape[0] > 1:
             d_b, _ = knn(desc, desc, 1, self_index=np.arange(desc.shape[0]))

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..individuals import AddResult, Individuals
+from ..individuals import AddResult, Individuals, find_ids
+from ..neighbours import build_tree, knn
 
 CORE_FIELDS = ("genome", "descriptor", "fitness", "id", "parent_id")
 
@@ -30,6 +31,7 @@ class Store:
             "parent_id": np.full(capacity, -1, dtype=np.int64),
         }
         self.occupied = np.zeros(capacity, dtype=bool)
+        self.version = 0  # bumped on every change, to invalidate cached neighbour indexes
 
     @property
     def capacity(self) -> int:
@@ -63,6 +65,11 @@ class Store:
             if key.startswith("score/"):
                 a[key][slots] = 0.0
         self.occupied[slots] = True
+        self.version += 1
+
+    def clear(self) -> None:
+        self.occupied[:] = False
+        self.version += 1
 
     def view(self, slots: np.ndarray) -> Individuals:
         a = self.arrays
@@ -83,6 +90,7 @@ class Store:
     def load_state(self, state: dict[str, np.ndarray]) -> None:
         self.occupied = np.asarray(state["occupied"], dtype=bool).copy()
         self.arrays = {k: np.asarray(v).copy() for k, v in state.items() if k != "occupied"}
+        self.version += 1
 
 
 class Container:
@@ -105,6 +113,25 @@ class Container:
 
     def __len__(self) -> int:
         return int(self.store.occupied.sum())
+
+    def knn(self, queries: np.ndarray, k: int, query_ids: np.ndarray | None = None):
+        """(dist, slot), each (q, k): the k nearest members of each query (q, d), padded with
+        inf / -1; the member with the query's own id, if any, is skipped. The k-d tree is
+        cached until the container changes."""
+        cached = getattr(self, "_knn_cache", None)
+        if cached is None or cached[0] != self.store.version:
+            slots = self.slots()
+            tree = build_tree(self.store.arrays["descriptor"][slots]) if slots.size else None
+            cached = self._knn_cache = (self.store.version, tree, slots)
+        _, tree, slots = cached
+        if tree is None:
+            q = queries.shape[0]
+            return np.full((q, k), np.inf), np.full((q, k), -1, dtype=np.int64)
+        self_index = None
+        if query_ids is not None:
+            self_index = find_ids(self.store.arrays["id"][slots], query_ids)
+        dist, idx = knn(queries, tree, k, self_index=self_index)
+        return dist, np.where(idx >= 0, slots[np.maximum(idx, 0)], -1)
 
     def coverage(self) -> float:
         """Share of the descriptor space covered, in [0, 1]."""

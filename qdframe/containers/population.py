@@ -44,7 +44,7 @@ class Population(Container):
         valid = np.flatnonzero(np.all(np.isfinite(batch.descriptor), axis=1))
         if self.replacement == "generational":
             keep = valid[: self.size]
-            self.store.occupied[:] = False
+            self.store.clear()
             self.store.write(np.arange(keep.size), batch, keep)
             status[keep], slot[keep] = NEW, np.arange(keep.size)
             return AddResult(status, slot)
@@ -56,7 +56,7 @@ class Population(Container):
         old_kept = survivors[survivors < old.size]
         new_kept = valid[survivors[survivors >= old.size] - old.size]
         kept = self.store.view(old[old_kept])
-        self.store.occupied[:] = False
+        self.store.clear()
         self.store.write(np.arange(old_kept.size), kept, np.arange(old_kept.size))
         new_slots = np.arange(old_kept.size, old_kept.size + new_kept.size)
         self.store.write(new_slots, batch, new_kept)
