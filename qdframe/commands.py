@@ -126,4 +126,21 @@ class Compare(Command):
         return 0
 
 
-BUILTIN = [Run(), Resume(), Validate(), Plugins(), Report(), Compare()]
+class Reference(Command):
+    name, help = "reference", "print the recipe reference (Markdown) from the live schema"
+
+    def add_arguments(self, parser):
+        parser.add_argument("--out", help="write to this file instead of standard output")
+
+    def run(self, args):
+        from .reference import recipe_reference
+
+        text = recipe_reference()
+        if args.out:
+            Path(args.out).write_text(text)
+        else:
+            print(text, end="")
+        return 0
+
+
+BUILTIN = [Run(), Resume(), Validate(), Plugins(), Report(), Compare(), Reference()]
