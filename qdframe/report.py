@@ -98,7 +98,8 @@ def _grid_image(ax, arch: dict, shape: tuple, bounds: np.ndarray, i: int, j: int
     plane = np.fmax.reduce(full, axis=others) if others else full
     cmap = matplotlib.colormaps[CMAP].with_extremes(bad="0.9")
     return ax.imshow(plane.T, origin="lower", cmap=cmap, aspect="auto", interpolation="nearest",
-                     extent=(bounds[i, 0], bounds[i, 1], bounds[j, 0], bounds[j, 1]))
+                     extent=(bounds[i, 0], bounds[i, 1], bounds[j, 0], bounds[j, 1]),
+                     vmin=arch["fitness"].min(), vmax=arch["fitness"].max())
 
 
 def _scatter(ax, desc: np.ndarray, colour: np.ndarray, i: int, j: int, vrange):
@@ -126,18 +127,23 @@ def _yaw_marks(ax, arch: dict, recipe: dict, bounds: np.ndarray) -> None:
 
 
 def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
+    """The final members of load_archive in descriptor space (fitness against it in 1-D)."""
     desc, fit = arch["descriptor"], arch["fitness"]
     m, dim = desc.shape
     conf = recipe["container"]
     bounds = _bounds(recipe, desc)
+    title = f"{title} ({conf['type']}, {m} members" + (f", dimensions 1-2 of {dim})" if dim > 3
+                                                          else ")")
     if dim == 1:
         fig, axes = _figure(1, 1, (6, 4))
-        ax = axes[0, 0]
-        ax.scatter(desc[:, 0], fit, s=8)
-        ax.set(xlim=bounds[0], xlabel="descriptor 1", ylabel="fitness", title=title)
+        axes[0, 0].scatter(desc[:, 0], fit, s=8)
+        axes[0, 0].set(xlim=bounds[0], xlabel="descriptor 1", ylabel="fitness", title=title)
         return fig
     pairs = list(combinations(range(3), 2)) if dim == 3 else [(0, 1)]
-    fig, axes = _figure(1, len(pairs), (5.2 * len(pairs) + 0.6, 4.6))
+    yaw = dim == 2 and "yaw" in arch  # positions in a plane: drawn to scale
+    ratio = float(np.clip(np.ptp(bounds[0]) / np.ptp(bounds[1]), 0.5, 3.0))
+    width = 3.8 * ratio + 2.0 if yaw else 5.8
+    fig, axes = _figure(1, len(pairs), (width * len(pairs), 4.6))
     constant = m == 0 or np.ptp(fit) == 0
     for ax, (i, j) in zip(axes[0], pairs):
         ax.set(xlim=bounds[i], ylim=bounds[j], xlabel=f"descriptor {i + 1}",
@@ -148,7 +154,7 @@ def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
         if conf["type"] == "grid" and not (constant and dim > 2):
             mappable, label = _grid_image(ax, arch, tuple(conf["shape"]), bounds, i, j), "fitness"
             if dim > 2:
-                label = "best fitness over the other dimensions"
+                label = "best fitness over hidden dimensions"
         elif constant and dim > 2:  # no quality to show (novelty search): show the hidden axis
             k = next(k for k in range(dim) if k not in (i, j))
             mappable = _scatter(ax, desc, desc[:, k], i, j, bounds[k])
@@ -156,12 +162,9 @@ def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
         else:
             mappable, label = _scatter(ax, desc, fit, i, j, (fit.min(), fit.max())), "fitness"
         fig.colorbar(mappable, ax=ax, label=label)
-        if dim == 2 and "yaw" in arch:
+        if yaw:
             _yaw_marks(ax, arch, recipe, bounds)
-    note = f"{conf['type']}, {m} members"
-    if dim > 3:
-        note += f", dimensions 1-2 of {dim}"
-    fig.suptitle(f"{title} ({note})")
+    fig.suptitle(title)
     return fig
 
 

@@ -36,13 +36,14 @@ def fake_run(path, descriptor, fitness, container, extras=None, name="fake", tas
     run.recipe.write_text(yaml.safe_dump(recipe))
     run.status.write_text(json.dumps({"status": status}))
     m = len(fitness)
+    qd, mean, best = (np.sum(fitness), np.mean(fitness), np.max(fitness)) if m else (0, np.nan, np.nan)
     metrics = MetricsFile(run.metrics("csv"), "csv")
     for g in range(generations + 1):
         metrics.append({**{k: 0 for k in COLUMNS}, "generation": g, "evaluations": 10 * (g + 1),
-                        "size": m, "coverage": 0.5, "qd_score": float(np.sum(fitness)),
-                        "mean_fitness": float(np.mean(fitness)), "max_fitness": float(np.max(fitness))})
+                        "size": m, "coverage": 0.5, "qd_score": qd, "mean_fitness": mean,
+                        "max_fitness": best})
     capacity = m if capacity is None else capacity
-    slots = np.arange(m) if slots is None else np.asarray(slots)
+    slots = np.arange(m) if slots is None else np.asarray(slots, dtype=int)
     arrays = {"container/occupied": np.isin(np.arange(capacity), slots),
               "container/descriptor": np.zeros((capacity, np.shape(descriptor)[1])),
               "container/fitness": np.full(capacity, np.nan),
@@ -103,10 +104,12 @@ def test_three_dimensional_projections_and_constant_fitness(tmp_path):
     h, w, _ = png_shape(rp.report(ns)[0])
     assert w > 2.5 * h  # three panels side by side
 
-    me = fake_run(tmp_path / "me", desc, rng.uniform(0, 1, 50),
+    me_fit = rng.uniform(0, 1, 50)
+    me = fake_run(tmp_path / "me", desc, me_fit,
                   {"type": "cvt", "cells": 50, "bounds": [[0, 1]] * 3})
     fig = rp._archive_figure(rp.load_archive(me), RunDir(me).read_recipe(), "t")
     assert colorbar_labels(fig) == ["fitness"] * 3
+    assert {ax.collections[0].get_clim() for ax in fig.axes[:3]} == {(me_fit.min(), me_fit.max())}
 
 
 def test_grid_beyond_two_dimensions_shows_best_over_hidden_dims(tmp_path):
@@ -119,7 +122,18 @@ def test_grid_beyond_two_dimensions_shows_best_over_hidden_dims(tmp_path):
     assert len(fig.axes[0].images) == 1  # first two dimensions only, plus a colour bar
     image = np.asarray(fig.axes[0].images[0].get_array(), dtype=float)
     assert image[0, 0] == 5.0 and np.isnan(image[1, 1])
+    assert fig.axes[0].images[0].get_clim() == (2.0, 5.0)  # the scale of the whole archive
     assert "dimensions 1-2 of 4" in fig._suptitle.get_text()
+
+
+def test_one_dimensional_descriptor_plots_fitness_against_it(tmp_path):
+    run = fake_run(tmp_path / "d1", [[0.2], [0.7]], [3.0, -1.0],
+                   {"type": "archive", "threshold": 0.1, "coverage_bounds": [[0, 1]]})
+    fig = rp._archive_figure(rp.load_archive(run), RunDir(run).read_recipe(), "t")
+    ax = fig.axes[0]
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_xlim()) == ("descriptor 1", "fitness", (0, 1))
+    np.testing.assert_allclose(ax.collections[0].get_offsets(), [[0.2, 3.0], [0.7, -1.0]])
+    assert ax.get_title() == "t (archive, 2 members)"
 
 
 def test_yaw_extra_draws_orientation_marks(tmp_path):
@@ -164,6 +178,16 @@ def test_compare_table_and_curves(tmp_path):
     assert len(figures) == 4
     for p in figures:
         png_shape(p)
+
+
+def test_empty_archive(tmp_path):
+    run = fake_run(tmp_path / "empty", np.zeros((0, 2)), [], {"type": "grid", "shape": [3, 3],
+                   "bounds": [[0, 1], [0, 1]]}, slots=[], capacity=9)
+    fig = rp._archive_figure(rp.load_archive(run), RunDir(run).read_recipe(), "t")
+    assert [t.get_text() for t in fig.axes[0].texts] == ["empty archive"]
+    assert all(p.exists() for p in rp.report(run))
+    table, _ = rp.compare([run], tmp_path / "cmp")
+    assert table.splitlines()[-1] == "| fake | 40 | 0 | 50.00 | 0 | n/a | n/a |"
 
 
 def test_compare_labels_runs_by_folder_when_names_collide(tmp_path):
