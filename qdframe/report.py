@@ -35,9 +35,9 @@ COMPARED = ("coverage", "size", "mean_fitness", "qd_score")
 
 
 # -- loading ---------------------------------------------------------------------------------
-def _load(run_dir: str | Path) -> tuple[Path, dict, list[dict]]:
+def _load(run_dir: str | Path, where: str) -> tuple[Path, dict, list[dict]]:
     """(absolute folder, recipe, metric rows) of a complete run; UserError otherwise."""
-    path = check_complete(Path(run_dir), str(run_dir))
+    path = check_complete(Path(run_dir), where)
     rows = read_metrics(path)
     if not rows:
         raise UserError(f"{run_dir}: the metrics file has no rows")
@@ -45,7 +45,8 @@ def _load(run_dir: str | Path) -> tuple[Path, dict, list[dict]]:
 
 
 def _bounds(recipe: dict, descriptor: np.ndarray) -> np.ndarray:
-    """(d, 2) descriptor bounds: the container's, else the task's range, else the data's."""
+    """(d, 2) descriptor bounds: the container's, else the task's range, else the data's (then
+    only approximate for a grid's cells)."""
     conf = recipe["container"]
     given = conf.get("bounds") or conf.get("coverage_bounds")
     if given is not None:
@@ -195,7 +196,7 @@ def _metrics_figure(rows: list[dict], title: str) -> Figure:
 
 def report(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
     """Write archive.png and metrics.png of a complete run into out (default RUN_DIR/report)."""
-    path, recipe, rows = _load(run_dir)
+    path, recipe, rows = _load(run_dir, "report")
     out = Path(out) if out is not None else path / "report"
     out.mkdir(parents=True, exist_ok=True)
     name = recipe.get("name") or path.name
@@ -235,7 +236,7 @@ def compare(run_dirs: list[str | Path], out: str | Path) -> tuple[str, list[Path
     also written to out/comparison.md."""
     if not run_dirs:
         raise UserError("compare: give at least one run folder")
-    loaded = [_load(d) for d in run_dirs]
+    loaded = [_load(d, "compare") for d in run_dirs]
     paths, recipes, all_rows = (list(x) for x in zip(*loaded))
     labels = _labels(paths, recipes, [str(d) for d in run_dirs])
     out = Path(out)

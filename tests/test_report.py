@@ -104,6 +104,11 @@ def test_three_dimensional_projections_and_constant_fitness(tmp_path):
     h, w, _ = png_shape(rp.report(ns)[0])
     assert w > 2.5 * h  # three panels side by side
 
+    flat = fake_run(tmp_path / "flat", desc[:, :2], np.zeros(50),
+                    {"type": "archive", "threshold": 0.1, "coverage_bounds": [[0, 1]] * 2})
+    fig = rp._archive_figure(rp.load_archive(flat), RunDir(flat).read_recipe(), "t")
+    assert colorbar_labels(fig) == ["fitness"]  # 2-D: no hidden coordinate to show instead
+
     me_fit = rng.uniform(0, 1, 50)
     me = fake_run(tmp_path / "me", desc, me_fit,
                   {"type": "cvt", "cells": 50, "bounds": [[0, 1]] * 3})
