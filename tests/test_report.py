@@ -10,6 +10,7 @@ import yaml
 from matplotlib.quiver import Quiver
 
 from qdframe import checkpoint, report as rp
+from qdframe.cli import main
 from qdframe.errors import UserError
 from qdframe.metrics import COLUMNS, MetricsFile
 from qdframe.recipe import load_recipe
@@ -20,9 +21,16 @@ QUICK = Path(__file__).resolve().parents[1] / "recipes" / "quick-sphere.yaml"
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
-def quick_run(path, *overrides):
-    recipe = load_recipe(QUICK, ["budget.generations=3", "batch_size=20", *overrides])
-    return start_run(recipe, path, progress=False).path
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Three short real runs: first, second (same recipe name) and wider (another name)."""
+    root = tmp_path_factory.mktemp("runs")
+    out = {}
+    for folder, overrides in (("first", []), ("second", ["seed=2"]),
+                              ("wider", ["name=wider", "container.shape=[40,40]"])):
+        recipe = load_recipe(QUICK, ["budget.generations=3", "batch_size=20", *overrides])
+        out[folder] = start_run(recipe, root / folder, progress=False).path
+    return out
 
 
 def fake_run(path, descriptor, fitness, container, extras=None, name="fake", task=None,
@@ -66,8 +74,8 @@ def colorbar_labels(fig):
     return [ax.get_ylabel() for ax in fig.axes if ax.get_label() == "<colorbar>"]
 
 
-def test_report_of_a_real_grid_run(tmp_path):
-    run = quick_run(tmp_path / "run")
+def test_report_of_a_real_grid_run(runs, tmp_path):
+    run = runs["first"]
     paths = rp.report(run)
     assert [p.name for p in paths] == ["archive.png", "metrics.png"]
     assert all(p.parent == run / "report" for p in paths)
@@ -76,6 +84,18 @@ def test_report_of_a_real_grid_run(tmp_path):
         assert h > 300 and w > 400 and channels in (3, 4)
     out = rp.report(run, tmp_path / "elsewhere")
     assert all(p.parent == tmp_path / "elsewhere" and p.exists() for p in out)
+
+
+def test_command_line(runs, tmp_path, capsys):
+    run = runs["first"]
+    assert main(["report", str(run), "--out", str(tmp_path / "figs")]) == 0
+    assert capsys.readouterr().out.split() == [str(tmp_path / "figs" / n)
+                                               for n in ("archive.png", "metrics.png")]
+    assert main(["compare", str(run), "--out", str(tmp_path / "cmp")]) == 0
+    out = capsys.readouterr().out
+    assert "| quick-sphere |" in out and str(tmp_path / "cmp" / "compare-qd-score.png") in out
+    assert main(["report", str(tmp_path / "missing")]) == 2
+    assert "report: " in capsys.readouterr().err
 
 
 def test_grid_heat_map_puts_each_elite_in_its_cell(tmp_path):
@@ -168,9 +188,8 @@ def test_bounds_fall_back_to_the_task_range_then_to_the_data(tmp_path):
     assert low < 3.0 and high > 7.0 and high - low < 5.0
 
 
-def test_compare_table_and_curves(tmp_path):
-    a = quick_run(tmp_path / "a")
-    b = quick_run(tmp_path / "b", "name=wider", "container.shape=[40,40]")
+def test_compare_table_and_curves(runs, tmp_path):
+    a, b = runs["first"], runs["wider"]
     table, figures = rp.compare([a, b], tmp_path / "cmp")
     lines = table.strip().splitlines()
     assert len(lines) == 4 and lines[0].startswith("| run | evaluations | size")
@@ -195,9 +214,8 @@ def test_empty_archive(tmp_path):
     assert table.splitlines()[-1] == "| fake | 40 | 0 | 50.00 | 0 | n/a | n/a |"
 
 
-def test_compare_labels_runs_by_folder_when_names_collide(tmp_path):
-    runs = [quick_run(tmp_path / "first"), quick_run(tmp_path / "second", "seed=2")]
-    table, _ = rp.compare(runs, tmp_path / "cmp")
+def test_compare_labels_runs_by_folder_when_names_collide(runs, tmp_path):
+    table, _ = rp.compare([runs["first"], runs["second"]], tmp_path / "cmp")
     assert "| first |" in table and "| second |" in table and "quick-sphere" not in table
     same = [fake_run(tmp_path / d / "run", [[0.0, 0.0]], [1.0], {"type": "archive",
                      "threshold": 0.1, "coverage_bounds": [[0, 1], [0, 1]]}) for d in "xy"]
