@@ -68,22 +68,27 @@ def check_complete(path: Path, where: str) -> Path:
     return run.path.resolve()
 
 
-def load_archive(path: str | Path) -> dict[str, np.ndarray]:
-    """The final container of a complete run, as arrays of its m members.
+def load_archive(path: str | Path, part: str = "container") -> dict[str, np.ndarray]:
+    """The final container (or, with part="population", the NS population) of a complete run,
+    as arrays of its m members.
 
     Keys: genome (m, genome_dim), descriptor (m, d), fitness (m,), id (m,), parent_id (m,),
-    slot (m,) (the cell index for grids), and each extra by its own name (m, ...).
+    slot (m,) (the cell index for grids), and each extra by its own name (m, ...). Ids count
+    individuals in the order they were evaluated, so they also tell when each was born.
     """
     run = RunDir(path)
     check_complete(run.path, str(path))
     _meta, arrays = checkpoint.load(run.final)
-    occupied = arrays["container/occupied"].astype(bool)
+    prefix = part + "/"
+    if prefix + "occupied" not in arrays:
+        raise UserError(f"{path}: the run has no {part}")
+    occupied = arrays[prefix + "occupied"].astype(bool)
     slots = np.flatnonzero(occupied)
     out = {"slot": slots}
     for key, value in arrays.items():
-        if not key.startswith("container/") or key == "container/occupied":
+        if not key.startswith(prefix) or key == prefix + "occupied":
             continue
-        name = key[len("container/"):]
+        name = key[len(prefix):]
         if name.startswith("_") or name == "centroids":
             continue
         if name.startswith("extra/"):

@@ -1,0 +1,104 @@
+"""Figure 4.2 of the thesis from a layer-1 run: the NS archive's size and coverage over the
+generations, against the final NS population and a random collection of the same size.
+
+Coverage is the share of cells of a regular grid over the descriptor cube [0, 1]^3 holding at
+least one primitive, reported on several grids (the thesis does not state its grid).
+Each member's generation is recovered from its id (ids count evaluations in order), so the
+curves come from the final archive alone, on any grid.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from qdframe.results import RunDir, load_archive
+
+from . import primitives
+
+GRIDS = (5, 10, 20)
+
+
+def coverage(descriptors: np.ndarray, cells: int) -> float:
+    """Share of the cells^3 grid over [0, 1]^3 holding a point of descriptors (n, 3)."""
+    if len(descriptors) == 0:
+        return 0.0
+    idx = np.clip(np.floor(descriptors * cells).astype(np.int64), 0, cells - 1)
+    flat = np.ravel_multi_index(idx.T, (cells,) * 3)
+    return np.unique(flat).size / cells ** 3
+
+
+def random_collection(size: int, seed: int) -> np.ndarray:
+    """Descriptors (size, 3) of ``size`` uniform random valid genotypes."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while sum(len(o) for o in out) < size:
+        g = rng.uniform(primitives.GENOME_LOW, primitives.GENOME_HIGH, size=(2 * size, 3))
+        out.append(primitives.descriptors(g[primitives.is_valid(g)]))
+    return np.concatenate(out)[:size]
+
+
+def study(run_dir: str | Path, seed: int = 0) -> dict:
+    """Sizes and coverages of the archive (over generations), the population and random."""
+    recipe = RunDir(run_dir).read_recipe()
+    archive = load_archive(run_dir)
+    population = load_archive(run_dir, "population")["descriptor"]
+    init, batch = recipe["init_size"], recipe["batch_size"]
+    born = np.where(archive["id"] < init, 0, 1 + (archive["id"] - init) // batch)
+    generations = int(recipe["budget"]["generations"] or born.max())
+    marks = np.unique(np.linspace(0, generations, 41).astype(int))
+    order = np.argsort(born, kind="stable")
+    desc, born = archive["descriptor"][order], born[order]
+    counts = np.searchsorted(born, marks, side="right")
+    rand = random_collection(len(population), seed)
+    return {
+        "grids": list(GRIDS),
+        "generations": marks.tolist(),
+        "archive_size": counts.tolist(),
+        "archive_coverage": {g: [coverage(desc[:c], g) for c in counts] for g in GRIDS},
+        "final": {
+            "archive": {"size": int(len(desc)), **{f"coverage_{g}": coverage(desc, g) for g in GRIDS}},
+            "population": {"size": int(len(population)),
+                           **{f"coverage_{g}": coverage(population, g) for g in GRIDS}},
+            "random": {"size": int(len(rand)), **{f"coverage_{g}": coverage(rand, g) for g in GRIDS}},
+        },
+    }
+
+
+def write_study(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Write layer1_study.json and the figure 4.2 panels (PNG) into out (default RUN/report)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out) if out else Path(run_dir) / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    s = study(run_dir)
+    (out / "layer1_study.json").write_text(json.dumps(s, indent=1))
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    colours = {5: "tab:cyan", 10: "tab:blue", 20: "navy"}
+    for g in GRIDS:
+        ax.plot(s["generations"], np.array(s["archive_coverage"][g]) * 100, color=colours[g],
+                label=f"archive coverage ({g}$^3$ grid)")
+    for name, style in (("population", "--"), ("random", ":")):
+        ax.axhline(s["final"][name]["coverage_10"] * 100, ls=style, color="tab:green" if
+                   name == "population" else "tab:orange",
+                   label=f"final {name} ({s['final'][name]['size']}), 10$^3$ grid")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("coverage (%)")
+    ax.set_ylim(0, 100)
+    ax2 = ax.twinx()
+    ax2.plot(s["generations"], s["archive_size"], color="tab:red", label="archive size")
+    ax2.set_ylabel("archive size (primitives)", color="tab:red")
+    lines = ax.get_legend_handles_labels()
+    lines2 = ax2.get_legend_handles_labels()
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=7, loc="lower right")
+    ax.set_title("Layer 1: repertoire evolution (thesis figure 4.2b)")
+    fig.tight_layout()
+    paths = [out / "layer1_evolution.png"]
+    fig.savefig(paths[0], dpi=120)
+    plt.close(fig)
+    return [out / "layer1_study.json", *paths]
