@@ -1,0 +1,250 @@
+"""Monte Carlo tree search over a repertoire of controllers, with simple progressive widening.
+
+State: pose (x, y, yaw) in metres and radians in the world frame. Action i of the repertoire,
+actions[i] = (dx, dy, dyaw), moves the robot by (dx, dy) in its own frame (x forward) and turns it by
+dyaw; the predicted next pose rotates (dx, dy) by the current yaw.
+
+Rewards: r_goal when the predicted landing point is within goal_radius of the goal, r_collision when
+the straight segment from the current to the predicted position crosses a wall inflated by the robot
+radius or leaves the arena (shrunk by the radius). Both end the episode (collision first when both
+happen on one move), in the tree and in rollouts; every other move earns 0. Returns are discounted.
+
+Leaf evaluation: one rollout of uniformly random actions (thesis; vectorised with numpy), or, with
+leaf="astar", the A* estimate r_goal * discount ** (max(moves, 1) - 1) where moves is the guide's
+path length to the goal (minus goal_radius) divided by the repertoire's stride (90th percentile of the
+actions' displacement lengths): a value function that sees goals beyond the rollout horizon.
+
+Selection (UCT, the thesis's form): argmax over children of v + C sqrt(ln N / n), where v is the child's
+mean discounted return, n its visit count and N its parent's. Simple progressive widening: a node with
+N visits gets a new child when N == 0 or N ** alpha > #children. Expansion picks the new action
+uniformly at random among the actions not yet tried at that node (expansion="uniform"), or
+(expansion="astar") samples `candidates` actions and keeps the untried one whose predicted landing
+point is nearest the next A* waypoint, skipping landings inside inflated walls.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .geometry import inflate, points_in_boxes, segment_box_entry
+from .guide import AStarGuide
+
+_BORDER = 1.0  # thickness (m) of the virtual boxes that stand for the arena border
+
+
+@dataclass(frozen=True)
+class MCTSConfig:
+    """iterations: tree iterations per plan; exploration: C (reward units); alpha: widening exponent;
+    discount: per move; rollout_depth: moves per rollout; candidates: actions sampled per guided expansion;
+    expansion: "astar" | "uniform"; leaf: "rollout" | "astar" (both "astar" need a guide in plan)."""
+
+    iterations: int = 1000
+    exploration: float = 200.0
+    alpha: float = 0.5
+    discount: float = 0.9
+    rollout_depth: int = 20
+    r_goal: float = 1000.0
+    r_collision: float = -1.0
+    candidates: int = 100
+    expansion: str = "astar"
+    leaf: str = "rollout"
+
+    def __post_init__(self):
+        if self.iterations < 1 or self.rollout_depth < 0 or self.candidates < 1:
+            raise ValueError("iterations and candidates must be >= 1, rollout_depth >= 0")
+        if not (0 < self.discount <= 1 and 0 < self.alpha <= 1):
+            raise ValueError("discount and alpha must be in (0, 1]")
+        if self.expansion not in ("astar", "uniform") or self.leaf not in ("rollout", "astar"):
+            raise ValueError(f"expansion must be astar|uniform, leaf rollout|astar: {self.expansion}, {self.leaf}")
+
+    @property
+    def needs_guide(self) -> bool:
+        return self.expansion == "astar" or self.leaf == "astar"
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Result of one search. root_actions/visits/values: (k,) per root child, in expansion order."""
+
+    action: int
+    predicted_pose: np.ndarray
+    root_actions: np.ndarray
+    root_visits: np.ndarray
+    root_values: np.ndarray
+    nodes: int
+    max_depth: int
+    seconds: float
+
+
+def wrap_angle(a):
+    """Angle(s) wrapped to [-pi, pi)."""
+    return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi
+
+
+class MCTSPlanner:
+    """Plans with a repertoire actions (n, 3) = (dx m, dy m, dyaw rad) in an arena.
+
+    walls: (w, 4) boxes (xmin, ymin, xmax, ymax); bounds: (xmin, ymin, xmax, ymax) of the arena;
+    robot_radius (m) inflates the walls and shrinks the arena for collision checks.
+    """
+
+    def __init__(self, actions, walls, bounds, robot_radius: float = 0.2, config: MCTSConfig = MCTSConfig()):
+        self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)
+        if len(self.actions) == 0:
+            raise ValueError("the repertoire has no actions")
+        self.config = config
+        x0, y0, x1, y1 = (float(b) for b in bounds)
+        t = _BORDER
+        border = np.array([
+            [x0 - t, y0 - t, x0, y1 + t], [x1, y0 - t, x1 + t, y1 + t],
+            [x0 - t, y0 - t, x1 + t, y0], [x0 - t, y1, x1 + t, y1 + t],
+        ])
+        self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border])
+        self.boxes = inflate(self.raw_boxes, robot_radius)
+        self._both = np.vstack([self.boxes, self.raw_boxes])  # one slab test for both kinds
+        self.stride = float(np.quantile(np.hypot(self.actions[:, 0], self.actions[:, 1]), 0.9))
+
+    def predict(self, pose, action: int) -> np.ndarray:
+        """(3,) pose after executing action from pose, as the repertoire predicts it."""
+        x, y, yaw = pose
+        dx, dy, dyaw = self.actions[action]
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.array([x + c * dx - s * dy, y + s * dx + c * dy, float(wrap_angle(yaw + dyaw))])
+
+    def collides(self, p0: np.ndarray, p1: np.ndarray) -> np.ndarray:
+        """(m,) bool for segments p0 (m, 2) -> p1 (m, 2).
+
+        A segment collides when it enters an inflated box from outside, or touches a raw wall. A segment
+        that starts inside an inflated box (a robot already too close to a wall) may thus move away.
+        """
+        touch = np.isfinite(segment_box_entry(p0, p1, self._both))
+        b = len(self.boxes)
+        entering = touch[:, :b] & ~points_in_boxes(p0, self.boxes)
+        return entering.any(axis=1) | touch[:, b:].any(axis=1)
+
+    def plan(self, pose, goal, goal_radius: float, rng, guide: AStarGuide | None = None) -> Plan:
+        """Search from pose (3,) towards goal (2,); rng: numpy Generator or seed. Most visited root action."""
+        t_start = time.perf_counter()
+        rng = np.random.default_rng(rng)
+        cfg = self.config
+        if cfg.needs_guide and guide is None:
+            raise ValueError(f"expansion={cfg.expansion!r}, leaf={cfg.leaf!r} need an AStarGuide")
+        expand_guide = guide if cfg.expansion == "astar" else None
+        goal = np.asarray(goal, dtype=float).reshape(2)
+        n_actions = len(self.actions)
+        cap = cfg.iterations + 1
+        poses = np.zeros((cap, 3))
+        visits = np.zeros(cap)
+        value_sum = np.zeros(cap)
+        reward = np.zeros(cap)
+        terminal = np.zeros(cap, dtype=bool)
+        action_of = np.full(cap, -1)
+        children: list[list[int]] = [[]]
+        depth = [0]
+        poses[0] = pose
+        n_nodes = 1
+
+        for _ in range(cfg.iterations):
+            node, path = 0, [0]
+            while True:
+                kids = children[node]
+                if (visits[node] == 0 or visits[node] ** cfg.alpha > len(kids)) and len(kids) < n_actions:
+                    a = self._expand(poses[node], kids, action_of, expand_guide, rng)
+                    child = n_nodes
+                    n_nodes += 1
+                    new = self.predict(poses[node], a)
+                    if self.collides(poses[node, None, :2], new[None, :2])[0]:
+                        poses[child], reward[child], terminal[child] = poses[node], cfg.r_collision, True
+                    else:
+                        poses[child] = new
+                        if math.hypot(new[0] - goal[0], new[1] - goal[1]) <= goal_radius:
+                            reward[child], terminal[child] = cfg.r_goal, True
+                    action_of[child] = a
+                    kids.append(child)
+                    children.append([])
+                    depth.append(depth[node] + 1)
+                    path.append(child)
+                    ret = reward[child]
+                    if not terminal[child]:
+                        ret += cfg.discount * self._leaf_value(poses[child], goal, goal_radius, rng, guide)
+                    break
+                kid = np.array(kids)
+                n = visits[kid]
+                uct = value_sum[kid] / n + cfg.exploration * np.sqrt(math.log(visits[node]) / n)
+                node = kids[int(np.argmax(uct))]
+                path.append(node)
+                if terminal[node]:
+                    ret = reward[node]
+                    break
+            for k, i in enumerate(reversed(path)):  # ret: discounted return from the edge into i
+                if k:
+                    ret = reward[i] + cfg.discount * ret
+                visits[i] += 1
+                value_sum[i] += ret
+
+        kids = np.array(children[0])
+        if len(kids) == 0:
+            raise ValueError("no search was done (iterations must be at least 1)")
+        mean = value_sum[kids] / visits[kids]
+        best = kids[np.lexsort((-mean, -visits[kids]))[0]]
+        return Plan(
+            action=int(action_of[best]),
+            predicted_pose=self.predict(pose, int(action_of[best])),
+            root_actions=action_of[kids].copy(),
+            root_visits=visits[kids].astype(int),
+            root_values=mean,
+            nodes=n_nodes,
+            max_depth=max(depth),
+            seconds=time.perf_counter() - t_start,
+        )
+
+    def _expand(self, pose, kids, action_of, guide, rng) -> int:
+        """A new action for a node at pose whose children are kids (node ids)."""
+        tried = action_of[kids] if kids else np.zeros(0, dtype=int)
+        if guide is None:
+            while True:
+                a = int(rng.integers(len(self.actions)))
+                if a not in tried:
+                    return a
+        cand = rng.integers(len(self.actions), size=self.config.candidates)
+        cand = cand[~np.isin(cand, tried)]
+        if len(cand) == 0:
+            cand = np.setdiff1d(np.arange(len(self.actions)), tried)
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        d = self.actions[cand]
+        land = np.column_stack([x + c * d[:, 0] - s * d[:, 1], y + s * d[:, 0] + c * d[:, 1]])
+        dist = np.hypot(*(land - guide.waypoint(pose[:2])).T)
+        clear = ~points_in_boxes(land, self.boxes).any(axis=1)
+        if clear.any():  # when every candidate lands in a wall, take the nearest anyway
+            dist = np.where(clear, dist, np.inf)
+        return int(cand[int(np.argmin(dist))])
+
+    def _leaf_value(self, pose, goal, goal_radius, rng, guide) -> float:
+        """Estimated discounted return from a new node at pose: a rollout or the A* estimate."""
+        cfg = self.config
+        if cfg.leaf == "astar":
+            moves = max(guide.distance(pose[:2]) - goal_radius, 0.0) / self.stride
+            return cfg.r_goal * cfg.discount ** (max(moves, 1.0) - 1.0) if math.isfinite(moves) else 0.0
+        return self._rollout(pose, goal, goal_radius, rng)
+
+    def _rollout(self, pose, goal, goal_radius, rng) -> float:
+        """Discounted return of rollout_depth uniformly random moves from pose (vectorised)."""
+        cfg = self.config
+        a = self.actions[rng.integers(len(self.actions), size=cfg.rollout_depth)]
+        yaw = pose[2] + np.concatenate([[0.0], np.cumsum(a[:-1, 2])])  # heading before each move
+        c, s = np.cos(yaw), np.sin(yaw)
+        steps = np.column_stack([c * a[:, 0] - s * a[:, 1], s * a[:, 0] + c * a[:, 1]])
+        pts = pose[:2] + np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
+        hit = self.collides(pts[:-1], pts[1:])
+        done = np.hypot(pts[1:, 0] - goal[0], pts[1:, 1] - goal[1]) <= goal_radius
+        event = hit | done
+        if not event.any():
+            return 0.0
+        t = int(np.argmax(event))
+        r = cfg.r_collision if hit[t] else cfg.r_goal
+        return r * cfg.discount ** t
