@@ -78,6 +78,16 @@ def _inertia_cylinder(mass: float, radius: float, length: float) -> tuple[float,
     return mass * radius**2 / 2, mass * (3 * radius**2 + length**2) / 12
 
 
+def _num(v: float) -> str:
+    """Positional notation (no exponent) for small inertia values."""
+    return f"{v:.15f}".rstrip("0").rstrip(".") or "0"
+
+
+def _inertia_xml(ixx: float, iyy: float, izz: float) -> str:
+    return (f'<inertia ixx="{_num(ixx)}" ixy="0" ixz="0" iyy="{_num(iyy)}" iyz="0" '
+            f'izz="{_num(izz)}"/>')
+
+
 def _link(name: str, mass: float, axis: str, length: float, radius: float, foot: float = 0.0) -> str:
     """A cylinder link along local +x (axis 'x') or -z (axis 'z'), optionally with a sphere foot."""
     ia, it = _inertia_cylinder(mass, radius, length)
@@ -98,7 +108,7 @@ def _link(name: str, mass: float, axis: str, length: float, radius: float, foot:
         )
     return (
         f'<link name="{name}"><inertial><origin xyz="{centre}"/><mass value="{mass}"/>'
-        f'<inertia ixx="{inertia[0]}" ixy="0" ixz="0" iyy="{inertia[1]}" iyz="0" izz="{inertia[2]}"/>'
+        f"{_inertia_xml(*inertia)}"
         f"</inertial>{shapes}</link>"
     )
 
@@ -123,7 +133,7 @@ def urdf_text(spec: HexapodSpec = PEXOD) -> str:
     parts = [
         '<?xml version="1.0"?><robot name="hexapod">',
         f'<link name="body"><inertial><mass value="{spec.body_mass}"/>'
-        f'<inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial>'
+        f"{_inertia_xml(ixx, iyy, izz)}</inertial>"
         f"<visual>{box}</visual><collision>{box}</collision></link>",
     ]
     r = spec.segment_radius
@@ -142,7 +152,7 @@ def urdf_text(spec: HexapodSpec = PEXOD) -> str:
             _link(tibia, spec.tibia_mass, "z", spec.tibia_length, r, foot=spec.foot_radius),
         ]
     parts.append("</robot>")
-    return "".join(parts)
+    return "\n".join(parts)  # pybullet's parser failed on some one-line versions of this file
 
 
 def urdf_path(spec: HexapodSpec = PEXOD) -> Path:
