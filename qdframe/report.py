@@ -21,6 +21,7 @@ from .results import RunDir, check_complete, load_archive, read_metrics
 
 DPI = 120
 CMAP = "viridis"
+YAW_MARKS = 40  # orientation marks across the width of a figure, at most
 
 # metric column -> (name, unit or "", scale applied to the values for display)
 CURVES = {
@@ -112,16 +113,21 @@ def _scatter(ax, desc: np.ndarray, colour: np.ndarray, i: int, j: int, vrange):
 
 
 def _yaw_marks(ax, arch: dict, recipe: dict, bounds: np.ndarray) -> None:
-    """Small black marks of each member's final orientation (extra "yaw", radians)."""
+    """Small black marks of the final orientation (extra "yaw", radians) of the fittest member in
+    each square of a lattice YAW_MARKS squares across (a grid's cells if they are coarser)."""
     conf = recipe["container"]
-    width = bounds[:, 1] - bounds[:, 0]
+    span = bounds[:, 1] - bounds[:, 0]
+    side = span[0] / YAW_MARKS
     if conf["type"] == "grid":
-        length = 0.8 * float(np.min(width / np.asarray(conf["shape"])))
-    else:
-        length = 0.03 * float(np.min(width))
-    yaw = np.asarray(arch["yaw"], dtype=float).reshape(-1)
-    d = arch["descriptor"]
-    ax.quiver(d[:, 0], d[:, 1], length * np.cos(yaw), length * np.sin(yaw), angles="xy",
+        side = max(side, float(np.max(span / np.asarray(conf["shape"]))))
+    d, fit = arch["descriptor"], arch["fitness"]
+    square = np.floor((d - bounds[:, 0]) / side).astype(np.int64)
+    bins = np.unique(square, axis=0, return_inverse=True)[1].reshape(-1)
+    order = np.lexsort((fit, bins))  # by square, fittest last
+    best = order[np.r_[bins[order][1:] != bins[order][:-1], True]]
+    yaw = np.asarray(arch["yaw"], dtype=float).reshape(-1)[best]
+    length = 0.8 * side
+    ax.quiver(d[best, 0], d[best, 1], length * np.cos(yaw), length * np.sin(yaw), angles="xy",
               scale_units="xy", scale=1, pivot="middle", width=0.002, headwidth=3,
               headlength=3, headaxislength=2.5, color="black")
     ax.set_aspect("equal")

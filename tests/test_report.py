@@ -161,18 +161,40 @@ def test_one_dimensional_descriptor_plots_fitness_against_it(tmp_path):
     assert ax.get_title() == "t (archive, 2 members)"
 
 
+def yaw_quivers(run):
+    fig = rp._archive_figure(rp.load_archive(run), RunDir(run).read_recipe(), "t")
+    return [c for c in fig.axes[0].collections if isinstance(c, Quiver)]
+
+
 def test_yaw_extra_draws_orientation_marks(tmp_path):
     desc = np.array([[0.0, 0.0], [0.5, 0.2], [-0.5, -0.3]])
     container = {"type": "grid", "shape": [10, 10], "bounds": [[-1, 1], [-1, 1]]}
     run = fake_run(tmp_path / "hex", desc, [-0.1, -0.2, -0.3], container,
                    extras={"yaw": [0.0, 1.0, -2.0]})
-    fig = rp._archive_figure(rp.load_archive(run), RunDir(run).read_recipe(), "t")
-    quivers = [c for c in fig.axes[0].collections if isinstance(c, Quiver)]
-    assert len(quivers) == 1 and quivers[0].N == 3
-    np.testing.assert_allclose(np.arctan2(quivers[0].V, quivers[0].U), [0.0, 1.0, -2.0])
-    plain = fake_run(tmp_path / "plain", desc, [-0.1, -0.2, -0.3], container)
-    fig = rp._archive_figure(rp.load_archive(plain), RunDir(plain).read_recipe(), "t")
-    assert not [c for c in fig.axes[0].collections if isinstance(c, Quiver)]
+    (quiver,) = yaw_quivers(run)
+    marks = {tuple(xy): a for xy, a in zip(quiver.XY, np.arctan2(quiver.V, quiver.U))}
+    assert marks.keys() == {tuple(xy) for xy in desc}
+    for xy, angle in zip(desc, [0.0, 1.0, -2.0]):
+        assert marks[tuple(xy)] == pytest.approx(angle)
+    assert not yaw_quivers(fake_run(tmp_path / "plain", desc, [-0.1, -0.2, -0.3], container))
+
+
+def test_dense_archives_get_one_mark_per_lattice_square(tmp_path):
+    # 100 x 100 cells over [0, 1]^2: marks on a 40 x 40 lattice, the fittest member of each square
+    shape = [100, 100]
+    cells = np.arange(10000)
+    desc = (np.column_stack(np.unravel_index(cells, shape)) + 0.5) / 100
+    fitness = np.random.default_rng(0).uniform(0, 1, 10000)
+    run = fake_run(tmp_path / "dense", desc, fitness, {"type": "grid", "shape": shape,
+                   "bounds": [[0, 1], [0, 1]]}, extras={"yaw": fitness}, slots=cells,
+                   capacity=10000)
+    (quiver,) = yaw_quivers(run)
+    assert quiver.N == 40 * 40
+    square = np.floor(desc * 40).astype(int)
+    first = np.all(square == 0, axis=1)  # the square at the origin
+    best = np.flatnonzero(first)[fitness[first].argmax()]
+    (k,) = np.flatnonzero(np.all(quiver.XY == desc[best], axis=1))
+    assert np.arctan2(quiver.V[k], quiver.U[k]) == pytest.approx(fitness[best])
 
 
 def test_bounds_fall_back_to_the_task_range_then_to_the_data(tmp_path):
