@@ -43,19 +43,15 @@ def boxes_overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def segment_box_entry(p0: np.ndarray, p1: np.ndarray, boxes: np.ndarray) -> np.ndarray:
     """(m, b) parameter t in [0, 1] where segment p0[i] -> p1[i] first touches box j, inf if never.
 
-    p0, p1: (m, 2). A segment starting inside a box gets t = 0 (Liang-Barsky slab test).
+    p0, p1: (m, 2). A segment starting inside (or on the border of) a box gets t = 0 (Liang-Barsky
+    slab test; a zero component of the direction is replaced by 1e-12 m, which gives the right answer
+    for every coordinate below 1e4 m).
     """
     p0 = np.asarray(p0, dtype=float)[:, None, :]
     d = np.asarray(p1, dtype=float)[:, None, :] - p0
-    lo = boxes[None, :, :2]
-    hi = boxes[None, :, 2:]
-    moving = d != 0.0
-    safe = np.where(moving, d, 1.0)
-    t1 = (lo - p0) / safe
-    t2 = (hi - p0) / safe
-    inside_slab = (p0 >= lo) & (p0 <= hi)
-    t_in = np.where(moving, np.minimum(t1, t2), np.where(inside_slab, -np.inf, np.inf))
-    t_out = np.where(moving, np.maximum(t1, t2), np.where(inside_slab, np.inf, -np.inf))
-    enter = np.maximum(t_in.max(axis=-1), 0.0)
-    leave = np.minimum(t_out.min(axis=-1), 1.0)
+    d = np.where(d == 0.0, 1e-12, d)
+    t1 = (boxes[None, :, :2] - p0) / d
+    t2 = (boxes[None, :, 2:] - p0) / d
+    enter = np.maximum(np.minimum(t1, t2).max(axis=-1), 0.0)
+    leave = np.minimum(np.maximum(t1, t2).min(axis=-1), 1.0)
     return np.where(enter <= leave, enter, np.inf)

@@ -53,8 +53,8 @@ class OccupancyGrid:
         """(row, col) of the cell holding point xy (m), clipped to the grid."""
         cx, cy = self.cell_size
         rows, cols = self.blocked.shape
-        col = int(np.clip((xy[0] - self.bounds[0]) // cx, 0, cols - 1))
-        row = int(np.clip((xy[1] - self.bounds[1]) // cy, 0, rows - 1))
+        col = min(max(int((xy[0] - self.bounds[0]) // cx), 0), cols - 1)
+        row = min(max(int((xy[1] - self.bounds[1]) // cy), 0), rows - 1)
         return row, col
 
     def centres(self) -> np.ndarray:

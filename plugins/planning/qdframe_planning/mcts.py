@@ -107,6 +107,9 @@ class MCTSPlanner:
         self.boxes = inflate(self.raw_boxes, robot_radius)
         self._both = np.vstack([self.boxes, self.raw_boxes])  # one slab test for both kinds
         self.stride = float(np.quantile(np.hypot(self.actions[:, 0], self.actions[:, 1]), 0.9))
+        # complex forms for the vectorised paths: a move rotates by multiplication with exp(i yaw)
+        self._move = self.actions[:, 0] + 1j * self.actions[:, 1]  # (n,) displacement, robot frame
+        self._turn = np.exp(1j * self.actions[:, 2])  # (n,) heading change
 
     def predict(self, pose, action: int) -> np.ndarray:
         """(3,) pose after executing action from pose, as the repertoire predicts it."""
@@ -121,10 +124,10 @@ class MCTSPlanner:
         A segment collides when it enters an inflated box from outside, or touches a raw wall. A segment
         that starts inside an inflated box (a robot already too close to a wall) may thus move away.
         """
-        touch = np.isfinite(segment_box_entry(p0, p1, self._both))
+        t = segment_box_entry(p0, p1, self._both)
         b = len(self.boxes)
-        entering = touch[:, :b] & ~points_in_boxes(p0, self.boxes)
-        return entering.any(axis=1) | touch[:, b:].any(axis=1)
+        entering = (t[:, :b] > 0.0) & (t[:, :b] <= 1.0)  # t = 0: starts inside or on the border
+        return entering.any(axis=1) | (t[:, b:] <= 1.0).any(axis=1)
 
     def plan(self, pose, goal, goal_radius: float, rng, guide: AStarGuide | None = None) -> Plan:
         """Search from pose (3,) towards goal (2,); rng: numpy Generator or seed. Most visited root action."""
@@ -211,15 +214,14 @@ class MCTSPlanner:
                 if a not in tried:
                     return a
         cand = rng.integers(len(self.actions), size=self.config.candidates)
-        cand = cand[~np.isin(cand, tried)]
+        cand = cand[(cand[:, None] != tried[None, :]).all(axis=1)]
         if len(cand) == 0:
             cand = np.setdiff1d(np.arange(len(self.actions)), tried)
         x, y, yaw = pose
-        c, s = math.cos(yaw), math.sin(yaw)
-        d = self.actions[cand]
-        land = np.column_stack([x + c * d[:, 0] - s * d[:, 1], y + s * d[:, 0] + c * d[:, 1]])
-        dist = np.hypot(*(land - guide.waypoint(pose[:2])).T)
-        clear = ~points_in_boxes(land, self.boxes).any(axis=1)
+        land = complex(x, y) + complex(math.cos(yaw), math.sin(yaw)) * self._move[cand]
+        w = guide.waypoint(pose[:2])
+        dist = np.abs(land - complex(w[0], w[1]))
+        clear = ~points_in_boxes(np.stack([land.real, land.imag], axis=-1), self.boxes).any(axis=1)
         if clear.any():  # when every candidate lands in a wall, take the nearest anyway
             dist = np.where(clear, dist, np.inf)
         return int(cand[int(np.argmin(dist))])
@@ -235,13 +237,19 @@ class MCTSPlanner:
     def _rollout(self, pose, goal, goal_radius, rng) -> float:
         """Discounted return of rollout_depth uniformly random moves from pose (vectorised)."""
         cfg = self.config
-        a = self.actions[rng.integers(len(self.actions), size=cfg.rollout_depth)]
-        yaw = pose[2] + np.concatenate([[0.0], np.cumsum(a[:-1, 2])])  # heading before each move
-        c, s = np.cos(yaw), np.sin(yaw)
-        steps = np.column_stack([c * a[:, 0] - s * a[:, 1], s * a[:, 0] + c * a[:, 1]])
-        pts = pose[:2] + np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
-        hit = self.collides(pts[:-1], pts[1:])
-        done = np.hypot(pts[1:, 0] - goal[0], pts[1:, 1] - goal[1]) <= goal_radius
+        depth = cfg.rollout_depth
+        idx = rng.integers(len(self.actions), size=depth)
+        heading = np.empty(depth, dtype=complex)  # exp(i yaw) before each move
+        heading[0] = complex(math.cos(pose[2]), math.sin(pose[2]))
+        heading[1:] = self._turn[idx[:-1]]
+        np.cumprod(heading, out=heading)
+        pts = np.empty(depth + 1, dtype=complex)  # positions x + iy before and after each move
+        pts[0] = complex(pose[0], pose[1])
+        pts[1:] = heading * self._move[idx]
+        np.cumsum(pts, out=pts)
+        xy = np.stack([pts.real, pts.imag], axis=-1)
+        hit = self.collides(xy[:-1], xy[1:])
+        done = np.abs(pts[1:] - complex(goal[0], goal[1])) <= goal_radius
         event = hit | done
         if not event.any():
             return 0.0
