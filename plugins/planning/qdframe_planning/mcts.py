@@ -190,8 +190,6 @@ class MCTSPlanner:
                 value_sum[i] += ret
 
         kids = np.array(children[0])
-        if len(kids) == 0:
-            raise ValueError("no search was done (iterations must be at least 1)")
         mean = value_sum[kids] / visits[kids]
         best = kids[np.lexsort((-mean, -visits[kids]))[0]]
         return Plan(

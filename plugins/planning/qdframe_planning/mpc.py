@@ -5,7 +5,8 @@ a physics plugin (pybullet hexapod) or synthetic.KinematicExecutor. Every step b
 from the pose the executor reports; a swing policy picks x for every executed controller and learns
 from the collisions. An episode ends "reached" within goal_radius of the goal, "step_cap" after
 max_steps controllers, or "unreachable" when A* finds no grid path (checked before the first step
-and from every pose reached).
+and from every pose reached). run_goals visits an arena's goals in order, each from where the
+previous episode ended, with one swing policy throughout.
 """
 
 from __future__ import annotations
@@ -112,3 +113,18 @@ def run_mpc(planner: MCTSPlanner, grid: OccupancyGrid, start, goal, goal_radius:
         episode.status = "reached"
         episode.message = f"goal reached in {len(episode.steps)} controllers"
     return episode
+
+
+def run_goals(planner: MCTSPlanner, grid: OccupancyGrid, start, goals, goal_radius: float, execute: Executor,
+              *, swing: str | SwingPolicy = "bo", max_steps: int = 50, seed=0) -> list[Episode]:
+    """One Episode per goal (g, 2), in order; each starts at the pose where the previous one ended."""
+    policy = make_swing_policy(swing) if isinstance(swing, str) else swing
+    rng = np.random.default_rng(seed)
+    pose = np.asarray(start, dtype=float).reshape(3)
+    episodes = []
+    for goal in np.asarray(goals, dtype=float).reshape(-1, 2):
+        episode = run_mpc(planner, grid, pose, goal, goal_radius, execute, swing=policy, max_steps=max_steps,
+                          seed=rng)
+        episodes.append(episode)
+        pose = episode.poses[-1]
+    return episodes

@@ -1,6 +1,5 @@
 """MCTS: progressive widening counts, rewards and discount, collisions, guidance, a known optimum."""
 
-import itertools
 import math
 
 import numpy as np

@@ -5,7 +5,7 @@ import pytest
 
 from qdframe_planning.arena import arena_from_dict
 from qdframe_planning.mcts import MCTSConfig, MCTSPlanner
-from qdframe_planning.mpc import run_mpc
+from qdframe_planning.mpc import run_goals, run_mpc
 from qdframe_planning.swing import FixedSwing, make_swing_policy
 from qdframe_planning.synthetic import KinematicExecutor, arc_repertoire
 
@@ -116,3 +116,16 @@ def test_swing_policies_by_name():
         make_swing_policy("best")
     with pytest.raises(ValueError, match=r"must be in \[0.0, 0.4\]"):
         FixedSwing(0.5)
+
+
+def test_run_goals_chains_episodes_and_keeps_the_policy():
+    arena, planner, executor = setup({"size": [5, 5], "start": [1.0, 1.0, 0.0],
+                                      "goals": [[2.5, 1.5], [2.5, 3.5], [1.0, 3.5]]}, iterations=300)
+    bo = make_swing_policy("bo")
+    episodes = run_goals(planner, arena.occupancy(), arena.start, arena.goals, arena.goal_radius, executor,
+                         swing=bo, max_steps=10, seed=0)
+    assert [e.status for e in episodes] == ["reached"] * 3
+    for prev, nxt in zip(episodes, episodes[1:]):
+        np.testing.assert_array_equal(nxt.start, prev.poses[-1])
+    n_steps = sum(len(e.steps) for e in episodes)
+    assert len(bo.observations[0]) == min(5, n_steps)
