@@ -8,6 +8,7 @@ import pytest
 from qdframe_planning.arena import arena_from_dict
 from qdframe_planning.guide import AStarGuide
 from qdframe_planning.mcts import MCTSConfig, MCTSPlanner, wrap_angle
+from qdframe_planning.reference import shortest_first_moves
 from qdframe_planning.synthetic import arc_repertoire
 
 OPEN = (0.0, 0.0, 4.0, 4.0)
@@ -116,30 +117,10 @@ def known_problem(wall, start, goal):
     return planner, np.array(start, dtype=float), np.array(goal, dtype=float), guide
 
 
-def optimal_first_moves(planner, start, goal, radius=0.25, max_depth=8):
-    """Brute force: the first actions of the shortest collision-free sequences reaching the goal."""
-    n = len(planner.actions)
-    poses, firsts = start[None, :2], np.array([-1])
-    for depth in range(1, max_depth + 1):
-        nxt = (poses[:, None, :] + planner.actions[None, :, :2]).reshape(-1, 2)
-        src = np.repeat(poses, n, axis=0)
-        first = np.repeat(firsts, n) if depth > 1 else np.arange(n)
-        ok = ~planner.collides(src, nxt)
-        done = ok & (np.hypot(*(nxt - goal).T) <= radius)
-        if done.any():
-            return depth, set(first[done].tolist())
-        # merge positions equal to 1 mm, keeping every first move that leads there
-        uniq, inv = np.unique(np.round(nxt[ok], 3), axis=0, return_inverse=True)
-        pairs = sorted({(int(i), int(f)) for i, f in zip(inv.ravel(), first[ok])})
-        poses = uniq[[i for i, _ in pairs]]
-        firsts = np.array([f for _, f in pairs])
-    raise AssertionError("no solution within max_depth")
-
-
 def test_mcts_finds_the_known_optimum():
     # the goal is 1 m to the right behind a wall from y = 0.7 to 1.3: 4 moves over or under it
     planner, start, goal, _ = known_problem([1.4, 0.7, 1.6, 1.3], [1.0, 1.0, 0.0], [2.0, 1.0])
-    depth, best = optimal_first_moves(planner, start, goal)
+    depth, best = shortest_first_moves(planner, start, goal, 0.25)
     assert depth == 4 and best == {2, 6}  # straight up or down; straight right (0) hits the wall
     planner.config = MCTSConfig(iterations=1000, expansion="uniform")
     for seed in range(5):
@@ -149,10 +130,19 @@ def test_mcts_finds_the_known_optimum():
 def test_astar_guidance_solves_the_deceptive_problem():
     # wall from y = 0.5 to 2.0, start level with its lower part: going down (5 moves) beats going up
     planner, start, goal, guide = known_problem([1.4, 0.5, 1.6, 2.0], [1.0, 1.0, 0.0], [2.0, 1.0])
-    depth, best = optimal_first_moves(planner, start, goal)
+    depth, best = shortest_first_moves(planner, start, goal, 0.25)
     assert depth == 5 and best == {5, 6}
     planner.config = MCTSConfig(iterations=1000, expansion="astar")
     guided = [planner.plan(start, goal, 0.25, rng=seed, guide=guide).action in best for seed in range(10)]
     planner.config = MCTSConfig(iterations=1000, expansion="uniform")
     blind = [planner.plan(start, goal, 0.25, rng=seed).action in best for seed in range(10)]
     assert all(guided) and sum(blind) <= 5
+
+
+def test_reference_search_refuses_what_it_cannot_solve():
+    planner, start, goal, _ = known_problem([1.4, 0.7, 1.6, 1.3], [1.0, 1.0, 0.0], [2.0, 1.0])
+    with pytest.raises(ValueError, match="no sequence of at most 2 moves"):
+        shortest_first_moves(planner, start, goal, 0.25, max_depth=2)
+    turning = MCTSPlanner([[0.5, 0.0, 0.1]], NO_WALLS, OPEN)
+    with pytest.raises(ValueError, match="do not turn"):
+        shortest_first_moves(turning, start, goal, 0.25)

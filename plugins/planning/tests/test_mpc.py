@@ -129,3 +129,16 @@ def test_run_goals_chains_episodes_and_keeps_the_policy():
         np.testing.assert_array_equal(nxt.start, prev.poses[-1])
     n_steps = sum(len(e.steps) for e in episodes)
     assert len(bo.observations[0]) == min(5, n_steps)
+
+
+def test_robot_pushed_into_a_closed_room_ends_unreachable():
+    # a room closed on all sides at the right; the goal is outside it
+    room = {"size": [8, 4], "walls": [{"min": [5.0, 1.0], "max": [7.6, 1.2]}, {"min": [5.0, 2.8], "max": [7.6, 3.0]},
+                                      {"min": [5.0, 1.0], "max": [5.2, 3.0]}, {"min": [7.4, 1.0], "max": [7.6, 3.0]}],
+            "start": [1.0, 2.0, 0.0], "goals": [[3.0, 2.0]]}
+    arena, planner, _ = setup(room, iterations=50)
+    teleport = lambda action, x: (np.array([6.3, 2.0, 0.0]), 0)  # noqa: E731 (the robot slips into the room)
+    ep = run_mpc(planner, arena.occupancy((16, 8)), arena.start, arena.goals[0], arena.goal_radius, teleport,
+                 swing="max_swing", max_steps=5)
+    assert ep.status == "unreachable" and len(ep.steps) == 1
+    assert ep.message == "no grid path to the goal from (6.3, 2) where the robot ended"
