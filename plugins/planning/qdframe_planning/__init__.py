@@ -10,6 +10,8 @@ Public API (one concept per module):
 - swing: make_swing_policy(name) for "bo", "min_swing", "max_swing", "fixed"
 - mpc: run_mpc(...) -> Episode, run_goals(...), Executor (the seam to a physics robot)
 - synthetic: arc_repertoire(n), KinematicExecutor (a stand-in robot for tests and benchmarks)
+- reference: shortest_first_moves (exhaustive search, the known answer of small problems)
+- plot (imported on demand, it loads matplotlib): plot_episode, plot_bo
 See docs/planning.md for the decisions behind each.
 """
 

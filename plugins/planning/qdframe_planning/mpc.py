@@ -105,8 +105,10 @@ def run_mpc(planner: MCTSPlanner, grid: OccupancyGrid, start, goal, goal_radius:
         seconds = time.perf_counter() - t0
         x = policy.suggest()
         new_pose, collisions = execute(plan.action, x)
-        policy.observe(x, collisions)
         pose = np.asarray(new_pose, dtype=float).reshape(3)
+        if not np.isfinite(pose).all():
+            raise ValueError(f"the executor returned a non-finite pose {pose.tolist()} for action {plan.action}")
+        policy.observe(x, collisions)
         episode.steps.append(Step(plan.action, x, pose, plan.predicted_pose, int(collisions),
                                   float(energy_per_step(x)), seconds))
     if np.hypot(*(pose[:2] - goal)) <= goal_radius:

@@ -142,3 +142,10 @@ def test_robot_pushed_into_a_closed_room_ends_unreachable():
                  swing="max_swing", max_steps=5)
     assert ep.status == "unreachable" and len(ep.steps) == 1
     assert ep.message == "no grid path to the goal from (6.3, 2) where the robot ended"
+
+
+def test_a_non_finite_pose_from_the_executor_is_an_error():
+    arena, planner, _ = setup({"size": [4, 4], "start": [1.0, 1.0, 0.0], "goals": [[3.0, 3.0]]}, iterations=20)
+    with pytest.raises(ValueError, match="non-finite pose"):
+        run_mpc(planner, arena.occupancy(), arena.start, arena.goals[0], arena.goal_radius,
+                lambda a, x: (np.array([np.nan, 1.0, 0.0]), 0), swing="max_swing")
