@@ -80,7 +80,7 @@ def mpc(seeds: int) -> None:
         planner = MCTSPlanner(actions, arena.walls, arena.bounds, config=MCTSConfig(expansion=expansion, leaf=leaf))
         rows = []
         for s in range(seeds):
-            executor = KinematicExecutor(actions, arena.walls, arena.start, seed=s)
+            executor = KinematicExecutor(actions, arena.walls, arena.start, bounds=arena.bounds, seed=s)
             c0 = time.process_time()
             ep = run_mpc(planner, grid, arena.start, arena.goals[0], arena.goal_radius, executor,
                          swing="max_swing", max_steps=40, seed=s)
@@ -98,7 +98,8 @@ def mpc(seeds: int) -> None:
         planner = MCTSPlanner(actions, arena.walls, arena.bounds)
         rows = []
         for s in range(seeds):
-            executor = KinematicExecutor(actions, arena.walls, arena.start, seed=s, terrain=arena.terrain_obstacles())
+            executor = KinematicExecutor(actions, arena.walls, arena.start, bounds=arena.bounds, seed=s,
+                                         terrain=arena.terrain_obstacles())
             ep = run_mpc(planner, grid, arena.start, arena.goals[0], arena.goal_radius, executor,
                          swing=policy, max_steps=40, seed=s)
             rows.append((ep.status == "reached", len(ep.steps), ep.collisions, ep.energy, ep.swing.mean()))

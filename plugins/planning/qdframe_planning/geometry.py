@@ -13,6 +13,16 @@ def inflate(boxes: np.ndarray, margin: float) -> np.ndarray:
     return np.asarray(boxes, dtype=float) + np.array([-margin, -margin, margin, margin])
 
 
+def border_boxes(bounds, thickness: float = 1.0) -> np.ndarray:
+    """(4, 4) boxes of the given thickness (m) just outside bounds (xmin, ymin, xmax, ymax): the arena border."""
+    x0, y0, x1, y1 = (float(b) for b in bounds)
+    t = thickness
+    return np.array([
+        [x0 - t, y0 - t, x0, y1 + t], [x1, y0 - t, x1 + t, y1 + t],
+        [x0 - t, y0 - t, x1 + t, y0], [x0 - t, y1, x1 + t, y1 + t],
+    ])
+
+
 def points_in_boxes(points: np.ndarray, boxes: np.ndarray) -> np.ndarray:
     """(..., b) bool: point inside (or on the border of) box. points (..., 2), boxes (b, 4)."""
     p = np.asarray(points, dtype=float)[..., None, :]

@@ -30,11 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import inflate, points_in_boxes, segment_box_entry
+from .geometry import border_boxes, inflate, points_in_boxes, segment_box_entry
 from .guide import AStarGuide
-
-_BORDER = 1.0  # thickness (m) of the virtual boxes that stand for the arena border
-
 
 @dataclass(frozen=True)
 class MCTSConfig:
@@ -97,13 +94,7 @@ class MCTSPlanner:
         if len(self.actions) == 0:
             raise ValueError("the repertoire has no actions")
         self.config = config
-        x0, y0, x1, y1 = (float(b) for b in bounds)
-        t = _BORDER
-        border = np.array([
-            [x0 - t, y0 - t, x0, y1 + t], [x1, y0 - t, x1 + t, y1 + t],
-            [x0 - t, y0 - t, x1 + t, y0], [x0 - t, y1, x1 + t, y1 + t],
-        ])
-        self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border])
+        self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border_boxes(bounds)])
         self.boxes = inflate(self.raw_boxes, robot_radius)
         self._both = np.vstack([self.boxes, self.raw_boxes])  # one slab test for both kinds
         self.stride = float(np.quantile(np.hypot(self.actions[:, 0], self.actions[:, 1]), 0.9))

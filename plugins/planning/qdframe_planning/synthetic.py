@@ -4,8 +4,9 @@ arc_repertoire: controllers that walk arcs, like the thesis's layer-2 walks: fin
 robot frame, final yaw tangent to the arc through the start (tangent to +x there), dyaw = 2 atan2(dy, dx).
 Reach defaults to the hexapod's layer-2 descriptor box (x in [-1.25, 1.25] m, y in [-0.8, 0.8] m).
 
-KinematicExecutor: executes the repertoire's prediction plus Gaussian noise; a move whose straight
-segment hits a wall inflated by the robot radius is blocked (the robot stays) and counts one collision;
+KinematicExecutor: executes the repertoire's prediction plus Gaussian noise; a move that collides by the
+planner's rule (enters a wall inflated by the robot radius, or touches the wall itself, or leaves the
+arena when bounds are given) is blocked (the robot stays) and counts one collision;
 terrain obstacles taller than the foot clearance within foot_reach of the path count one collision
 each and shorten the move (the robot stumbles).
 """
@@ -16,7 +17,7 @@ import math
 
 import numpy as np
 
-from .geometry import inflate, point_box_distance, points_in_boxes, segment_box_entry
+from .geometry import border_boxes, inflate, point_box_distance, segment_box_entry
 from .mcts import wrap_angle
 
 
@@ -34,16 +35,21 @@ def arc_repertoire(n: int, seed: int = 0, reach=(1.25, 0.8), min_distance: float
 class KinematicExecutor:
     """execute(action, swing_x) -> (pose (3,), collisions) for a robot that does what actions predicts.
 
-    actions: (n, 3) repertoire; walls: (w, 4) boxes; noise: (position m, yaw rad) standard deviations;
+    actions: (n, 3) repertoire; walls: (w, 4) boxes; bounds: the arena (xmin, ymin, xmax, ymax) or None
+    for no border; noise: (position m, yaw rad) standard deviations;
     terrain: (centres (m, 3), half_extents (m, 3)) boxes; clearance(x) = max_clearance * (1 - x) m is the
     foot lift at swing parameter x; a terrain box within foot_reach (m) of the path and taller than the
     clearance is one collision; each collision removes `stumble` of the move's length.
     """
 
-    def __init__(self, actions, walls, pose, *, robot_radius=0.2, noise=(0.02, 0.02), terrain=None,
+    def __init__(self, actions, walls, pose, *, bounds=None, robot_radius=0.2, noise=(0.02, 0.02), terrain=None,
                  max_clearance=0.08, foot_reach=0.05, stumble=0.15, seed=0):
         self.actions = np.asarray(actions, dtype=float)
-        self.boxes = inflate(np.asarray(walls, dtype=float).reshape(-1, 4), robot_radius)
+        raw = np.asarray(walls, dtype=float).reshape(-1, 4)
+        if bounds is not None:
+            raw = np.vstack([raw, border_boxes(bounds)])
+        self.raw_boxes = raw
+        self.boxes = inflate(raw, robot_radius)
         self.pose = np.asarray(pose, dtype=float).copy()
         self.foot_reach = foot_reach
         self.noise = noise
@@ -64,8 +70,9 @@ class KinematicExecutor:
         collisions = self._terrain_hits(start, start + move, swing_x)
         move *= max(0.0, 1.0 - self.stumble * collisions)
         end = start + move
-        hit = np.isfinite(segment_box_entry(start[None], end[None], self.boxes)).any()
-        if hit and not points_in_boxes(start, self.boxes).any():
+        t = segment_box_entry(start[None], end[None], self.boxes)
+        hit = ((t > 0) & (t <= 1)).any() or (segment_box_entry(start[None], end[None], self.raw_boxes) <= 1).any()
+        if hit:
             collisions += 1
             end, turn = start, 0.0
         self.pose = np.array([end[0], end[1], float(wrap_angle(yaw + turn))])

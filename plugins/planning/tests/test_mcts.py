@@ -146,3 +146,19 @@ def test_reference_search_refuses_what_it_cannot_solve():
     turning = MCTSPlanner([[0.5, 0.0, 0.1]], NO_WALLS, OPEN)
     with pytest.raises(ValueError, match="do not turn"):
         shortest_first_moves(turning, start, goal, 0.25)
+
+
+def test_kinematic_executor_blocks_moves_by_the_planner_rule():
+    from qdframe_planning.synthetic import KinematicExecutor
+
+    walls = np.array([[1.9, 0.0, 2.1, 3.0]])
+    actions = np.array([[1.0, 0.0, 0.0], [-0.5, 0.0, 0.0]])
+    planner = MCTSPlanner(actions, walls, OPEN, robot_radius=0.2)
+    for start in ([1.0, 1.0, 0.0], [1.75, 1.0, 0.0], [0.3, 1.0, 0.0], [3.0, 1.0, 0.0]):
+        for a in (0, 1):
+            ex = KinematicExecutor(actions, walls, start, bounds=OPEN, robot_radius=0.2, noise=(0.0, 0.0))
+            pose, collisions = ex(a, 0.0)
+            predicted = planner.predict(start, a)
+            expected = bool(planner.collides(np.array([start[:2]]), predicted[None, :2])[0])
+            assert collisions == int(expected)
+            np.testing.assert_allclose(pose, start if expected else predicted)

@@ -16,7 +16,7 @@ def setup(arena_dict, iterations=500, noise=(0.03, 0.03), seed=0, terrain=False,
     arena = arena_from_dict(arena_dict)
     planner = MCTSPlanner(ACTIONS, arena.walls, arena.bounds, robot_radius=0.2,
                           config=MCTSConfig(iterations=iterations, **cfg))
-    executor = KinematicExecutor(ACTIONS, arena.walls, arena.start, noise=noise, seed=seed,
+    executor = KinematicExecutor(ACTIONS, arena.walls, arena.start, bounds=arena.bounds, noise=noise, seed=seed,
                                  terrain=arena.terrain_obstacles() if terrain else None)
     return arena, planner, executor
 
