@@ -52,7 +52,7 @@ class HexapodSpec:
     extension_limit: float = math.pi / 4
     servo_torque: float = 2.5
     servo_max_velocity: float = 8.0
-    foot_friction: float = 1.0
+    foot_friction: float = 0.6  # combined with the ground (1.0) by product; see docs/hexapod-physics.md
 
     @property
     def total_mass(self) -> float:

@@ -88,3 +88,16 @@ def test_render_frames(sim, tmp_path):
     img = Image.open(frames[0])
     assert img.size == (64, 48)
     assert np.asarray(img).std() > 0  # not a blank image
+
+
+@pytest.mark.parametrize("change", [dict(femur_mass=0.18, coxa_mass=0.05), dict(segment_radius=0.02)])
+def test_other_robot_specs_load(change):
+    from dataclasses import replace
+
+    from qdframe_hexapod.robot import PEXOD, urdf_text
+
+    spec = replace(PEXOD, **change)
+    assert "e-" not in urdf_text(spec)  # positional numbers only
+    with Simulator(spec=spec, settle_time=0.1) as s:
+        r = s.run(np.zeros((24, 18)))
+    assert r.valid and abs(r.pose[0]) < 0.01

@@ -1,0 +1,41 @@
+"""Swing-height coupling study: how far does changing x move the final point of a walking controller?
+
+For a sample of random walking genomes, compares the final pose at x = 0 with x in {0.1, 0.2, 0.4}
+for the thesis coupling (swing 1 - x, stance x) and the swing-only variant (stance stays at 0).
+Layer 2 assumes x leaves the walk unchanged; the smaller the shift the truer its predictions.
+Usage: python swing_height.py [n_controllers]
+"""
+
+import sys
+
+import numpy as np
+
+from qdframe_hexapod.tasks import HexapodWalkTask
+
+
+def final_poses(genomes, swing_height, coupling):
+    task = HexapodWalkTask(swing_height=swing_height, coupling=coupling)
+    ev = task.evaluate(genomes)
+    task.close()
+    return np.c_[ev.descriptors, ev.extras["yaw"]], ev.valid
+
+
+def main() -> None:
+    n = int(sys.argv[1]) if len(sys.argv) > 1 else 40
+    genomes = np.random.default_rng(3).random((n, 12))
+    ref, ref_valid = final_poses(genomes, 0.0, "swing_only")
+    travel = np.hypot(ref[:, 0], ref[:, 1])
+    print(f"{n} random controllers, mean travel at x = 0: {travel[ref_valid].mean():.3f} m")
+    print("coupling    x    mean_shift_m  max_shift_m  shift/travel  mean_|dyaw|_rad  invalid")
+    for coupling in ("thesis", "swing_only"):
+        for x in (0.1, 0.2, 0.4):
+            poses, valid = final_poses(genomes, x, coupling)
+            both = valid & ref_valid
+            shift = np.hypot(*(poses[both, :2] - ref[both, :2]).T)
+            dyaw = np.abs(np.angle(np.exp(1j * (poses[both, 2] - ref[both, 2]))))
+            print(f"{coupling:10s}  {x:.1f}  {shift.mean():12.4f}  {shift.max():11.4f}  "
+                  f"{shift.mean() / travel[both].mean():12.3f}  {dyaw.mean():15.4f}  {np.sum(~valid):7d}")
+
+
+if __name__ == "__main__":
+    main()
