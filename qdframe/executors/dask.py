@@ -1,0 +1,226 @@
+"""Evaluation on a dask.distributed cluster: a LocalCluster of processes, or a running scheduler.
+
+Each worker process keeps its task in a module-level cache keyed by a per-``start`` token: built
+and set up once, reused for every later job, closed at ``close``. Workers present at ``start`` set
+up there; a worker that joins later or replaces a dead one sets up when it receives its first job
+and hands that job back unrun, so setup time never counts against a job's deadline. The executor
+keeps at most one job per worker thread in flight, so a deadline starts about when its job starts
+running; a job past its deadline has its worker process killed, and its nanny starts a new one.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+import traceback
+import uuid
+
+import numpy as np
+
+from ..task import Evaluation, Task, TaskSpec
+from .base import Batch, Executor, Failure, run_job
+
+# Scheduler settings the fault tolerance relies on: no dask-side re-runs of a job whose worker
+# died (the executor retries individually instead), and no job queued behind a running one.
+# Applied to the LocalCluster the executor starts; give a cluster you start yourself the same.
+SCHEDULER_CONFIG = {
+    "distributed.scheduler.allowed-failures": 0,
+    "distributed.scheduler.worker-saturation": 1.0,
+}
+
+_TASKS: dict[str, tuple[Task, threading.Lock]] = {}  # in each worker process: token -> task
+_TASKS_LOCK = threading.Lock()
+
+
+def _setup(token: str, spec: TaskSpec) -> str:
+    """On a worker: build and set up the task for token unless done; return the worker's address."""
+    from distributed import get_worker
+
+    with _TASKS_LOCK:
+        if token not in _TASKS:
+            task = spec.build()
+            task.setup()
+            _TASKS[token] = (task, threading.Lock())
+    return get_worker().address
+
+
+def _evaluate(
+    token: str, spec: TaskSpec, genomes: np.ndarray, seeds: np.ndarray
+) -> tuple[str, Evaluation | Failure | None]:
+    """On a worker: (its address, the job's outcome).
+
+    A worker without the task sets it up instead and answers None: the job was not run. A failed
+    setup answers Failure('setup', traceback).
+    """
+    entry = _TASKS.get(token)
+    if entry is None:
+        try:
+            return _setup(token, spec), None
+        except Exception:
+            return "", Failure("setup", traceback.format_exc())
+    task, lock = entry
+    from distributed import get_worker
+
+    with lock:  # one task object per process: never evaluated by two threads at once
+        return get_worker().address, run_job(task, genomes, seeds)
+
+
+def _teardown(token: str) -> None:
+    with _TASKS_LOCK:
+        entry = _TASKS.pop(token, None)
+    if entry is not None:
+        entry[0].close()
+
+
+def _kill_worker_process(dask_worker=None) -> None:
+    """On a nanny: SIGKILL its worker process (hung, maybe holding the GIL); the nanny restarts it."""
+    os.kill(dask_worker.pid, signal.SIGKILL)
+
+
+def _has_worker(address: str, dask_scheduler=None) -> bool:
+    return address in dask_scheduler.workers
+
+
+def _processing_on(keys: list, dask_scheduler=None) -> dict:
+    """On the scheduler: key -> address of the worker running it, for keys that are running."""
+    out = {}
+    for key in keys:
+        ts = dask_scheduler.tasks.get(key)
+        if ts is not None and ts.processing_on is not None:
+            out[key] = ts.processing_on.address
+    return out
+
+
+class DaskExecutor(Executor):
+    """Evaluates on dask.distributed workers, each with its own task set up once.
+
+    address: scheduler to connect to ("tcp://host:8786"); None starts a LocalCluster of worker
+      processes (one thread each) that ``close()`` shuts down. A cluster of your own needs
+      SCHEDULER_CONFIG, nannies (to restart hung workers) and the plugin modules importable.
+    workers: worker processes of the LocalCluster (ignored with an address).
+    chunk_size: individuals per job (default: the batch split into about 4 jobs per worker thread).
+    timeout: seconds per individual (a job of k gets k * timeout, counted from when the scheduler
+      reports it running); the worker process of a job past it is killed (its nanny starts a new
+      one). None: no limit.
+    retries: extra attempts per individual after a failure.
+    """
+
+    def __init__(
+        self,
+        *,
+        address: str | None = None,
+        workers: int = 2,
+        chunk_size: int | None = None,
+        timeout: float | None = None,
+        retries: int = 2,
+    ) -> None:
+        super().__init__(chunk_size=chunk_size, timeout=timeout, retries=retries)
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        self.address = address
+        self.workers = workers
+        self._cluster = None
+        self._client = None
+        self._token: str | None = None
+
+    def _start(self, spec: TaskSpec) -> None:
+        import dask
+        from distributed import Client, LocalCluster
+
+        if self.address is None:
+            with dask.config.set(SCHEDULER_CONFIG):
+                self._cluster = LocalCluster(
+                    n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=None
+                )
+            self._client = Client(self._cluster)
+        else:
+            self._client = Client(self.address)
+        self._spec, self._token = spec, uuid.uuid4().hex
+        addresses = list(self._client.scheduler_info()["workers"])
+        self.workers = sum(self._client.nthreads().values()) or 1
+        setups = [
+            self._client.submit(_setup, self._token, spec, workers=[a], allow_other_workers=False, pure=False)
+            for a in addresses
+        ]
+        self._ready = set(self._client.gather(setups))  # workers with the task set up
+
+    def _run(self, batch: Batch) -> None:
+        from distributed import wait
+        from distributed.scheduler import KilledWorker
+
+        client = self._client
+        slots = max(1, sum(client.nthreads().values()))
+        inflight: dict = {}  # future -> (job, deadline in monotonic s or None)
+        while batch.pending or inflight:
+            while batch.pending and len(inflight) < slots:
+                job = batch.pending.popleft()
+                future = client.submit(
+                    _evaluate, self._token, self._spec, batch.genomes[job], batch.seeds[job], pure=False
+                )
+                limit = batch.deadline(job)
+                inflight[future] = (job, None if limit is None else time.monotonic() + limit)
+            deadlines = [d for _, d in inflight.values() if d is not None]
+            timeout = max(0.0, min(deadlines) - time.monotonic()) if deadlines else None
+            try:
+                done, _ = wait(list(inflight), timeout=timeout, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                done = set()
+            for future in done:
+                job, _ = inflight.pop(future)
+                if future.status == "finished":
+                    address, outcome = future.result()
+                    self._ready.add(address)
+                else:
+                    exc = future.exception() if future.status == "error" else None
+                    kind = "death" if isinstance(exc, KilledWorker) else "error"
+                    outcome = Failure(kind, f"dask job {future.status}: {exc!r}")
+                future.release()  # else dask would recompute it if its worker died later
+                if outcome is None:  # a new worker set up instead of running it
+                    batch.pending.appendleft(job)
+                elif isinstance(outcome, Failure) and outcome.kind == "setup":
+                    raise RuntimeError(f"task setup failed on a dask worker:\n{outcome.message}")
+                else:
+                    batch.settle(job, outcome)
+            self._expire(batch, inflight)
+
+    def _expire(self, batch: Batch, inflight: dict) -> None:
+        """Kill the workers of jobs running past their deadline; restart the clock of the others."""
+        now = time.monotonic()
+        late = {f.key: f for f, (_, d) in inflight.items() if d is not None and now >= d}
+        if not late:
+            return
+        running = self._client.run_on_scheduler(_processing_on, list(late))
+        for key, future in late.items():
+            job, _ = inflight[future]
+            if running.get(key) not in self._ready:  # queued, or a new worker setting up
+                inflight[future] = (job, now + batch.deadline(job))
+                continue
+            del inflight[future]
+            self._kill(running[key])
+            future.cancel()
+            batch.settle(job, Failure("timeout", f"worker {running[key]} killed after {batch.deadline(job):g} s"))
+
+    def _kill(self, address: str) -> None:
+        """Kill a worker process through its nanny and wait until the scheduler has dropped it
+        (else the scheduler could hand the next job to the dying worker)."""
+        self._ready.discard(address)
+        try:
+            self._client.run(_kill_worker_process, workers=[address], nanny=True)
+        except KeyError:  # the scheduler had dropped it already
+            return
+        end = time.monotonic() + 10.0
+        while time.monotonic() < end and self._client.run_on_scheduler(_has_worker, address):
+            time.sleep(0.02)
+
+    def _close(self) -> None:
+        if self._client is not None:
+            if self._token is not None:
+                self._client.run(_teardown, self._token, on_error="ignore")
+                self._token = None
+            self._client.close()
+            self._client = None
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None

@@ -1,0 +1,294 @@
+"""Executors: identical results everywhere, setup once per worker, every failure mode survived.
+
+This module is also the qdframe plugin registering the test task "executor_probe": worker
+processes import it by name (pytest puts its folder on sys.path and spawned workers inherit it),
+so TaskSpec(..., plugins=(PLUGIN,)) builds the task in any worker.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+import pytest
+
+from qdframe.executors import DaskExecutor, ProcessExecutor, SerialExecutor, Status
+from qdframe.executors.dask import SCHEDULER_CONFIG
+from qdframe.plugins import hookimpl
+from qdframe.task import Evaluation, Task, TaskSpec
+
+PLUGIN = __name__
+DIM = 4
+_SETUPS: dict[str, int] = {}  # in each process: task tag -> setup() calls
+
+
+class ProbeTask(Task):
+    """Deterministic per individual (genome, seed); misbehaves for the seeds it is given.
+
+    *_once seeds misbehave only the first time in any process (a marker file in flag_dir).
+    Extras: pid of the evaluating process, setups (setup() calls for this tag there), noise.
+    """
+
+    def __init__(
+        self,
+        tag: str = "",
+        flag_dir: str = "",
+        fail_setup: bool = False,
+        invalid: tuple = (),
+        nan: tuple = (),
+        raise_always: tuple = (),
+        raise_once: tuple = (),
+        hang_always: tuple = (),
+        hang_once: tuple = (),
+        die_always: tuple = (),
+        die_once: tuple = (),
+    ) -> None:
+        self.tag, self.flag_dir, self.fail_setup = tag, flag_dir, fail_setup
+        self.invalid, self.nan = set(invalid), set(nan)
+        self.raise_always, self.raise_once = set(raise_always), set(raise_once)
+        self.hang_always, self.hang_once = set(hang_always), set(hang_once)
+        self.die_always, self.die_once = set(die_always), set(die_once)
+        self.genome_dim, self.descriptor_dim = DIM, 2
+        self.genome_low, self.genome_high = -np.ones(DIM), np.ones(DIM)
+        self.descriptor_low, self.descriptor_high = -np.ones(2), np.ones(2)
+
+    def setup(self) -> None:
+        if self.fail_setup:
+            raise RuntimeError("probe setup failure")
+        _SETUPS[self.tag] = _SETUPS.get(self.tag, 0) + 1
+
+    def _first_time(self, what: str, seed: int) -> bool:
+        try:
+            os.close(os.open(os.path.join(self.flag_dir, f"{what}-{seed}"), os.O_CREAT | os.O_EXCL))
+            return True
+        except FileExistsError:
+            return False
+
+    def evaluate(self, genomes: np.ndarray, seeds: np.ndarray) -> Evaluation:
+        for s in map(int, seeds):
+            if s in self.raise_always or (s in self.raise_once and self._first_time("raise", s)):
+                raise RuntimeError(f"probe failure for seed {s}")
+            if s in self.hang_always or (s in self.hang_once and self._first_time("hang", s)):
+                time.sleep(600)
+            if s in self.die_always or (s in self.die_once and self._first_time("die", s)):
+                os._exit(3)
+        noise = np.array([np.random.default_rng(int(s)).normal() for s in seeds])
+        fitness = -np.sum(genomes**2, axis=1) + 0.01 * noise
+        fitness[np.isin(seeds, list(self.nan))] = np.nan
+        descriptors = np.column_stack([np.tanh(genomes[:, 0] + noise), np.sin(genomes[:, 1] * genomes[:, 2])])
+        n = len(seeds)
+        return Evaluation(
+            fitness,
+            descriptors,
+            valid=~np.isin(seeds, list(self.invalid)),
+            extras={
+                "pid": np.full(n, os.getpid()),
+                "setups": np.full(n, _SETUPS.get(self.tag, 0)),
+                "noise": noise,
+            },
+        )
+
+
+@hookimpl
+def qdframe_register(registry):
+    registry.add("task", "executor_probe", ProbeTask)
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def batch(n: int, offset: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(12345 + offset)
+    return rng.uniform(-1, 1, (n, DIM)), np.arange(1000 + offset, 1000 + offset + n, dtype=np.uint64)
+
+
+def spec(tmp_path, **params) -> TaskSpec:
+    return TaskSpec("executor_probe", {"tag": tmp_path.name, "flag_dir": str(tmp_path), **params}, (PLUGIN,))
+
+
+def reference(genomes, seeds) -> Evaluation:
+    """What a clean in-process evaluation gives."""
+    return ProbeTask().evaluate(genomes, seeds)
+
+
+def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
+    return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+
+
+@pytest.fixture(scope="module")
+def dask_address():
+    """One LocalCluster for the Dask fault tests, configured as DaskExecutor configures its own."""
+    dask = pytest.importorskip("dask")
+    from distributed import LocalCluster
+
+    with dask.config.set(SCHEDULER_CONFIG):
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    yield cluster.scheduler_address
+    cluster.close()
+
+
+@pytest.fixture
+def make(request):
+    """make(kind, **options) -> a not yet started executor of that kind with 2 workers."""
+
+    def _make(kind, **options):
+        if kind == "serial":
+            return SerialExecutor(**options)
+        if kind == "process":
+            return ProcessExecutor(workers=2, **options)
+        return DaskExecutor(address=request.getfixturevalue("dask_address"), **options)
+
+    return _make
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def test_identical_results_on_every_executor_and_worker_count(tmp_path):
+    genomes, seeds = batch(203)
+    task = spec(tmp_path, invalid=(1003, 1100))
+    runs = {}
+    executors = {
+        "serial": SerialExecutor(),
+        "process-1": ProcessExecutor(workers=1),
+        "process-2": ProcessExecutor(workers=2, chunk_size=7),
+        "dask-local": DaskExecutor(workers=2),
+    }
+    for name, ex in executors.items():
+        with ex:
+            ex.start(task)
+            runs[name] = ex.evaluate(genomes, seeds)
+    ref, ref_status = runs["serial"]
+    assert (ref_status == np.where(np.isin(seeds, [1003, 1100]), Status.INVALID, Status.OK)).all()
+    assert same_bits(ref.fitness, reference(genomes, seeds).fitness)
+    for name, (ev, status) in runs.items():
+        assert same_bits(status, ref_status), name
+        for field in ("fitness", "descriptors", "valid"):
+            assert same_bits(getattr(ev, field), getattr(ref, field)), (name, field)
+        assert same_bits(ev.extras["noise"], ref.extras["noise"]), name
+    assert len(set(runs["process-2"][0].extras["pid"])) == 2  # both workers took part
+    assert executors["dask-local"]._cluster is None  # its LocalCluster was shut down
+
+
+@pytest.mark.parametrize("kind", ["serial", "process", "dask"])
+def test_setup_runs_once_per_worker_and_is_reused(kind, make, tmp_path):
+    with make(kind) as ex:
+        ex.start(spec(tmp_path))
+        worker_pids = set(ex.pids) if kind == "process" else None
+        if kind == "dask":
+            worker_pids = set(ex._client.run(os.getpid).values())
+        pids = set()
+        for b in range(3):
+            ev, status = ex.evaluate(*batch(40, offset=100 * b))
+            assert (status == Status.OK).all()
+            assert (ev.extras["setups"] == 1).all()  # never set up twice in one process
+            pids |= set(ev.extras["pid"].tolist())
+    if kind == "serial":
+        assert pids == {os.getpid()}
+    else:  # the same two workers served all three batches
+        assert pids <= worker_pids and len(worker_pids) == 2 and os.getpid() not in pids
+
+
+@pytest.mark.parametrize("kind", ["serial", "process", "dask"])
+def test_failure_once_is_retried_and_succeeds(kind, make, tmp_path):
+    genomes, seeds = batch(24)
+    with make(kind, chunk_size=4) as ex:
+        ex.start(spec(tmp_path, raise_once=(1005, 1013)))
+        ev, status = ex.evaluate(genomes, seeds)
+    assert (status == Status.OK).all()
+    assert same_bits(ev.fitness, reference(genomes, seeds).fitness)
+    c = ex.counters
+    assert (c.errors, c.failed, c.ok, c.evaluated) == (2, 0, 24, 24)
+    assert c.retried == 8  # both failed chunks of 4 re-run one individual at a time
+    assert ex.last_failures == {}
+
+
+@pytest.mark.parametrize("kind", ["serial", "process", "dask"])
+def test_failure_every_time_ends_failed_after_retries(kind, make, tmp_path):
+    genomes, seeds = batch(16)
+    with make(kind, chunk_size=4, retries=2) as ex:
+        ex.start(spec(tmp_path, raise_always=(1006,)))
+        ev, status = ex.evaluate(genomes, seeds)
+        failures = ex.last_failures
+        ev2, status2 = ex.evaluate(*batch(8, offset=50))  # the run goes on
+    bad = seeds == 1006
+    assert (status[bad] == Status.FAILED).all() and (status[~bad] == Status.OK).all()
+    assert np.isnan(ev.fitness[bad]).all() and np.isnan(ev.descriptors[bad]).all() and not ev.valid[bad].any()
+    assert np.isnan(ev.extras["noise"][bad]).all()  # placeholder extras for the failed one
+    assert same_bits(ev.fitness[~bad], reference(genomes, seeds).fitness[~bad])
+    c = ex.counters
+    # 1 chunk failure, then the culprit alone 1 + retries times; its chunk-mates re-run once each
+    assert (c.errors, c.failed, c.retried) == (4, 1, 4 + 2)
+    assert list(failures) == [6] and "probe failure for seed 1006" in failures[6]
+    assert ex.last_failures == {} and (status2 == Status.OK).all()
+    assert c.evaluated == 24 and c.ok == 23
+
+
+@pytest.mark.parametrize("kind", ["serial", "process", "dask"])
+def test_nan_result_is_a_failure(kind, make, tmp_path):
+    genomes, seeds = batch(12)
+    with make(kind, chunk_size=4, retries=1) as ex:
+        ex.start(spec(tmp_path, nan=(1002,), invalid=(1003, 1007), raise_always=()))
+        ev, status = ex.evaluate(genomes, seeds)
+    assert status[2] == Status.FAILED and np.isnan(ev.fitness[2]) and not ev.valid[2]
+    assert status[3] == status[7] == Status.INVALID
+    assert (np.delete(status, [2, 3, 7]) == Status.OK).all()
+    c = ex.counters
+    assert (c.nan_results, c.retried, c.failed, c.invalid, c.errors) == (2, 1, 1, 2, 0)
+    assert "NaN" in ex.last_failures[2]
+
+
+@pytest.mark.parametrize("kind", ["serial", "process", "dask"])
+def test_hang_past_timeout_is_killed_and_recorded(kind, make, tmp_path):
+    genomes, seeds = batch(10)
+    with make(kind, chunk_size=1, retries=1, timeout=1.0) as ex:
+        ex.start(spec(tmp_path, hang_once=(1001,), hang_always=(1004,)))
+        t0 = time.monotonic()
+        ev, status = ex.evaluate(genomes, seeds)
+        elapsed = time.monotonic() - t0
+        ev2, status2 = ex.evaluate(*batch(6, offset=30))  # replaced workers carry on
+    assert status[4] == Status.FAILED and np.isnan(ev.fitness[4])
+    assert (np.delete(status, 4) == Status.OK).all()  # including the one that hung once
+    assert same_bits(np.delete(ev.fitness, 4), np.delete(reference(genomes, seeds).fitness, 4))
+    assert ex.counters.timeouts == 3 and ex.counters.failed == 1
+    assert (status2 == Status.OK).all()
+    assert elapsed < 30  # hung evaluations sleep 600 s: they were cut short
+    if kind == "process":
+        assert len(set(ev.extras["pid"][status == Status.OK])) >= 2
+
+
+@pytest.mark.parametrize("kind", ["process", "dask"])
+def test_dead_worker_is_replaced_and_run_goes_on(kind, make, tmp_path):
+    genomes, seeds = batch(10)
+    with make(kind, chunk_size=2, retries=1) as ex:
+        ex.start(spec(tmp_path, die_once=(1003,), die_always=(1008,)))
+        ev, status = ex.evaluate(genomes, seeds)
+        failures = ex.last_failures
+        ev2, status2 = ex.evaluate(*batch(6, offset=30))
+    assert status[8] == Status.FAILED and not ev.valid[8]
+    assert (np.delete(status, 8) == Status.OK).all()
+    assert same_bits(np.delete(ev.fitness, 8), np.delete(reference(genomes, seeds).fitness, 8))
+    c = ex.counters
+    # chunk (2,3) dies once; chunk (8,9) dies, then 8 alone dies 1 + retries times
+    assert (c.worker_deaths, c.failed, c.retried) == (4, 1, 2 + 2 + 1)
+    assert list(failures) == [8]
+    assert (status2 == Status.OK).all()
+    assert (ev2.extras["setups"] == 1).all()  # replacements set up once, too
+
+
+def test_setup_failure_is_raised_by_start(tmp_path):
+    ex = ProcessExecutor(workers=2)
+    with pytest.raises(RuntimeError, match="probe setup failure"):
+        ex.start(spec(tmp_path, fail_setup=True))
+    assert ex._pool == []
+    with pytest.raises(RuntimeError, match="before start"):
+        ex.evaluate(*batch(2))
+
+
+def test_close_stops_workers(tmp_path):
+    with ProcessExecutor(workers=2) as ex:
+        ex.start(spec(tmp_path))
+        processes = [w.process for w in ex._pool]
+        assert all(p.is_alive() for p in processes)
+    assert not any(p.is_alive() for p in processes)
