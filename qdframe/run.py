@@ -137,7 +137,9 @@ def _progress(recipe: dict, initial: int, enabled: bool):
 
     b = recipe["budget"]
     total = b["generations"] + 1 if b["generations"] is not None else None
-    return tqdm(total=total, initial=initial, desc=recipe["name"], unit="gen", dynamic_ncols=True)
+    size = shutil.get_terminal_size((100, 20))  # a terminal may report 0 x 0, which hides tqdm
+    return tqdm(total=total, initial=initial, desc=recipe["name"], unit="gen", ncols=size.columns,
+                nrows=size.lines)
 
 
 def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progress: bool = True) -> RunDir:

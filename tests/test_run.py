@@ -195,3 +195,36 @@ budget: {{generations: 1}}
     bad = text.replace("inputs.layers", "inputs.nothing")
     with pytest.raises(RecipeError, match="names no entry"):
         load_recipe(write(tmp_path, bad, "bad.yaml"))
+
+
+def test_jsonl_metrics(tmp_path):
+    run = start_run(load_recipe(slow(tmp_path), ["outputs.metrics=jsonl", "budget.generations=2"]),
+                    tmp_path / "out", progress=False)
+    assert (run.path / "metrics.jsonl").exists() and not (run.path / "metrics.csv").exists()
+    rows = read_metrics(run.path)
+    assert [r["generation"] for r in rows] == [0, 1, 2]
+
+
+def test_progress_bar_on_a_terminal_only(tmp_path):
+    import pty
+
+    recipe = slow(tmp_path, gens=3)
+    out = tmp_path / "tty"
+    pid, fd = pty.fork()
+    if pid == 0:  # child: the CLI attached to a pseudo-terminal
+        os.execv(sys.executable, [sys.executable, "-m", "qdframe.cli", "run", str(recipe), "--out", str(out)])
+    chunks = []
+    while True:
+        try:
+            data = os.read(fd, 4096)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    os.waitpid(pid, 0)
+    text = b"".join(chunks).decode(errors="replace")
+    assert "gen" in text and "coverage=" in text
+    piped = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(recipe), "--out",
+                            str(tmp_path / "piped")], capture_output=True, text=True)
+    assert "coverage=" not in piped.stderr
