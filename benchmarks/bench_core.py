@@ -15,8 +15,10 @@ its measured evaluation time is framework overhead ("overhead us/eval").
 
 Tables:
   1. MAP-Elites, 100x100 grid, N generations from scratch: qdframe ask/tell, qdframe's full run
-     path (start_run, serial executor, metrics.csv + checkpoints every 10 generations in a temp
-     folder), pyribs Scheduler ask/tell. Seconds per generation and us per evaluation (median
+     path (start_run: recipe build, serial executor, metrics.csv, status.json, checkpoints every
+     10 generations - the default - or only the final one, in a temp folder), pyribs Scheduler
+     ask/tell. The start_run rows' overhead is their us/eval minus the ask/tell row's measured
+     evaluation time (same seed, same genomes), marked '~'. Seconds per generation and us per evaluation (median
      over repeats, implementations interleaved), final coverage and QD score (offset 0).
   2. The same on a 10,000-cell CVT (same centroids on both sides; k-means time reported apart).
   3. Steady state with a *full* container (every cell holds a real individual whose
@@ -169,7 +171,7 @@ def full_individuals(container):
     return genomes, ev.descriptors, ev.fitness
 
 
-def run_qdframe_full_path(shape, operator, generations, seed, folder):
+def run_qdframe_full_path(shape, operator, generations, seed, folder, every=10):
     """start_run on a recipe: recipe resolution, build, serial executor, metrics, checkpoints."""
     from qdframe.recipe import resolve
     from qdframe.run import start_run
@@ -179,7 +181,7 @@ def run_qdframe_full_path(shape, operator, generations, seed, folder):
     raw = {"name": "bench", "seed": seed, "task": {"type": "sphere", "dim": DIM},
            "container": {"type": "grid", "shape": list(shape)}, "selector": {"type": "uniform"},
            "variation": [variation], "batch_size": BATCH, "budget": {"generations": generations},
-           "executor": {"type": "serial"}, "checkpoint": {"every": 10, "keep": 2},
+           "executor": {"type": "serial"}, "checkpoint": {"every": every, "keep": 2},
            "outputs": {"progress": False}}
     t0 = time.perf_counter()
     run = start_run(resolve(raw), folder, overwrite=True, progress=False)
@@ -288,8 +290,10 @@ def bench_scratch(args, tmp):
         makers = [("qdframe ask/tell", lambda warmup, op=op: run_qdframe(
             qd_grid((100, 100)), op, 5 if warmup else g, 1))]
         if op == args.operators[0] and not args.no_full_path:
-            makers.append(("qdframe start_run (serial, files)", lambda warmup, op=op: run_qdframe_full_path(
+            makers.append(("qdframe start_run, checkpoint/10", lambda warmup, op=op: run_qdframe_full_path(
                 (100, 100), op, 5 if warmup else g, 1, Path(tmp) / "run")))
+            makers.append(("qdframe start_run, final ckpt only", lambda warmup, op=op: run_qdframe_full_path(
+                (100, 100), op, 5 if warmup else g, 1, Path(tmp) / "run0", every=0)))
         if ribs:
             makers.append(("pyribs Scheduler", lambda warmup, op=op: run_pyribs(
                 rb_grid((100, 100), 1), op, 5 if warmup else g, 1)))
