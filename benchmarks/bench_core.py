@@ -1,7 +1,7 @@
 """Speed and memory of qdframe's core loop, side by side with pyribs (when installed).
 
     python benchmarks/bench_core.py            # full: 200 generations, 5 repeats (a few minutes)
-    python benchmarks/bench_core.py --quick    # 30 generations, 2 repeats (under a minute)
+    python benchmarks/bench_core.py --quick    # 30 generations, 2 repeats, 2,000-cell CVT (~40 s)
     python benchmarks/bench_core.py --profile  # also cProfile qdframe's ask/tell on a full grid
 
 The workload is pyribs's sphere example: MAP-Elites on the 100-D sphere (genome in
@@ -349,7 +349,7 @@ def bench_steady(args, cvt_template):
     print("-" * (len(head) + 8))
     for kind, what, label in configs:
         rows = dict(repeat_interleaved(steady_makers(kind, what, op, args.steady), args.repeats))
-        cells = 2500 if label.endswith("50x50") else 10000 if "100x100" in label else 40000 if "200" in label else what.n_cells
+        cells = what[0] * what[1] if kind == "grid" else what.n_cells
         line = f"{label:16s} {cells:6d} "
         line += " ".join(f"{s['s_gen'] * 1e3:18.2f} {s['overhead']:14.2f}" for s in rows.values())
         if ribs:
@@ -403,12 +403,12 @@ def profile_qdframe(args):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--quick", action="store_true", help="30 generations, 2 repeats, smaller CVT k-means")
+    p.add_argument("--quick", action="store_true", help="30 generations, 2 repeats, 2,000-cell CVT")
     p.add_argument("--generations", type=int, help="generations per from-scratch run (default 200; quick 30)")
     p.add_argument("--steady", type=int, help="generations of the full-container runs (default 100; quick 20)")
     p.add_argument("--repeats", type=int, help="timed repeats per implementation (default 5; quick 2)")
     p.add_argument("--operator", choices=["gaussian", "iso_line", "both"], default="both")
-    p.add_argument("--cvt-cells", type=int, default=10_000)
+    p.add_argument("--cvt-cells", type=int, help="CVT cells (default 10,000; quick 2,000)")
     p.add_argument("--no-full-path", action="store_true", help="skip the start_run column")
     p.add_argument("--no-memory", action="store_true")
     p.add_argument("--profile", action="store_true", help="cProfile qdframe on a full grid")
@@ -416,6 +416,7 @@ def main(argv=None):
     args.generations = args.generations or (30 if args.quick else 200)
     args.steady = args.steady or (20 if args.quick else 100)
     args.repeats = args.repeats or (2 if args.quick else 5)
+    args.cvt_cells = args.cvt_cells or (2_000 if args.quick else 10_000)
     args.operators = ["gaussian", "iso_line"] if args.operator == "both" else [args.operator]
 
     print(f"qdframe core benchmark  {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
