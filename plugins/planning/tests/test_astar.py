@@ -79,6 +79,8 @@ def test_no_corner_cutting_makes_detour():
     result = astar(blocked, (1, 1), (0, 0))
     assert result.length == pytest.approx(2.0)
     assert [tuple(c) for c in result.cells] == [(1, 1), (1, 0), (0, 0)]
+    same = astar(blocked, (1, 0), (1, 0))
+    assert same.length == 0.0 and same.cells.tolist() == [[1, 0]]
 
 
 def test_unreachable_goal_returns_none():
