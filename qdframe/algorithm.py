@@ -75,15 +75,18 @@ class QDAlgorithm:
             genomes = self.rng.uniform(self.low, self.high, size=(n, self.low.size))
             parents = np.full(n, -1, dtype=np.int64)
         else:
-            members = source.members()
-            containers = [c for c in (self.container, self.population) if c is not None]
-            values = {name: self.scores[name].compute(members, source, containers)
-                      for name in self.selector.needs}
-            idx = self.selector.select(n, values, len(members), self.rng)
-            genomes = members.genome[idx]
+            slots = source.slots()
+            values = {}
+            if self.selector.needs:
+                members = source.store.view(slots)
+                containers = [c for c in (self.container, self.population) if c is not None]
+                values = {name: self.scores[name].compute(members, source, containers)
+                          for name in self.selector.needs}
+            chosen = slots[self.selector.select(n, values, slots.size, self.rng)]
+            genomes = source.store.arrays["genome"][chosen]
             for op in self.variation:
                 genomes = op(genomes, self.rng, self.low, self.high)
-            parents = members.id[idx]
+            parents = source.store.arrays["id"][chosen]
         self.seeds = self.rng.integers(0, 2**63, size=genomes.shape[0], dtype=np.uint64)
         self._pending = (genomes, parents)
         return genomes

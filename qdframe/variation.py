@@ -62,9 +62,12 @@ class GaussianMutation(Variation):
 
     def __call__(self, genomes, rng, low, high):
         scale = self.sigma * (high - low) if self.relative else self.sigma
-        noise = rng.normal(0.0, 1.0, genomes.shape) * scale
-        mask = rng.random(genomes.shape) < self.rate
-        return np.clip(genomes + np.where(mask, noise, 0.0), low, high)
+        x = rng.standard_normal(genomes.shape)
+        x *= scale
+        if self.rate < 1.0:
+            x[rng.random(genomes.shape) >= self.rate] = 0.0
+        x += genomes
+        return np.clip(x, low, high, out=x)
 
 
 class IsoLine(Variation):

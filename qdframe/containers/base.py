@@ -85,7 +85,8 @@ class Store:
         return self.arrays[key]
 
     def state(self) -> dict[str, np.ndarray]:
-        return {"occupied": self.occupied.copy(), **{k: v.copy() for k, v in self.arrays.items()}}
+        """The arrays themselves (not copies): save them before the store changes again."""
+        return {"occupied": self.occupied, **self.arrays}
 
     def load_state(self, state: dict[str, np.ndarray]) -> None:
         self.occupied = np.asarray(state["occupied"], dtype=bool).copy()

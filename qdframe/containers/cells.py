@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.stats import rankdata
 
 from ..individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
 from .base import Container, Store
@@ -41,7 +40,7 @@ class CellContainer(Container):
         # Sequential semantics, vectorised: within each cell (in batch order) an individual is
         # added when it strictly beats the incumbent and every earlier batch member of that cell.
         # Dense ranks (>= 1; 0 = empty cell) make a segmented running maximum exact.
-        ranks = rankdata(np.concatenate([fit, inc_fit]), method="dense").astype(np.int64)
+        ranks = np.unique(np.concatenate([fit, inc_fit]), return_inverse=True)[1].astype(np.int64) + 1
         r_new = ranks[: rows.size]
         r_inc = np.zeros(rows.size, dtype=np.int64)
         r_inc[occ] = ranks[rows.size:]

@@ -48,7 +48,8 @@ class CVTGrid(CellContainer):
 
         rng = np.random.default_rng(seed)
         x = rng.uniform(self.low, self.high, size=(samples, self.descriptor_dim))
-        km = KMeans(n_clusters=self.n_cells, n_init=1, max_iter=iterations, random_state=seed)
+        km = KMeans(n_clusters=self.n_cells, init="random", n_init=1, max_iter=iterations,
+                    random_state=seed)
         return km.fit(x).cluster_centers_
 
     def cell_index(self, descriptors: np.ndarray) -> np.ndarray:

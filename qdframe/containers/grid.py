@@ -53,7 +53,8 @@ class Grid(CellContainer):
         inside = np.all((d >= self.low) & (d <= self.high), axis=1) & np.all(np.isfinite(d), axis=1)
         frac = (d - self.low) / (self.high - self.low)
         dims = np.asarray(self.shape)
-        coords = np.floor(np.nan_to_num(frac) * dims).astype(np.int64)
+        # a tiny epsilon keeps descriptors computed exactly on a boundary in the upper cell
+        coords = np.floor(np.nan_to_num(frac) * dims + 1e-9).astype(np.int64)
         return np.clip(coords, 0, dims - 1), inside
 
     def cell_index(self, descriptors: np.ndarray) -> np.ndarray:
