@@ -1,8 +1,9 @@
-# Thesis 4.3.2 (obstacle avoidance): start bottom left, goal bottom right, a wall in between.
-size: [4.0, 4.0]
+# Thesis 4.3.2 (obstacle avoidance), sized for strides of up to 1.5 m (the hexapod's layer-2 reach):
+# start bottom left, goal bottom right, a wall in between that forces a detour over its top.
+size: [8.0, 8.0]
 origin: corner
 walls:
-  - {min: [1.8, 0.0], max: [2.2, 2.6], height: 0.5}
-start: [0.6, 0.6, 0.0]
-goals: [[3.4, 0.6]]
+  - {min: [3.8, 0.0], max: [4.2, 5.5], height: 0.5}
+start: [1.0, 1.0, 0.0]
+goals: [[7.0, 1.0]]
 goal_radius: 0.25

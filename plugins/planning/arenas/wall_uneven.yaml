@@ -1,11 +1,11 @@
 # Thesis 4.4.2 (adaptation in a changing environment): as wall.yaml, but the only way round the wall
-# crosses a strip of uneven terrain at the top.
-size: [4.0, 4.0]
+# crosses uneven terrain at the top (about 500 boxes; pybullet cost grows with the box count).
+size: [8.0, 8.0]
 origin: corner
 walls:
-  - {min: [1.8, 0.0], max: [2.2, 2.6], height: 0.5}
+  - {min: [3.8, 0.0], max: [4.2, 5.5], height: 0.5}
 terrain:
-  - {min: [0.0, 2.6], max: [4.0, 4.0], spacing: 0.1, size: [0.04, 0.08], height: [0.01, 0.06], fill: 0.8, seed: 1}
-start: [0.6, 0.6, 0.0]
-goals: [[3.4, 0.6]]
+  - {min: [0.0, 5.5], max: [8.0, 8.0], spacing: 0.15, size: [0.05, 0.12], height: [0.01, 0.07], fill: 0.6, seed: 1}
+start: [1.0, 1.0, 0.0]
+goals: [[7.0, 1.0]]
 goal_radius: 0.25
