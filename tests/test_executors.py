@@ -176,6 +176,7 @@ def test_setup_runs_once_per_worker_and_is_reused(kind, make, tmp_path):
     with make(kind) as ex:
         ex.start(spec(tmp_path))
         worker_pids = set(ex.pids) if kind == "process" else None
+        processes = [w.process for w in ex._pool] if kind == "process" else []
         if kind == "dask":
             worker_pids = set(ex._client.run(os.getpid).values())
         pids = set()
@@ -188,6 +189,7 @@ def test_setup_runs_once_per_worker_and_is_reused(kind, make, tmp_path):
         assert pids == {os.getpid()}
     else:  # the same two workers served all three batches
         assert pids <= worker_pids and len(worker_pids) == 2 and os.getpid() not in pids
+    assert not any(p.is_alive() for p in processes)  # close() stopped the pool
 
 
 @pytest.mark.parametrize("kind", ["serial", "process", "dask"])
@@ -277,18 +279,13 @@ def test_dead_worker_is_replaced_and_run_goes_on(kind, make, tmp_path):
     assert (ev2.extras["setups"] == 1).all()  # replacements set up once, too
 
 
-def test_setup_failure_is_raised_by_start(tmp_path):
-    ex = ProcessExecutor(workers=2)
+@pytest.mark.parametrize("kind", ["serial", "process", "dask"])
+def test_setup_failure_is_raised_by_start(kind, make, tmp_path):
+    ex = make(kind)
     with pytest.raises(RuntimeError, match="probe setup failure"):
         ex.start(spec(tmp_path, fail_setup=True))
-    assert ex._pool == []
     with pytest.raises(RuntimeError, match="before start"):
         ex.evaluate(*batch(2))
+    if kind == "process":
+        assert ex._pool == []
 
-
-def test_close_stops_workers(tmp_path):
-    with ProcessExecutor(workers=2) as ex:
-        ex.start(spec(tmp_path))
-        processes = [w.process for w in ex._pool]
-        assert all(p.is_alive() for p in processes)
-    assert not any(p.is_alive() for p in processes)

@@ -9,7 +9,8 @@ bad individual never takes others with it and nothing is silently dropped:
 - a failed job of several individuals is split into single-individual jobs (the culprit is
   unknown, so no individual is charged an attempt);
 - a failed single-individual job, or a NaN result (the culprit is known), charges that
-  individual one attempt; after ``1 + retries`` attempts it is recorded FAILED (fitness and descriptors NaN, valid False) and the batch goes on.
+  individual one attempt; after ``1 + retries`` attempts it is recorded FAILED (fitness and
+  descriptors NaN, valid False) and the batch goes on.
 
 Results are bit-identical across executors, worker counts and chunk sizes provided the task keeps
 its contract: an individual's result depends only on its genome and seed, not on the batch.
@@ -154,7 +155,8 @@ class Batch:
         if len(ev) != n:
             return f"task returned {len(ev)} results for {n} genomes"
         if ev.descriptors.shape[1] != self.descriptors.shape[1]:
-            return f"task returned {ev.descriptors.shape[1]} descriptors, expected {self.descriptors.shape[1]}"
+            expected = self.descriptors.shape[1]
+            return f"task returned {ev.descriptors.shape[1]} descriptors, expected {expected}"
         if self.template and set(ev.extras) != set(self.template):
             return f"task returned extras {sorted(ev.extras)}, expected {sorted(self.template)}"
         return None

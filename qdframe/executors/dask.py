@@ -4,8 +4,9 @@ Each worker process keeps its task in a module-level cache keyed by a per-``star
 and set up once, reused for every later job, closed at ``close``. Workers present at ``start`` set
 up there; a worker that joins later or replaces a dead one sets up when it receives its first job
 and hands that job back unrun, so setup time never counts against a job's deadline. The executor
-keeps at most one job per worker thread in flight, so a deadline starts about when its job starts
-running; a job past its deadline has its worker process killed, and its nanny starts a new one.
+gives each idle worker thread one job pinned to it, so a deadline starts about when its job starts
+running and no job waits behind (and dies with) another; a job past its deadline has its worker
+process killed, and its nanny starts a new one.
 """
 
 from __future__ import annotations
@@ -16,18 +17,18 @@ import threading
 import time
 import traceback
 import uuid
+import warnings
 
 import numpy as np
 
 from ..task import Evaluation, Task, TaskSpec
 from .base import Batch, Executor, Failure, run_job
 
-# Scheduler settings the fault tolerance relies on: no dask-side re-runs of a job whose worker
-# died (the executor retries individually instead), and no job queued behind a running one.
+# Scheduler setting the fault tolerance relies on: no dask-side re-runs of a job whose worker
+# died (the executor retries individually instead; dask's default re-runs it 3 more times).
 # Applied to the LocalCluster the executor starts; give a cluster you start yourself the same.
 SCHEDULER_CONFIG = {
     "distributed.scheduler.allowed-failures": 0,
-    "distributed.scheduler.worker-saturation": 1.0,
 }
 
 _TASKS: dict[str, tuple[Task, threading.Lock]] = {}  # in each worker process: token -> task
@@ -138,11 +139,11 @@ class DaskExecutor(Executor):
         else:
             self._client = Client(self.address)
         self._spec, self._token = spec, uuid.uuid4().hex
-        addresses = list(self._client.scheduler_info()["workers"])
-        self.workers = sum(self._client.nthreads().values()) or 1
+        nthreads = self._client.nthreads()
+        self.workers = sum(nthreads.values()) or 1
         setups = [
             self._client.submit(_setup, self._token, spec, workers=[a], allow_other_workers=False, pure=False)
-            for a in addresses
+            for a in nthreads
         ]
         self._ready = set(self._client.gather(setups))  # workers with the task set up
 
@@ -150,25 +151,19 @@ class DaskExecutor(Executor):
         from distributed import wait
         from distributed.scheduler import KilledWorker
 
-        client = self._client
-        slots = max(1, sum(client.nthreads().values()))
-        inflight: dict = {}  # future -> (job, deadline in monotonic s or None)
+        inflight: dict = {}  # future -> (job, worker address, deadline in monotonic s or None)
         while batch.pending or inflight:
-            while batch.pending and len(inflight) < slots:
-                job = batch.pending.popleft()
-                future = client.submit(
-                    _evaluate, self._token, self._spec, batch.genomes[job], batch.seeds[job], pure=False
-                )
-                limit = batch.deadline(job)
-                inflight[future] = (job, None if limit is None else time.monotonic() + limit)
-            deadlines = [d for _, d in inflight.values() if d is not None]
+            self._submit(batch, inflight)
+            deadlines = [d for _, _, d in inflight.values() if d is not None]
             timeout = max(0.0, min(deadlines) - time.monotonic()) if deadlines else None
+            if batch.pending:  # look again soon for workers that joined or came back
+                timeout = min(timeout, 0.2) if timeout is not None else 0.2
             try:
-                done, _ = wait(list(inflight), timeout=timeout, return_when="FIRST_COMPLETED")
+                done = wait(list(inflight), timeout=timeout, return_when="FIRST_COMPLETED").done
             except TimeoutError:
                 done = set()
             for future in done:
-                job, _ = inflight.pop(future)
+                job, _, _ = inflight.pop(future)
                 if future.status == "finished":
                     address, outcome = future.result()
                     self._ready.add(address)
@@ -185,30 +180,53 @@ class DaskExecutor(Executor):
                     batch.settle(job, outcome)
             self._expire(batch, inflight)
 
+    def _submit(self, batch: Batch, inflight: dict) -> None:
+        """Give each idle worker thread one pending job, pinned to that worker, so no job waits
+        behind another one (and dies with it) and a deadline starts about when its job starts.
+        A job whose worker vanished before starting it may run elsewhere."""
+        busy: dict[str, int] = {}
+        for _, address, _ in inflight.values():
+            busy[address] = busy.get(address, 0) + 1
+        for address, nthreads in self._client.nthreads().items():
+            for _ in range(nthreads - busy.get(address, 0)):
+                if not batch.pending:
+                    return
+                job = batch.pending.popleft()
+                future = self._client.submit(
+                    _evaluate, self._token, self._spec, batch.genomes[job], batch.seeds[job],
+                    workers=[address], allow_other_workers=True, pure=False,
+                )
+                limit = batch.deadline(job)
+                inflight[future] = (job, address, None if limit is None else time.monotonic() + limit)
+
     def _expire(self, batch: Batch, inflight: dict) -> None:
         """Kill the workers of jobs running past their deadline; restart the clock of the others."""
         now = time.monotonic()
-        late = {f.key: f for f, (_, d) in inflight.items() if d is not None and now >= d}
+        late = {f.key: f for f, (_, _, d) in inflight.items() if d is not None and now >= d}
         if not late:
             return
         running = self._client.run_on_scheduler(_processing_on, list(late))
         for key, future in late.items():
-            job, _ = inflight[future]
+            job, address, _ = inflight[future]
             if running.get(key) not in self._ready:  # queued, or a new worker setting up
-                inflight[future] = (job, now + batch.deadline(job))
+                inflight[future] = (job, address, now + batch.deadline(job))
                 continue
             del inflight[future]
             self._kill(running[key])
             future.cancel()
-            batch.settle(job, Failure("timeout", f"worker {running[key]} killed after {batch.deadline(job):g} s"))
+            message = f"worker {running[key]} killed after {batch.deadline(job):g} s"
+            batch.settle(job, Failure("timeout", message))
 
     def _kill(self, address: str) -> None:
         """Kill a worker process through its nanny and wait until the scheduler has dropped it
         (else the scheduler could hand the next job to the dying worker)."""
         self._ready.discard(address)
         try:
-            self._client.run(_kill_worker_process, workers=[address], nanny=True)
+            killed = self._client.run(_kill_worker_process, workers=[address], nanny=True)
         except KeyError:  # the scheduler had dropped it already
+            return
+        if not killed:
+            warnings.warn(f"dask worker {address} hung past its deadline but has no nanny to kill it")
             return
         end = time.monotonic() + 10.0
         while time.monotonic() < end and self._client.run_on_scheduler(_has_worker, address):

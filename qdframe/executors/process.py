@@ -14,13 +14,14 @@ import signal
 import time
 import traceback
 from multiprocessing.connection import Connection, wait
+from typing import Literal
 
 import numpy as np
 
 from ..task import TaskSpec
 from .base import Batch, Executor, Failure, run_job
 
-START_METHODS = ("spawn", "forkserver")  # fork is unsafe with pybullet and threaded numpy
+START_METHODS = ("spawn", "forkserver")  # not fork: unsafe with pybullet and threaded numpy
 
 
 def _worker_main(conn: Connection, spec: TaskSpec) -> None:
@@ -55,7 +56,9 @@ class _Worker:
 
     def __init__(self, ctx: mp.context.BaseContext, spec: TaskSpec) -> None:
         self.conn, child = ctx.Pipe()
-        self.process = ctx.Process(target=_worker_main, args=(child, spec), daemon=True, name="qdframe-worker")
+        self.process = ctx.Process(
+            target=_worker_main, args=(child, spec), daemon=True, name="qdframe-worker"
+        )
         self.process.start()
         child.close()
         self.ready = False
@@ -96,7 +99,7 @@ class ProcessExecutor(Executor):
         chunk_size: int | None = None,
         timeout: float | None = None,
         retries: int = 2,
-        start_method: str = "spawn",
+        start_method: Literal["spawn", "forkserver"] = "spawn",
     ) -> None:
         super().__init__(chunk_size=chunk_size, timeout=timeout, retries=retries)
         if start_method not in START_METHODS:
@@ -154,6 +157,10 @@ class ProcessExecutor(Executor):
                 except (EOFError, OSError):  # the pipe closed: the worker is dying
                     w.process.join(1.0)
                     lost = True
+                except Exception as exc:  # a result that cannot be unpickled here
+                    job, w.job, w.deadline = w.job, None, None
+                    batch.settle(job, Failure("error", f"cannot read the result: {exc!r}"))
+                    continue
                 else:
                     if not w.ready:
                         w.handshake(message)
@@ -175,7 +182,8 @@ class ProcessExecutor(Executor):
                 self._pool[i] = _Worker(self._ctx, self._spec)
             elif w.deadline is not None and now >= w.deadline:
                 w.kill()
-                batch.settle(w.job, Failure("timeout", f"worker {w.pid} killed after {batch.deadline(w.job):g} s"))
+                message = f"worker {w.pid} killed after {batch.deadline(w.job):g} s"
+                batch.settle(w.job, Failure("timeout", message))
                 self._pool[i] = _Worker(self._ctx, self._spec)
 
     def _close(self) -> None:

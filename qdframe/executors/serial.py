@@ -27,7 +27,9 @@ class SerialExecutor(Executor):
     A task that kills its own process (os._exit, segfault) ends the run: use ProcessExecutor.
     """
 
-    def __init__(self, *, chunk_size: int | None = None, timeout: float | None = None, retries: int = 2) -> None:
+    def __init__(
+        self, *, chunk_size: int | None = None, timeout: float | None = None, retries: int = 2
+    ) -> None:
         super().__init__(chunk_size=chunk_size, timeout=timeout, retries=retries)
         self._task: Task | None = None
 
