@@ -1,13 +1,12 @@
 """Evaluation speed on one core: evaluations/s of each task and the share of time in stepSimulation.
 
-Profiles a batch of random walking genomes with cProfile (stepSimulation's own time against the
-whole evaluate call), then times the variants (timestep, self-collision, obstacles) and layer 1.
+Times a batch of random walking genomes with timers around the simulator's per-step calls
+(stepSimulation, motor commands) against the whole evaluate call, then times the variants
+(timestep, self-collision, obstacles) and layer 1.
 Usage: python speed.py [n_evals]
 """
 
-import cProfile
 import os
-import pstats
 import sys
 import time
 
@@ -36,17 +35,24 @@ def main() -> None:
 
     task = HexapodWalkTask()
     task.setup()
-    profiler = cProfile.Profile()
-    profiler.enable()
+    sim = task.simulator
+    spent = {"_step": 0.0, "_motors": 0.0}
+    for name in spent:  # wrap the simulator's bound per-step calls with timers
+        raw = getattr(sim, name)
+
+        def timed(*args, _raw=raw, _name=name, **kwargs):
+            t0 = time.perf_counter()
+            _raw(*args, **kwargs)
+            spent[_name] += time.perf_counter() - t0
+
+        setattr(sim, name, timed)
+    t0 = time.perf_counter()
     task.evaluate(walk_genomes)
-    profiler.disable()
+    total = time.perf_counter() - t0
     task.close()
-    stats = pstats.Stats(profiler)
-    total = stats.total_tt
-    step = sum(v[2] for k, v in stats.stats.items() if "stepSimulation" in k[2])
-    motor = sum(v[2] for k, v in stats.stats.items() if "setJointMotorControlArray" in k[2])
-    print(f"hexapod_walk 240 Hz (profiled): stepSimulation {step / total:.1%}, "
-          f"motor commands {motor / total:.1%} of {total:.2f} s for {n} evals")
+    print(f"hexapod_walk 240 Hz: stepSimulation {spent['_step'] / total:.1%}, motor commands "
+          f"{spent['_motors'] / total:.1%} of {total:.2f} s for {n} evals "
+          f"({n / total:.2f} evals/s with timers)")
 
     for name, t in [("hexapod_walk 240 Hz", HexapodWalkTask()),
                     ("hexapod_walk 120 Hz", HexapodWalkTask(timestep=1 / 120)),

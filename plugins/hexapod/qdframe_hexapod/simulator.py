@@ -14,6 +14,7 @@ Safety flags (either makes the run invalid, never a walk; both stop it early):
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,7 +22,6 @@ from typing import Sequence
 
 import numpy as np
 import pybullet
-from pybullet_utils.bullet_client import BulletClient
 
 from .fitness import wrap_angle
 from .robot import N_JOINTS, PEXOD, HexapodSpec, urdf_path
@@ -67,6 +67,16 @@ def _planar_pose(position, quaternion) -> np.ndarray:
     return np.array([position[0], position[1], yaw])
 
 
+class _Client:
+    """pybullet's functions bound to one physics client: ``client.stepSimulation()``."""
+
+    def __init__(self, gui: bool) -> None:
+        self.id = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
+
+    def __getattr__(self, name: str):
+        return functools.partial(getattr(pybullet, name), physicsClientId=self.id)
+
+
 class Simulator:
     """One pybullet world with one hexapod on a plane and optional static box obstacles.
 
@@ -97,12 +107,12 @@ class Simulator:
         self.airborne_steps = max(1, round(airborne_time / timestep))
         self.contact_check_every = contact_check_every
         self.spawn_height = spec.standing_height + spawn_clearance
-        self._p = BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        self._p = _Client(gui)
         p = self._p
         p.resetSimulation()
         p.setPhysicsEngineParameter(fixedTimeStep=self.timestep, deterministicOverlappingPairs=1)
         p.setGravity(0, 0, -9.81)
-        plane = p.createCollisionShape(p.GEOM_PLANE)
+        plane = p.createCollisionShape(pybullet.GEOM_PLANE)
         self.ground = p.createMultiBody(0, plane)
         p.changeDynamics(self.ground, -1, lateralFriction=1.0)
         flags = pybullet.URDF_USE_SELF_COLLISION | pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
@@ -120,20 +130,21 @@ class Simulator:
             forces=[spec.servo_torque] * N_JOINTS,
         )
         self._state = p.saveState()
+        # calls of the per-step loop, bound once
+        self._step = p.stepSimulation
+        self._base_pose = functools.partial(p.getBasePositionAndOrientation, self.robot)
+        self._contacts = functools.partial(p.getContactPoints, bodyA=self.robot)
+        self._motors = functools.partial(p.setJointMotorControlArray, self.robot, self.joints,
+                                         pybullet.POSITION_CONTROL, **self._gains)
 
     def _add_box(self, box: Box) -> int:
         p = self._p
-        shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=list(box.half_extents))
-        visual = p.createVisualShape(p.GEOM_BOX, halfExtents=list(box.half_extents),
+        shape = p.createCollisionShape(pybullet.GEOM_BOX, halfExtents=list(box.half_extents))
+        visual = p.createVisualShape(pybullet.GEOM_BOX, halfExtents=list(box.half_extents),
                                      rgbaColor=[0.6, 0.4, 0.3, 1])
         return p.createMultiBody(
             0, shape, visual, list(box.centre), p.getQuaternionFromEuler([0, 0, box.yaw]),
             useMaximalCoordinates=True,
-        )
-
-    def _command(self, targets: np.ndarray) -> None:
-        self._p.setJointMotorControlArray(
-            self.robot, self.joints, pybullet.POSITION_CONTROL, targetPositions=targets, **self._gains
         )
 
     def _reset(self, initial: np.ndarray, start_pose: Sequence[float]) -> None:
@@ -145,9 +156,9 @@ class Simulator:
         )
         for j, q in zip(self.joints, initial):
             p.resetJointState(self.robot, j, float(q), 0.0)
-        self._command(initial)
+        self._motors(targetPositions=list(initial))
         for _ in range(self.settle_steps):
-            p.stepSimulation()
+            self._step()
 
     def run(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
             on_step=None) -> RunResult:
@@ -155,9 +166,9 @@ class Simulator:
         traj = np.asarray(trajectory, dtype=float)
         if traj.ndim != 2 or traj.shape[1] != N_JOINTS:
             raise ValueError(f"trajectory must be (steps, {N_JOINTS}), got {traj.shape}")
-        p, robot = self._p, self.robot
         self._reset(traj[0], start_pose)
-        pos, quat = p.getBasePositionAndOrientation(robot)
+        step, base_pose, get_contacts, motors = self._step, self._base_pose, self._contacts, self._motors
+        pos, quat = base_pose()
         start = _planar_pose(pos, quat)
         z0 = pos[2]
         ceiling = z0 + self.launch_height
@@ -169,14 +180,14 @@ class Simulator:
         targets = traj.tolist()
         k = 0
         for k, target in enumerate(targets):
-            self._command(target)
-            p.stepSimulation()
-            pos, quat = p.getBasePositionAndOrientation(robot)
+            motors(targetPositions=target)
+            step()
+            pos, quat = base_pose()
             up = 1.0 - 2.0 * (quat[0] * quat[0] + quat[1] * quat[1])  # world z of the body z axis
             min_up = min(min_up, up)
             max_z = max(max_z, pos[2])
             if obstacles or k % check_every == 0:
-                contacts = p.getContactPoints(bodyA=robot)
+                contacts = get_contacts()
                 if contacts:
                     last_contact = k
                 if obstacles:
