@@ -11,6 +11,7 @@ process killed, and its nanny starts a new one.
 
 from __future__ import annotations
 
+import math
 import os
 import signal
 import threading
@@ -141,6 +142,7 @@ class DaskExecutor(Executor):
         self._spec, self._token = spec, uuid.uuid4().hex
         nthreads = self._client.nthreads()
         self.workers = sum(nthreads.values()) or 1
+        self._workers, self._workers_at = nthreads, time.monotonic()  # address -> threads, when seen
         setups = [
             self._client.submit(_setup, self._token, spec, workers=[a], allow_other_workers=False, pure=False)
             for a in nthreads
@@ -170,6 +172,7 @@ class DaskExecutor(Executor):
                 else:
                     exc = future.exception() if future.status == "error" else None
                     kind = "death" if isinstance(exc, KilledWorker) else "error"
+                    self._workers_at = -math.inf  # look up the workers again before the next job
                     outcome = Failure(kind, f"dask job {future.status}: {exc!r}")
                 future.release()  # else dask would recompute it if its worker died later
                 if outcome is None:  # a new worker set up instead of running it
@@ -187,7 +190,9 @@ class DaskExecutor(Executor):
         busy: dict[str, int] = {}
         for _, address, _ in inflight.values():
             busy[address] = busy.get(address, 0) + 1
-        for address, nthreads in self._client.nthreads().items():
+        if time.monotonic() - self._workers_at > 0.5:  # a scheduler round trip: not every job
+            self._workers, self._workers_at = self._client.nthreads(), time.monotonic()
+        for address, nthreads in self._workers.items():
             for _ in range(nthreads - busy.get(address, 0)):
                 if not batch.pending:
                     return
@@ -221,6 +226,7 @@ class DaskExecutor(Executor):
         """Kill a worker process through its nanny and wait until the scheduler has dropped it
         (else the scheduler could hand the next job to the dying worker)."""
         self._ready.discard(address)
+        self._workers_at = -math.inf
         try:
             killed = self._client.run(_kill_worker_process, workers=[address], nanny=True)
         except KeyError:  # the scheduler had dropped it already
