@@ -81,6 +81,10 @@ def _kill_worker_process(dask_worker=None) -> None:
     os.kill(dask_worker.pid, signal.SIGKILL)
 
 
+def _allowed_failures(dask_scheduler=None) -> int:
+    return dask_scheduler.allowed_failures
+
+
 def _has_worker(address: str, dask_scheduler=None) -> bool:
     return address in dask_scheduler.workers
 
@@ -103,9 +107,10 @@ class DaskExecutor(Executor):
       SCHEDULER_CONFIG, nannies (to restart hung workers) and the plugin modules importable.
     workers: worker processes of the LocalCluster (ignored with an address).
     chunk_size: individuals per job (default: the batch split into about 4 jobs per worker thread).
-    timeout: seconds per individual (a job of k gets k * timeout, counted from when the scheduler
-      reports it running); the worker process of a job past it is killed (its nanny starts a new
-      one). None: no limit.
+    timeout: seconds per individual (a job of k gets k * timeout, counted from when it is handed
+      to an idle worker thread, and again if the scheduler then reports it not running on a set-up
+      worker); the worker process of a job past it is killed (its nanny starts a new one).
+      None: no limit.
     retries: extra attempts per individual after a failure.
     """
 
@@ -139,6 +144,13 @@ class DaskExecutor(Executor):
             self._client = Client(self._cluster)
         else:
             self._client = Client(self.address)
+            allowed = self._client.run_on_scheduler(_allowed_failures)
+            if allowed:
+                warnings.warn(
+                    f"the scheduler at {self.address} re-runs a job whose worker died {allowed} more "
+                    "times (distributed.scheduler.allowed-failures) before the executor retries it alone;"
+                    " set it to 0 (SCHEDULER_CONFIG)"
+                )
         self._spec, self._token = spec, uuid.uuid4().hex
         nthreads = self._client.nthreads()
         self.workers = sum(nthreads.values()) or 1
