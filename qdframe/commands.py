@@ -7,6 +7,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from .errors import UserError
+
 
 class Command:
     name = ""
@@ -35,9 +37,18 @@ class Run(Command):
         parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
     def run(self, args):
-        from .recipe import load_recipe
+        from .pipeline import is_pipeline, run_pipeline
+        from .recipe import load_recipe, read_yaml
         from .run import start_run
 
+        if is_pipeline(read_yaml(Path(args.recipe))):
+            if args.overrides:
+                raise UserError("--set applies to recipes, not pipelines; put overrides in the "
+                                "stage's 'set:' list")
+            out = Path(args.out) if args.out else Path("runs") / Path(args.recipe).stem
+            run_pipeline(args.recipe, out, progress=not args.quiet)
+            print(f"pipeline complete: {out}")
+            return 0
         recipe = load_recipe(args.recipe, args.overrides)
         out = Path(args.out) if args.out else Path("runs") / recipe["name"]
         run = start_run(recipe, out, overwrite=args.overwrite, progress=not args.quiet)
@@ -69,8 +80,14 @@ class Validate(Command):
 
     def run(self, args):
         from .build import build
-        from .recipe import load_recipe
+        from .pipeline import is_pipeline, validate_pipeline
+        from .recipe import load_recipe, read_yaml
 
+        if is_pipeline(read_yaml(Path(args.recipe))):
+            for line in validate_pipeline(args.recipe):
+                print(line)
+            print(f"{args.recipe}: ok")
+            return 0
         recipe = load_recipe(args.recipe, args.overrides)
         build(recipe)
         print(f"{args.recipe}: ok")

@@ -27,7 +27,7 @@ import pluggy
 from .errors import RecipeError
 
 ENTRY_POINT_GROUP = "qdframe.plugins"
-KINDS = ("container", "score", "selector", "variation", "task", "executor", "command")
+KINDS = ("container", "score", "selector", "variation", "task", "executor", "stage", "command")
 
 hookspec = pluggy.HookspecMarker("qdframe")
 hookimpl = pluggy.HookimplMarker("qdframe")

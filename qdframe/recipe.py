@@ -166,8 +166,11 @@ def load_recipe(path: str | Path, overrides: list[str] = ()) -> dict:
     return recipe
 
 
-def resolve(raw: dict, base: Path | None = None) -> dict:
-    """Validate a raw recipe mapping and fill in every default (RecipeError names the key)."""
+def resolve(raw: dict, check_inputs: bool = True) -> dict:
+    """Validate a raw recipe mapping and fill in every default (RecipeError names the key).
+
+    ``check_inputs=False`` takes input folders as given, unchecked (to validate a pipeline
+    before its earlier stages have run)."""
     unknown = [k for k in raw if k not in TOP]
     if unknown:
         import difflib
@@ -177,7 +180,8 @@ def resolve(raw: dict, base: Path | None = None) -> dict:
         raise RecipeError(f"unknown key {unknown[0]!r}{hint} (sections: {', '.join(TOP)})")
     plugins = check(raw.get("plugins", []), list[str], "plugins")
     inputs = check(raw.get("inputs") or {}, TOP["inputs"][0], "inputs")
-    inputs = {k: check_inputs(k, v) for k, v in inputs.items()}
+    if check_inputs:
+        inputs = {k: check_input(k, v) for k, v in inputs.items()}
     raw = {**raw, "inputs": inputs}
     if isinstance(raw.get("task"), dict):
         raw["task"] = substitute_inputs(raw["task"], inputs)
@@ -237,7 +241,7 @@ def section(spec: Section, value: Any, where: str) -> dict:
             for k, (ann, d, _doc) in spec.fields.items()}
 
 
-def check_inputs(name: str, value: str | list[str]) -> str | list[str]:
+def check_input(name: str, value: str | list[str]) -> str | list[str]:
     """Input run folder(s) as absolute paths, each checked to exist and be complete."""
     from .results import check_complete
 

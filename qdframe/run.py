@@ -32,8 +32,9 @@ def _now() -> str:
 class Runner:
     """Drives one run: ask, evaluate on the executor, tell, record, checkpoint."""
 
-    def __init__(self, recipe: dict, run: RunDir, built: Built):
+    def __init__(self, recipe: dict, run: RunDir, built: Built, extra_status: dict | None = None):
         self.recipe, self.run, self.built = recipe, run, built
+        self.extra_status = dict(extra_status or {})
         self.algo = built.algorithm
         self.hash = recipe_hash(recipe)
         out = recipe["outputs"]
@@ -60,7 +61,7 @@ class Runner:
                "name": self.recipe["name"], "generation": self.algo.generation,
                "evaluations": self.algo.evaluations, "failed": self.failed,
                "invalid": self.invalid, "elapsed_s": round(self.elapsed, 3), "updated": _now(),
-               **extra}
+               **self.extra_status, **extra}
         atomic_write_text(self.run.status, json.dumps(doc, indent=1))
 
     def save_checkpoint(self) -> None:
@@ -142,8 +143,10 @@ def _progress(recipe: dict, initial: int, enabled: bool):
                 nrows=size.lines)
 
 
-def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progress: bool = True) -> RunDir:
-    """Run a resolved recipe into a new run folder ``out``."""
+def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progress: bool = True,
+              extra_status: dict | None = None) -> RunDir:
+    """Run a resolved recipe into a new run folder ``out``; ``extra_status`` is kept in its
+    run.json (a pipeline records its stage hash there)."""
     run = RunDir(out)
     built = build(recipe)  # every component is built before anything is written
     if run.path.exists() and any(run.path.iterdir()):
@@ -153,8 +156,8 @@ def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progres
         shutil.rmtree(run.path)
     run.path.mkdir(parents=True, exist_ok=True)
     atomic_write_text(run.recipe, yaml.safe_dump(plain(recipe), sort_keys=False))
-    runner = Runner(recipe, run, built)
-    runner.write_status("running", created=_now())
+    runner = Runner(recipe, run, built, {**(extra_status or {}), "created": _now()})
+    runner.write_status("running")
     runner.loop(progress)
     return run
 
@@ -171,7 +174,8 @@ def resume_run(out: str | Path, *, progress: bool = True) -> RunDir:
         raise UserError(f"{run.path}: run is already complete")
     recipe = resolve(run.read_recipe())
     built = build(recipe)
-    runner = Runner(recipe, run, built)
+    keep = {k: status[k] for k in ("stage_hash", "created") if k in status}
+    runner = Runner(recipe, run, built, keep)
     if status.get("recipe_hash") != runner.hash:
         raise CheckpointError(f"{run.recipe}: does not match the recipe this run was started with "
                               f"(recipe hash mismatch)")

@@ -1,0 +1,223 @@
+"""Pipelines: stages that chain run folders, each stage consuming earlier stages' outputs.
+
+A pipeline file has ``stages:``, a list run in order; each stage is either a QD recipe
+(``recipe:``, optionally once per value of ``foreach``) or a plugin stage (``stage:``, a
+component registered under kind ``stage`` with ``params``). ``inputs: {NAME: STAGE}`` hands an
+earlier stage's folder(s) to the recipe's ``inputs.NAME`` (or the plugin stage's ``inputs``).
+
+    OUT/STAGE/                 a recipe stage's run folder, or
+    OUT/STAGE/KEYVALUE/        one per foreach value (e.g. layer1/leg0 ... layer1/leg5)
+
+A stage whose recipe (or parameters) and inputs are unchanged is reused, not recomputed; an
+interrupted run is resumed; a stage whose recipe or inputs changed is run again. Every stage
+folder's run.json records a ``stage_hash`` that makes this decision.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import multiprocessing as mp
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .checkpoint import atomic_write_text
+from .errors import RecipeError, UserError
+from .recipe import apply_override, parse_override, read_yaml, recipe_hash, resolve
+from .results import RunDir
+from .schema import check, check_params
+
+STAGE_KEYS = {"name", "recipe", "stage", "set", "foreach", "inputs", "params", "parallel"}
+
+
+def is_pipeline(raw: dict) -> bool:
+    return "stages" in raw
+
+
+@dataclass
+class Stage:
+    name: str
+    recipe: Path | None  # a QD recipe file, or None for a plugin stage
+    component: str | None
+    overrides: list[str]
+    foreach: tuple[str, list] | None
+    inputs: dict[str, str]
+    params: dict
+    parallel: int
+
+    def folders(self, out: Path) -> list[Path]:
+        if self.foreach is None:
+            return [out / self.name]
+        key = self.foreach[0].split(".")[-1]
+        return [out / self.name / f"{key}{v}" for v in self.foreach[1]]
+
+
+def load_pipeline(path: str | Path) -> tuple[str, list[Stage]]:
+    """(name, stages) of a pipeline file, checked (RecipeError names file and key)."""
+    path = Path(path)
+    raw = read_yaml(path)
+    unknown = [k for k in raw if k not in ("name", "description", "stages")]
+    if unknown:
+        raise RecipeError(f"{path}: unknown key {unknown[0]!r} (keys: name, description, stages)")
+    if not isinstance(raw["stages"], list) or not raw["stages"]:
+        raise RecipeError(f"{path}: stages: expected a non-empty list of stages")
+    stages: list[Stage] = []
+    for i, st in enumerate(raw["stages"]):
+        where = f"{path}: stages[{i}]"
+        if not isinstance(st, dict):
+            raise RecipeError(f"{where}: expected a mapping, got {st!r}")
+        bad = [k for k in st if k not in STAGE_KEYS]
+        if bad:
+            raise RecipeError(f"{where}: unknown key {bad[0]!r} (keys: {', '.join(sorted(STAGE_KEYS))})")
+        name = check(st.get("name"), str, f"{where}.name")
+        if any(s.name == name for s in stages):
+            raise RecipeError(f"{where}.name: stage {name!r} defined twice")
+        if ("recipe" in st) == ("stage" in st):
+            raise RecipeError(f"{where}: give exactly one of 'recipe' or 'stage'")
+        inputs = check(st.get("inputs", {}), dict[str, str], f"{where}.inputs")
+        for k, source in inputs.items():
+            if not any(s.name == source for s in stages):
+                raise RecipeError(f"{where}.inputs.{k}: {source!r} is not an earlier stage")
+        recipe = None
+        if "recipe" in st:
+            recipe = (path.parent / check(st["recipe"], str, f"{where}.recipe")).resolve()
+            if not recipe.exists():
+                raise RecipeError(f"{where}.recipe: {recipe} does not exist")
+        foreach = None
+        if "foreach" in st:
+            fe = check(st["foreach"], dict[str, list], f"{where}.foreach")
+            if len(fe) != 1:
+                raise RecipeError(f"{where}.foreach: expected one KEY.PATH: [values]")
+            foreach = next(iter(fe.items()))
+        stages.append(Stage(
+            name=name, recipe=recipe, component=st.get("stage"),
+            overrides=check(st.get("set", []), list[str], f"{where}.set"), foreach=foreach,
+            inputs=inputs, params=check(st.get("params", {}), dict[str, Any], f"{where}.params"),
+            parallel=check(st.get("parallel", 1), int, f"{where}.parallel")))
+    return check(raw.get("name", path.stem), str, f"{path}: name"), stages
+
+
+def result_hash(folder: Path) -> str:
+    """A hash of what a finished stage folder produced (its final container, or its stage hash)."""
+    final = folder / "container.json"
+    if final.exists():
+        return json.loads(final.read_text())["npz_sha256"]
+    return RunDir(folder).read_status()["stage_hash"]
+
+
+def _stage_hash(payload: dict) -> str:
+    return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def _recipe_for(stage: Stage, inputs: dict[str, Any], value: Any | None,
+                check_inputs: bool = True) -> dict:
+    raw = read_yaml(stage.recipe)
+    texts = list(stage.overrides)
+    if stage.foreach is not None:
+        texts.append(f"{stage.foreach[0]}={json.dumps(value)}")
+    for text in texts:
+        apply_override(raw, *parse_override(text))
+    raw["inputs"] = {**(raw.get("inputs") or {}), **inputs}
+    try:
+        recipe = resolve(raw, check_inputs=check_inputs)
+    except UserError as exc:
+        raise type(exc)(f"{stage.recipe}: {exc}") from None
+    if recipe["name"] is None:
+        recipe["name"] = stage.name if value is None else f"{stage.name}-{value}"
+    return recipe
+
+
+def _run_one(args: tuple) -> str:
+    """Run (or reuse, or resume) one recipe run; returns 'reused', 'resumed' or 'ran'."""
+    recipe, folder, digest, progress = args
+    from .run import resume_run, start_run
+
+    run = RunDir(folder)
+    if run.status.exists():
+        status = run.read_status()
+        if status.get("stage_hash") == digest:
+            if status.get("status") == "complete":
+                return "reused"
+            resume_run(folder, progress=progress)
+            return "resumed"
+    start_run(recipe, folder, overwrite=True, progress=progress, extra_status={"stage_hash": digest})
+    return "ran"
+
+
+def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, log=print) -> Path:
+    """Run every stage of the pipeline at path into out; returns out."""
+    from .plugins import load_registry
+
+    name, stages = load_pipeline(path)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    outputs: dict[str, list[Path]] = {}
+    for stage in stages:
+        folders = stage.folders(out)
+        inputs = stage_inputs(stages, stage, {k: [str(p.resolve()) for p in v]
+                                              for k, v in outputs.items()})
+        input_hashes = {k: [result_hash(p) for p in outputs[src]] for k, src in stage.inputs.items()}
+        if stage.recipe is not None:
+            values = stage.foreach[1] if stage.foreach else [None]
+            jobs = []
+            for folder, value in zip(folders, values):
+                recipe = _recipe_for(stage, inputs, value)
+                digest = _stage_hash({"recipe": recipe_hash(recipe), "budget": recipe["budget"],
+                                      "inputs": input_hashes})
+                jobs.append((recipe, folder, digest, progress and stage.parallel == 1))
+            if stage.parallel > 1 and len(jobs) > 1:
+                with mp.get_context("spawn").Pool(min(stage.parallel, len(jobs))) as pool:
+                    results = pool.map(_run_one, jobs)
+            else:
+                results = [_run_one(job) for job in jobs]
+        else:
+            registry = load_registry()
+            cls = registry.get("stage", stage.component, where=f"{path}: {stage.name}.stage")
+            params = check_params(cls, stage.params, f"{path}: {stage.name}.params")
+            digest = _stage_hash({"stage": stage.component, "params": params, "inputs": input_hashes})
+            folder = folders[0]
+            run = RunDir(folder)
+            if run.status.exists() and run.read_status().get("stage_hash") == digest and \
+                    run.read_status().get("status") == "complete":
+                results = ["reused"]
+            else:
+                folder.mkdir(parents=True, exist_ok=True)
+                cls(**params).run(inputs, folder, progress=progress)
+                atomic_write_text(run.status, json.dumps(
+                    {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=1))
+                results = ["ran"]
+        outputs[stage.name] = folders
+        log(f"{name}: stage {stage.name}: " + ", ".join(
+            f"{f.relative_to(out)} {r}" for f, r in zip(folders, results)))
+    return out
+
+
+def stage_inputs(stages: list[Stage], stage: Stage, outputs: dict[str, list[str]]) -> dict:
+    """stage's inputs: NAME -> the source stage's folder, or its list of folders (foreach)."""
+    by_name = {s.name: s for s in stages}
+    return {k: outputs[src] if by_name[src].foreach is not None else outputs[src][0]
+            for k, src in stage.inputs.items()}
+
+
+def validate_pipeline(path: str | Path) -> list[str]:
+    """Check a pipeline and every recipe in it (inputs of later stages are not yet there, so
+    their existence is not checked); returns one line per stage."""
+    from .build import build
+
+    _, stages = load_pipeline(path)
+    placeholders = {s.name: [f"<{s.name}/{f.name}>" for f in s.folders(Path("."))] for s in stages}
+    lines = []
+    for stage in stages:
+        inputs = stage_inputs(stages, stage, placeholders)
+        if stage.recipe is None:
+            from .plugins import load_registry
+
+            cls = load_registry().get("stage", stage.component, where=f"{path}: {stage.name}.stage")
+            check_params(cls, stage.params, f"{path}: {stage.name}.params")
+        else:
+            values = stage.foreach[1] if stage.foreach else [None]
+            for value in values:
+                build(_recipe_for(stage, inputs, value, check_inputs=False))
+        lines.append(f"{stage.name}: ok")
+    return lines

@@ -1,0 +1,93 @@
+import json
+
+import pytest
+
+from qdframe.errors import RecipeError
+from qdframe.pipeline import load_pipeline, run_pipeline, validate_pipeline
+from qdframe.results import RunDir
+
+FIRST = """
+plugins: [qdtest_tasks]
+seed: 1
+task: {type: slow_sphere, sleep: 0.0}
+container: {type: grid, shape: [6, 6]}
+selector: {type: uniform}
+variation: [{type: gaussian, sigma: 0.1}]
+batch_size: 10
+budget: {generations: 4}
+checkpoint: {every: 2}
+"""
+
+SECOND = """
+plugins: [qdtest_tasks]
+task: {type: cube, sources: "${inputs.firsts}"}
+container: {type: archive, threshold: 0.1}
+selector: {type: uniform}
+batch_size: 10
+budget: {generations: 2}
+"""
+
+PIPE = """
+name: demo
+stages:
+  - name: first
+    recipe: first.yaml
+    foreach: {seed: [1, 2]}
+  - name: second
+    recipe: second.yaml
+    inputs: {firsts: first}
+"""
+
+
+@pytest.fixture
+def pipe(tmp_path):
+    (tmp_path / "first.yaml").write_text(FIRST)
+    (tmp_path / "second.yaml").write_text(SECOND)
+    (tmp_path / "pipe.yaml").write_text(PIPE)
+    return tmp_path / "pipe.yaml"
+
+
+def test_stages_chain_and_are_reused(pipe, tmp_path):
+    logs = []
+    out = run_pipeline(pipe, tmp_path / "out", progress=False, log=logs.append)
+    second = RunDir(out / "second").read_recipe()
+    assert second["task"]["sources"] == [str((out / "first" / "seed1").resolve()),
+                                         str((out / "first" / "seed2").resolve())]
+    assert all(RunDir(out / p).read_status()["status"] == "complete"
+               for p in ("first/seed1", "first/seed2", "second"))
+    assert "ran" in logs[0] and "ran" in logs[1]
+    logs.clear()
+    run_pipeline(pipe, tmp_path / "out", progress=False, log=logs.append)
+    assert logs[0].count("reused") == 2 and "reused" in logs[1]
+    # changing an early stage reruns it and everything downstream of it
+    (tmp_path / "first.yaml").write_text(FIRST.replace("generations: 4", "generations: 5"))
+    logs.clear()
+    run_pipeline(pipe, tmp_path / "out", progress=False, log=logs.append)
+    assert logs[0].count("ran") == 2 and "ran" in logs[1]
+
+
+def test_interrupted_stage_is_resumed(pipe, tmp_path):
+    out = run_pipeline(pipe, tmp_path / "out", progress=False, log=lambda s: None)
+    run = RunDir(out / "first" / "seed2")
+    status = json.loads(run.status.read_text())
+    status["status"] = "running"
+    run.status.write_text(json.dumps(status))
+    (run.path / "container.npz").unlink()
+    logs = []
+    run_pipeline(pipe, tmp_path / "out", progress=False, log=logs.append)
+    assert "seed1 reused" in logs[0] and "seed2 resumed" in logs[0]
+    assert "reused" in logs[1]  # the resumed run ends bit-identical, so its output is unchanged
+
+
+def test_validate_and_bad_pipelines(pipe, tmp_path):
+    assert validate_pipeline(pipe) == ["first: ok", "second: ok"]
+    bad = tmp_path / "bad.yaml"
+    for text, message in [
+        (PIPE.replace("firsts: first", "firsts: later"), "is not an earlier stage"),
+        (PIPE.replace("recipe: second.yaml", "recipe: nope.yaml"), "does not exist"),
+        (PIPE.replace("foreach", "forech"), "unknown key 'forech'"),
+        ("stages: []\n", "non-empty list"),
+    ]:
+        bad.write_text(text)
+        with pytest.raises(RecipeError, match=message):
+            load_pipeline(bad)
