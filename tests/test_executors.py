@@ -8,6 +8,7 @@ so TaskSpec(..., plugins=(PLUGIN,)) builds the task in any worker.
 from __future__ import annotations
 
 import os
+import signal
 import time
 
 import numpy as np
@@ -289,3 +290,14 @@ def test_setup_failure_is_raised_by_start(kind, make, tmp_path):
     if kind == "process":
         assert ex._pool == []
 
+
+
+def test_worker_killed_between_batches_is_replaced(tmp_path):
+    assert ProcessExecutor().workers == os.cpu_count()
+    with ProcessExecutor(workers=2) as ex:
+        ex.start(spec(tmp_path))
+        victim = ex.pids[0]
+        os.kill(victim, signal.SIGKILL)
+        ev, status = ex.evaluate(*batch(20))
+        assert (status == Status.OK).all() and ex.counters.worker_deaths == 1
+        assert victim not in ex.pids and victim not in set(ev.extras["pid"].tolist())
