@@ -1,5 +1,6 @@
 """The one loop composes MAP-Elites, CVT-MAP-Elites, NS, NSLC and curiosity from recipes."""
 
+from pathlib import Path
 import numpy as np
 import pytest
 
@@ -12,7 +13,7 @@ from qdframe.selectors import Random, Uniform
 from qdframe.tasks import PlanarArm, Sphere
 from qdframe.variation import GaussianMutation
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[1]
 
 
 def run(tmp_path, name, *overrides):

@@ -1,7 +1,8 @@
+from pathlib import Path
 import subprocess
 import sys
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[1]
 
 
 def qdframe(*args, cwd=None):

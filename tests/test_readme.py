@@ -1,8 +1,9 @@
 """The README's two commands are what users and CI run: keep them in step."""
 
+from pathlib import Path
 import re
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[1]
 
 
 def commands():

@@ -6,7 +6,7 @@ from qdframe.errors import RecipeError
 from qdframe.recipe import load_recipe, recipe_hash
 from qdframe.schema import check, describe
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[1]
 
 BASE = """
 task: {type: sphere, dim: 4}

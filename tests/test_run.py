@@ -1,3 +1,4 @@
+from pathlib import Path
 import json
 import os
 import signal
@@ -14,7 +15,7 @@ from qdframe.recipe import load_recipe
 from qdframe.results import RunDir, load_archive, read_metrics
 from qdframe.run import resume_run, start_run
 
-from conftest import REPO
+REPO = Path(__file__).resolve().parents[1]
 
 SLOW = """
 seed: 7
