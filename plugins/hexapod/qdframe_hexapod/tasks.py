@@ -14,7 +14,6 @@ import numpy as np
 from qdframe.task import Evaluation, Task
 
 from . import baseline, fitness, gait, primitives
-from .simulator import Simulator
 
 DEFAULT_TIMESTEP = 1 / 240
 # Reach of layer 2 and of the baseline in 5 cycles (docs/hexapod-physics.md): the 100 x 100 grid.
@@ -52,10 +51,13 @@ class _PhysicsTask(Task):
         self.descriptor_dim = 2
         self.descriptor_low = WALK_DESCRIPTOR_LOW.copy()
         self.descriptor_high = WALK_DESCRIPTOR_HIGH.copy()
-        self.simulator: Simulator | None = None
+        self.simulator = None
 
     def setup(self) -> None:
         if self.simulator is None:
+            # imported here: pybullet prints a banner on import, and registering must stay quiet
+            from .simulator import Simulator
+
             self.simulator = Simulator(timestep=self.timestep, self_collision=self.self_collision,
                                        servo_tau=self.servo_tau)
 
@@ -64,10 +66,15 @@ class _PhysicsTask(Task):
             self.simulator.close()
             self.simulator = None
 
+    def __getstate__(self) -> dict:
+        """Pickle the parameters only; the simulator is rebuilt by setup() where the task lands."""
+        return {**self.__dict__, "simulator": None}
+
     def _trajectories(self, genomes: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
     def evaluate(self, genomes: np.ndarray, seeds: np.ndarray | None = None) -> Evaluation:
+        """Genomes (n, genome_dim), clipped to the bounds; seeds are ignored (deterministic)."""
         self.setup()
         g = np.asarray(genomes, dtype=float).reshape(-1, self.genome_dim)
         g = np.clip(g, self.genome_low, self.genome_high)

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import FORWARD
+from hexapod_cases import FORWARD
 from qdframe_hexapod import primitives as P
 from qdframe_hexapod.baseline import baseline_trajectories
 from qdframe_hexapod.gait import Repertoire, primitive_queries, walk_trajectories

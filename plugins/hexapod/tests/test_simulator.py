@@ -1,12 +1,27 @@
+import json
 import math
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
-from conftest import BACKWARD, FORWARD, TURN_LEFT, bang_bang
+from hexapod_cases import BACKWARD, FORWARD, TURN_LEFT, bang_bang
 from qdframe_hexapod.gait import walk_trajectories
+from qdframe_hexapod.robot import PEXOD, urdf_text
 from qdframe_hexapod.simulator import Box, Simulator
+
+
+@pytest.fixture(scope="module")
+def sim():
+    """One world for the module (building it is the slow part); no conftest.py on purpose: the
+    core's tests import their own ``conftest`` module by name."""
+    s = Simulator()
+    yield s
+    s.close()
 
 
 def walk(sim, genome, **kw):
@@ -92,12 +107,21 @@ def test_render_frames(sim, tmp_path):
 
 @pytest.mark.parametrize("change", [dict(femur_mass=0.18, coxa_mass=0.05), dict(segment_radius=0.02)])
 def test_other_robot_specs_load(change):
-    from dataclasses import replace
-
-    from qdframe_hexapod.robot import PEXOD, urdf_text
-
     spec = replace(PEXOD, **change)
     assert "e-" not in urdf_text(spec)  # positional numbers only
     with Simulator(spec=spec, settle_time=0.1) as s:
         r = s.run(np.zeros((24, 18)))
     assert r.valid and abs(r.pose[0]) < 0.01
+
+
+def test_deterministic_in_a_fresh_process(sim):
+    code = (
+        "import json\n"
+        "from hexapod_cases import TURN_LEFT\n"
+        "from qdframe_hexapod.gait import walk_trajectories\n"
+        "from qdframe_hexapod.simulator import Simulator\n"
+        "print(json.dumps(Simulator().run(walk_trajectories(TURN_LEFT[None], 1 / 240)[0]).pose.tolist()))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=Path(__file__).parent).stdout.strip().splitlines()[-1]
+    assert json.loads(out) == walk(sim, TURN_LEFT).pose.tolist()

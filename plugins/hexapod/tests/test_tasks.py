@@ -1,10 +1,13 @@
 import inspect
 import math
+import pickle
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
-from conftest import FORWARD, TURN_LEFT
+from hexapod_cases import FORWARD, TURN_LEFT
 from qdframe.plugins import load_registry
 from qdframe.task import TaskSpec
 from qdframe_hexapod import primitives as P
@@ -104,3 +107,23 @@ def test_single_layer_task():
     assert ev.descriptors.shape == (2, 2) and ev.valid.shape == (2,)
     assert ev.valid[0] and np.hypot(*ev.descriptors[0]) < 0.1
     assert np.isfinite(ev.fitness).all() and (ev.fitness <= 0).all()
+
+
+def test_walk_task_pickles_and_reproduces(walk_task):
+    clone = pickle.loads(pickle.dumps(walk_task))
+    assert clone.simulator is None and walk_task.simulator is not None
+    try:
+        a = clone.evaluate(TURN_LEFT[None])
+    finally:
+        clone.close()
+    b = walk_task.evaluate(TURN_LEFT[None])
+    assert np.array_equal(a.descriptors, b.descriptors) and np.array_equal(a.fitness, b.fitness)
+
+
+def test_registering_does_not_import_pybullet():
+    """pybullet prints a banner on import; the core's CLI must stay quiet when it loads plugins."""
+    code = ("import sys, qdframe_hexapod.plugin, qdframe_hexapod.tasks\n"
+            "from qdframe.plugins import load_registry\n"
+            "load_registry()\n"
+            "sys.exit('pybullet' in sys.modules)\n")
+    assert subprocess.run([sys.executable, "-c", code]).returncode == 0

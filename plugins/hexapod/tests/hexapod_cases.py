@@ -1,21 +1,11 @@
-"""Shared fixtures: one Simulator per session (building a world is the slow part) and reference walks."""
+"""Reference walking genomes and an absurd controller shared by the tests."""
 
 import numpy as np
-import pytest
-
-from qdframe_hexapod.simulator import Simulator
 
 FORWARD = np.array([0.2] * 6 + [0.8] * 6)  # every leg swings 0.2 -> 0.8: straight ahead
 BACKWARD = np.array([0.8] * 6 + [0.2] * 6)
 # Left legs swing backwards (push forwards), right legs swing forwards: turns left (yaw > 0).
 TURN_LEFT = np.array([0.8, 0.8, 0.8, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.8, 0.8, 0.8])
-
-
-@pytest.fixture(scope="session")
-def sim():
-    s = Simulator()
-    yield s
-    s.close()
 
 
 def bang_bang(steps: int, timestep: float, freq: float, left: float, right: float, ext: float):
