@@ -127,3 +127,18 @@ def test_registering_does_not_import_pybullet():
             "load_registry()\n"
             "sys.exit('pybullet' in sys.modules)\n")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
+
+
+def test_load_repertoire_accepts_arrays_and_objects(tmp_path):
+    from qdframe_hexapod.gait import Repertoire
+    from qdframe_hexapod.tasks import load_repertoire
+
+    d = np.random.default_rng(1).random((50, 3))
+    arrays = {"genome": P.genotypes_from_descriptors(d), "descriptor": d}
+    rep = load_repertoire(arrays)
+    assert isinstance(rep, Repertoire) and rep.genotypes.shape == (50, 3)
+    assert load_repertoire(rep) is rep
+    np.savez(tmp_path / "r.npz", **arrays)
+    np.testing.assert_array_equal(load_repertoire(str(tmp_path / "r.npz")).descriptors, d)
+    with pytest.raises(ValueError):
+        load_repertoire({"genome": np.zeros((3, 3)), "descriptor": np.zeros((2, 3))})
