@@ -1,0 +1,40 @@
+"""Layer 1 -> layer 2 through the real pipeline, on tiny budgets: a non-trivial repertoire."""
+
+from pathlib import Path
+
+import numpy as np
+
+from qdframe.pipeline import run_pipeline
+from qdframe.results import load_archive, read_metrics
+
+RECIPES = Path(__file__).resolve().parents[3] / "recipes"
+
+PIPELINE = f"""
+name: tiny
+stages:
+  - name: layer1
+    recipe: {RECIPES / 'hexapod-layer1-quick.yaml'}
+    foreach: {{task.leg: [0, 1, 2, 3, 4, 5]}}
+    set: [population.size=100, batch_size=100, budget.generations=10]
+  - name: layer2
+    recipe: {RECIPES / 'hexapod-layer2-quick.yaml'}
+    inputs: {{repertoires: layer1}}
+    set: [init_size=40, batch_size=20, budget.generations=2, executor.workers=2]
+"""
+
+
+def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
+    (tmp_path / "tiny.yaml").write_text(PIPELINE)
+    out = run_pipeline(tmp_path / "tiny.yaml", tmp_path / "out", progress=False, log=lambda s: None)
+    for leg in range(6):
+        prim = load_archive(out / "layer1" / f"leg{leg}")
+        assert len(prim["descriptor"]) > 100
+        assert prim["descriptor"].min() >= 0 and prim["descriptor"].max() <= 1
+    walk = load_archive(out / "layer2")
+    rows = read_metrics(out / "layer2")
+    assert rows[-1]["evaluations"] == 80
+    assert len(walk["fitness"]) >= 15  # distinct cells of the 100 x 100 grid
+    distance = np.linalg.norm(walk["descriptor"], axis=1)
+    assert distance.max() > 0.2  # some controllers really walk
+    assert np.all(walk["fitness"] <= 0) and np.all(walk["fitness"] >= -np.pi)
+    assert walk["yaw"].shape == walk["fitness"].shape

@@ -1,0 +1,14 @@
+# The single-layer baseline (thesis 4.2.2): 18 periodic parameters (a1, a2, phi per leg), full
+# cycles without the tripod constraint, the same descriptor, grid, fitness and budget as layer 2.
+seed: 0
+task: {type: hexapod_single_layer, timestep: 0.004166666666666667}
+init_size: 100
+container: {type: grid, shape: [100, 100], bounds: [[-1.25, 1.25], [-0.8, 0.8]]}
+selector: {type: uniform}
+variation:
+  - {type: polynomial, eta: 15, rate: 0.03}
+batch_size: 100
+budget: {generations: 2000}
+executor: {type: process}
+checkpoint: {every: 20}
+outputs: {qd_offset: -3.141592653589793}
