@@ -27,7 +27,8 @@ import pluggy
 from .errors import RecipeError
 
 ENTRY_POINT_GROUP = "qdframe.plugins"
-KINDS = ("container", "score", "selector", "variation", "task", "executor", "stage", "command")
+KINDS = ("container", "score", "selector", "variation", "task", "executor", "robot", "stage",
+         "command")
 
 hookspec = pluggy.HookspecMarker("qdframe")
 hookimpl = pluggy.HookimplMarker("qdframe")
