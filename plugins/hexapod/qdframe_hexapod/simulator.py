@@ -137,6 +137,11 @@ class Simulator:
         self._motors = functools.partial(p.setJointMotorControlArray, self.robot, self.joints,
                                          pybullet.POSITION_CONTROL, **self._gains)
 
+    @property
+    def client(self) -> _Client:
+        """The world's pybullet functions (``client.getLinkStates(sim.robot, ...)``), to inspect it."""
+        return self._p
+
     def _add_box(self, box: Box) -> int:
         p = self._p
         shape = p.createCollisionShape(pybullet.GEOM_BOX, halfExtents=list(box.half_extents))

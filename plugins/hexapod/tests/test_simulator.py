@@ -90,10 +90,22 @@ def test_obstacle_collisions_counted():
     assert away.collisions == 0
 
 
-def test_self_collision_world_builds_and_walks():
-    with Simulator(self_collision=True) as s:
-        r = walk(s, FORWARD)
-    assert r.valid and r.pose[0] > 0.5
+def test_self_collision_between_legs():
+    crossed = np.zeros((120, 18))
+    crossed[:, 0], crossed[:, 3] = -1.2, 1.2  # left-front yaws back, left-middle forward: they cross
+    reached = {}
+    for on in (False, True):
+        with Simulator(self_collision=on, settle_time=0.1) as s:
+            contacts = []
+            s.run(crossed, on_step=lambda k: contacts.append(
+                len(s.client.getContactPoints(bodyA=s.robot, bodyB=s.robot))))
+            joints = np.array([q[0] for q in s.client.getJointStates(s.robot, list(range(6)))])
+            reached[on] = np.abs(joints - crossed[-1, :6]).sum()  # distance from the targets
+            assert (sum(contacts) > 0) == on
+            if on:
+                assert walk(s, FORWARD).pose[0] > 0.5
+    assert reached[False] < 0.02  # the legs pass through each other
+    assert reached[True] > 0.1  # the legs block and deflect each other
 
 
 def test_render_frames(sim, tmp_path):

@@ -120,13 +120,11 @@ def test_walk_task_pickles_and_reproduces(walk_task):
     assert np.array_equal(a.descriptors, b.descriptors) and np.array_equal(a.fitness, b.fitness)
 
 
-def test_registering_does_not_import_pybullet():
+def test_loading_the_plugin_prints_nothing():
     """pybullet prints a banner on import; the core's CLI must stay quiet when it loads plugins."""
-    code = ("import sys, qdframe_hexapod.plugin, qdframe_hexapod.tasks\n"
-            "from qdframe.plugins import load_registry\n"
-            "load_registry()\n"
-            "sys.exit('pybullet' in sys.modules)\n")
-    assert subprocess.run([sys.executable, "-c", code]).returncode == 0
+    code = "from qdframe.plugins import load_registry\nload_registry().get('task', 'hexapod_walk')\n"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout == "" and out.stderr == ""
 
 
 def test_load_repertoire_accepts_arrays_and_objects(tmp_path):
