@@ -5,9 +5,12 @@ from qdframe.plugins import hookimpl
 
 @hookimpl
 def qdframe_register(registry):
-    """Tasks: hexapod_primitive (layer 1), hexapod_walk (layer 2), hexapod_single_layer (baseline)."""
+    """Tasks hexapod_primitive (layer 1), hexapod_walk (layer 2), hexapod_single_layer (baseline);
+    robot hexapod (for planners)."""
+    from .planner_robot import HexapodRobot
     from .tasks import HexapodPrimitiveTask, HexapodSingleLayerTask, HexapodWalkTask
 
     registry.add("task", "hexapod_primitive", HexapodPrimitiveTask)
     registry.add("task", "hexapod_walk", HexapodWalkTask)
     registry.add("task", "hexapod_single_layer", HexapodSingleLayerTask)
+    registry.add("robot", "hexapod", HexapodRobot)

@@ -19,6 +19,8 @@ import tempfile
 from dataclasses import astuple, dataclass
 from pathlib import Path
 
+import numpy as np
+
 N_LEGS = 6
 N_JOINTS = 18
 LEFT_LEGS = (0, 1, 2)
@@ -62,6 +64,17 @@ class HexapodSpec:
     def standing_height(self) -> float:
         """Body-centre height when standing at the zero pose on flat ground."""
         return self.tibia_length + self.foot_radius
+
+    def footprint_radius(self, yaw_range: float) -> float:
+        """Largest horizontal distance from the body centre to a foot's edge, m, with the legs
+        (femur horizontal) swept over rest direction +- yaw_range rad, and to the body's corners."""
+        reach = self.coxa_length + self.femur_length
+        feet = [
+            math.hypot(hx + reach * math.cos(a), hy + reach * math.sin(a)) + self.foot_radius
+            for leg, (hx, hy) in enumerate(self.hips)
+            for a in np.linspace(self.leg_direction(leg) - yaw_range, self.leg_direction(leg) + yaw_range, 33)
+        ]
+        return max(max(feet), math.hypot(self.body_size[0], self.body_size[1]) / 2)
 
     def leg_direction(self, leg: int) -> float:
         """Rest direction of a leg in the body frame (angle from +x), rad."""

@@ -29,7 +29,7 @@ from .robot import N_JOINTS, PEXOD, HexapodSpec, urdf_path
 
 @dataclass(frozen=True)
 class Box:
-    """A static box obstacle: centre (x, y, z) m, half extents (hx, hy, hz) m, yaw rad."""
+    """A static box (obstacle or wall): centre (x, y, z) m, half extents (hx, hy, hz) m, yaw rad."""
 
     centre: tuple[float, float, float]
     half_extents: tuple[float, float, float]
@@ -43,7 +43,8 @@ class RunResult:
     pose: (3,) final (x, y, yaw) in the start frame (m, m, rad in (-pi, pi]).
     world_pose / start_world_pose: (3,) final / settled-start (x, y, yaw) in the world.
     max_tilt: largest body tilt, rad. max_rise: highest body rise above the settled height, m.
-    collisions: contact onsets between robot links and obstacles.
+    collisions / wall_contacts: contact onsets between robot links (any, body included) and
+    obstacles / walls, counted per (link, box) pair coming into contact.
     """
 
     pose: np.ndarray
@@ -54,6 +55,7 @@ class RunResult:
     max_tilt: float
     max_rise: float
     collisions: int
+    wall_contacts: int
     steps: int
 
     @property
@@ -78,7 +80,7 @@ class _Client:
 
 
 class Simulator:
-    """One pybullet world with one hexapod on a plane and optional static box obstacles.
+    """One pybullet world with one hexapod on a plane and optional static boxes (obstacles, walls).
 
     timestep: s per step. servo_tau: servo time constant s (positionGain = timestep / servo_tau,
     velocityGain = 1, force = servo torque), so the servo response does not depend on timestep.
@@ -94,6 +96,7 @@ class Simulator:
         settle_time: float = 0.5,
         self_collision: bool = False,
         obstacles: Sequence[Box] = (),
+        walls: Sequence[Box] = (),
         gui: bool = False,
         spawn_clearance: float = 0.01,
         launch_height: float = 0.3,
@@ -121,9 +124,11 @@ class Simulator:
         )
         self.joints = list(range(N_JOINTS))
         for j in self.joints:
-            p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction)
+            # friction anchors: without them a standing robot crept up to 1 cm and 0.02 rad in 5 s
+            p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction, frictionAnchor=1)
             p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0)
         self.obstacle_ids = frozenset(self._add_box(b) for b in obstacles)
+        self.wall_ids = frozenset(self._add_box(b, (0.5, 0.5, 0.55, 1)) for b in walls)
         self._gains = dict(
             positionGains=[self.timestep / servo_tau] * N_JOINTS,
             velocityGains=[1.0] * N_JOINTS,
@@ -142,11 +147,11 @@ class Simulator:
         """The world's pybullet functions (``client.getLinkStates(sim.robot, ...)``), to inspect it."""
         return self._p
 
-    def _add_box(self, box: Box) -> int:
+    def _add_box(self, box: Box, rgba=(0.6, 0.4, 0.3, 1)) -> int:
         p = self._p
         shape = p.createCollisionShape(pybullet.GEOM_BOX, halfExtents=list(box.half_extents))
         visual = p.createVisualShape(pybullet.GEOM_BOX, halfExtents=list(box.half_extents),
-                                     rgbaColor=[0.6, 0.4, 0.3, 1])
+                                     rgbaColor=list(rgba))
         return p.createMultiBody(
             0, shape, visual, list(box.centre), p.getQuaternionFromEuler([0, 0, box.yaw]),
             useMaximalCoordinates=True,
@@ -177,8 +182,9 @@ class Simulator:
         start = _planar_pose(pos, quat)
         z0 = pos[2]
         ceiling = z0 + self.launch_height
-        obstacles, check_every = self.obstacle_ids, self.contact_check_every
-        min_up, max_z, collisions = 1.0, pos[2], 0
+        boxes, obstacles = self.obstacle_ids | self.wall_ids, self.obstacle_ids
+        check_every = self.contact_check_every
+        min_up, max_z, collisions, wall_contacts = 1.0, pos[2], 0, 0
         touching: set = set()
         last_contact = 0
         flipped = launched = False
@@ -191,13 +197,17 @@ class Simulator:
             up = 1.0 - 2.0 * (quat[0] * quat[0] + quat[1] * quat[1])  # world z of the body z axis
             min_up = min(min_up, up)
             max_z = max(max_z, pos[2])
-            if obstacles or k % check_every == 0:
+            if boxes or k % check_every == 0:
                 contacts = get_contacts()
                 if contacts:
                     last_contact = k
-                if obstacles:
-                    now = {(c[3], c[2]) for c in contacts if c[2] in obstacles}
-                    collisions += len(now - touching)
+                if boxes:
+                    now = {(c[3], c[2]) for c in contacts if c[2] in boxes}
+                    for _, box in now - touching:
+                        if box in obstacles:
+                            collisions += 1
+                        else:
+                            wall_contacts += 1
                     touching = now
             if on_step is not None:
                 on_step(k)
@@ -214,7 +224,7 @@ class Simulator:
         return RunResult(
             pose=pose, world_pose=world, start_world_pose=start, flipped=flipped, launched=launched,
             max_tilt=math.acos(max(-1.0, min(1.0, min_up))), max_rise=max_z - z0,
-            collisions=collisions, steps=k + 1,
+            collisions=collisions, wall_contacts=wall_contacts, steps=k + 1,
         )
 
     def render(self, trajectory: np.ndarray, out_dir: str | Path, *, every: int = 8,

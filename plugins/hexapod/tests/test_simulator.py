@@ -137,3 +137,8 @@ def test_deterministic_in_a_fresh_process(sim):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          cwd=Path(__file__).parent).stdout.strip().splitlines()[-1]
     assert json.loads(out) == walk(sim, TURN_LEFT).pose.tolist()
+
+
+def test_standing_still_does_not_creep(sim):
+    r = sim.run(np.zeros((1200, 18)), start_pose=(1.0, 1.0, 0.5))
+    assert np.abs(r.pose[:2]).max() < 1e-3 and abs(r.pose[2]) < 2e-3

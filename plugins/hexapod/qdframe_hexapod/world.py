@@ -1,0 +1,168 @@
+"""The hexapod as a planning robot: qdframe.robot.Robot over one pybullet world (registered "hexapod").
+
+A planner builds the world once (walls and terrain obstacles as static boxes) and asks for one
+walking controller (a layer-2 genome, 12 genes) at a time from a world pose with a swing-height
+parameter x in [0, 0.4]; each call restores the world, places and settles the robot at the pose
+(Simulator.run), runs the 5-cycle tripod gait and reports the world pose after it.
+
+Where the controllers come from: ``repertoires`` (the 6 layer-1 run folders or .npz files the
+walks were evolved with), or ``walks`` (the layer-2 run folder: its recipe.yaml names them in
+task.repertoires, and also gives task.timestep and task.coupling unless given here). A walk must be
+executed with the repertoires, timestep and coupling it was evolved with, or it goes elsewhere.
+
+Contacts. Walls and obstacles are separate boxes of the same world; a contact *onset* (a robot link
+starting to touch a box, Simulator's definition) counts as a wall contact or an obstacle collision by
+the box it touches. Contacts that already exist at the first step of a controller (the robot settled
+with a foot on a box) are not counted: they belong to where the robot stands, not to the controller.
+
+Spawn height: with terrain the robot is dropped from ``spawn_clearance`` above the tallest terrain
+box (walls excluded), so its feet never start inside a box (pybullet would push them out violently).
+
+radius: the footprint radius the planner inflates walls by, derived from the dimensions
+(``footprint_radius``): the farthest foot edge from the body centre over the legs' yaw range
+(+-pi/8, primitives.YAW_SCALE) at the zero pose, plus ``margin``; 0.239 m + 0.02 m for PEXOD.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Literal, Optional, Sequence
+
+import numpy as np
+from qdframe.errors import UserError
+from qdframe.robot import BoxSpec, Robot, Step
+
+from . import gait, primitives
+from .robot import N_LEGS, PEXOD, HexapodSpec
+
+DEFAULT_TIMESTEP = 1 / 240
+
+
+def footprint_radius(spec: HexapodSpec = PEXOD) -> float:
+    """Largest distance, m, from the body centre to a foot's outer edge with the tibia vertical and the
+    leg yaw anywhere in +-YAW_SCALE (the primitives' range): the robot's planar footprint."""
+    reach = spec.coxa_length + spec.femur_length
+    best = 0.0
+    for leg in range(N_LEGS):
+        hx, hy = spec.hips[leg]
+        d = spec.leg_direction(leg)
+        for yaw in np.linspace(-primitives.YAW_SCALE, primitives.YAW_SCALE, 33):
+            best = max(best, math.hypot(hx + reach * math.cos(d + yaw), hy + reach * math.sin(d + yaw)))
+    half_body = math.hypot(spec.body_size[0] / 2, spec.body_size[1] / 2)
+    return max(best + spec.foot_radius, half_body)
+
+
+def walks_settings(run_dir: str | Path) -> dict:
+    """task.repertoires, task.timestep, task.coupling of a layer-2 run folder's recipe.yaml."""
+    from qdframe.results import RunDir
+
+    recipe = RunDir(run_dir).read_recipe()
+    task = recipe.get("task") if isinstance(recipe, dict) else None
+    if not isinstance(task, dict) or task.get("type") != "hexapod_walk":
+        raise UserError(f"{run_dir}: recipe.yaml: task: not a hexapod_walk run (task {task!r})")
+    reps = task.get("repertoires")
+    if not isinstance(reps, list) or len(reps) != N_LEGS:
+        raise UserError(f"{run_dir}: recipe.yaml: task.repertoires: expected the {N_LEGS} layer-1 run "
+                        f"folders, got {reps!r}")
+    return {"repertoires": [str(r) for r in reps], "timestep": float(task.get("timestep", DEFAULT_TIMESTEP)),
+            "coupling": task.get("coupling", "swing_only")}
+
+
+class HexapodRobot(Robot):
+    """The pybullet hexapod executing layer-2 walking controllers (see the module docstring).
+
+    repertoires: the 6 layer-1 run folders (or .npz) of the walks, leg order 0..5; None with walks
+    unset: the exact inverse map (gait's ideal repertoire). walks: a layer-2 run folder to read
+    repertoires / timestep / coupling from (explicit parameters win). timestep: s per physics step
+    (None: the walks' or 1/240). coupling: gait coupling of x. radius: m, None = footprint_radius() +
+    margin. spawn_clearance: m above the tallest terrain box the robot is dropped from.
+    """
+
+    def __init__(
+        self,
+        *,
+        repertoires: Optional[list[str]] = None,
+        walks: Optional[str] = None,
+        timestep: Optional[float] = None,
+        coupling: Optional[Literal["swing_only", "thesis"]] = None,
+        radius: Optional[float] = None,
+        margin: float = 0.02,
+        cycles: int = 5,
+        spawn_clearance: float = 0.01,
+        side_normal: float = 0.7,
+    ) -> None:
+        settings = walks_settings(walks) if walks is not None else {}
+        self.repertoire_sources = repertoires if repertoires is not None else settings.get("repertoires")
+        if self.repertoire_sources is not None and len(self.repertoire_sources) != N_LEGS:
+            raise UserError(f"repertoires: expected {N_LEGS} layer-1 run folders, got {len(self.repertoire_sources)}")
+        self.timestep = float(timestep if timestep is not None else settings.get("timestep", DEFAULT_TIMESTEP))
+        primitives.steps_per(0.5, self.timestep)
+        self.coupling = coupling if coupling is not None else settings.get("coupling", "swing_only")
+        self.radius = float(radius) if radius is not None else footprint_radius() + margin
+        self.cycles = cycles
+        self.spawn_clearance = spawn_clearance
+        self.side_normal = side_normal
+        self.last_landings = 0
+        self.repertoires: list[gait.Repertoire] | None = None
+        self.simulator = None
+        self.wall_ids: frozenset[int] = frozenset()
+        self.obstacle_ids: frozenset[int] = frozenset()
+
+    def build(self, walls: Sequence[BoxSpec] = (), obstacles: Sequence[BoxSpec] = ()) -> None:
+        from .simulator import Box, Simulator
+        from .tasks import load_repertoire
+
+        self.close()
+        if self.repertoire_sources is not None and self.repertoires is None:
+            self.repertoires = [load_repertoire(s) for s in self.repertoire_sources]
+        wall_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in walls]
+        obstacle_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in obstacles]
+        top = max((b.centre[2] + b.half_extents[2] for b in obstacle_boxes), default=0.0)
+        self.simulator = Simulator(timestep=self.timestep, obstacles=wall_boxes + obstacle_boxes,
+                                   spawn_clearance=self.spawn_clearance + top)
+        # bodies get increasing ids in creation order: the walls are the first len(walls) boxes
+        ids = sorted(self.simulator.obstacle_ids)
+        self.wall_ids = frozenset(ids[:len(wall_boxes)])
+        self.obstacle_ids = frozenset(ids[len(wall_boxes):])
+
+    def trajectory(self, genome: np.ndarray, swing_height: float) -> np.ndarray:
+        return gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * N_LEGS), self.timestep,
+                                      repertoires=self.repertoires, swing_height=float(swing_height),
+                                      coupling=self.coupling, cycles=self.cycles)[0]
+
+    def execute(self, genome: np.ndarray, pose: Sequence[float], swing_height: float) -> Step:
+        if self.simulator is None:
+            self.build()
+        sim = self.simulator
+        traj = self.trajectory(genome, swing_height)
+        walls, obstacles = self.wall_ids, self.obstacle_ids
+        contacts = sim.client.getContactPoints
+        robot, side = sim.robot, self.side_normal
+        state = {"walls": set(), "sides": set(), "wall_onsets": 0, "side_onsets": 0, "landings": 0,
+                 "tops": set()}
+
+        def on_step(k: int) -> None:
+            if not (walls or obstacles):
+                return
+            now = contacts(bodyA=robot)
+            wall_now = {(c[3], c[2]) for c in now if c[2] in walls}
+            sides_now, tops_now = set(), set()
+            for c in now:
+                if c[2] in obstacles:
+                    (sides_now if abs(c[7][2]) < side else tops_now).add((c[3], c[2]))
+            if k > 0:  # contacts present at the first step belong to where the robot stands
+                state["wall_onsets"] += len(wall_now - state["walls"])
+                state["side_onsets"] += len(sides_now - state["sides"])
+                state["landings"] += len(tops_now - state["tops"])
+            state["walls"], state["sides"], state["tops"] = wall_now, sides_now, tops_now
+
+        result = sim.run(traj, start_pose=tuple(float(v) for v in pose), on_step=on_step)
+        self.last_landings = state["landings"]
+        return Step(pose=np.asarray(result.world_pose, dtype=float), collisions=int(state["side_onsets"]),
+                    wall_contacts=int(state["wall_onsets"]), valid=bool(result.valid))
+
+    def close(self) -> None:
+        if self.simulator is not None:
+            self.simulator.close()
+            self.simulator = None
