@@ -10,6 +10,7 @@ import numpy as np
 from .algorithm import QDAlgorithm
 from .errors import RecipeError
 from .plugins import Registry, load_registry
+from .schema import is_placeholder
 from .task import Task, TaskSpec
 
 
@@ -25,7 +26,7 @@ def make(registry: Registry, kind: str, conf: dict, where: str, context: dict | 
     """Instantiate the component conf = {'type': name, **params}; constructor errors become
     RecipeErrors naming the recipe key."""
     cls = registry.get(kind, conf["type"], where=f"{where}.type")
-    params = {k: v for k, v in conf.items() if k != "type"}
+    params = {k: v for k, v in conf.items() if k != "type" and not is_placeholder(v)}
     for name in getattr(cls, "context_params", ()):
         if context and name in context:
             params[name] = context[name]

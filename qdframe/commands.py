@@ -88,10 +88,23 @@ class Validate(Command):
                 print(line)
             print(f"{args.recipe}: ok")
             return 0
-        recipe = load_recipe(args.recipe, args.overrides)
+        recipe = load_recipe(args.recipe, args.overrides, check_inputs=False)
         build(recipe)
-        print(f"{args.recipe}: ok")
+        missing = sorted({v for v in _strings(recipe["task"]) if v.startswith("<inputs.")})
+        note = f" (inputs to give when run: {', '.join(m[8:-1] for m in missing)})" if missing else ""
+        print(f"{args.recipe}: ok{note}")
         return 0
+
+
+def _strings(value):
+    if isinstance(value, dict):
+        for v in value.values():
+            yield from _strings(v)
+    elif isinstance(value, list):
+        for v in value:
+            yield from _strings(v)
+    elif isinstance(value, str):
+        yield value
 
 
 class Plugins(Command):

@@ -151,14 +151,15 @@ def read_yaml(path: Path) -> dict:
     return data
 
 
-def load_recipe(path: str | Path, overrides: list[str] = ()) -> dict:
-    """The resolved recipe of the file at path with overrides applied (RecipeError if invalid)."""
+def load_recipe(path: str | Path, overrides: list[str] = (), check_inputs: bool = True) -> dict:
+    """The resolved recipe of the file at path with overrides applied (RecipeError if invalid);
+    ``check_inputs`` as in ``resolve``."""
     path = Path(path)
     raw = read_yaml(path)
     for text in overrides:
         apply_override(raw, *parse_override(text))
     try:
-        recipe = resolve(raw)
+        recipe = resolve(raw, check_inputs=check_inputs)
     except RecipeError as exc:
         raise RecipeError(f"{path}: {exc}") from None
     if recipe["name"] is None:
@@ -169,8 +170,9 @@ def load_recipe(path: str | Path, overrides: list[str] = ()) -> dict:
 def resolve(raw: dict, check_inputs: bool = True) -> dict:
     """Validate a raw recipe mapping and fill in every default (RecipeError names the key).
 
-    ``check_inputs=False`` takes input folders as given, unchecked (to validate a pipeline
-    before its earlier stages have run)."""
+    ``check_inputs=False`` validates without the input folders: they are taken as given,
+    unchecked, and an input the task names but the recipe does not give stands as the
+    placeholder "<inputs.NAME>" (to validate a pipeline stage, or a recipe a pipeline feeds)."""
     unknown = [k for k in raw if k not in TOP]
     if unknown:
         import difflib
@@ -184,7 +186,7 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
         inputs = {k: check_input(k, v) for k, v in inputs.items()}
     raw = {**raw, "inputs": inputs}
     if isinstance(raw.get("task"), dict):
-        raw["task"] = substitute_inputs(raw["task"], inputs)
+        raw["task"] = substitute_inputs(raw["task"], inputs, placeholders=not check_inputs)
     registry = load_registry(tuple(plugins))
     out: dict[str, Any] = {}
     for key, (ann, default, _doc) in TOP.items():
@@ -250,16 +252,19 @@ def check_input(name: str, value: str | list[str]) -> str | list[str]:
     return resolved[0] if isinstance(value, str) else resolved
 
 
-def substitute_inputs(value: Any, inputs: dict) -> Any:
+def substitute_inputs(value: Any, inputs: dict, placeholders: bool = False) -> Any:
     """Replace '${inputs.NAME}' strings anywhere in value by the input's path(s)."""
     if isinstance(value, dict):
-        return {k: substitute_inputs(v, inputs) for k, v in value.items()}
+        return {k: substitute_inputs(v, inputs, placeholders) for k, v in value.items()}
     if isinstance(value, list):
-        return [substitute_inputs(v, inputs) for v in value]
+        return [substitute_inputs(v, inputs, placeholders) for v in value]
     if isinstance(value, str) and value.startswith("${inputs.") and value.endswith("}"):
         name = value[len("${inputs."):-1]
-        if name not in inputs:
-            raise RecipeError(f"task: {value} names no entry of 'inputs' "
-                              f"(inputs: {', '.join(inputs) or 'none'})")
-        return inputs[name]
+        if name in inputs:
+            return inputs[name]
+        if placeholders:
+            return f"<inputs.{name}>"
+        raise RecipeError(f"task: {value} names no entry of 'inputs' (inputs: "
+                          f"{', '.join(inputs) or 'none'}); give it with --set "
+                          f"'inputs.{name}=...' or run the recipe as a pipeline stage")
     return value

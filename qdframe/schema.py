@@ -139,6 +139,11 @@ def check(value: Any, ann: Any, where: str) -> Any:
     return value
 
 
+def is_placeholder(value: Any) -> bool:
+    """True for "<inputs.NAME>", what validation puts where an input folder will go."""
+    return isinstance(value, str) and value.startswith("<inputs.") and value.endswith(">")
+
+
 def check_params(cls: type, given: dict, where: str) -> dict:
     """given (a recipe mapping without 'type') checked against cls's parameters; returns the
     full parameter set with defaults filled in."""
@@ -154,7 +159,9 @@ def check_params(cls: type, given: dict, where: str) -> dict:
         raise RecipeError(f"{where}: unknown key {k!r}{hint} (keys: {known})")
     out = {}
     for name, p in params.items():
-        if name in given:
+        if name in given and is_placeholder(given[name]):
+            out[name] = given[name]  # an input not there yet (validation only): checked when run
+        elif name in given:
             out[name] = check(given[name], p.annotation, f"{where}.{name}")
         elif p.required:
             raise RecipeError(f"{where}: missing required key {name!r} ({p.describe()})")

@@ -97,7 +97,18 @@ def test_schema_check_and_describe():
 @pytest.mark.parametrize("path", sorted((REPO / "recipes").glob("*.yaml")), ids=lambda p: p.name)
 def test_every_shipped_recipe_validates(path):
     from qdframe.build import build
+    from qdframe.pipeline import is_pipeline, validate_pipeline
+    from qdframe.recipe import read_yaml
 
-    r = load_recipe(path)
-    if not r["inputs"]:
-        build(r)
+    if is_pipeline(read_yaml(path)):
+        assert all(line.endswith(": ok") for line in validate_pipeline(path))
+    else:
+        build(load_recipe(path, check_inputs=False))
+
+
+def test_recipe_fed_by_a_pipeline_names_its_missing_input(tmp_path):
+    p = recipe(tmp_path, BASE.replace("task: {type: sphere, dim: 4}",
+                                      "plugins: [qdtest_tasks]\ntask: {type: cube, sources: \"${inputs.runs}\"}"))
+    with pytest.raises(RecipeError, match="--set 'inputs.runs=...'"):
+        load_recipe(p)
+    assert load_recipe(p, check_inputs=False)["task"]["sources"] == "<inputs.runs>"
