@@ -62,6 +62,10 @@ TOP: dict[str, tuple[Any, Any, str]] = {
         "evaluations": (int | None, None, "Evaluations in all, initial batch included."),
     }), REQUIRED, "When to stop: give exactly one of generations or evaluations."),
     "executor": (Component("executor"), {"type": "serial"}, "Where evaluations run."),
+    "recheck": (Section({
+        "task": (dict[str, Any], {}, "Task parameters to change for the re-evaluation."),
+    }), None, "Re-evaluate the final members with changed task parameters (a fast run's elites "
+              "at the fine timestep, say) and rebuild the container from those results."),
     "checkpoint": (Section({
         "every": (int, 10, "Write a checkpoint every this many generations (0: only at the end)."),
         "keep": (int, 2, "How many recent checkpoints to keep."),
@@ -197,12 +201,16 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
         if isinstance(ann, Component):
             out[key] = None if value is None else component(registry, ann.kind, value, key)
         elif isinstance(ann, Section):
-            out[key] = section(ann, value, key)
+            out[key] = None if value is None else section(ann, value, key)
         else:
             out[key] = check(value, ann, key)
     out["scores"] = {name: component(registry, "score", {"type": name, **(params or {})},
                                      f"scores.{name}")
                      for name, params in out["scores"].items()}
+    if out["recheck"] is not None:
+        task_cls = registry.get("task", out["task"]["type"])
+        merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}
+        check_params(task_cls, {k: merged[k] for k in out["recheck"]["task"]}, "recheck.task")
     out["variation"] = [component(registry, "variation", v, f"variation[{i}]")
                         for i, v in enumerate(out["variation"])]
     budget = out["budget"]

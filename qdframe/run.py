@@ -14,10 +14,12 @@ import time
 from datetime import datetime, timezone
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from . import __version__, checkpoint
-from .build import Built, build, make_executor
+from .build import Built, build, make_executor, task_context
+from .individuals import Individuals
 from .checkpoint import atomic_write_text
 from .errors import CheckpointError, UserError
 from .metrics import MetricsFile, measure
@@ -125,9 +127,54 @@ class Runner:
             executor.close()
             if bar is not None:
                 bar.close()
+        if self.recipe["recheck"] is not None:
+            self.recheck()
         meta, arrays = self.algo.state()
         checkpoint.save(self.run.final, {**meta, "recipe_hash": self.hash}, arrays)
         self.write_status("complete", finished=_now())
+
+    def recheck(self) -> None:
+        """Re-evaluate the final members with the task parameters of ``recheck.task`` (say, a
+        finer timestep after a fast run) and rebuild the container from those results alone.
+        The container as evolved is kept as RUN/container-unchecked; RUN/recheck.json says how
+        far the descriptors moved and how many members were kept."""
+        from .build import make
+        from .task import TaskSpec
+
+        old = self.algo.container
+        meta, arrays = self.algo.state()
+        checkpoint.save(self.run.path / "container-unchecked", {**meta, "recipe_hash": self.hash},
+                        arrays)
+        members = old.members()
+        spec = self.built.spec
+        spec = TaskSpec(spec.name, {**spec.params, **self.recipe["recheck"]["task"]}, spec.plugins)
+        executor = make_executor(self.recipe, self.built.registry)
+        try:
+            executor.start(spec)
+            seeds = self.algo.rng.integers(0, 2**63, size=len(members), dtype=np.uint64)
+            evaluation, status = executor.evaluate(members.genome, seeds)
+        finally:
+            executor.close()
+        usable = (status == 0) & evaluation.valid
+        fresh = Individuals(members.genome, evaluation.descriptors, evaluation.fitness, members.id,
+                            members.parent_id, dict(evaluation.extras)).take(np.flatnonzero(usable))
+        container = make(self.built.registry, "container", self.recipe["container"], "container",
+                         task_context(self.built.task))
+        added = container.add(fresh)
+        self.algo.container = container
+        shift = np.linalg.norm(evaluation.descriptors[usable] - members.descriptor[usable], axis=1)
+        report = {
+            "task": self.recipe["recheck"]["task"], "members_before": len(members),
+            "valid_after": int(usable.sum()), "members_after": len(container),
+            "kept_cell": int((old.cell_index(fresh.descriptor) == old.cell_index(
+                members.descriptor[usable])).sum()) if hasattr(old, "cell_index") else None,
+            "descriptor_shift_median": float(np.median(shift)) if shift.size else None,
+            "descriptor_shift_p90": float(np.percentile(shift, 90)) if shift.size else None,
+            "fitness_change_median": float(np.median(evaluation.fitness[usable] -
+                                                     members.fitness[usable])) if shift.size else None,
+            "added": int(added.added.sum()),
+        }
+        atomic_write_text(self.run.path / "recheck.json", json.dumps(report, indent=1))
 
 
 def _progress(recipe: dict, initial: int, enabled: bool):

@@ -229,3 +229,17 @@ def test_progress_bar_on_a_terminal_only(tmp_path):
     piped = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(recipe), "--out",
                             str(tmp_path / "piped")], capture_output=True, text=True)
     assert "coverage=" not in piped.stderr
+
+
+def test_recheck_rebuilds_the_container_from_re_evaluations(tmp_path):
+    text = slow(tmp_path).read_text() + "recheck: {task: {shift: 0.05}}\n"
+    run = start_run(load_recipe(write(tmp_path, text, "re.yaml")), tmp_path / "out", progress=False)
+    report = json.loads((run.path / "recheck.json").read_text())
+    before = load_archive(run.path, "container")
+    _, unchecked = checkpoint.load(run.path / "container-unchecked")
+    assert report["members_before"] == int(unchecked["container/occupied"].sum())
+    assert report["descriptor_shift_median"] == pytest.approx(0.05 * 2 ** 0.5)
+    assert report["members_after"] == len(before["fitness"]) <= report["members_before"]
+    assert np.all(before["descriptor"] >= -1 + 0.05 - 1e-9)  # every member is a re-evaluation
+    with pytest.raises(RecipeError, match="recheck.task: unknown key 'shfit'"):
+        load_recipe(write(tmp_path, text.replace("shift:", "shfit:"), "bad.yaml"))

@@ -11,8 +11,8 @@ from qdframe.task import Evaluation, Task
 class SlowSphere(Task):
     """The 4-D sphere with a sleep per batch, so a run can be killed part-way."""
 
-    def __init__(self, *, sleep: float = 0.05):
-        self.sleep = sleep
+    def __init__(self, *, sleep: float = 0.05, shift: float = 0.0):
+        self.sleep, self.shift = sleep, shift
         self.genome_dim, self.descriptor_dim = 4, 2
         self.genome_low, self.genome_high = np.full(4, -1.0), np.full(4, 1.0)
         self.descriptor_low, self.descriptor_high = np.full(2, -1.0), np.full(2, 1.0)
@@ -20,7 +20,7 @@ class SlowSphere(Task):
     def evaluate(self, genomes, seeds):
         time.sleep(self.sleep)
         noise = np.array([np.random.default_rng(int(s)).normal() for s in seeds]) * 1e-3
-        return Evaluation(-np.sum(genomes ** 2, axis=1) + noise, genomes[:, :2],
+        return Evaluation(-np.sum(genomes ** 2, axis=1) + noise, genomes[:, :2] + self.shift,
                           extras={"seed_noise": noise})
 
 
