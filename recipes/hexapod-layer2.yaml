@@ -4,7 +4,7 @@
 # them, or --set 'inputs.repertoires=[DIR0, ..., DIR5]'). Fitness -|arrival orientation error|.
 # Paper scale: initial 100 + 2000 generations; polynomial mutation 3 % per gene, no crossover.
 seed: 0
-task: {type: hexapod_walk, repertoires: "${inputs.repertoires}", timestep: 0.004166666666666667}
+task: {type: hexapod_walk, repertoires: "${inputs.repertoires}", timestep: 0.01}
 init_size: 100
 container: {type: grid, shape: [100, 100], bounds: [[-1.25, 1.25], [-0.8, 0.8]]}
 selector: {type: uniform}
@@ -15,3 +15,5 @@ budget: {generations: 2000}
 executor: {type: process}
 checkpoint: {every: 20}
 outputs: {qd_offset: -3.141592653589793}
+# fast mode: evolve at 100 Hz, then re-check every elite at the default 240 Hz
+recheck: {task: {timestep: 0.004166666666666667}}
