@@ -10,17 +10,22 @@ walks were evolved with), or ``walks`` (the layer-2 run folder: its recipe.yaml 
 task.repertoires, and also gives task.timestep and task.coupling unless given here). A walk must be
 executed with the repertoires, timestep and coupling it was evolved with, or it goes elsewhere.
 
-Contacts. Walls and obstacles are separate boxes of the same world; a contact *onset* (a robot link
-starting to touch a box, Simulator's definition) counts as a wall contact or an obstacle collision by
-the box it touches. Contacts that already exist at the first step of a controller (the robot settled
-with a foot on a box) are not counted: they belong to where the robot stands, not to the controller.
+Collisions (Step.collisions) are *trips*: contact onsets (a (link, box) pair coming into contact,
+Simulator's rule) between a leg's links and a terrain obstacle while that leg is in its swing half
+cycle, with a mostly horizontal contact normal (|n_z| < side_normal = 0.7): a swinging leg running
+into a box's side. Stance contacts (feet sliding into boxes while pushing, about 2/3 of all onsets on
+dense terrain) and landings on a box top do not depend on the swing height and are not counted
+(measured in docs/planning.md: all onsets hardly change with x, trips do). Contacts already present
+at the first step (the robot settled on a box) are not counted. Wall contacts are Simulator's
+wall_contacts (all onsets with wall boxes).
 
 Spawn height: with terrain the robot is dropped from ``spawn_clearance`` above the tallest terrain
 box (walls excluded), so its feet never start inside a box (pybullet would push them out violently).
 
 radius: the footprint radius the planner inflates walls by, derived from the dimensions
 (``footprint_radius``): the farthest foot edge from the body centre over the legs' yaw range
-(+-pi/8, primitives.YAW_SCALE) at the zero pose, plus ``margin``; 0.239 m + 0.02 m for PEXOD.
+(+-pi/8, primitives.YAW_SCALE) at the zero pose, plus ``margin``; 0.289 m + 0.02 m for PEXOD.
+Registered as robot "hexapod_world" (planner_robot.HexapodRobot is robot "hexapod").
 """
 
 from __future__ import annotations
@@ -103,7 +108,7 @@ class HexapodRobot(Robot):
         self.cycles = cycles
         self.spawn_clearance = spawn_clearance
         self.side_normal = side_normal
-        self.last_landings = 0
+        self.last_other_contacts = 0
         self.repertoires: list[gait.Repertoire] | None = None
         self.simulator = None
         self.wall_ids: frozenset[int] = frozenset()
@@ -119,12 +124,10 @@ class HexapodRobot(Robot):
         wall_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in walls]
         obstacle_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in obstacles]
         top = max((b.centre[2] + b.half_extents[2] for b in obstacle_boxes), default=0.0)
-        self.simulator = Simulator(timestep=self.timestep, obstacles=wall_boxes + obstacle_boxes,
+        self.simulator = Simulator(timestep=self.timestep, walls=wall_boxes, obstacles=obstacle_boxes,
                                    spawn_clearance=self.spawn_clearance + top)
-        # bodies get increasing ids in creation order: the walls are the first len(walls) boxes
-        ids = sorted(self.simulator.obstacle_ids)
-        self.wall_ids = frozenset(ids[:len(wall_boxes)])
-        self.obstacle_ids = frozenset(ids[len(wall_boxes):])
+        self.wall_ids = self.simulator.wall_ids
+        self.obstacle_ids = self.simulator.obstacle_ids
 
     def trajectory(self, genome: np.ndarray, swing_height: float) -> np.ndarray:
         return gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * N_LEGS), self.timestep,
@@ -136,31 +139,36 @@ class HexapodRobot(Robot):
             self.build()
         sim = self.simulator
         traj = self.trajectory(genome, swing_height)
-        walls, obstacles = self.wall_ids, self.obstacle_ids
+        obstacles = self.obstacle_ids
         contacts = sim.client.getContactPoints
         robot, side = sim.robot, self.side_normal
-        state = {"walls": set(), "sides": set(), "wall_onsets": 0, "side_onsets": 0, "landings": 0,
-                 "tops": set()}
+        half = primitives.steps_per(0.5, self.timestep)
+        first = np.zeros(N_LEGS, dtype=bool)
+        first[list(gait.TRIPOD_SWING_FIRST)] = True
+        links_per_leg = 3  # coxa, femur, tibia (robot.py)
+        state = {"obst": set(), "trips": 0, "other": 0}
 
         def on_step(k: int) -> None:
-            if not (walls or obstacles):
+            if not obstacles:
                 return
-            now = contacts(bodyA=robot)
-            wall_now = {(c[3], c[2]) for c in now if c[2] in walls}
-            sides_now, tops_now = set(), set()
-            for c in now:
+            now = {}
+            for c in contacts(bodyA=robot):
                 if c[2] in obstacles:
-                    (sides_now if abs(c[7][2]) < side else tops_now).add((c[3], c[2]))
+                    now.setdefault((c[3], c[2]), abs(c[7][2]) < side)
             if k > 0:  # contacts present at the first step belong to where the robot stands
-                state["wall_onsets"] += len(wall_now - state["walls"])
-                state["side_onsets"] += len(sides_now - state["sides"])
-                state["landings"] += len(tops_now - state["tops"])
-            state["walls"], state["sides"], state["tops"] = wall_now, sides_now, tops_now
+                swing_first = (k // half) % 2 == 0  # tripod TRIPOD_SWING_FIRST is swinging
+                for link, body in now.keys() - state["obst"]:
+                    swinging = link >= 0 and first[link // links_per_leg] == swing_first
+                    if swinging and now[(link, body)]:
+                        state["trips"] += 1
+                    else:
+                        state["other"] += 1
+            state["obst"] = set(now)
 
         result = sim.run(traj, start_pose=tuple(float(v) for v in pose), on_step=on_step)
-        self.last_landings = state["landings"]
-        return Step(pose=np.asarray(result.world_pose, dtype=float), collisions=int(state["side_onsets"]),
-                    wall_contacts=int(state["wall_onsets"]), valid=bool(result.valid))
+        self.last_other_contacts = state["other"]
+        return Step(pose=np.asarray(result.world_pose, dtype=float), collisions=int(state["trips"]),
+                    wall_contacts=int(result.wall_contacts), valid=bool(result.valid))
 
     def close(self) -> None:
         if self.simulator is not None:

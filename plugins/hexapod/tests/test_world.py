@@ -1,0 +1,71 @@
+"""HexapodRobot (world.py): the robot contract over the pybullet world."""
+
+import math
+
+import numpy as np
+import pytest
+from hexapod_cases import BACKWARD, FORWARD
+
+from qdframe.plugins import load_registry
+from qdframe.robot import Robot, Step
+from qdframe_hexapod.world import HexapodRobot, footprint_radius
+
+TIMESTEP = 1 / 120
+
+
+def _patch(height, spacing=0.1, fill=0.8, seed=1):
+    """Low boxes on a jittered grid around the origin (the arena terrain rule of the planning plugin)."""
+    rng = np.random.default_rng(seed)
+    boxes = []
+    for x in np.arange(-1.15, 1.2, spacing):
+        for y in np.arange(-0.75, 0.8, spacing):
+            if rng.random() < fill:
+                side = rng.uniform(0.03, 0.07, size=2)
+                h = rng.uniform(*height)
+                jitter = rng.uniform(-1, 1, size=2) * (spacing - side) / 2
+                boxes.append(((x + jitter[0], y + jitter[1], h / 2), (side[0] / 2, side[1] / 2, h / 2)))
+    return boxes
+
+
+def test_registered_as_robot_hexapod_world():
+    cls = load_registry().get("robot", "hexapod_world")
+    assert cls is HexapodRobot and issubclass(cls, Robot)
+    assert 0.25 < HexapodRobot().radius < 0.35
+    assert HexapodRobot().radius == pytest.approx(footprint_radius() + 0.02)
+
+
+def test_rotated_start_rotates_the_walk_and_is_deterministic():
+    robot = HexapodRobot(timestep=TIMESTEP)
+    robot.build([], [])
+    base = robot.execute(FORWARD, (0.0, 0.0, 0.0), 0.0)
+    assert isinstance(base, Step) and base.valid and base.collisions == 0 and base.wall_contacts == 0
+    assert base.pose[0] > 0.4  # forward is +x at yaw 0
+    start = np.array([1.0, -0.5, 2.0])
+    turned = robot.execute(FORWARD, start, 0.0)
+    c, s = math.cos(start[2]), math.sin(start[2])
+    expected = start[:2] + np.array([[c, -s], [s, c]]) @ base.pose[:2]
+    assert np.linalg.norm(turned.pose[:2] - expected) < 0.05
+    assert abs((turned.pose[2] - start[2] - base.pose[2] + np.pi) % (2 * np.pi) - np.pi) < 0.12  # physics is not exactly invariant
+    again = robot.execute(FORWARD, start, 0.0)
+    np.testing.assert_array_equal(again.pose, turned.pose)
+    robot.close()
+
+
+def test_low_boxes_trip_a_low_swing_more_than_a_high_one():
+    robot = HexapodRobot(timestep=TIMESTEP)
+    robot.build([], _patch((0.05, 0.07)))
+    trips = {x: sum(robot.execute(g, (0.0, 0.0, 0.0), x).collisions for g in (FORWARD, BACKWARD))
+             for x in (0.0, 0.4)}
+    assert trips[0.0] > 0
+    assert trips[0.4] > 1.3 * trips[0.0]
+    robot.close()
+
+
+def test_walls_count_as_wall_contacts_not_collisions():
+    robot = HexapodRobot(timestep=TIMESTEP)
+    wall = ((0.55, 0.0, 0.25), (0.05, 1.0, 0.25))  # across the forward walk
+    robot.build([wall], [])
+    step = robot.execute(FORWARD, (0.0, 0.0, 0.0), 0.0)
+    assert step.wall_contacts > 0 and step.collisions == 0
+    assert step.pose[0] < 0.4  # stopped by the wall (a free walk goes 0.6 m)
+    robot.close()
