@@ -14,3 +14,6 @@ def qdframe_register(registry):
     registry.add("task", "hexapod_walk", HexapodWalkTask)
     registry.add("task", "hexapod_single_layer", HexapodSingleLayerTask)
     registry.add("robot", "hexapod", HexapodRobot)
+    from .world import HexapodRobot as HexapodWorldRobot  # trips counted in swing, layer-2 run folders
+
+    registry.add("robot", "hexapod_world", HexapodWorldRobot)
