@@ -1,7 +1,7 @@
 """Pipelines: stages that chain run folders, each stage consuming earlier stages' outputs.
 
 A pipeline file has ``stages:``, a list run in order; each stage is either a QD recipe
-(``recipe:``, optionally once per value of ``foreach``) or a plugin stage (``stage:``, a
+(``recipe:``, optionally once per value of ``foreach``: KEY.PATH -> values, several keys zipped) or a plugin stage (``stage:``, a
 component registered under kind ``stage`` with ``params``). ``inputs: {NAME: STAGE}`` hands an
 earlier stage's folder(s) to the recipe's ``inputs.NAME`` (or the plugin stage's ``inputs``).
 
@@ -41,7 +41,7 @@ class Stage:
     recipe: Path | None  # a QD recipe file, or None for a plugin stage
     component: str | None
     overrides: list[str]
-    foreach: tuple[str, list] | None
+    foreach: dict[str, list] | None  # KEY.PATH -> values, zipped
     inputs: dict[str, str]
     params: dict
     parallel: int
@@ -49,8 +49,15 @@ class Stage:
     def folders(self, out: Path) -> list[Path]:
         if self.foreach is None:
             return [out / self.name]
-        key = self.foreach[0].split(".")[-1]
-        return [out / self.name / f"{key}{v}" for v in self.foreach[1]]
+        key, values = next(iter(self.foreach.items()))
+        return [out / self.name / f"{key.split('.')[-1]}{v}" for v in values]
+
+    def items(self) -> list[dict | None]:
+        """The overrides of each run: one KEY.PATH -> value mapping per foreach position."""
+        if self.foreach is None:
+            return [None]
+        n = len(next(iter(self.foreach.values())))
+        return [{k: v[i] for k, v in self.foreach.items()} for i in range(n)]
 
 
 def load_pipeline(path: str | Path) -> tuple[str, list[Stage]]:
@@ -86,10 +93,11 @@ def load_pipeline(path: str | Path) -> tuple[str, list[Stage]]:
                 raise RecipeError(f"{where}.recipe: {recipe} does not exist")
         foreach = None
         if "foreach" in st:
-            fe = check(st["foreach"], dict[str, list], f"{where}.foreach")
-            if len(fe) != 1:
-                raise RecipeError(f"{where}.foreach: expected one KEY.PATH: [values]")
-            foreach = next(iter(fe.items()))
+            foreach = check(st["foreach"], dict[str, list], f"{where}.foreach")
+            lengths = {len(v) for v in foreach.values()}
+            if not foreach or len(lengths) != 1 or 0 in lengths:
+                raise RecipeError(f"{where}.foreach: expected KEY.PATH: [values] entries, "
+                                  f"non-empty and of one length (they are zipped)")
         stages.append(Stage(
             name=name, recipe=recipe, component=st.get("stage"),
             overrides=check(st.get("set", []), list[str], f"{where}.set"), foreach=foreach,
@@ -110,12 +118,11 @@ def _stage_hash(payload: dict) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def _recipe_for(stage: Stage, inputs: dict[str, Any], value: Any | None,
+def _recipe_for(stage: Stage, inputs: dict[str, Any], item: dict | None,
                 check_inputs: bool = True) -> dict:
     raw = read_yaml(stage.recipe)
     texts = list(stage.overrides)
-    if stage.foreach is not None:
-        texts.append(f"{stage.foreach[0]}={json.dumps(value)}")
+    texts += [f"{k}={json.dumps(v)}" for k, v in (item or {}).items()]
     for text in texts:
         apply_override(raw, *parse_override(text))
     raw["inputs"] = {**(raw.get("inputs") or {}), **inputs}
@@ -124,7 +131,7 @@ def _recipe_for(stage: Stage, inputs: dict[str, Any], value: Any | None,
     except UserError as exc:
         raise type(exc)(f"{stage.recipe}: {exc}") from None
     if recipe["name"] is None:
-        recipe["name"] = stage.name if value is None else f"{stage.name}-{value}"
+        recipe["name"] = stage.name if item is None else f"{stage.name}-{next(iter(item.values()))}"
     return recipe
 
 
@@ -159,10 +166,9 @@ def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, lo
                                               for k, v in outputs.items()})
         input_hashes = {k: [result_hash(p) for p in outputs[src]] for k, src in stage.inputs.items()}
         if stage.recipe is not None:
-            values = stage.foreach[1] if stage.foreach else [None]
             jobs = []
-            for folder, value in zip(folders, values):
-                recipe = _recipe_for(stage, inputs, value)
+            for folder, item in zip(folders, stage.items()):
+                recipe = _recipe_for(stage, inputs, item)
                 digest = _stage_hash({"recipe": recipe_hash(recipe), "budget": recipe["budget"],
                                       "inputs": input_hashes})
                 jobs.append((recipe, folder, digest, progress and stage.parallel == 1))
@@ -216,8 +222,7 @@ def validate_pipeline(path: str | Path) -> list[str]:
             cls = load_registry().get("stage", stage.component, where=f"{path}: {stage.name}.stage")
             check_params(cls, stage.params, f"{path}: {stage.name}.params")
         else:
-            values = stage.foreach[1] if stage.foreach else [None]
-            for value in values:
-                build(_recipe_for(stage, inputs, value, check_inputs=False))
+            for item in stage.items():
+                build(_recipe_for(stage, inputs, item, check_inputs=False))
         lines.append(f"{stage.name}: ok")
     return lines

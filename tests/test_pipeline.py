@@ -86,6 +86,7 @@ def test_validate_and_bad_pipelines(pipe, tmp_path):
         (PIPE.replace("firsts: first", "firsts: later"), "is not an earlier stage"),
         (PIPE.replace("recipe: second.yaml", "recipe: nope.yaml"), "does not exist"),
         (PIPE.replace("foreach", "forech"), "unknown key 'forech'"),
+        (PIPE.replace("{seed: [1, 2]}", "{seed: [1, 2], name: [a]}"), "one length"),
         ("stages: []\n", "non-empty list"),
     ]:
         bad.write_text(text)

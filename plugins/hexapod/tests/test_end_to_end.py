@@ -14,7 +14,7 @@ name: tiny
 stages:
   - name: layer1
     recipe: {RECIPES / 'hexapod-layer1-quick.yaml'}
-    foreach: {{task.leg: [0, 1, 2, 3, 4, 5]}}
+    foreach: {{task.leg: [0, 1, 2, 3, 4, 5], seed: [0, 1, 2, 3, 4, 5]}}
     set: [population.size=100, batch_size=100, budget.generations=10]
   - name: layer2
     recipe: {RECIPES / 'hexapod-layer2-quick.yaml'}
@@ -26,10 +26,13 @@ stages:
 def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     (tmp_path / "tiny.yaml").write_text(PIPELINE)
     out = run_pipeline(tmp_path / "tiny.yaml", tmp_path / "out", progress=False, log=lambda s: None)
+    sizes = set()
     for leg in range(6):
         prim = load_archive(out / "layer1" / f"leg{leg}")
         assert len(prim["descriptor"]) > 100
         assert prim["descriptor"].min() >= 0 and prim["descriptor"].max() <= 1
+        sizes.add(len(prim["descriptor"]))
+    assert len(sizes) > 1  # each leg's repertoire is its own run
     walk = load_archive(out / "layer2")
     rows = read_metrics(out / "layer2")
     assert rows[-1]["evaluations"] == 80
@@ -38,3 +41,13 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert distance.max() > 0.2  # some controllers really walk
     assert np.all(walk["fitness"] <= 0) and np.all(walk["fitness"] >= -np.pi)
     assert walk["yaw"].shape == walk["fitness"].shape
+    from qdframe_hexapod.versatility import face_queries, versatility
+
+    v = versatility(out / "layer2", resolution=50)
+    assert len(v["legs"]) == 6 and v["controllers"] == len(walk["fitness"])
+    for leg in v["legs"]:
+        # 2 primitives per controller at most, and only reachable ones count
+        assert 0 < leg["used"] <= min(leg["candidates"], 2 * v["controllers"])
+        assert leg["versatility"] == leg["used"] / leg["candidates"]
+    faces = face_queries(4)
+    assert faces.shape == (32, 3) and set(faces[:, 2]) == {0.0, 1.0}
