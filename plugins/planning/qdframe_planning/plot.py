@@ -62,3 +62,66 @@ def plot_bo(bo: SwingHeightBO, ax=None):
     ax.set_xlabel("x (swing height 1 - x)")
     ax.legend(loc="lower left")
     return ax
+
+
+def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False):
+    """Several episodes on one arena (thesis figure 4.6: one trajectory per goal; 4.7, 4.9a for one).
+
+    Each episode: its poses with heading arrows (coloured by swing height when swing_colours, else one
+    colour per episode), its goal circle, and the first episode's A* path (red) when there is one goal.
+    """
+    if ax is None:
+        ax = plt.figure(figsize=(6, 6 * arena.height / arena.width)).add_subplot()
+    x0, y0, x1, y1 = arena.bounds
+    ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, color="k"))
+    for r in arena.terrain:
+        ax.add_patch(Rectangle(r.box[:2], r.box[2] - r.box[0], r.box[3] - r.box[1], color="tan", alpha=0.4))
+    for w in arena.walls:
+        ax.add_patch(Rectangle(w[:2], w[2] - w[0], w[3] - w[1], color="0.4"))
+    blue, orange = np.array([0.12, 0.47, 0.71]), np.array([1.0, 0.5, 0.05])
+    cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, ep in enumerate(episodes):
+        if ep.astar_path is not None and (len(episodes) == 1 or i == 0 and len(episodes) <= 2):
+            ax.plot(*ep.astar_path.T, color="tab:red", lw=1.5, label="A* path")
+        poses = ep.poses
+        ax.plot(poses[:, 0], poses[:, 1], color="0.6", lw=0.8, zorder=2)
+        if swing_colours and ep.steps:
+            t = (0.4 - ep.swing) / 0.4
+            colours = ["k"] + [tuple(blue + (orange - blue) * v) for v in t]
+        else:
+            colours = [cycle[i % len(cycle)]] * len(poses)
+        ax.scatter(poses[:, 0], poses[:, 1], c=colours, s=12, zorder=3)
+        ax.quiver(poses[:, 0], poses[:, 1], np.cos(poses[:, 2]), np.sin(poses[:, 2]), color=colours,
+                  angles="xy", scale=25, width=0.005, zorder=3)
+        ax.add_patch(Circle(ep.goal, max(0.05, _goal_radius(arena)), fill=False,
+                            color="tab:green" if ep.status == "reached" else "tab:red", lw=1.5))
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    return ax
+
+
+def _goal_radius(arena: Arena) -> float:
+    return float(arena.goal_radius)
+
+
+def plot_progress(episodes_by_variant: dict):
+    """Thesis figure 4.8b, c: distance to the goal and total energy per controller, one line per variant
+    (the episodes of a variant are concatenated: the distance is to each controller's current goal)."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.5))
+    for name, episodes in episodes_by_variant.items():
+        dist, energy = [], [0.0]
+        for ep in episodes:
+            d = np.hypot(*(ep.poses[:, :2] - ep.goal).T)
+            dist += list(d if not dist else d[1:])
+            energy += [energy[-1] + s.energy for s in ep.steps]
+        a.plot(np.arange(len(dist)), dist, marker=".", label=name)
+        b.plot(np.arange(len(energy)), energy, marker=".", label=name)
+    a.set_xlabel("controllers executed")
+    a.set_ylabel("distance to goal, m")
+    b.set_xlabel("controllers executed")
+    b.set_ylabel("total energy (1 - x per controller)")
+    a.legend()
+    b.legend()
+    fig.tight_layout()
+    return fig

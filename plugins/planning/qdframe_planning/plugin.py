@@ -5,4 +5,8 @@ from qdframe.plugins import hookimpl
 
 @hookimpl
 def qdframe_register(registry):
-    """Planning components are added here as they are built."""
+    """Command ``plan`` and pipeline stage ``plan`` (plan.py: MCTS + A* MPC with a robot)."""
+    from .commands import PlanCommand, PlanStage
+
+    registry.add("command", "plan", PlanCommand())
+    registry.add("stage", "plan", PlanStage)

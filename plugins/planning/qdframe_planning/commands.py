@@ -1,0 +1,53 @@
+"""The ``qdframe plan`` command and the ``plan`` pipeline stage (both run plan.run_plan)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+from qdframe.errors import UserError
+
+
+class PlanCommand:
+    name = "plan"
+    help = "run a planning recipe (MCTS + A* model-predictive control with a robot and a repertoire)"
+
+    def add_arguments(self, parser) -> None:
+        parser.add_argument("plan", help="the plan YAML file")
+        parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                            help="override a plan value, e.g. --set mcts.iterations=500 or "
+                                 "--set repertoire=runs/hexapod-quick/layer2")
+        parser.add_argument("--out", required=True, help="output folder")
+        parser.add_argument("--quiet", action="store_true", help="no line per controller")
+
+    def run(self, args) -> int:
+        from .plan import load_plan, run_plan
+
+        plan = load_plan(args.plan, args.overrides)
+        out = Path(args.out)
+        if out.exists() and not out.is_dir():
+            raise UserError(f"--out {out}: exists and is not a folder")
+        run_plan(plan, out, progress=not args.quiet)
+        print(f"plan complete: {out} (summary: {out / 'summary.md'})")
+        return 0
+
+
+class PlanStage:
+    """Pipeline stage: run the plan file ``plan`` (relative to the working directory) with overrides
+    ``set``; the input ``repertoire`` (an earlier stage's run folder), when given, replaces the plan's."""
+
+    def __init__(self, *, plan: str, set: Optional[list[str]] = None) -> None:
+        self.plan = plan
+        self.overrides = list(set or [])
+
+    def run(self, inputs: dict, out: Path, progress: bool) -> None:
+        from .plan import load_plan, run_plan
+
+        unknown = sorted(set_ for set_ in inputs if set_ != "repertoire")
+        if unknown:
+            raise UserError(f"plan stage: unknown input {unknown[0]!r} (inputs: repertoire)")
+        repertoire = inputs.get("repertoire")
+        if isinstance(repertoire, list):
+            raise UserError("plan stage: inputs.repertoire must be one run folder, not a foreach stage")
+        plan = load_plan(self.plan, self.overrides, repertoire=repertoire)
+        run_plan(plan, out, progress=progress)

@@ -1,0 +1,116 @@
+"""A planning run in the real simulator: plan recipe -> qdframe plan command -> a near goal reached.
+
+The repertoire is made here (about 8 s): 24 structured layer-2 genomes (left and right tripod
+amplitudes on a 5 x 5 grid, the standstill left out) evaluated by hexapod_walk with the exact inverse
+map, written as a complete run folder in the layout qdframe.results.load_archive reads.
+"""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from qdframe import checkpoint
+from qdframe.cli import main as cli_main
+from qdframe.errors import UserError
+from qdframe.results import load_archive
+
+pytest.importorskip("qdframe_hexapod")
+
+TIMESTEP = 1 / 120
+
+
+def structured_genomes() -> np.ndarray:
+    rows = []
+    for a_left in (-0.6, -0.3, 0.0, 0.3, 0.6):
+        for a_right in (-0.6, -0.3, 0.0, 0.3, 0.6):
+            if a_left == a_right == 0.0:
+                continue
+            amp = np.array([a_left] * 3 + [a_right] * 3)
+            rows.append(np.concatenate([0.5 - amp / 2, 0.5 + amp / 2]))
+    return np.array(rows)
+
+
+def write_fake_run(folder: Path, genomes, descriptors, fitness, yaw) -> Path:
+    """A complete run folder holding these members (container.npz/json, run.json, recipe.yaml)."""
+    folder.mkdir(parents=True)
+    n = len(genomes)
+    arrays = {"container/occupied": np.ones(n, dtype=bool), "container/genome": genomes,
+              "container/descriptor": descriptors, "container/fitness": fitness,
+              "container/extra/yaw": yaw, "container/id": np.arange(n), "container/parent_id": -np.ones(n, int)}
+    checkpoint.save(folder / "container", {"generation": 0}, arrays)
+    (folder / "run.json").write_text(json.dumps({"status": "complete"}))
+    (folder / "recipe.yaml").write_text(yaml.safe_dump({"task": {"type": "hexapod_walk", "timestep": TIMESTEP}}))
+    return folder
+
+
+@pytest.fixture(scope="module")
+def repertoire(tmp_path_factory) -> Path:
+    from qdframe_hexapod.tasks import HexapodWalkTask
+
+    genomes = structured_genomes()
+    task = HexapodWalkTask(timestep=TIMESTEP)
+    ev = task.evaluate(genomes)
+    task.close()
+    keep = ev.valid
+    return write_fake_run(tmp_path_factory.mktemp("rep") / "layer2", genomes[keep], ev.descriptors[keep],
+                          ev.fitness[keep], ev.extras["yaw"][keep])
+
+
+def test_fake_run_reads_back(repertoire):
+    archive = load_archive(repertoire)
+    assert archive["genome"].shape[1] == 12 and len(archive["genome"]) >= 20
+    assert np.hypot(*archive["descriptor"].T).max() > 0.4  # some controllers walk
+
+
+def _plan_file(tmp_path, repertoire, **extra) -> Path:
+    arena = tmp_path / "arena.yaml"
+    arena.write_text(yaml.safe_dump({"size": [3.0, 2.0], "origin": "corner", "start": [0.5, 1.0, 0.0],
+                                     "goals": [[1.6, 1.2]], "goal_radius": 0.3}))
+    plan = {"arena": "arena.yaml", "repertoire": str(repertoire),
+            "robot": {"type": "hexapod_world", "timestep": TIMESTEP},
+            "mcts": {"iterations": 300}, "swing": "max_swing", "max_steps": 6, "seed": 0, **extra}
+    path = tmp_path / "plan.yaml"
+    path.write_text(yaml.safe_dump(plan))
+    return path
+
+
+def test_quick_mpc_reaches_a_near_goal_in_the_simulator(tmp_path, repertoire, capsys):
+    plan = _plan_file(tmp_path, repertoire)
+    out = tmp_path / "out"
+    assert cli_main(["plan", str(plan), "--out", str(out), "--quiet", "--set", "mcts.C=200"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    (row,) = summary["rows"]
+    assert row["status"] == "reached", row
+    assert 1 <= row["steps"] <= 6 and row["wall_contacts"] == 0
+    traj = json.loads((out / "main" / "trajectory.json").read_text())
+    steps = traj["goals"][0]["steps"]
+    assert len(steps) == row["steps"]
+    last = np.array(steps[-1]["pose"])
+    assert np.hypot(*(last[:2] - [1.6, 1.2])) <= 0.3
+    for s in steps:  # the executed pose is near the repertoire's prediction: the frames agree
+        assert np.hypot(*(np.array(s["pose"][:2]) - s["predicted_pose"][:2])) < 0.25
+    assert (out / "summary.md").read_text().count("| main |") == 2
+    assert (out / "main" / "trajectories.png").stat().st_size > 0 and (out / "progress.png").exists()
+
+
+def test_plan_errors_name_file_and_key(tmp_path, repertoire):
+    from qdframe_planning.plan import load_plan
+
+    plan = _plan_file(tmp_path, repertoire, mcts={"iteratons": 10})
+    with pytest.raises(UserError, match=r"plan.yaml: mcts.iteratons: unknown key; did you mean 'iterations'"):
+        load_plan(plan)
+    with pytest.raises(UserError, match=r"plan.yaml: swing.policy: must be one of"):
+        load_plan(_plan_file(tmp_path, repertoire), ["swing=lowest"])
+    with pytest.raises(UserError, match=r"plan.yaml: swing.value: missing"):
+        load_plan(_plan_file(tmp_path, repertoire), ["swing={policy: fixed}"])
+    with pytest.raises(UserError, match=r"plan.yaml: robot"):
+        load_plan(_plan_file(tmp_path, repertoire), ["robot.type=hexapod_wrld"])
+    with pytest.raises(UserError, match=r"plan.yaml: goals\[0\]: .* outside the arena"):
+        load_plan(_plan_file(tmp_path, repertoire), ["goals=[[9, 9]]"])
+    with pytest.raises(UserError, match=r"plan.yaml: repertoire"):
+        load_plan(_plan_file(tmp_path, repertoire), [f"repertoire={tmp_path / 'nothing'}"])
+    with pytest.raises(UserError, match=r"variants\[1\].name: variant 'a' defined twice"):
+        load_plan(_plan_file(tmp_path, repertoire), ["variants=[{name: a}, {name: a}]"])
