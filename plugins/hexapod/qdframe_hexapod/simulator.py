@@ -84,7 +84,9 @@ class Simulator:
 
     timestep: s per step. servo_tau: servo time constant s (positionGain = timestep / servo_tau,
     velocityGain = 1, force = servo torque), so the servo response does not depend on timestep.
-    self_collision: collisions between links of different legs (and legs with the body are off).
+    self_collision: collisions between links of different legs (a leg with itself or the body: never).
+    obstacles, walls: static boxes; contacts with each are counted apart (RunResult).
+    gui: open a pybullet GUI window instead of DIRECT. The safety thresholds are described above.
     """
 
     def __init__(
