@@ -514,7 +514,7 @@ def _figures(plan: Plan, episodes_by_variant: dict, policies: dict, out: Path) -
 
     for name, episodes in episodes_by_variant.items():
         swing_colours = policies[name].inner.__class__.__name__ == "SwingHeightBO"
-        ax = plot_episodes(plan.arena, episodes, swing_colours=swing_colours)
+        ax = plot_episodes(plan.arena, episodes, swing_colours=swing_colours, goal_radius=plan.goal_radius)
         ax.set_title(f"{plan.name} / {name}")
         ax.figure.savefig(out / name / "trajectories.png", dpi=120, bbox_inches="tight")
         plt.close(ax.figure)

@@ -64,7 +64,7 @@ def plot_bo(bo: SwingHeightBO, ax=None):
     return ax
 
 
-def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False):
+def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False, goal_radius: float | None = None):
     """Several episodes on one arena (thesis figure 4.6: one trajectory per goal; 4.7, 4.9a for one).
 
     Each episode: its poses with heading arrows (coloured by swing height when swing_colours, else one
@@ -93,16 +93,12 @@ def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False):
         ax.scatter(poses[:, 0], poses[:, 1], c=colours, s=12, zorder=3)
         ax.quiver(poses[:, 0], poses[:, 1], np.cos(poses[:, 2]), np.sin(poses[:, 2]), color=colours,
                   angles="xy", scale=25, width=0.005, zorder=3)
-        ax.add_patch(Circle(ep.goal, max(0.05, _goal_radius(arena)), fill=False,
+        ax.add_patch(Circle(ep.goal, arena.goal_radius if goal_radius is None else goal_radius, fill=False,
                             color="tab:green" if ep.status == "reached" else "tab:red", lw=1.5))
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
     return ax
-
-
-def _goal_radius(arena: Arena) -> float:
-    return float(arena.goal_radius)
 
 
 def plot_progress(episodes_by_variant: dict):

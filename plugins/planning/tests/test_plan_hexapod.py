@@ -114,3 +114,18 @@ def test_plan_errors_name_file_and_key(tmp_path, repertoire):
         load_plan(_plan_file(tmp_path, repertoire), [f"repertoire={tmp_path / 'nothing'}"])
     with pytest.raises(UserError, match=r"variants\[1\].name: variant 'a' defined twice"):
         load_plan(_plan_file(tmp_path, repertoire), ["variants=[{name: a}, {name: a}]"])
+
+
+def test_plan_stage_takes_the_repertoire_from_its_input(tmp_path, repertoire):
+    from qdframe.plugins import load_registry
+
+    plan = _plan_file(tmp_path, tmp_path / "not-a-run", goals=[[1.2, 1.0]], from_start=True,
+                      variants=[{"name": "astar"}, {"name": "fixed", "swing": {"policy": "fixed", "value": 0.2}}])
+    stage = load_registry().get("stage", "plan")(plan=str(plan), set=["max_steps=4"])
+    stage.run({"repertoire": str(repertoire)}, tmp_path / "stage", progress=False)
+    summary = json.loads((tmp_path / "stage" / "summary.json").read_text())
+    assert summary["repertoire"] == str(repertoire.resolve())
+    assert [r["variant"] for r in summary["rows"]] == ["astar", "fixed"]
+    assert all(r["steps"] <= 4 for r in summary["rows"])
+    fixed = json.loads((tmp_path / "stage" / "fixed" / "trajectory.json").read_text())
+    assert {s["swing_x"] for s in fixed["goals"][0]["steps"]} == {0.2}
