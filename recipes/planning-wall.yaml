@@ -4,7 +4,7 @@ arena: arenas/wall.yaml
 repertoire: runs/planning-repertoire/layer2   # or --set repertoire=RUN (a complete layer-2 run folder)
 robot: {type: hexapod_world, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
 swing: max_swing
-max_steps: 40
+max_steps: 80
 seed: 0
 variants:
   - {name: mcts, mcts: {iterations: 10000, expansion: uniform}}

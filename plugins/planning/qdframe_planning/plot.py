@@ -110,7 +110,8 @@ def plot_progress(episodes_by_variant: dict):
         for ep in episodes:
             d = np.hypot(*(ep.poses[:, :2] - ep.goal).T)
             dist += list(d if not dist else d[1:])
-            energy += [energy[-1] + s.energy for s in ep.steps]
+            for s in ep.steps:
+                energy.append(energy[-1] + s.energy)
         a.plot(np.arange(len(dist)), dist, marker=".", label=name)
         b.plot(np.arange(len(energy)), energy, marker=".", label=name)
     a.set_xlabel("controllers executed")

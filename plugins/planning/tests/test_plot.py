@@ -33,3 +33,18 @@ def test_plot_episode_and_bo(tmp_path):
     ax = plot_bo(bo)
     assert len(ax.lines) == 2 and ax.collections[-1].get_offsets().shape == (min(5, len(ep.steps)), 2)
     assert (tmp_path / "episode.png").stat().st_size > 1000
+
+
+def test_plot_progress_accumulates_energy():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from qdframe_planning.mpc import Episode, Step
+    from qdframe_planning.plot import plot_progress
+
+    steps = [Step(0, 0.4, np.array([i + 1.0, 0, 0]), np.zeros(3), 0, 0.6, 0.0) for i in range(3)]
+    ep = Episode("reached", "", np.zeros(3), np.array([3.0, 0.0]), None, steps)
+    fig = plot_progress({"a": [ep]})
+    energy = fig.axes[1].lines[0].get_ydata()
+    np.testing.assert_allclose(energy, [0, 0.6, 1.2, 1.8])
+    np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(), [3, 2, 1, 0])
