@@ -100,7 +100,10 @@ def test_every_shipped_recipe_validates(path):
     from qdframe.pipeline import is_pipeline, validate_pipeline
     from qdframe.recipe import read_yaml
 
-    if is_pipeline(read_yaml(path)):
+    raw = read_yaml(path)
+    if "arena" in raw:
+        pytest.skip("a planning plan (validated by the planning plugin's tests)")
+    if is_pipeline(raw):
         assert all(line.endswith(": ok") for line in validate_pipeline(path))
     else:
         build(load_recipe(path, check_inputs=False))
