@@ -102,3 +102,22 @@ def write_study(run_dir: str | Path, out: str | Path | None = None) -> list[Path
     fig.savefig(paths[0], dpi=120)
     plt.close(fig)
     return [out / "layer1_study.json", *paths]
+
+
+class Layer1StudyCommand:
+    name = "layer1-study"
+    help = "thesis figure 4.2 from a layer-1 run: archive size and coverage vs population and random"
+
+    def add_arguments(self, parser):
+        parser.add_argument("run_dir")
+        parser.add_argument("--out", help="output folder (default RUN_DIR/report)")
+
+    def run(self, args) -> int:
+        paths = write_study(args.run_dir, args.out)
+        final = json.loads(paths[0].read_text())["final"]
+        for name, row in final.items():
+            cov = ", ".join(f"{g}^3 {row[f'coverage_{g}']:.1%}" for g in GRIDS)
+            print(f"{name:>10}: {row['size']:>6} primitives, coverage {cov}")
+        for p in paths:
+            print(p)
+        return 0

@@ -17,3 +17,8 @@ def qdframe_register(registry):
     from .world import HexapodRobot as HexapodWorldRobot  # trips counted in swing, layer-2 run folders
 
     registry.add("robot", "hexapod_world", HexapodWorldRobot)
+    from .layer1_study import Layer1StudyCommand
+    from .replay import ReplayCommand
+
+    registry.add("command", "replay", ReplayCommand())
+    registry.add("command", "layer1-study", Layer1StudyCommand())

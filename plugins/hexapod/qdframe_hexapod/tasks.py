@@ -70,7 +70,8 @@ class _PhysicsTask(Task):
         """Pickle the parameters only; the simulator is rebuilt by setup() where the task lands."""
         return {**self.__dict__, "simulator": None}
 
-    def _trajectories(self, genomes: np.ndarray) -> np.ndarray:
+    def trajectories(self, genomes: np.ndarray) -> np.ndarray:
+        """Joint targets (n, steps, 18) rad of genomes (n, genome_dim), as evaluate() runs them."""
         raise NotImplementedError
 
     def evaluate(self, genomes: np.ndarray, seeds: np.ndarray | None = None) -> Evaluation:
@@ -80,7 +81,7 @@ class _PhysicsTask(Task):
         g = np.clip(g, self.genome_low, self.genome_high)
         results = []
         for start in range(0, len(g), _CHUNK):
-            for traj in self._trajectories(g[start:start + _CHUNK]):
+            for traj in self.trajectories(g[start:start + _CHUNK]):
                 results.append(self.simulator.run(traj))
         pose = np.array([r.pose for r in results]).reshape(-1, 3)
         valid = np.array([r.valid for r in results], dtype=bool)
@@ -165,7 +166,7 @@ class HexapodWalkTask(_PhysicsTask):
         if self.repertoire_sources is not None and self.repertoires is None:
             self.repertoires = [load_repertoire(s) for s in self.repertoire_sources]
 
-    def _trajectories(self, genomes: np.ndarray) -> np.ndarray:
+    def trajectories(self, genomes: np.ndarray) -> np.ndarray:
         return gait.walk_trajectories(genomes, self.timestep, repertoires=self.repertoires,
                                       swing_height=self.swing_height, coupling=self.coupling,
                                       cycles=self.cycles)
@@ -191,5 +192,5 @@ class HexapodSingleLayerTask(_PhysicsTask):
         self.genome_low = -np.ones(baseline.GENOME_DIM)
         self.genome_high = np.ones(baseline.GENOME_DIM)
 
-    def _trajectories(self, genomes: np.ndarray) -> np.ndarray:
+    def trajectories(self, genomes: np.ndarray) -> np.ndarray:
         return baseline.baseline_trajectories(genomes, self.timestep, self.duration)

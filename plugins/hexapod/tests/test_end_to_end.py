@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from qdframe.pipeline import run_pipeline
 from qdframe.results import load_archive, read_metrics
@@ -51,3 +52,22 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
         assert leg["versatility"] == leg["used"] / leg["candidates"]
     faces = face_queries(4)
     assert faces.shape == (32, 3) and set(faces[:, 2]) == {0.0, 1.0}
+
+    from qdframe.cli import main
+
+    # replay, headless: PNG frames and a GIF of the chosen controller
+    from qdframe_hexapod.replay import replay
+
+    done = replay(out / "layer2", index=0, gui=False, out=tmp_path / "frames", every=60)
+    assert len(done["frames"]) >= 10 and Path(done["gif"]).read_bytes()[:6] == b"GIF89a"
+    assert done["pose"][:2] == pytest.approx(walk["descriptor"][0].tolist(), abs=0.05)
+    assert main(["replay", str(out / "layer2"), "--cell", "-5", "--headless"]) == 2  # empty cell
+
+    # thesis figure 4.2 from a layer-1 run
+    assert main(["layer1-study", str(out / "layer1" / "leg0"), "--out", str(tmp_path / "l1")]) == 0
+    study = __import__("json").loads((tmp_path / "l1" / "layer1_study.json").read_text())
+    final = study["final"]
+    assert final["archive"]["size"] == len(load_archive(out / "layer1" / "leg0")["fitness"])
+    assert final["population"]["size"] == final["random"]["size"] <= 100
+    assert study["archive_size"][-1] == final["archive"]["size"]
+    assert (tmp_path / "l1" / "layer1_evolution.png").exists()
