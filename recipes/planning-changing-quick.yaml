@@ -4,6 +4,6 @@ repertoire: runs/planning-repertoire/layer2   # or --set repertoire=RUN (a compl
 robot: {type: hexapod_world, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
 mcts: {iterations: 300, expansion: astar}
 swing: bo
-max_steps: 30
+max_steps: 40
 seed: 0
 bo_figures: [1, 3, 5, 7]

@@ -3,7 +3,7 @@ arena: arenas/uneven-quick.yaml
 repertoire: runs/planning-repertoire/layer2   # or --set repertoire=RUN (a complete layer-2 run folder)
 robot: {type: hexapod_world, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
 mcts: {iterations: 300, expansion: astar}
-max_steps: 12
+max_steps: 20
 seed: 0
 variants:
   - {name: min_swing, swing: min_swing}

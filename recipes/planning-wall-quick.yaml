@@ -3,7 +3,7 @@ arena: arenas/wall-quick.yaml
 repertoire: runs/planning-repertoire/layer2   # or --set repertoire=RUN (a complete layer-2 run folder)
 robot: {type: hexapod_world, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
 swing: max_swing
-max_steps: 30
+max_steps: 40
 seed: 0
 variants:
   - {name: mcts, mcts: {iterations: 3000, expansion: uniform}}
