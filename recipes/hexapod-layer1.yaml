@@ -6,7 +6,7 @@ task: {type: hexapod_primitive, leg: 0}
 init_size: 100
 container:
   type: archive
-  threshold: 0.0125          # novelty (mean distance to the 15 nearest) needed to enter
+  threshold: 0.035           # novelty (mean distance to the 15 nearest) needed to enter
   k: 15
   coverage_shape: [10, 10, 10]
 population: {type: population, size: 2000, replacement: generational}
