@@ -17,13 +17,24 @@ class PlanCommand:
         parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                             help="override a plan value, e.g. --set mcts.iterations=500 or "
                                  "--set repertoire=runs/hexapod-quick/layer2")
-        parser.add_argument("--out", required=True, help="output folder")
+        parser.add_argument("--out", help="output folder (required unless --check)")
+        parser.add_argument("--check", action="store_true", help="validate the plan (and its arena, "
+                            "repertoire and robot parameters) without running it")
         parser.add_argument("--quiet", action="store_true", help="no line per controller")
 
     def run(self, args) -> int:
         from .plan import load_plan, run_plan
 
         plan = load_plan(args.plan, args.overrides)
+        if args.check:
+            from .plan import make_robot
+
+            make_robot(plan).close()
+            print(f"{args.plan}: ok ({len(plan.variants)} variant(s), {len(plan.arena.goals)} arena goal(s), "
+                  f"robot {plan.robot['type']}, repertoire {plan.repertoire})")
+            return 0
+        if not args.out:
+            raise UserError("qdframe plan: --out DIR is required (or --check to validate only)")
         out = Path(args.out)
         if out.exists() and not out.is_dir():
             raise UserError(f"--out {out}: exists and is not a folder")

@@ -30,7 +30,8 @@ qdframe.robot (radius, build, execute, close).
 
 Output folder: plan.yaml (resolved), summary.md and summary.json (per variant and goal: status,
 controllers, path length, A* optimum, straight-line distance, collisions, wall contacts, energy,
-planning time), VARIANT/trajectory.json (per goal, per controller: action, swing x, pose after it,
+planning time), VARIANT/trajectory.json (per goal, per controller: action (index in the repertoire), its container
+slot, swing x, pose after it,
 predicted pose, collisions, wall contacts, valid, energy, planning seconds), VARIANT/trajectories.png
 (thesis figures 4.6, 4.7, 4.9a), VARIANT/bo-NNN.png (figure 4.9b), and progress.png comparing the
 variants (figure 4.8b, c: distance to the goal and total energy per controller).
@@ -308,8 +309,9 @@ def _substitute(value: Any, token: str, replacement: str) -> Any:
     return value
 
 
-def load_repertoire(run_dir: Path, min_distance: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """(actions (n, 3) = (dx, dy, dyaw), genomes (n, g)) of a complete run folder's archive."""
+def load_repertoire(run_dir: Path, min_distance: float = 0.0, with_slots: bool = False):
+    """(actions (n, 3) = (dx, dy, dyaw), genomes (n, g)) of a complete run folder's archive, and the
+    members' container slots (n,) when with_slots."""
     from qdframe.results import load_archive
 
     archive = load_archive(run_dir)
@@ -324,6 +326,8 @@ def load_repertoire(run_dir: Path, min_distance: float = 0.0) -> tuple[np.ndarra
     keep = np.hypot(actions[:, 0], actions[:, 1]) >= min_distance
     if not keep.any():
         raise PlanError(f"{run_dir}: no controller moves at least min_distance = {min_distance} m")
+    if with_slots:
+        return actions[keep], genomes[keep], np.asarray(archive["slot"])[keep]
     return actions[keep], genomes[keep]
 
 
@@ -377,17 +381,26 @@ def astar_optimum(episode: Episode) -> float | None:
     return path_length(pts)
 
 
-def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> dict:
-    """Run every variant of plan into out; returns the summary (also written to out)."""
+def make_robot(plan: Plan):
+    """The plan's robot, constructed (not built); its refusals become PlanErrors naming the robot key."""
     from qdframe.plugins import load_registry
 
+    params = {k: v for k, v in plan.robot.items() if k != "type"}
+    try:
+        return load_registry().get("robot", plan.robot["type"])(**params)
+    except UserError as exc:
+        raise PlanError(f"{plan.source}: robot: {exc}") from None
+    except (TypeError, ValueError) as exc:
+        raise PlanError(f"{plan.source}: robot: {plan.robot['type']} refused its parameters: {exc}") from None
+
+
+def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> dict:
+    """Run every variant of plan into out; returns the summary (also written to out)."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "plan.yaml").write_text(yaml.safe_dump(_plain(plan.raw), sort_keys=False))
-    actions, genomes = load_repertoire(plan.repertoire, plan.min_distance)
-    registry = load_registry()
-    params = {k: v for k, v in plan.robot.items() if k != "type"}
-    robot = registry.get("robot", plan.robot["type"])(**params)
+    actions, genomes, slots = load_repertoire(plan.repertoire, plan.min_distance, with_slots=True)
+    robot = make_robot(plan)
     arena = plan.arena
     walls = [tuple(b) for b in zip(*arena.wall_solids())]
     if plan.border_walls:
@@ -436,7 +449,7 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
             seconds = time.perf_counter() - t_variant
             episodes_by_variant[variant.name] = episodes
             (out / variant.name).mkdir(exist_ok=True)
-            traj = _trajectory_doc(plan, variant, episodes, per_goal, seconds)
+            traj = _trajectory_doc(plan, variant, episodes, per_goal, seconds, slots)
             (out / variant.name / "trajectory.json").write_text(json.dumps(traj, indent=1))
             rows += traj["summary"]
     finally:
@@ -451,10 +464,10 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
 
 
 def _trajectory_doc(plan: Plan, variant: Variant, episodes: list[Episode], per_goal: list[list[dict]],
-                    seconds: float) -> dict:
+                    seconds: float, slots: np.ndarray) -> dict:
     goals, summary = [], []
     for ep, recs in zip(episodes, per_goal):
-        steps = [{"action": s.action, "swing_x": s.swing_x, "pose": s.pose.tolist(),
+        steps = [{"action": s.action, "slot": int(slots[s.action]), "swing_x": s.swing_x, "pose": s.pose.tolist(),
                   "predicted_pose": s.predicted_pose.tolist(), "collisions": s.collisions,
                   "energy": s.energy, "plan_seconds": s.plan_seconds, **r}
                  for s, r in zip(ep.steps, recs)]

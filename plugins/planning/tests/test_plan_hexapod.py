@@ -129,3 +129,14 @@ def test_plan_stage_takes_the_repertoire_from_its_input(tmp_path, repertoire):
     assert all(r["steps"] <= 4 for r in summary["rows"])
     fixed = json.loads((tmp_path / "stage" / "fixed" / "trajectory.json").read_text())
     assert {s["swing_x"] for s in fixed["goals"][0]["steps"]} == {0.2}
+
+
+def test_check_validates_robot_parameters_without_running(tmp_path, repertoire, capsys):
+    plan = _plan_file(tmp_path, repertoire)
+    assert cli_main(["plan", str(plan), "--check"]) == 0
+    assert "ok (1 variant(s)" in capsys.readouterr().out
+    assert cli_main(["plan", str(plan), "--check", "--set", "robot.timestep=0.3"]) == 2
+    err = capsys.readouterr().err
+    assert "plan.yaml: robot: hexapod_world refused its parameters: timestep 0.3 s must divide" in err
+    assert cli_main(["plan", str(plan)]) == 2
+    assert "--out DIR is required" in capsys.readouterr().err
