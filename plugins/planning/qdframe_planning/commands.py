@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Optional
+import copy
+from typing import Any, Optional, Union
 
 from qdframe.errors import UserError
 
@@ -44,21 +45,33 @@ class PlanCommand:
 
 
 class PlanStage:
-    """Pipeline stage: run the plan file ``plan`` (relative to the working directory) with overrides
-    ``set``; the input ``repertoire`` (an earlier stage's run folder), when given, replaces the plan's."""
+    """Pipeline stage: run the plan ``plan`` with overrides ``set``; the input ``repertoire`` (an earlier
+    stage's run folder), when given, replaces the plan's.
 
-    def __init__(self, *, plan: str, set: Optional[list[str]] = None) -> None:
+    plan: a plan file (relative to the working directory: the stage is not told where the pipeline
+    file is) or the plan itself as a mapping (its paths relative to the working directory). The
+    pipeline reuses a finished stage when its params and inputs are unchanged, so edits inside a plan
+    *file* (or its arena file) are not seen; an inline plan is part of the params and is.
+    """
+
+    def __init__(self, *, plan: Union[str, dict[str, Any]], set: Optional[list[str]] = None) -> None:
         self.plan = plan
         self.overrides = list(set or [])
 
     def run(self, inputs: dict, out: Path, progress: bool) -> None:
-        from .plan import load_plan, run_plan
+        from .plan import apply_overrides, load_plan, plan_from_dict, run_plan
 
-        unknown = sorted(set_ for set_ in inputs if set_ != "repertoire")
+        unknown = sorted(name for name in inputs if name != "repertoire")
         if unknown:
             raise UserError(f"plan stage: unknown input {unknown[0]!r} (inputs: repertoire)")
         repertoire = inputs.get("repertoire")
         if isinstance(repertoire, list):
             raise UserError("plan stage: inputs.repertoire must be one run folder, not a foreach stage")
-        plan = load_plan(self.plan, self.overrides, repertoire=repertoire)
+        if isinstance(self.plan, dict):
+            data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")
+            if repertoire is not None:
+                data["repertoire"] = str(repertoire)
+            plan = plan_from_dict(data, source="plan stage: params.plan", base_dir=Path.cwd())
+        else:
+            plan = load_plan(self.plan, self.overrides, repertoire=repertoire)
         run_plan(plan, out, progress=progress)

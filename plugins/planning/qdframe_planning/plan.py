@@ -192,9 +192,6 @@ class _Check:
 
 def read_plan_dict(path: str | Path, overrides: list[str] = ()) -> dict:
     """The plan file's mapping with --set overrides (KEY.PATH=YAML) applied."""
-    from qdframe.errors import RecipeError
-    from qdframe.recipe import apply_override, parse_override
-
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())
@@ -206,11 +203,19 @@ def read_plan_dict(path: str | Path, overrides: list[str] = ()) -> dict:
         raise PlanError(f"{path}: not valid YAML: {exc}") from None
     if not isinstance(data, dict):
         raise PlanError(f"{path}: a plan must be a mapping of keys, got {type(data).__name__}")
+    return apply_overrides(data, overrides, str(path))
+
+
+def apply_overrides(data: dict, overrides, source: str) -> dict:
+    """data with --set overrides (KEY.PATH=YAML) applied in place; errors name source."""
+    from qdframe.errors import RecipeError
+    from qdframe.recipe import apply_override, parse_override
+
     for text in overrides:
         try:
             apply_override(data, *parse_override(text))
         except RecipeError as exc:
-            raise PlanError(f"{path}: {exc}") from None
+            raise PlanError(f"{source}: {exc}") from None
     return data
 
 

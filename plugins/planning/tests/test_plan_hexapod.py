@@ -140,3 +140,18 @@ def test_check_validates_robot_parameters_without_running(tmp_path, repertoire, 
     assert "plan.yaml: robot: hexapod_world refused its parameters: timestep 0.3 s must divide" in err
     assert cli_main(["plan", str(plan)]) == 2
     assert "--out DIR is required" in capsys.readouterr().err
+
+
+def test_plan_stage_takes_an_inline_plan(tmp_path, repertoire, monkeypatch):
+    from qdframe.plugins import load_registry
+    from qdframe.schema import check_params
+
+    monkeypatch.chdir(tmp_path)
+    _plan_file(tmp_path, repertoire)  # writes arena.yaml
+    inline = {"arena": "arena.yaml", "repertoire": "unused", "robot": {"type": "hexapod_world", "timestep": TIMESTEP},
+              "mcts": {"iterations": 200}, "swing": "max_swing", "max_steps": 2}
+    cls = load_registry().get("stage", "plan")
+    params = check_params(cls, {"plan": inline, "set": ["max_steps=1"]}, "pipe.yaml: s.params")
+    cls(**params).run({"repertoire": str(repertoire)}, tmp_path / "inline", progress=False)
+    (row,) = json.loads((tmp_path / "inline" / "summary.json").read_text())["rows"]
+    assert row["steps"] == 1 and row["status"] == "step_cap"
