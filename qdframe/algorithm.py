@@ -16,11 +16,8 @@ from .containers.base import Container
 from .individuals import NOT_ADDED, AddResult, Individuals
 from .scores import Curiosity, Fitness, Score
 from .selectors import Selector
-from .task import Evaluation
+from .task import Evaluation, Status
 from .variation import Variation
-
-OK, INVALID, FAILED = 0, 1, 2
-"""Evaluation status codes (int8) of each individual, as executors report them."""
 
 
 class QDAlgorithm:
@@ -102,13 +99,13 @@ class QDAlgorithm:
         if len(evaluation) != n:
             raise ValueError(f"tell() got {len(evaluation)} results for {n} asked genomes")
         if status is None:
-            status = np.where(evaluation.valid, OK, INVALID).astype(np.int8)
+            status = np.where(evaluation.valid, Status.OK, Status.INVALID).astype(np.int8)
         ids = np.arange(self.next_id, self.next_id + n, dtype=np.int64)
         self.next_id += n
         self.evaluations += n
         batch = Individuals(genomes, evaluation.descriptors, evaluation.fitness, ids, parents,
                             dict(evaluation.extras))
-        usable = (status == OK) & evaluation.valid
+        usable = (status == Status.OK) & evaluation.valid
         result = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, dtype=np.int64))
         rows = np.flatnonzero(usable)
         sub = batch.take(rows)

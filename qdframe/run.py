@@ -19,7 +19,8 @@ import yaml
 
 from . import __version__, checkpoint
 from .build import Built, build, make_executor, task_context
-from .individuals import Individuals
+from .individuals import IMPROVED, NEW, Individuals
+from .task import Status
 from .checkpoint import atomic_write_text
 from .errors import CheckpointError, UserError
 from .metrics import MetricsFile, measure
@@ -105,14 +106,14 @@ class Runner:
                 result = self.algo.tell(evaluation, status)
                 dt = time.perf_counter() - t0
                 self.elapsed += dt
-                n_failed = int((status == 2).sum())
-                n_invalid = int((status == 1).sum())
+                n_failed = int((status == Status.FAILED).sum())
+                n_invalid = int((status == Status.INVALID).sum())
                 self.failed += n_failed
                 self.invalid += n_invalid
                 row = {"generation": self.algo.generation - 1, "evaluations": self.algo.evaluations,
                        **measure(self.algo.container, qd_offset=self.recipe["outputs"]["qd_offset"]),
-                       "new": int((result.status == 2).sum()),
-                       "improved": int((result.status == 1).sum()),
+                       "new": int((result.status == NEW).sum()),
+                       "improved": int((result.status == IMPROVED).sum()),
                        "invalid": n_invalid, "failed": n_failed,
                        "evals_per_s": round(len(genomes) / dt, 3) if dt > 0 else 0.0,
                        "elapsed_s": round(self.elapsed, 3)}
@@ -155,7 +156,7 @@ class Runner:
             evaluation, status = executor.evaluate(members.genome, seeds)
         finally:
             executor.close()
-        usable = (status == 0) & evaluation.valid
+        usable = (status == Status.OK) & evaluation.valid
         fresh = Individuals(members.genome, evaluation.descriptors, evaluation.fitness, members.id,
                             members.parent_id, dict(evaluation.extras)).take(np.flatnonzero(usable))
         container = make(self.built.registry, "container", self.recipe["container"], "container",

@@ -10,8 +10,17 @@ the same result whatever was evaluated before and whichever worker runs it.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import IntEnum
 
 import numpy as np
+
+
+class Status(IntEnum):
+    """Per-individual outcome of an evaluation (stored as int8)."""
+
+    OK = 0
+    INVALID = 1  # evaluated fine, the task said valid=False
+    FAILED = 2  # every attempt raised, returned NaN, timed out or lost its worker
 
 
 @dataclass

@@ -22,19 +22,10 @@ import math
 import traceback
 from collections import deque
 from dataclasses import asdict, dataclass
-from enum import IntEnum
 
 import numpy as np
 
-from ..task import Evaluation, Task, TaskSpec
-
-
-class Status(IntEnum):
-    """Per-individual outcome of ``Executor.evaluate`` (stored as int8)."""
-
-    OK = 0
-    INVALID = 1  # evaluated fine, the task said valid=False
-    FAILED = 2  # every attempt raised, returned NaN, timed out or lost its worker
+from ..task import Evaluation, Status, Task, TaskSpec
 
 
 @dataclass
