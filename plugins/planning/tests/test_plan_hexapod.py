@@ -155,3 +155,22 @@ def test_plan_stage_takes_an_inline_plan(tmp_path, repertoire, monkeypatch):
     cls(**params).run({"repertoire": str(repertoire)}, tmp_path / "inline", progress=False)
     (row,) = json.loads((tmp_path / "inline" / "summary.json").read_text())["rows"]
     assert row["steps"] == 1 and row["status"] == "step_cap"
+
+
+RECIPES = Path(__file__).resolve().parents[3] / "recipes"
+SHIPPED_PLANS = sorted(p for p in RECIPES.glob("planning-*.yaml") if "arena" in yaml.safe_load(p.read_text()))
+
+
+def test_the_shipped_scenarios_are_there():
+    names = {p.stem for p in SHIPPED_PLANS}
+    for scenario in ("goals", "wall", "uneven", "changing"):
+        assert {f"planning-{scenario}", f"planning-{scenario}-quick"} <= names
+
+
+@pytest.mark.parametrize("path", SHIPPED_PLANS, ids=lambda p: p.name)
+def test_every_shipped_plan_validates(path, repertoire):
+    from qdframe_planning.plan import load_plan
+
+    plan = load_plan(path, repertoire=str(repertoire))
+    assert plan.robot["type"] == "hexapod_world" and plan.robot["walks"] == str(repertoire.resolve())
+    assert plan.variants and all(len(v.goals) for v in plan.variants)
