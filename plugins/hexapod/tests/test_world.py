@@ -69,3 +69,22 @@ def test_walls_count_as_wall_contacts_not_collisions():
     assert step.wall_contacts > 0 and step.collisions == 0
     assert step.pose[0] < 0.4  # stopped by the wall (a free walk goes 0.6 m)
     robot.close()
+
+
+def test_walks_settings_come_from_the_layer2_run_folder(tmp_path):
+    import yaml
+
+    from qdframe.errors import UserError
+
+    run = tmp_path / "layer2"
+    run.mkdir()
+    legs = [str(tmp_path / f"leg{i}") for i in range(6)]
+    (run / "recipe.yaml").write_text(yaml.safe_dump(
+        {"task": {"type": "hexapod_walk", "repertoires": legs, "timestep": 1 / 120, "coupling": "thesis"}}))
+    robot = HexapodRobot(walks=str(run))
+    assert robot.repertoire_sources == legs and robot.timestep == 1 / 120 and robot.coupling == "thesis"
+    robot = HexapodRobot(walks=str(run), timestep=1 / 240, coupling="swing_only")  # explicit values win
+    assert robot.timestep == 1 / 240 and robot.coupling == "swing_only"
+    (run / "recipe.yaml").write_text(yaml.safe_dump({"task": {"type": "hexapod_primitive", "leg": 0}}))
+    with pytest.raises(UserError, match="not a hexapod_walk run"):
+        HexapodRobot(walks=str(run))
