@@ -3,7 +3,7 @@
 # and acquisition before controllers 1 (flat), 23 (first trips), 24, 30, 38 (leaving).
 arena: arenas/changing.yaml
 repertoire: runs/planning-repertoire/layer2   # or --set repertoire=RUN (a complete layer-2 run folder)
-robot: {type: hexapod_world, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
+robot: {type: hexapod, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
 mcts: {iterations: 1000, expansion: astar}
 swing: bo
 max_steps: 80

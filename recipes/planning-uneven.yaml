@@ -3,7 +3,7 @@
 # goal and total energy (summary.md, progress.png). Terrain and penalty: docs/planning.md.
 arena: arenas/uneven.yaml
 repertoire: runs/planning-repertoire/layer2   # or --set repertoire=RUN (a complete layer-2 run folder)
-robot: {type: hexapod_world, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
+robot: {type: hexapod, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
 mcts: {iterations: 1000, expansion: astar}
 max_steps: 30
 seed: 0

@@ -2,7 +2,7 @@
 # against MCTS + A* (1,000 iterations, A*-guided expansion); both with rollouts.
 arena: arenas/wall.yaml
 repertoire: runs/planning-repertoire/layer2   # or --set repertoire=RUN (a complete layer-2 run folder)
-robot: {type: hexapod_world, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
+robot: {type: hexapod, walks: "${repertoire}"}   # repertoires, timestep, coupling from its recipe.yaml
 swing: max_swing
 max_steps: 80
 seed: 0

@@ -7,16 +7,14 @@ from qdframe.plugins import hookimpl
 def qdframe_register(registry):
     """Tasks hexapod_primitive (layer 1), hexapod_walk (layer 2), hexapod_single_layer (baseline);
     robot hexapod (for planners)."""
-    from .planner_robot import HexapodRobot
     from .tasks import HexapodPrimitiveTask, HexapodSingleLayerTask, HexapodWalkTask
 
     registry.add("task", "hexapod_primitive", HexapodPrimitiveTask)
     registry.add("task", "hexapod_walk", HexapodWalkTask)
     registry.add("task", "hexapod_single_layer", HexapodSingleLayerTask)
-    registry.add("robot", "hexapod", HexapodRobot)
-    from .world import HexapodRobot as HexapodWorldRobot  # trips counted in swing, layer-2 run folders
+    from .world import HexapodRobot
 
-    registry.add("robot", "hexapod_world", HexapodWorldRobot)
+    registry.add("robot", "hexapod", HexapodRobot)
     from .layer1_study import Layer1StudyCommand
     from .replay import ReplayCommand
 

@@ -25,7 +25,7 @@ box (walls excluded), so its feet never start inside a box (pybullet would push 
 radius: the footprint radius the planner inflates walls by, derived from the dimensions
 (``footprint_radius``): the farthest foot edge from the body centre over the legs' yaw range
 (+-pi/8, primitives.YAW_SCALE) at the zero pose, plus ``margin``; 0.289 m + 0.02 m for PEXOD.
-Registered as robot "hexapod_world" (planner_robot.HexapodRobot is robot "hexapod").
+Registered as robot "hexapod".
 """
 
 from __future__ import annotations

@@ -27,8 +27,8 @@ def _patch(height, spacing=0.1, fill=0.8, seed=1):
     return boxes
 
 
-def test_registered_as_robot_hexapod_world():
-    cls = load_registry().get("robot", "hexapod_world")
+def test_registered_as_robot_hexapod():
+    cls = load_registry().get("robot", "hexapod")
     assert cls is HexapodRobot and issubclass(cls, Robot)
     assert 0.25 < HexapodRobot().radius < 0.35
     assert HexapodRobot().radius == pytest.approx(footprint_radius() + 0.02)

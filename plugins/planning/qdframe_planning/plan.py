@@ -5,7 +5,7 @@ A plan file (all keys but arena and repertoire optional)::
     name: planning-wall                  # default: the file's stem
     arena: arenas/wall.yaml              # relative to the plan file
     repertoire: runs/hexapod/layer2      # a complete layer-2 run folder (relative to the working dir)
-    robot: {type: hexapod_world, walks: "${repertoire}"}   # kind "robot"; "${repertoire}" is replaced
+    robot: {type: hexapod, walks: "${repertoire}"}   # kind "robot"; "${repertoire}" is replaced
     mcts: {iterations: 1000, exploration: 200 (or C: 200), alpha: 0.5, expansion: astar, leaf: rollout,
            discount: 0.9, rollout_depth: 20, candidates: 100, r_goal: 1000, r_collision: -1}
     swing: bo                            # or {policy: bo|min_swing|max_swing|fixed, value: 0.2,

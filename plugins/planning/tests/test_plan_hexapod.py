@@ -70,7 +70,7 @@ def _plan_file(tmp_path, repertoire, **extra) -> Path:
     arena.write_text(yaml.safe_dump({"size": [3.0, 2.0], "origin": "corner", "start": [0.5, 1.0, 0.0],
                                      "goals": [[1.6, 1.2]], "goal_radius": 0.3}))
     plan = {"arena": "arena.yaml", "repertoire": str(repertoire),
-            "robot": {"type": "hexapod_world", "timestep": TIMESTEP},
+            "robot": {"type": "hexapod", "timestep": TIMESTEP},
             "mcts": {"iterations": 300}, "swing": "max_swing", "max_steps": 6, "seed": 0, **extra}
     path = tmp_path / "plan.yaml"
     path.write_text(yaml.safe_dump(plan))
@@ -137,7 +137,7 @@ def test_check_validates_robot_parameters_without_running(tmp_path, repertoire, 
     assert "ok (1 variant(s)" in capsys.readouterr().out
     assert cli_main(["plan", str(plan), "--check", "--set", "robot.timestep=0.3"]) == 2
     err = capsys.readouterr().err
-    assert "plan.yaml: robot: hexapod_world refused its parameters: timestep 0.3 s must divide" in err
+    assert "plan.yaml: robot: hexapod refused its parameters: timestep 0.3 s must divide" in err
     assert cli_main(["plan", str(plan)]) == 2
     assert "--out DIR is required" in capsys.readouterr().err
 
@@ -148,7 +148,7 @@ def test_plan_stage_takes_an_inline_plan(tmp_path, repertoire, monkeypatch):
 
     monkeypatch.chdir(tmp_path)
     _plan_file(tmp_path, repertoire)  # writes arena.yaml
-    inline = {"arena": "arena.yaml", "repertoire": "unused", "robot": {"type": "hexapod_world", "timestep": TIMESTEP},
+    inline = {"arena": "arena.yaml", "repertoire": "unused", "robot": {"type": "hexapod", "timestep": TIMESTEP},
               "mcts": {"iterations": 200}, "swing": "max_swing", "max_steps": 2}
     cls = load_registry().get("stage", "plan")
     params = check_params(cls, {"plan": inline, "set": ["max_steps=1"]}, "pipe.yaml: s.params")
@@ -172,5 +172,5 @@ def test_every_shipped_plan_validates(path, repertoire):
     from qdframe_planning.plan import load_plan
 
     plan = load_plan(path, repertoire=str(repertoire))
-    assert plan.robot["type"] == "hexapod_world" and plan.robot["walks"] == str(repertoire.resolve())
+    assert plan.robot["type"] == "hexapod" and plan.robot["walks"] == str(repertoire.resolve())
     assert plan.variants and all(len(v.goals) for v in plan.variants)
