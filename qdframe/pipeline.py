@@ -9,8 +9,10 @@ earlier stage's folder(s) to the recipe's ``inputs.NAME`` (or the plugin stage's
     OUT/STAGE/KEYVALUE/        one per foreach value (e.g. layer1/leg0 ... layer1/leg5)
 
 A stage whose recipe (or parameters) and inputs are unchanged is reused, not recomputed; an
-interrupted run is resumed; a stage whose recipe or inputs changed is run again. Every stage
-folder's run.json records a ``stage_hash`` that makes this decision.
+interrupted run is resumed; a stage whose recipe or inputs changed is run again. A plugin stage
+may name, with ``digest_files() -> list[Path]``, files whose contents decide its result (a plan
+file, an arena): they count too. Every stage folder's run.json records the ``stage_hash`` that
+makes this decision.
 """
 
 from __future__ import annotations
@@ -181,7 +183,11 @@ def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, lo
             registry = load_registry()
             cls = registry.get("stage", stage.component, where=f"{path}: {stage.name}.stage")
             params = check_params(cls, stage.params, f"{path}: {stage.name}.params")
-            digest = _stage_hash({"stage": stage.component, "params": params, "inputs": input_hashes})
+            component = cls(**params)
+            files = [Path(f) for f in getattr(component, "digest_files", lambda: [])()]
+            contents = {str(f): hashlib.sha256(f.read_bytes()).hexdigest() for f in files}
+            digest = _stage_hash({"stage": stage.component, "params": params, "inputs": input_hashes,
+                                  "files": contents})
             folder = folders[0]
             run = RunDir(folder)
             if run.status.exists() and run.read_status().get("stage_hash") == digest and \
@@ -189,7 +195,7 @@ def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, lo
                 results = ["reused"]
             else:
                 folder.mkdir(parents=True, exist_ok=True)
-                cls(**params).run(inputs, folder, progress=progress)
+                component.run(inputs, folder, progress=progress)
                 atomic_write_text(run.status, json.dumps(
                     {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=1))
                 results = ["ran"]

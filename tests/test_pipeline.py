@@ -92,3 +92,32 @@ def test_validate_and_bad_pipelines(pipe, tmp_path):
         bad.write_text(text)
         with pytest.raises(RecipeError, match=message):
             load_pipeline(bad)
+
+
+def test_plugin_stage_reruns_when_a_file_it_names_changes(tmp_path, monkeypatch):
+    from qdframe.plugins import load_registry
+
+    class Copy:
+        """Copies a file into the stage folder."""
+
+        def __init__(self, *, path: str):
+            self.path = path
+
+        def digest_files(self):
+            return [tmp_path / self.path]
+
+        def run(self, inputs, out, progress):
+            (out / "copy.txt").write_text((tmp_path / self.path).read_text())
+
+    registry = load_registry()
+    monkeypatch.setitem(registry._entries["stage"], "copy", type(
+        "E", (), {"obj": Copy, "source": "test"}))
+    (tmp_path / "note.txt").write_text("one")
+    (tmp_path / "p.yaml").write_text("stages:\n  - {name: c, stage: copy, params: {path: note.txt}}\n")
+    logs = []
+    run_pipeline(tmp_path / "p.yaml", tmp_path / "out", progress=False, log=logs.append)
+    run_pipeline(tmp_path / "p.yaml", tmp_path / "out", progress=False, log=logs.append)
+    (tmp_path / "note.txt").write_text("two")
+    run_pipeline(tmp_path / "p.yaml", tmp_path / "out", progress=False, log=logs.append)
+    assert ["ran" in logs[0], "reused" in logs[1], "ran" in logs[2]] == [True, True, True]
+    assert (tmp_path / "out" / "c" / "copy.txt").read_text() == "two"

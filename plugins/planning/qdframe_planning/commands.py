@@ -50,13 +50,23 @@ class PlanStage:
 
     plan: a plan file (relative to the working directory: the stage is not told where the pipeline
     file is) or the plan itself as a mapping (its paths relative to the working directory). The
-    pipeline reuses a finished stage when its params and inputs are unchanged, so edits inside a plan
-    *file* (or its arena file) are not seen; an inline plan is part of the params and is.
+    pipeline reuses a finished stage when its params, inputs and ``digest_files`` (the plan file
+    and its arena file) are unchanged.
     """
 
     def __init__(self, *, plan: Union[str, dict[str, Any]], set: Optional[list[str]] = None) -> None:
         self.plan = plan
         self.overrides = list(set or [])
+
+    def digest_files(self) -> list[Path]:
+        """Files whose contents decide the result: the plan file (if any) and its arena file."""
+        from .plan import apply_overrides, read_plan_dict, resolve_arena_path
+
+        if isinstance(self.plan, dict):
+            data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")
+            return [resolve_arena_path(data.get("arena", ""), Path.cwd())]
+        data = read_plan_dict(self.plan, self.overrides)
+        return [Path(self.plan), resolve_arena_path(data.get("arena", ""), Path(self.plan).parent)]
 
     def run(self, inputs: dict, out: Path, progress: bool) -> None:
         from .plan import apply_overrides, load_plan, plan_from_dict, run_plan

@@ -219,6 +219,14 @@ def apply_overrides(data: dict, overrides, source: str) -> dict:
     return data
 
 
+def resolve_arena_path(arena: str, base_dir: Path) -> Path:
+    """The arena file a plan names: relative to the plan's folder if it exists there, else as given."""
+    path = Path(arena)
+    if not path.is_absolute() and (base_dir / path).exists():
+        return base_dir / path
+    return path
+
+
 def load_plan(path: str | Path, overrides: list[str] = (), repertoire: str | None = None) -> Plan:
     """Read and validate a plan file; repertoire (a run folder) replaces the file's when given."""
     path = Path(path)
@@ -240,9 +248,7 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
         v.fail("name", f"must be a non-empty string, got {name!r}")
     if not isinstance(data["arena"], str):
         v.fail("arena", f"must be a path to an arena file, got {data['arena']!r}")
-    arena_path = Path(data["arena"])
-    if not arena_path.is_absolute():
-        arena_path = (base_dir / arena_path) if (base_dir / arena_path).exists() else arena_path
+    arena_path = resolve_arena_path(data["arena"], base_dir)
     if not arena_path.exists():
         v.fail("arena", f"{data['arena']} does not exist (relative paths start at {base_dir})")
     arena = load_arena(arena_path)
