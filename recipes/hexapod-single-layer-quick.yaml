@@ -9,6 +9,6 @@ variation:
   - {type: polynomial, eta: 15, rate: 0.03}
 batch_size: 50
 budget: {generations: 20}
-executor: {type: process}
+executor: {type: process, chunk_size: 2}
 checkpoint: {every: 10}
 outputs: {qd_offset: -3.141592653589793}

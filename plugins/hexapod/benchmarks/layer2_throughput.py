@@ -30,6 +30,8 @@ def rate(executor, spec: TaskSpec, genomes: np.ndarray) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--evals", type=int, default=96)
+    ap.add_argument("--chunk", type=int, default=None, help="individuals per job (default: auto)")
+    ap.add_argument("--hz", type=int, nargs="+", default=[240, 120, 100])
     args = ap.parse_args()
     genomes = np.random.default_rng(0).random((args.evals, 12))
     cores = os.cpu_count() or 1
@@ -37,10 +39,10 @@ def main() -> None:
           f"load average {os.getloadavg()[0]:.1f}")
     print(f"{'timestep':>10} {'1 worker /s':>12} {f'{cores} workers /s':>13} {'efficiency':>11} "
           f"{'paper layer 2 (100 + 2000 x 100)':>34}")
-    for hz in (240, 120, 100):
+    for hz in args.hz:
         spec = TaskSpec("hexapod_walk", {"timestep": 1.0 / hz})
         one = rate(SerialExecutor(), spec, genomes)
-        many = rate(ProcessExecutor(workers=cores), spec, genomes)
+        many = rate(ProcessExecutor(workers=cores, chunk_size=args.chunk), spec, genomes)
         hours = (100 + 2000 * 100) / many / 3600
         print(f"{hz:>8} Hz {one:>12.2f} {many:>13.2f} {many / (cores * one):>10.0%} {hours:>32.2f} h")
 
