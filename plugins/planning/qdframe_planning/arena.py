@@ -137,7 +137,7 @@ _TERRAIN_KEYS = {"min", "max", "spacing", "size", "height", "fill", "seed"}
 
 def arena_from_dict(data: Any, source: str = "<arena>") -> Arena:
     """Validate a parsed arena description (see the module docstring); source names it in errors."""
-    v = _Validator(source)
+    v = Validator(source)
     if not isinstance(data, dict):
         v.fail("", f"the arena must be a mapping of keys, got {type(data).__name__}")
     v.keys("", data, _TOP_KEYS, required={"size", "start", "goals"})
@@ -206,8 +206,11 @@ def arena_from_dict(data: Any, source: str = "<arena>") -> Arena:
     )
 
 
-class _Validator:
-    """Type and range checks that raise ArenaError('<source>: <key>: <problem>')."""
+class Validator:
+    """Type and range checks that raise ``error('<source>: <key>: <problem>')`` (ArenaError here;
+    the plan recipes reuse it with PlanError)."""
+
+    error: type = ArenaError
 
     def __init__(self, source: str):
         self.source = source
@@ -215,9 +218,9 @@ class _Validator:
 
     def fail(self, key: str, message: str):
         where = f"{self.source}: {key}" if key else self.source
-        raise ArenaError(f"{where}: {message}")
+        raise self.error(f"{where}: {message}")
 
-    def keys(self, key: str, mapping: Any, allowed: set[str], required: set[str]) -> None:
+    def keys(self, key: str, mapping: Any, allowed: set[str], required: set[str] = frozenset()) -> dict:
         if not isinstance(mapping, dict):
             self.fail(key, f"must be a mapping, got {type(mapping).__name__}")
         for k in mapping:
@@ -225,8 +228,9 @@ class _Validator:
                 close = difflib.get_close_matches(str(k), sorted(allowed), n=1)
                 hint = f"; did you mean {close[0]!r}?" if close else f"; known keys: {', '.join(sorted(allowed))}"
                 self.fail(f"{key}.{k}" if key else str(k), f"unknown key{hint}")
-        for k in sorted(required - set(mapping)):
+        for k in sorted(set(required) - set(mapping)):
             self.fail(f"{key}.{k}" if key else k, "missing required key")
+        return mapping
 
     def number(self, key: str, value: Any) -> float:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):

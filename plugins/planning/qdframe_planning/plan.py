@@ -40,7 +40,6 @@ variants (figure 4.8b, c: distance to the goal and total energy per controller).
 from __future__ import annotations
 
 import copy
-import difflib
 import json
 import time
 from dataclasses import dataclass, field, fields
@@ -52,7 +51,7 @@ import yaml
 
 from qdframe.errors import UserError
 
-from .arena import Arena, load_arena
+from .arena import Arena, Validator, load_arena
 from .mcts import MCTSConfig, MCTSPlanner
 from .mpc import Episode, run_mpc
 from .swing import FixedSwing, make_swing_policy
@@ -102,24 +101,10 @@ class Plan:
     raw: dict = field(default_factory=dict)
 
 
-class _Check:
-    def __init__(self, source: str):
-        self.source = source
+class _Check(Validator):
+    """The arena's checks, raising PlanError, plus the plan's own."""
 
-    def fail(self, key: str, message: str):
-        raise PlanError(f"{self.source}: {key}: {message}" if key else f"{self.source}: {message}")
-
-    def keys(self, key: str, mapping: Any, allowed: set[str], required: set[str] = frozenset()) -> dict:
-        if not isinstance(mapping, dict):
-            self.fail(key, f"must be a mapping, got {type(mapping).__name__}")
-        for k in mapping:
-            if k not in allowed:
-                close = difflib.get_close_matches(str(k), sorted(allowed), n=1)
-                hint = f"; did you mean {close[0]!r}?" if close else f"; known keys: {', '.join(sorted(allowed))}"
-                self.fail(f"{key}.{k}" if key else str(k), f"unknown key{hint}")
-        for k in sorted(set(required) - set(mapping)):
-            self.fail(f"{key}.{k}" if key else k, "missing required key")
-        return mapping
+    error = PlanError
 
     def number(self, key: str, value: Any, integer: bool = False, low: float | None = None) -> float:
         ok = isinstance(value, int) if integer else isinstance(value, (int, float))

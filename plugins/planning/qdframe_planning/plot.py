@@ -14,12 +14,8 @@ from .bo import SwingHeightBO
 from .mpc import Episode
 
 
-def plot_episode(arena: Arena, episode: Episode, ax=None, swing_colours: bool = True):
-    """Walls (grey), terrain (light brown), the A* path (red), poses with heading arrows, goal circle.
-
-    Poses after each controller are coloured from blue (x = 0.4, lowest swing) to orange (x = 0,
-    highest) when swing_colours, as in thesis figure 4.9a. Returns the axes.
-    """
+def draw_arena(arena: Arena, ax=None):
+    """The arena's border, terrain regions (tan) and walls (grey) on ax (a new figure if None)."""
     if ax is None:
         ax = plt.figure(figsize=(6, 6 * arena.height / arena.width)).add_subplot()
     x0, y0, x1, y1 = arena.bounds
@@ -28,6 +24,16 @@ def plot_episode(arena: Arena, episode: Episode, ax=None, swing_colours: bool = 
         ax.add_patch(Rectangle(r.box[:2], r.box[2] - r.box[0], r.box[3] - r.box[1], color="tan", alpha=0.4))
     for w in arena.walls:
         ax.add_patch(Rectangle(w[:2], w[2] - w[0], w[3] - w[1], color="0.4"))
+    return ax
+
+
+def plot_episode(arena: Arena, episode: Episode, ax=None, swing_colours: bool = True):
+    """Walls (grey), terrain (light brown), the A* path (red), poses with heading arrows, goal circle.
+
+    Poses after each controller are coloured from blue (x = 0.4, lowest swing) to orange (x = 0,
+    highest) when swing_colours, as in thesis figure 4.9a. Returns the axes.
+    """
+    ax = draw_arena(arena, ax)
     if episode.astar_path is not None:
         ax.plot(*episode.astar_path.T, color="tab:red", lw=1.5, label="A* path")
     poses = episode.poses
@@ -42,8 +48,8 @@ def plot_episode(arena: Arena, episode: Episode, ax=None, swing_colours: bool = 
     ax.quiver(poses[:, 0], poses[:, 1], np.cos(poses[:, 2]), np.sin(poses[:, 2]), color=colours,
               angles="xy", scale=25, width=0.006, zorder=3)
     ax.add_patch(Circle(episode.goal, arena.goal_radius, fill=False, color="tab:green", lw=2))
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
+    ax.set_xlim(arena.bounds[0], arena.bounds[2])
+    ax.set_ylim(arena.bounds[1], arena.bounds[3])
     ax.set_aspect("equal")
     ax.set_title(f"{episode.status}: {len(episode.steps)} controllers, {episode.collisions} collisions")
     return ax
@@ -70,14 +76,7 @@ def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False, 
     Each episode: its poses with heading arrows (coloured by swing height when swing_colours, else one
     colour per episode), its goal circle, and the first episode's A* path (red) when there is one goal.
     """
-    if ax is None:
-        ax = plt.figure(figsize=(6, 6 * arena.height / arena.width)).add_subplot()
-    x0, y0, x1, y1 = arena.bounds
-    ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, color="k"))
-    for r in arena.terrain:
-        ax.add_patch(Rectangle(r.box[:2], r.box[2] - r.box[0], r.box[3] - r.box[1], color="tan", alpha=0.4))
-    for w in arena.walls:
-        ax.add_patch(Rectangle(w[:2], w[2] - w[0], w[3] - w[1], color="0.4"))
+    ax = draw_arena(arena, ax)
     blue, orange = np.array([0.12, 0.47, 0.71]), np.array([1.0, 0.5, 0.05])
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, ep in enumerate(episodes):
@@ -95,8 +94,8 @@ def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False, 
                   angles="xy", scale=25, width=0.005, zorder=3)
         ax.add_patch(Circle(ep.goal, arena.goal_radius if goal_radius is None else goal_radius, fill=False,
                             color="tab:green" if ep.status == "reached" else "tab:red", lw=1.5))
-    ax.set_xlim(x0, x1)
-    ax.set_ylim(y0, y1)
+    ax.set_xlim(arena.bounds[0], arena.bounds[2])
+    ax.set_ylim(arena.bounds[1], arena.bounds[3])
     ax.set_aspect("equal")
     return ax
 
