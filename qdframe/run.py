@@ -19,7 +19,7 @@ import yaml
 
 from . import __version__, checkpoint
 from .build import Built, build, make_executor, task_context
-from .individuals import IMPROVED, NEW, Individuals
+from .individuals import IMPROVED, NEW, AddResult, Individuals
 from .task import Status
 from .checkpoint import atomic_write_text
 from .errors import CheckpointError, UserError
@@ -106,17 +106,9 @@ class Runner:
                 result = self.algo.tell(evaluation, status)
                 dt = time.perf_counter() - t0
                 self.elapsed += dt
-                n_failed = int((status == Status.FAILED).sum())
-                n_invalid = int((status == Status.INVALID).sum())
-                self.failed += n_failed
-                self.invalid += n_invalid
-                row = {"generation": self.algo.generation - 1, "evaluations": self.algo.evaluations,
-                       **measure(self.algo.container, qd_offset=self.recipe["outputs"]["qd_offset"]),
-                       "new": int((result.status == NEW).sum()),
-                       "improved": int((result.status == IMPROVED).sum()),
-                       "invalid": n_invalid, "failed": n_failed,
-                       "evals_per_s": round(len(genomes) / dt, 3) if dt > 0 else 0.0,
-                       "elapsed_s": round(self.elapsed, 3)}
+                self.failed += int((status == Status.FAILED).sum())
+                self.invalid += int((status == Status.INVALID).sum())
+                row = self.metrics_row(result, status, len(genomes), dt)
                 self.metrics.append(row)
                 if bar is not None:
                     bar.update(1)
@@ -134,11 +126,23 @@ class Runner:
         checkpoint.save(self.run.final, {**meta, "recipe_hash": self.hash}, arrays)
         self.write_status("complete", finished=_now())
 
+    def metrics_row(self, result, status: np.ndarray, n: int, dt: float) -> dict:
+        """The metrics of the generation just told (``result``: its AddResult)."""
+        return {"generation": self.algo.generation - 1, "evaluations": self.algo.evaluations,
+                **measure(self.algo.container, qd_offset=self.recipe["outputs"]["qd_offset"]),
+                "new": int((result.status == NEW).sum()),
+                "improved": int((result.status == IMPROVED).sum()),
+                "invalid": int((status == Status.INVALID).sum()),
+                "failed": int((status == Status.FAILED).sum()),
+                "evals_per_s": round(n / dt, 3) if dt > 0 else 0.0,
+                "elapsed_s": round(self.elapsed, 3)}
+
     def recheck(self) -> None:
         """Re-evaluate the final members with the task parameters of ``recheck.task`` (say, a
         finer timestep after a fast run) and rebuild the container from those results alone.
         The container as evolved is kept as RUN/container-unchecked; RUN/recheck.json says how
-        far the descriptors moved and how many members were kept."""
+        far the descriptors moved and how many members were kept; the metrics get one more row
+        (one more generation, the re-evaluations counted), so final figures match the container."""
         from .build import make
         from .task import TaskSpec
 
@@ -150,6 +154,7 @@ class Runner:
         spec = self.built.spec
         spec = TaskSpec(spec.name, {**spec.params, **self.recipe["recheck"]["task"]}, spec.plugins)
         executor = make_executor(self.recipe, self.built.registry)
+        t0 = time.perf_counter()
         try:
             executor.start(spec)
             seeds = self.algo.rng.integers(0, 2**63, size=len(members), dtype=np.uint64)
@@ -163,6 +168,15 @@ class Runner:
                          task_context(self.built.task))
         added = container.add(fresh)
         self.algo.container = container
+        dt = time.perf_counter() - t0
+        self.elapsed += dt
+        self.algo.generation += 1
+        self.algo.evaluations += len(members)
+        result = AddResult(np.zeros(len(members), dtype=np.int8), np.full(len(members), -1))
+        result.status[np.flatnonzero(usable)] = added.status
+        self.failed += int((status == Status.FAILED).sum())
+        self.invalid += int((status == Status.INVALID).sum())
+        self.metrics.append(self.metrics_row(result, status, len(members), dt))
         shift = np.linalg.norm(evaluation.descriptors[usable] - members.descriptor[usable], axis=1)
         report = {
             "task": self.recipe["recheck"]["task"], "members_before": len(members),

@@ -241,5 +241,8 @@ def test_recheck_rebuilds_the_container_from_re_evaluations(tmp_path):
     assert report["descriptor_shift_median"] == pytest.approx(0.05 * 2 ** 0.5)
     assert report["members_after"] == len(before["fitness"]) <= report["members_before"]
     assert np.all(before["descriptor"] >= -1 + 0.05 - 1e-9)  # every member is a re-evaluation
+    rows = read_metrics(run.path)
+    assert rows[-1]["size"] == report["members_after"]  # the metrics end on the rebuilt container
+    assert rows[-1]["evaluations"] == rows[-2]["evaluations"] + report["members_before"]
     with pytest.raises(RecipeError, match="recheck.task: unknown key 'shfit'"):
         load_recipe(write(tmp_path, text.replace("shift:", "shfit:"), "bad.yaml"))
