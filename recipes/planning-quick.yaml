@@ -5,7 +5,7 @@ name: planning-quick
 stages:
   - name: layer1
     recipe: hexapod-layer1-quick.yaml
-    foreach: {task.leg: [0, 1, 2, 3, 4, 5]}
+    foreach: {task.leg: [0, 1, 2, 3, 4, 5], seed: [0, 1, 2, 3, 4, 5]}  # a seed per leg
     parallel: 2
   - name: layer2
     recipe: hexapod-layer2-quick.yaml
