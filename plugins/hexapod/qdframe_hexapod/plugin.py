@@ -20,3 +20,6 @@ def qdframe_register(registry):
 
     registry.add("command", "replay", ReplayCommand())
     registry.add("command", "layer1-study", Layer1StudyCommand())
+    from .dllm_report import DllmReport
+
+    registry.add("stage", "dllm_report", DllmReport)

@@ -71,3 +71,28 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert final["population"]["size"] == final["random"]["size"] <= 100
     assert study["archive_size"][-1] == final["archive"]["size"]
     assert (tmp_path / "l1" / "layer1_evolution.png").exists()
+
+    # the reproduction report over these stages (planning summaries as the plan stage writes them)
+    from qdframe_hexapod.dllm_report import DllmReport
+
+    plans = {}
+    for key, variants in (("goals", ["main"]), ("wall", ["mcts", "mcts_astar"]),
+                          ("uneven", ["min_swing", "max_swing", "bo"]), ("changing", ["main"])):
+        folder = tmp_path / "plans" / key
+        (folder / variants[0]).mkdir(parents=True)
+        (folder / variants[0] / "trajectories.png").write_bytes((tmp_path / "l1" / "layer1_evolution.png").read_bytes())
+        rows = [{"variant": v, "status": "reached", "steps": 10, "path_length": 4.4, "astar_length": 4.0,
+                 "collisions": 3, "wall_contacts": 0, "energy": 7.6, "mean_x": 0.24} for v in variants]
+        (folder / "summary.json").write_text(__import__("json").dumps({"rows": rows}))
+        plans[key] = str(folder)
+    report_dir = tmp_path / "report"
+    report_dir.mkdir()
+    layer1 = [str(out / "layer1" / f"leg{leg}") for leg in range(6)]
+    DllmReport().run({"layer1": layer1, "layer2": str(out / "layer2"), **plans}, report_dir, False)
+    md = (report_dir / "report.md").read_text()
+    assert f"| leg 5 | {len(load_archive(out / 'layer1' / 'leg5')['fitness']):,} |" in md
+    assert f"| hierarchical | {len(walk['fitness']):,} |" in md and "5,347" in md
+    assert "path / A* optimum 1.10" in md and "energy 7.6 (0.76 per step)" in md
+    assert "<table>" in (report_dir / "report.html").read_text()
+    for image in __import__("re").findall(r"\]\((figures/[^)]+)\)", md):
+        assert (report_dir / image).exists()

@@ -1,0 +1,201 @@
+"""The DLLM reproduction report: a pipeline stage (``dllm_report``) that gathers every stage's
+figures and puts our numbers beside the thesis's, as report.md and report.html.
+
+Inputs (earlier stages' folders): ``layer1`` (the 6 leg runs), ``layer2``, ``single_layer``, and
+the planning plan-stage folders ``goals``, ``wall``, ``uneven``, ``changing`` (their
+summary.json and figures, read as files). Any input may be missing; its rows then say so.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from qdframe.report import compare, report
+from qdframe.results import load_archive
+
+from .layer1_study import write_study
+from .versatility import versatility
+
+THESIS = {
+    "layer1_size": "about 70,000", "layer1_coverage": "88 % (grid not stated)",
+    "population_coverage": "55 %", "random_coverage": "50 %", "versatility": "33 %",
+    "layer2_size": "5,347", "layer2_fitness": "-0.13", "single_size": "5,762",
+    "single_fitness": "-0.26", "goals": "8 of 8", "wall_astar": "reached, close to the A* path",
+    "wall_mcts": "reached (10,000 iterations), off the optimum, one wall contact",
+    "swing": "adaptive about as fast as max height; energy about 0.78 per step",
+}
+
+
+class Page:
+    """Blocks written both as Markdown and as HTML."""
+
+    def __init__(self, title: str):
+        self.title, self.blocks = title, []
+
+    def heading(self, text: str):
+        self.blocks.append(("h2", text))
+
+    def text(self, text: str):
+        self.blocks.append(("p", text))
+
+    def table(self, header: list[str], rows: list[list[str]]):
+        self.blocks.append(("table", header, rows))
+
+    def image(self, path: str, caption: str):
+        self.blocks.append(("img", path, caption))
+
+    def markdown(self) -> str:
+        out = [f"# {self.title}", ""]
+        for b in self.blocks:
+            if b[0] == "h2":
+                out += [f"## {b[1]}", ""]
+            elif b[0] == "p":
+                out += [b[1], ""]
+            elif b[0] == "table":
+                out += ["| " + " | ".join(b[1]) + " |", "|" + "---|" * len(b[1])]
+                out += ["| " + " | ".join(r) + " |" for r in b[2]] + [""]
+            else:
+                out += [f"![{b[2]}]({b[1]})", f"*{b[2]}*", ""]
+        return "\n".join(out)
+
+    def html(self) -> str:
+        e = html.escape
+        out = [f"<!doctype html><html><head><meta charset='utf-8'><title>{e(self.title)}</title>",
+               "<style>body{font-family:sans-serif;max-width:70em;margin:auto}table{border-collapse:"
+               "collapse}td,th{border:1px solid #ccc;padding:2px 8px}img{max-width:100%}</style>"
+               "</head><body>", f"<h1>{e(self.title)}</h1>"]
+        for b in self.blocks:
+            if b[0] == "h2":
+                out.append(f"<h2>{e(b[1])}</h2>")
+            elif b[0] == "p":
+                out.append(f"<p>{e(b[1])}</p>")
+            elif b[0] == "table":
+                out.append("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in b[1]) + "</tr>")
+                out += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in b[2]]
+                out.append("</table>")
+            else:
+                out.append(f"<figure><img src='{e(b[1])}'><figcaption>{e(b[2])}</figcaption></figure>")
+        return "\n".join(out + ["</body></html>"])
+
+
+def _copy(src: Path, out: Path, name: str) -> str | None:
+    if not src.exists():
+        return None
+    (out / "figures").mkdir(exist_ok=True)
+    shutil.copyfile(src, out / "figures" / name)
+    return f"figures/{name}"
+
+
+def _plan_rows(folder: Path | None) -> list[dict]:
+    if folder is None or not (Path(folder) / "summary.json").exists():
+        return []
+    return json.loads((Path(folder) / "summary.json").read_text())["rows"]
+
+
+class DllmReport:
+    """Pipeline stage: the reproduction report of the DLLM pipeline (report.md, report.html)."""
+
+    def __init__(self, *, title: str = "DLLM reproduction report"):
+        self.title = title
+
+    def run(self, inputs: dict, out: Path, progress: bool) -> None:
+        out = Path(out)
+        page = Page(self.title)
+        get = {k: (Path(v) if isinstance(v, str) else [Path(p) for p in v]) for k, v in inputs.items()}
+        self._layer1(page, get.get("layer1"), out)
+        self._layer2(page, get.get("layer2"), get.get("single_layer"), out)
+        self._planning(page, get, out)
+        (out / "report.md").write_text(page.markdown())
+        (out / "report.html").write_text(page.html())
+
+    def _layer1(self, page: Page, legs: list[Path] | None, out: Path) -> None:
+        page.heading("Layer 1: primitive repertoires (Novelty Search, one per leg)")
+        if not legs:
+            page.text("No layer-1 runs were given.")
+            return
+        rows = []
+        for leg, folder in enumerate(legs):
+            write_study(folder, out / "layer1" / f"leg{leg}")
+            s = json.loads((out / "layer1" / f"leg{leg}" / "layer1_study.json").read_text())["final"]
+            rows.append([f"leg {leg}", f"{s['archive']['size']:,}", f"{s['archive']['coverage_10']:.1%}",
+                         f"{s['archive']['coverage_20']:.1%}", f"{s['population']['coverage_10']:.1%}",
+                         f"{s['random']['coverage_10']:.1%}"])
+        rows.append(["thesis", THESIS["layer1_size"], THESIS["layer1_coverage"], "",
+                     THESIS["population_coverage"], THESIS["random_coverage"]])
+        page.table(["repertoire", "primitives", "coverage 10^3", "coverage 20^3",
+                    "final population, 10^3", "random (same size), 10^3"], rows)
+        fig = _copy(out / "layer1" / "leg0" / "layer1_evolution.png", out, "layer1_evolution.png")
+        if fig:
+            page.image(fig, "Layer 1, leg 0: archive size and coverage over generations (thesis figure 4.2)")
+
+    def _layer2(self, page: Page, layer2: Path | None, single: Path | None, out: Path) -> None:
+        page.heading("Layer 2: walking controllers, hierarchical and single-layer (MAP-Elites)")
+        runs = [(n, p) for n, p in (("hierarchical", layer2), ("single layer", single)) if p]
+        if not runs:
+            page.text("No layer-2 runs were given.")
+            return
+        rows = []
+        for name, folder in runs:
+            a = load_archive(folder)
+            report(folder, out / "layer2" / name.replace(" ", "_"))
+            fig = _copy(out / "layer2" / name.replace(" ", "_") / "archive.png", out,
+                        f"archive-{name.replace(' ', '_')}.png")
+            if fig:
+                page.image(fig, f"{name}: final position, fitness and arrival orientation (thesis figure 4.4)")
+            rows.append([name, f"{len(a['fitness']):,}", f"{a['fitness'].mean():.3f}",
+                         f"{np.sum(a['fitness'] + np.pi):.0f}"])
+        rows += [["thesis, hierarchical", THESIS["layer2_size"], THESIS["layer2_fitness"], ""],
+                 ["thesis, single layer", THESIS["single_size"], THESIS["single_fitness"], ""]]
+        page.table(["repertoire", "controllers", "mean fitness (rad)", "QD score (offset -pi)"], rows)
+        if len(runs) == 2:
+            _, figures = compare([layer2, single], out / "layer2" / "compare")
+            for f in figures:
+                if "coverage" in f.name or "mean-fitness" in f.name:
+                    page.image(_copy(f, out, f.name), f"{f.stem}: hierarchical vs single layer (thesis figure 4.5)")
+        if layer2:
+            v = versatility(layer2)
+            page.text("Versatility of the layer-1 repertoires (share of height-0/1 primitives layer 2 "
+                      "uses): " + ", ".join(f"leg {leg['leg']} {leg['versatility']:.0%}" for leg in v["legs"])
+                      + f"; mean {v['mean']:.0%} (thesis {THESIS['versatility']}).")
+
+    def _planning(self, page: Page, get: dict, out: Path) -> None:
+        page.heading("Layer 3: planning (MCTS + A*, model predictive control) and swing-height adaptation")
+        rows = []
+        goals = _plan_rows(get.get("goals"))
+        if goals:
+            reached = sum(r["status"] == "reached" for r in goals)
+            ratio = np.mean([r["path_length"] / r["astar_length"] for r in goals if r["astar_length"]])
+            rows.append(["eight goals", f"{reached} of {len(goals)} reached; path / A* optimum {ratio:.2f}; "
+                         f"{sum(r['steps'] for r in goals)} controllers", THESIS["goals"]])
+        for r in _plan_rows(get.get("wall")):
+            rows.append([f"wall, {r['variant']}", f"{r['status']}, {r['steps']} controllers, path "
+                         f"{r['path_length']:.1f} m vs A* {r['astar_length']:.1f} m, {r['collisions']} "
+                         f"collisions, {r['wall_contacts']} wall contacts",
+                         THESIS["wall_astar"] if "astar" in r["variant"] else THESIS["wall_mcts"]])
+        for r in _plan_rows(get.get("uneven")):
+            rows.append([f"uneven terrain, {r['variant']}", f"{r['status']}, {r['steps']} controllers, energy "
+                         f"{r['energy']:.1f} ({r['energy'] / max(r['steps'], 1):.2f} per step), "
+                         f"{r['collisions']} trips", THESIS["swing"]])
+        for r in _plan_rows(get.get("changing")):
+            rows.append([f"changing terrain, {r['variant']}", f"{r['status']}, {r['steps']} controllers, "
+                         f"mean x {r['mean_x']:.2f}, {r['collisions']} trips", "swing raised on the obstacles only"])
+        if not rows:
+            page.text("No planning stages were given.")
+            return
+        page.table(["scenario", "ours", "thesis"], rows)
+        for key, caption in (("goals", "Eight goals (thesis figure 4.6)"), ("wall", "Wall (thesis figure 4.7)"),
+                             ("uneven", "Uneven terrain: distance and energy (thesis figure 4.8)"),
+                             ("changing", "Changing terrain (thesis figure 4.9)")):
+            folder = get.get(key)
+            if folder is None:
+                continue
+            for png in sorted(Path(folder).rglob("*.png")):
+                if png.name in ("trajectories.png", "progress.png"):
+                    rel = png.relative_to(folder)
+                    name = f"{key}-{'-'.join(rel.parts)}"
+                    page.image(_copy(png, out, name), f"{caption}: {rel.parent if rel.parent.name else key}")
