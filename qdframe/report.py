@@ -45,6 +45,23 @@ def _load(run_dir: str | Path, where: str) -> tuple[Path, dict, list[dict]]:
     return path, RunDir(path).read_recipe(), rows
 
 
+def _task(recipe: dict):
+    """The run's task, built (its constructor is cheap by contract), or None if it cannot be."""
+    from .build import make
+    from .plugins import load_registry
+
+    try:
+        return make(load_registry(tuple(recipe["plugins"])), "task", recipe["task"], "task")
+    except (UserError, ValueError, TypeError, OSError):  # the task cannot be built here
+        return None
+
+
+def _names(recipe: dict, dim: int) -> list[str]:
+    """Axis labels of the descriptors: the task's ``descriptor_names``, else 'descriptor i'."""
+    names = list(getattr(_task(recipe), "descriptor_names", ()) or ())
+    return names if len(names) == dim else [f"descriptor {i + 1}" for i in range(dim)]
+
+
 def _bounds(recipe: dict, descriptor: np.ndarray) -> np.ndarray:
     """(d, 2) descriptor bounds: the container's, else the task's range, else the data's (then
     only approximate for a grid's cells)."""
@@ -52,18 +69,14 @@ def _bounds(recipe: dict, descriptor: np.ndarray) -> np.ndarray:
     given = conf.get("bounds") or conf.get("coverage_bounds")
     if given is not None:
         return np.asarray(given, dtype=float)
-    from .build import make
-    from .plugins import load_registry
-
-    try:  # a task's constructor is cheap by contract (no simulator is started)
-        task = make(load_registry(tuple(recipe["plugins"])), "task", recipe["task"], "task")
+    task = _task(recipe)
+    if task is not None:
         return np.column_stack([task.descriptor_low, task.descriptor_high]).astype(float)
-    except (UserError, ValueError, TypeError, OSError):  # the task cannot be built here
-        if descriptor.shape[0] == 0:
-            return np.tile([0.0, 1.0], (descriptor.shape[1], 1))
-        low, high = descriptor.min(axis=0), descriptor.max(axis=0)
-        pad = np.where(high > low, 0.05 * (high - low), 0.5)
-        return np.column_stack([low - pad, high + pad])
+    if descriptor.shape[0] == 0:
+        return np.tile([0.0, 1.0], (descriptor.shape[1], 1))
+    low, high = descriptor.min(axis=0), descriptor.max(axis=0)
+    pad = np.where(high > low, 0.05 * (high - low), 0.5)
+    return np.column_stack([low - pad, high + pad])
 
 
 def _axis_label(key: str) -> str:
@@ -139,12 +152,13 @@ def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
     m, dim = desc.shape
     conf = recipe["container"]
     bounds = _bounds(recipe, desc)
+    names = _names(recipe, dim)
     title = f"{title} ({conf['type']}, {m} members" + (f", dimensions 1-2 of {dim})" if dim > 3
                                                           else ")")
     if dim == 1:
         fig, axes = _figure(1, 1, (6, 4))
         axes[0, 0].scatter(desc[:, 0], fit, s=8)
-        axes[0, 0].set(xlim=bounds[0], xlabel="descriptor 1", ylabel="fitness", title=title)
+        axes[0, 0].set(xlim=bounds[0], xlabel=names[0], ylabel="fitness", title=title)
         return fig
     pairs = list(combinations(range(3), 2)) if dim == 3 else [(0, 1)]
     yaw = dim == 2 and "yaw" in arch  # positions in a plane: drawn to scale
@@ -153,8 +167,7 @@ def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
     fig, axes = _figure(1, len(pairs), (width * len(pairs), 4.6))
     constant = m == 0 or np.ptp(fit) == 0
     for ax, (i, j) in zip(axes[0], pairs):
-        ax.set(xlim=bounds[i], ylim=bounds[j], xlabel=f"descriptor {i + 1}",
-               ylabel=f"descriptor {j + 1}")
+        ax.set(xlim=bounds[i], ylim=bounds[j], xlabel=names[i], ylabel=names[j])
         if m == 0:
             ax.text(0.5, 0.5, "empty archive", ha="center", va="center", transform=ax.transAxes)
             continue
@@ -165,7 +178,7 @@ def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
         elif constant and dim > 2:  # no quality to show (novelty search): show the hidden axis
             k = next(k for k in range(dim) if k not in (i, j))
             mappable = _scatter(ax, desc, desc[:, k], i, j, bounds[k])
-            label = f"descriptor {k + 1}"
+            label = names[k]
         else:
             mappable, label = _scatter(ax, desc, fit, i, j, (fit.min(), fit.max())), "fitness"
         fig.colorbar(mappable, ax=ax, label=label)

@@ -73,8 +73,10 @@ class Task:
       genome_low, genome_high: (genome_dim,) bounds of the genotype
       descriptor_dim: int
       descriptor_low, descriptor_high: (descriptor_dim,) the natural descriptor range
+    Optional: descriptor_names, one label per descriptor with its unit, for figures.
     """
 
+    descriptor_names: tuple[str, ...] = ()
     genome_dim: int
     descriptor_dim: int
     genome_low: np.ndarray

@@ -264,3 +264,13 @@ def test_user_errors(tmp_path):
     with pytest.raises(UserError, match="at least one"):
         rp.compare([], tmp_path / "cmp")
     assert not (tmp_path / "cmp").exists()
+
+
+def test_axis_labels_come_from_the_task():
+    from qdframe.recipe import load_recipe
+    from qdframe.report import _names
+
+    arm = load_recipe(Path(__file__).resolve().parents[1] / "recipes" / "map-elites-arm.yaml")
+    assert _names(arm, 2) == ["end-effector x (m)", "end-effector y (m)"]
+    sphere = load_recipe(Path(__file__).resolve().parents[1] / "recipes" / "quick-sphere.yaml")
+    assert _names(sphere, 2) == ["descriptor 1", "descriptor 2"]

@@ -20,6 +20,7 @@ class PlanarArm(Task):
         self.genome_dim, self.descriptor_dim = int(dof), 2
         self.genome_low = np.full(dof, -np.pi)
         self.genome_high = np.full(dof, np.pi)
+        self.descriptor_names = ("end-effector x (m)", "end-effector y (m)")
         self.descriptor_low = np.array([-1.0, -1.0])
         self.descriptor_high = np.array([1.0, 1.0])
 

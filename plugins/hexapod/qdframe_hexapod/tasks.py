@@ -49,6 +49,7 @@ class _PhysicsTask(Task):
         self.servo_tau = servo_tau
         self.min_distance = min_distance
         self.descriptor_dim = 2
+        self.descriptor_names = ("final x in the start frame (m)", "final y (m)")
         self.descriptor_low = WALK_DESCRIPTOR_LOW.copy()
         self.descriptor_high = WALK_DESCRIPTOR_HIGH.copy()
         self.simulator = None
@@ -116,6 +117,7 @@ class HexapodPrimitiveTask(Task):
         self.genome_low = primitives.GENOME_LOW.copy()
         self.genome_high = primitives.GENOME_HIGH.copy()
         self.descriptor_dim = 3
+        self.descriptor_names = ("start position p_s", "end position p_e", "height h")
         self.descriptor_low = np.zeros(3)
         self.descriptor_high = np.ones(3)
 
