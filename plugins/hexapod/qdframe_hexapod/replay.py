@@ -39,8 +39,6 @@ def replay(run_dir: str | Path, *, cell: int | None = None, index: int | None = 
     """Play the chosen controller; returns what was done (pose, frames, gif)."""
     from qdframe.plugins import load_registry
 
-    from .simulator import Simulator
-
     run = RunDir(run_dir)
     recipe = run.read_recipe()
     task_conf = recipe["task"]
@@ -49,6 +47,8 @@ def replay(run_dir: str | Path, *, cell: int | None = None, index: int | None = 
                         f"{' and '.join(TASKS)} runs")
     archive = load_archive(run_dir)
     row = pick(archive, cell, index)
+    from .simulator import Simulator  # pybullet, imported once the request is known to be good
+
     cls = load_registry(tuple(recipe.get("plugins", []))).get("task", task_conf["type"])
     task = cls(**{k: v for k, v in task_conf.items() if k != "type"})
     task.setup()  # loads the repertoires the controllers were evolved with
