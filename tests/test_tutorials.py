@@ -1,0 +1,103 @@
+"""The tutorials' examples run as written (with small budgets)."""
+
+import json
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+TUTORIALS = REPO / "docs" / "tutorials"
+
+
+def blocks(name: str, lang: str) -> list[str]:
+    return re.findall(rf"```{lang}\n(.*?)```", (TUTORIALS / name).read_text(), re.S)
+
+
+def qdframe(*args, cwd=None, **kw):
+    return subprocess.run([sys.executable, "-m", "qdframe.cli", *map(str, args)], cwd=cwd,
+                          capture_output=True, text=True, **kw)
+
+
+@pytest.mark.parametrize("i", range(4))
+def test_composing_examples_run(tmp_path, i):
+    recipes = [b for b in blocks("composing-algorithms.md", "yaml") if "task:" in b]
+    assert len(recipes) == 4
+    (tmp_path / "my.yaml").write_text(recipes[i])
+    r = qdframe("run", "my.yaml", "--set", "budget.generations=3", "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "runs" / "my" / "container.npz").exists()
+    cvt = qdframe("run", "my.yaml", "--set", "budget.generations=1", "--set",
+                  "container={type: cvt, cells: 100, samples: 2000}", "--out", "cvt", "--quiet",
+                  cwd=tmp_path)
+    assert cvt.returncode == 0, cvt.stderr
+
+
+def test_resume_after_a_kill(tmp_path):
+    me = [b for b in blocks("composing-algorithms.md", "yaml") if "task:" in b][0]
+    (tmp_path / "my.yaml").write_text(me + "checkpoint: {every: 2}\nexecutor: {type: process, workers: 1}\n")
+    proc = subprocess.Popen([sys.executable, "-m", "qdframe.cli", "run", "my.yaml", "--out",
+                             "runs/my-run", "--quiet"], cwd=tmp_path)
+    ckpt = tmp_path / "runs" / "my-run" / "checkpoints"
+    deadline = time.time() + 60
+    while time.time() < deadline and len(list(ckpt.glob("*.json"))) < 1:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    status = json.loads((tmp_path / "runs" / "my-run" / "run.json").read_text())
+    if status["status"] == "complete":
+        pytest.skip("the run finished before it could be killed")
+    assert blocks("resuming.md", "bash")[0].strip() == "qdframe resume runs/my-run"
+    r = qdframe("resume", "runs/my-run", "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    again = qdframe("resume", "runs/my-run", cwd=tmp_path)
+    assert again.returncode == 2 and "already complete" in again.stderr
+
+
+def results(run: Path) -> list[str]:
+    """The metrics rows without the timing columns."""
+    return [",".join(row.split(",")[:9]) for row in (run / "metrics.csv").read_text().splitlines()]
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_dask_examples(tmp_path):
+    pytest.importorskip("distributed")
+    local, remote = (b.strip() for b in blocks("dask.md", "yaml"))
+    recipe = REPO / "recipes" / "map-elites-arm.yaml"
+    executor = local.split(":", 1)[1].split("#")[0].strip()
+    r = qdframe("run", recipe, "--set", f"executor={executor}", "--set", "budget.generations=2",
+                "--out", tmp_path / "local", "--quiet")
+    assert r.returncode == 0, r.stderr
+    # the cluster of the bash example, on a free local port
+    port = free_port()
+    env = {**os.environ, "DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "0"}
+    bin_dir = Path(sys.executable).parent
+    scheduler = subprocess.Popen([bin_dir / "dask", "scheduler", "--port", str(port),
+                                  "--dashboard-address", ":0"], env=env,
+                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    worker = subprocess.Popen([bin_dir / "dask", "worker", f"tcp://127.0.0.1:{port}", "--nworkers",
+                               "2", "--nthreads", "1", "--dashboard-address", ":0"], env=env,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        address = f'"tcp://127.0.0.1:{port}"'
+        r = qdframe("run", recipe, "--set", f"executor={{type: dask, address: {address}}}",
+                    "--set", "budget.generations=2", "--out", tmp_path / "remote", "--quiet",
+                    timeout=120)
+        assert r.returncode == 0, r.stderr
+        assert results(tmp_path / "local") == results(tmp_path / "remote")  # same on both
+    finally:
+        for p in (worker, scheduler):
+            p.terminate()
+            p.wait(timeout=20)
+    assert "address" in remote
