@@ -159,6 +159,9 @@ def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, lo
     from .plugins import load_registry
 
     name, stages = load_pipeline(path)
+    description = read_yaml(Path(path)).get("description")
+    if description:  # said up front: a paper-scale pipeline warns that it takes hours
+        log(f"{name}: {' '.join(str(description).split())}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     outputs: dict[str, list[Path]] = {}

@@ -29,6 +29,7 @@ budget: {generations: 2}
 
 PIPE = """
 name: demo
+description: a tiny demo
 stages:
   - name: first
     recipe: first.yaml
@@ -55,14 +56,18 @@ def test_stages_chain_and_are_reused(pipe, tmp_path):
                                          str((out / "first" / "seed2").resolve())]
     assert all(RunDir(out / p).read_status()["status"] == "complete"
                for p in ("first/seed1", "first/seed2", "second"))
+    assert logs[0] == "demo: a tiny demo"
+    logs.pop(0)
     assert "ran" in logs[0] and "ran" in logs[1]
     logs.clear()
     run_pipeline(pipe, tmp_path / "out", progress=False, log=logs.append)
+    logs.pop(0)
     assert logs[0].count("reused") == 2 and "reused" in logs[1]
     # changing an early stage reruns it and everything downstream of it
     (tmp_path / "first.yaml").write_text(FIRST.replace("generations: 4", "generations: 5"))
     logs.clear()
     run_pipeline(pipe, tmp_path / "out", progress=False, log=logs.append)
+    logs.pop(0)
     assert logs[0].count("ran") == 2 and "ran" in logs[1]
 
 
@@ -75,8 +80,8 @@ def test_interrupted_stage_is_resumed(pipe, tmp_path):
     (run.path / "container.npz").unlink()
     logs = []
     run_pipeline(pipe, tmp_path / "out", progress=False, log=logs.append)
-    assert "seed1 reused" in logs[0] and "seed2 resumed" in logs[0]
-    assert "reused" in logs[1]  # the resumed run ends bit-identical, so its output is unchanged
+    assert "seed1 reused" in logs[1] and "seed2 resumed" in logs[1]
+    assert "reused" in logs[2]  # the resumed run ends bit-identical, so its output is unchanged
 
 
 def test_validate_and_bad_pipelines(pipe, tmp_path):

@@ -1,0 +1,30 @@
+# The DLLM pipeline at the thesis's budgets. TAKES HOURS on 2 cores: layer 1 about 6 minutes
+# (6 legs, 2 at a time), layer 2 and the baseline about 2.7 hours each (100 Hz fast mode with
+# every elite re-checked at 240 Hz), the four planning scenarios tens of minutes, then the report
+# (runs/dllm-paper/report/report.html). Every stage shows its progress on a terminal; an
+# interrupted pipeline resumes where it stopped (run the same command again). To evaluate on a
+# Dask cluster, set executor: {type: dask, address: ...} in hexapod-layer2.yaml and
+# hexapod-single-layer.yaml (docs/tutorials/dask.md).
+# Run from the repository root: qdframe run recipes/dllm-paper.yaml
+name: dllm-paper
+description: >
+  The thesis's budgets: this takes hours on 2 cores (layer 1 about 6 minutes, layer 2 and the
+  baseline about 2.7 hours each, planning tens of minutes); it resumes where it stopped when run again.
+stages:
+  - name: layer1
+    recipe: hexapod-layer1.yaml
+    foreach: {task.leg: [0, 1, 2, 3, 4, 5], seed: [0, 1, 2, 3, 4, 5]}  # a seed per leg
+    parallel: 2
+  - name: layer2
+    recipe: hexapod-layer2.yaml
+    inputs: {repertoires: layer1}
+  - name: single_layer
+    recipe: hexapod-single-layer.yaml
+  - {name: goals, stage: plan, params: {plan: recipes/planning-goals.yaml}, inputs: {repertoire: layer2}}
+  - {name: wall, stage: plan, params: {plan: recipes/planning-wall.yaml}, inputs: {repertoire: layer2}}
+  - {name: uneven, stage: plan, params: {plan: recipes/planning-uneven.yaml}, inputs: {repertoire: layer2}}
+  - {name: changing, stage: plan, params: {plan: recipes/planning-changing.yaml}, inputs: {repertoire: layer2}}
+  - name: report
+    stage: dllm_report
+    inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,
+             uneven: uneven, changing: changing}
