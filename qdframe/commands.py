@@ -82,6 +82,7 @@ class Validate(Command):
         from .build import build
         from .pipeline import is_pipeline, validate_pipeline
         from .recipe import load_recipe, read_yaml
+        from .schema import is_placeholder
 
         if is_pipeline(read_yaml(Path(args.recipe))):
             for line in validate_pipeline(args.recipe):
@@ -90,8 +91,8 @@ class Validate(Command):
             return 0
         recipe = load_recipe(args.recipe, args.overrides, check_inputs=False)
         build(recipe)
-        missing = sorted({v for v in _strings(recipe["task"]) if v.startswith("<inputs.")})
-        note = f" (inputs to give when run: {', '.join(m[8:-1] for m in missing)})" if missing else ""
+        missing = sorted({v[8:-1] for v in _strings(recipe["task"]) if is_placeholder(v)})
+        note = f" (inputs to give when run: {', '.join(missing)})" if missing else ""
         print(f"{args.recipe}: ok{note}")
         return 0
 

@@ -192,14 +192,13 @@ def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, lo
             digest = _stage_hash({"stage": stage.component, "params": params, "inputs": input_hashes,
                                   "files": contents})
             folder = folders[0]
-            run = RunDir(folder)
-            if run.status.exists() and run.read_status().get("stage_hash") == digest and \
-                    run.read_status().get("status") == "complete":
+            status = RunDir(folder).read_status() if RunDir(folder).status.exists() else {}
+            if status.get("stage_hash") == digest and status.get("status") == "complete":
                 results = ["reused"]
             else:
                 folder.mkdir(parents=True, exist_ok=True)
                 component.run(inputs, folder, progress=progress)
-                atomic_write_text(run.status, json.dumps(
+                atomic_write_text(RunDir(folder).status, json.dumps(
                     {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=1))
                 results = ["ran"]
         outputs[stage.name] = folders

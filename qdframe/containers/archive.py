@@ -9,7 +9,7 @@ from scipy.spatial import cKDTree
 
 from ..individuals import IMPROVED, NEW, AddResult, Individuals
 from ..neighbours import knn, mean_knn_distance
-from .base import Container, Store
+from .base import Container, Store, descriptor_bounds
 
 
 class Archive(Container):
@@ -47,10 +47,8 @@ class Archive(Container):
     ):
         if threshold < 0 or k < 1:
             raise ValueError(f"archive: need threshold >= 0 and k >= 1, got {threshold}, {k}")
-        if coverage_bounds is None:
-            if descriptor_low is None:
-                raise ValueError("archive: coverage_bounds are required (the task gives no range)")
-            coverage_bounds = list(zip(descriptor_low, descriptor_high))
+        coverage_bounds = descriptor_bounds("archive", coverage_bounds, descriptor_low,
+                                            descriptor_high).tolist()
         self.descriptor_dim = len(coverage_bounds)
         from .grid import Grid
 

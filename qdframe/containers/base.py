@@ -15,6 +15,21 @@ from ..neighbours import build_tree, knn
 CORE_FIELDS = ("genome", "descriptor", "fitness", "id", "parent_id")
 
 
+def descriptor_bounds(name: str, bounds, low, high) -> np.ndarray:
+    """(d, 2) bounds given by the recipe, else the task's descriptor range (low, high);
+    ValueError naming the container when there are none or a low is not below its high."""
+    if bounds is None:
+        if low is None or high is None:
+            raise ValueError(f"{name}: bounds are required (the task gives no descriptor range)")
+        bounds = list(zip(low, high))
+    b = np.asarray(bounds, dtype=float)
+    if b.ndim != 2 or b.shape[1] != 2:
+        raise ValueError(f"{name}: bounds must be a (low, high) pair per dimension, got {bounds}")
+    if np.any(b[:, 1] <= b[:, 0]):
+        raise ValueError(f"{name}: every bound needs low < high, got {b.tolist()}")
+    return b
+
+
 class Store:
     """Column arrays indexed by slot: core fields, extras ("extra/NAME") and scores ("score/NAME").
 

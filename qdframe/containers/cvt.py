@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .base import descriptor_bounds
 from .cells import CellContainer
 
 
@@ -29,11 +30,7 @@ class CVTGrid(CellContainer):
         descriptor_low: list[float] | None = None,
         descriptor_high: list[float] | None = None,
     ):
-        if bounds is None:
-            if descriptor_low is None or descriptor_high is None:
-                raise ValueError("cvt: bounds are required (the task gives no descriptor range)")
-            bounds = list(zip(descriptor_low, descriptor_high))
-        b = np.asarray(bounds, dtype=float)
+        b = descriptor_bounds("cvt", bounds, descriptor_low, descriptor_high)
         if cells < 1 or samples < cells:
             raise ValueError(f"cvt: need 1 <= cells <= samples, got cells={cells}, samples={samples}")
         self.low, self.high = b[:, 0], b[:, 1]

@@ -6,6 +6,7 @@ from typing import Literal
 
 import numpy as np
 
+from .base import descriptor_bounds
 from .cells import CellContainer
 
 
@@ -29,18 +30,12 @@ class Grid(CellContainer):
         descriptor_low: list[float] | None = None,
         descriptor_high: list[float] | None = None,
     ):
-        if bounds is None:
-            if descriptor_low is None or descriptor_high is None:
-                raise ValueError("grid: bounds are required (the task gives no descriptor range)")
-            bounds = list(zip(descriptor_low, descriptor_high))
+        b = descriptor_bounds("grid", bounds, descriptor_low, descriptor_high)
         self.shape = tuple(int(s) for s in shape)
         if any(s < 1 for s in self.shape):
             raise ValueError(f"grid: every entry of shape must be >= 1, got {list(self.shape)}")
-        b = np.asarray(bounds, dtype=float)
         if b.shape != (len(self.shape), 2):
             raise ValueError(f"grid: bounds must give (low, high) for each of the {len(self.shape)} dimensions")
-        if np.any(b[:, 1] <= b[:, 0]):
-            raise ValueError(f"grid: every bound needs low < high, got {b.tolist()}")
         self.low, self.high = b[:, 0], b[:, 1]
         self.out_of_bounds = out_of_bounds
         self.descriptor_dim = len(self.shape)
