@@ -5,9 +5,10 @@ kind ``command``, an object with ``name``, ``help``, ``add_arguments(parser)`` a
 from __future__ import annotations
 
 import argparse
+from contextlib import contextmanager
 from pathlib import Path
 
-from .errors import UserError
+from .errors import RecipeError, UserError
 
 
 class Command:
@@ -51,7 +52,8 @@ class Run(Command):
             return 0
         recipe = load_recipe(args.recipe, args.overrides)
         out = Path(args.out) if args.out else Path("runs") / recipe["name"]
-        run = start_run(recipe, out, overwrite=args.overwrite, progress=not args.quiet)
+        with _in_file(args.recipe):  # a component refusing its parameters names the file too
+            run = start_run(recipe, out, overwrite=args.overwrite, progress=not args.quiet)
         print(f"run complete: {run.path}")
         return 0
 
@@ -90,11 +92,21 @@ class Validate(Command):
             print(f"{args.recipe}: ok")
             return 0
         recipe = load_recipe(args.recipe, args.overrides, check_inputs=False)
-        build(recipe)
+        with _in_file(args.recipe):
+            build(recipe)
         missing = sorted({v[8:-1] for v in _strings(recipe["task"]) if is_placeholder(v)})
         note = f" (inputs to give when run: {', '.join(missing)})" if missing else ""
         print(f"{args.recipe}: ok{note}")
         return 0
+
+
+@contextmanager
+def _in_file(path: str):
+    """Prefix RecipeErrors raised while building a recipe's components with its file."""
+    try:
+        yield
+    except RecipeError as exc:
+        raise RecipeError(f"{path}: {exc}") from None
 
 
 def _strings(value):

@@ -35,3 +35,13 @@ def test_run_then_report(tmp_path):
     assert r.returncode == 0, r.stderr
     again = qdframe("run", REPO / "recipes" / "quick-sphere.yaml", "--out", tmp_path / "run")
     assert again.returncode == 2 and "exists" in again.stderr
+
+
+def test_a_component_refusing_its_parameters_names_the_file(tmp_path):
+    bad = tmp_path / "bounds.yaml"
+    bad.write_text("task: {type: sphere}\ncontainer: {type: grid, shape: [5, 5], bounds: [[1, 0], [0, 1]]}\n"
+                   "selector: {type: uniform}\nbatch_size: 4\nbudget: {generations: 1}\n")
+    for command in ("run", "validate"):
+        r = qdframe(command, bad, "--out", tmp_path / "out") if command == "run" else qdframe(command, bad)
+        assert r.returncode == 2 and f"{bad}: container (grid)" in r.stderr and "low < high" in r.stderr
+    assert not (tmp_path / "out").exists()  # nothing written for a recipe that cannot run
