@@ -1,9 +1,13 @@
-"""The hexapod: one table of dimensions and a procedural URDF generated from it.
+"""Legged robots with 3-DoF legs: one table of dimensions (LeggedSpec) and a procedural URDF from it.
+
+PEXOD, the hexapod, is the default everywhere; another leg count is another LeggedSpec (the
+quadruped plugin, plugins/quadruped, is one).
 
 Conventions used everywhere in this package:
   * x forward, y left, z up; lengths in m, masses in kg, angles in rad, torques in N m.
-  * Leg order: 0 left-front, 1 left-middle, 2 left-rear, 3 right-front, 4 right-middle, 5 right-rear.
-  * Joint vector (18,): leg-major [leg0 yaw, leg0 elevation, leg0 extension, leg1 yaw, ...].
+  * Hexapod leg order: 0 left-front, 1 left-middle, 2 left-rear, 3 right-front, 4 right-middle,
+    5 right-rear. Any spec: the order of ``hips``; a leg with hip y > 0 is a left leg.
+  * Joint vector (3 n_legs,): leg-major [leg0 yaw, leg0 elevation, leg0 extension, leg1 yaw, ...].
   * Joint signs: yaw > 0 swings the foot forward (+x) on both sides; elevation > 0 pushes the femur
     down (towards the ground), elevation < 0 lifts it; extension rotates the tibia about the same
     axis as the elevation, so extension = -elevation keeps the tibia vertical.
@@ -21,26 +25,28 @@ from pathlib import Path
 
 import numpy as np
 
-N_LEGS = 6
-N_JOINTS = 18
-LEFT_LEGS = (0, 1, 2)
+JOINTS_PER_LEG = 3  # yaw, elevation, extension; links coxa, femur, tibia
 
 
 @dataclass(frozen=True)
-class HexapodSpec:
-    """Dimensions, masses, limits and servo torque of an 18-DoF hexapod (pexod-like numbers).
+class LeggedSpec:
+    """Dimensions, masses, limits and servo torque of a robot with 3-DoF legs; the defaults are the
+    18-DoF hexapod (pexod-like numbers).
 
-    hips: (6,) hip positions (x, y) on the body, leg order above.
-    splay: rest yaw of the front legs forward and the rear legs backward, rad.
+    hips: (n_legs,) hip positions (x, y) on the body, m, in leg order (y > 0: a left leg).
+    splays: (n_legs,) rest yaw of each leg away from pointing straight sideways, rad: < 0 turns
+    it towards the front, > 0 towards the rear.
+    name: the URDF's robot name.
     """
 
+    name: str = "hexapod"
     body_size: tuple[float, float, float] = (0.24, 0.20, 0.04)
     body_mass: float = 1.0
     hips: tuple[tuple[float, float], ...] = (
         (0.11, 0.04), (-0.01, 0.08), (-0.13, 0.04),
         (0.11, -0.04), (-0.01, -0.08), (-0.13, -0.04),
     )
-    splay: float = 0.3
+    splays: tuple[float, ...] = (-0.3, 0.0, 0.3, -0.3, 0.0, 0.3)
     coxa_length: float = 0.06
     femur_length: float = 0.085
     tibia_length: float = 0.14
@@ -56,34 +62,38 @@ class HexapodSpec:
     servo_max_velocity: float = 8.0
     foot_friction: float = 0.6  # combined with the ground (1.0) by product; see docs/hexapod-physics.md
 
+    def __post_init__(self) -> None:
+        if not self.hips or len(self.splays) != len(self.hips):
+            raise ValueError(f"a LeggedSpec needs one splay per hip and at least one leg, got "
+                             f"{len(self.hips)} hips and {len(self.splays)} splays")
+
+    @property
+    def n_legs(self) -> int:
+        return len(self.hips)
+
+    @property
+    def n_joints(self) -> int:
+        return JOINTS_PER_LEG * self.n_legs
+
+    def is_left(self, leg: int) -> bool:
+        return self.hips[leg][1] > 0
+
     @property
     def total_mass(self) -> float:
-        return self.body_mass + N_LEGS * (self.coxa_mass + self.femur_mass + self.tibia_mass)
+        return self.body_mass + self.n_legs * (self.coxa_mass + self.femur_mass + self.tibia_mass)
 
     @property
     def standing_height(self) -> float:
         """Body-centre height when standing at the zero pose on flat ground."""
         return self.tibia_length + self.foot_radius
 
-    def footprint_radius(self, yaw_range: float) -> float:
-        """Largest horizontal distance from the body centre to a foot's edge, m, with the legs
-        (femur horizontal) swept over rest direction +- yaw_range rad, and to the body's corners."""
-        reach = self.coxa_length + self.femur_length
-        feet = [
-            math.hypot(hx + reach * math.cos(a), hy + reach * math.sin(a)) + self.foot_radius
-            for leg, (hx, hy) in enumerate(self.hips)
-            for a in np.linspace(self.leg_direction(leg) - yaw_range, self.leg_direction(leg) + yaw_range, 33)
-        ]
-        return max(max(feet), math.hypot(self.body_size[0], self.body_size[1]) / 2)
-
     def leg_direction(self, leg: int) -> float:
         """Rest direction of a leg in the body frame (angle from +x), rad."""
-        side = math.pi / 2 if leg in LEFT_LEGS else -math.pi / 2
-        offset = (-self.splay, 0.0, self.splay)[leg % 3]  # front legs towards +x, rear towards -x
-        return side + offset if leg in LEFT_LEGS else side - offset
+        offset = self.splays[leg]  # < 0: towards +x on both sides
+        return math.pi / 2 + offset if self.is_left(leg) else -math.pi / 2 - offset
 
 
-PEXOD = HexapodSpec()
+PEXOD = LeggedSpec()
 
 
 def _inertia_cylinder(mass: float, radius: float, length: float) -> tuple[float, float]:
@@ -127,7 +137,7 @@ def _link(name: str, mass: float, axis: str, length: float, radius: float, foot:
 
 
 def _joint(name: str, parent: str, child: str, xyz: str, rpy: str, axis: str, limit: float,
-           spec: HexapodSpec) -> str:
+           spec: LeggedSpec) -> str:
     return (
         f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
         f'<origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/>'
@@ -136,22 +146,22 @@ def _joint(name: str, parent: str, child: str, xyz: str, rpy: str, axis: str, li
     )
 
 
-def urdf_text(spec: HexapodSpec = PEXOD) -> str:
-    """The URDF of the hexapod; link indices in pybullet equal joint indices 0..17 (leg-major)."""
+def urdf_text(spec: LeggedSpec = PEXOD) -> str:
+    """The URDF of the robot; link indices in pybullet equal joint indices 0..n_joints-1 (leg-major)."""
     bx, by, bz = spec.body_size
     ixx = spec.body_mass * (by**2 + bz**2) / 12
     iyy = spec.body_mass * (bx**2 + bz**2) / 12
     izz = spec.body_mass * (bx**2 + by**2) / 12
     box = f'<geometry><box size="{bx} {by} {bz}"/></geometry>'
     parts = [
-        '<?xml version="1.0"?><robot name="hexapod">',
+        f'<?xml version="1.0"?><robot name="{spec.name}">',
         f'<link name="body"><inertial><mass value="{spec.body_mass}"/>'
         f"{_inertia_xml(ixx, iyy, izz)}</inertial>"
         f"<visual>{box}</visual><collision>{box}</collision></link>",
     ]
     r = spec.segment_radius
     for leg, (hx, hy) in enumerate(spec.hips):
-        yaw_axis = "0 0 -1" if leg in LEFT_LEGS else "0 0 1"  # positive yaw = foot forward
+        yaw_axis = "0 0 -1" if spec.is_left(leg) else "0 0 1"  # positive yaw = foot forward
         coxa, femur, tibia = f"leg{leg}_coxa", f"leg{leg}_femur", f"leg{leg}_tibia"
         parts += [
             _joint(f"leg{leg}_yaw", "body", coxa, f"{hx} {hy} 0", f"0 0 {spec.leg_direction(leg)}",
@@ -168,12 +178,12 @@ def urdf_text(spec: HexapodSpec = PEXOD) -> str:
     return "\n".join(parts)  # pybullet's parser failed on some one-line versions of this file
 
 
-def urdf_path(spec: HexapodSpec = PEXOD) -> Path:
+def urdf_path(spec: LeggedSpec = PEXOD) -> Path:
     """Write the URDF once into a cache folder (keyed by the spec) and return its path."""
     digest = hashlib.sha1(repr(astuple(spec)).encode()).hexdigest()[:12]
     folder = Path(tempfile.gettempdir()) / "qdframe_hexapod"
     folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"hexapod_{digest}.urdf"
+    path = folder / f"{spec.name}_{digest}.urdf"
     if not path.exists():
         tmp = folder / f".{path.name}.{os.getpid()}"
         tmp.write_text(urdf_text(spec))

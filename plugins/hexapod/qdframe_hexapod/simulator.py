@@ -24,7 +24,7 @@ import numpy as np
 import pybullet
 
 from .fitness import wrap_angle
-from .robot import N_JOINTS, PEXOD, HexapodSpec, urdf_path
+from .robot import PEXOD, LeggedSpec, urdf_path
 
 
 @dataclass(frozen=True)
@@ -80,7 +80,8 @@ class _Client:
 
 
 class Simulator:
-    """One pybullet world with one hexapod on a plane and optional static boxes (obstacles, walls).
+    """One pybullet world with one legged robot (``spec``, the hexapod by default) on a plane and
+    optional static boxes (obstacles, walls).
 
     timestep: s per step. servo_tau: servo time constant s (positionGain = timestep / servo_tau,
     velocityGain = 1, force = servo torque), so the servo response does not depend on timestep.
@@ -92,7 +93,7 @@ class Simulator:
     def __init__(
         self,
         *,
-        spec: HexapodSpec = PEXOD,
+        spec: LeggedSpec = PEXOD,
         timestep: float = 1 / 240,
         servo_tau: float = 0.03,
         settle_time: float = 0.5,
@@ -124,7 +125,7 @@ class Simulator:
         self.robot = p.loadURDF(
             str(urdf_path(spec)), [0, 0, self.spawn_height], flags=flags if self_collision else 0
         )
-        self.joints = list(range(N_JOINTS))
+        self.joints = list(range(spec.n_joints))
         for j in self.joints:
             # friction anchors: without them a standing robot crept up to 1 cm and 0.02 rad in 5 s
             p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction, frictionAnchor=1)
@@ -132,9 +133,9 @@ class Simulator:
         self.obstacle_ids = frozenset(self._add_box(b) for b in obstacles)
         self.wall_ids = frozenset(self._add_box(b, (0.5, 0.5, 0.55, 1)) for b in walls)
         self._gains = dict(
-            positionGains=[self.timestep / servo_tau] * N_JOINTS,
-            velocityGains=[1.0] * N_JOINTS,
-            forces=[spec.servo_torque] * N_JOINTS,
+            positionGains=[self.timestep / servo_tau] * spec.n_joints,
+            velocityGains=[1.0] * spec.n_joints,
+            forces=[spec.servo_torque] * spec.n_joints,
         )
         self._state = p.saveState()
         # calls of the per-step loop, bound once
@@ -174,10 +175,10 @@ class Simulator:
 
     def run(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
             on_step=None) -> RunResult:
-        """Run joint targets (steps, 18) rad from world pose (x, y, yaw); on_step(k) after step k."""
+        """Run joint targets (steps, n_joints) rad from world pose (x, y, yaw); on_step(k) after step k."""
         traj = np.asarray(trajectory, dtype=float)
-        if traj.ndim != 2 or traj.shape[1] != N_JOINTS:
-            raise ValueError(f"trajectory must be (steps, {N_JOINTS}), got {traj.shape}")
+        if traj.ndim != 2 or traj.shape[1] != self.spec.n_joints:
+            raise ValueError(f"trajectory must be (steps, {self.spec.n_joints}), got {traj.shape}")
         self._reset(traj[0], start_pose)
         step, base_pose, get_contacts, motors = self._step, self._base_pose, self._contacts, self._motors
         pos, quat = base_pose()

@@ -1,4 +1,9 @@
-"""qdframe tasks of the hexapod: layer-1 primitives, layer-2 walks and the single-layer baseline.
+"""qdframe tasks of legged robots: layer-1 primitives, layer-2 walks and the single-layer baseline.
+
+PrimitiveTask, WalkTask and SingleLayerTask work for any robot.LeggedSpec; a robot plugin subclasses
+them and sets the class attributes ``spec`` (the robot), ``swing_first`` (the legs whose gait starts
+with a swing) and ``walk_low`` / ``walk_high`` (the reach of 5 cycles, the walks' descriptor box).
+The hexapod's are HexapodPrimitiveTask, HexapodWalkTask and HexapodSingleLayerTask.
 
 All are deterministic (seeds are ignored). Walk and baseline evaluations are invalid when the robot
 flips over or leaves the ground; their fitness is then -pi and their descriptor the pose at the stop.
@@ -8,12 +13,13 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal, Optional
+from typing import ClassVar, Literal, Optional, Sequence
 
 import numpy as np
 from qdframe.task import Evaluation, Task
 
 from . import baseline, fitness, gait, primitives
+from .robot import PEXOD, LeggedSpec
 
 DEFAULT_TIMESTEP = 1 / 240
 # Reach of layer 2 and of the baseline in 5 cycles (docs/hexapod-physics.md): the 100 x 100 grid.
@@ -42,6 +48,10 @@ def load_repertoire(source) -> gait.Repertoire:
 class _PhysicsTask(Task):
     """Shared part of the walking tasks: one Simulator per worker, trajectories -> Evaluation."""
 
+    spec: ClassVar[LeggedSpec] = PEXOD
+    walk_low: ClassVar[np.ndarray] = WALK_DESCRIPTOR_LOW
+    walk_high: ClassVar[np.ndarray] = WALK_DESCRIPTOR_HIGH
+
     def __init__(self, timestep: float, self_collision: bool, servo_tau: float,
                  min_distance: float) -> None:
         self.timestep = timestep
@@ -50,8 +60,8 @@ class _PhysicsTask(Task):
         self.min_distance = min_distance
         self.descriptor_dim = 2
         self.descriptor_names = ("final x in the start frame (m)", "final y (m)")
-        self.descriptor_low = WALK_DESCRIPTOR_LOW.copy()
-        self.descriptor_high = WALK_DESCRIPTOR_HIGH.copy()
+        self.descriptor_low = np.array(self.walk_low, dtype=float)
+        self.descriptor_high = np.array(self.walk_high, dtype=float)
         self.simulator = None
 
     def setup(self) -> None:
@@ -59,8 +69,8 @@ class _PhysicsTask(Task):
             # imported here: pybullet prints a banner on import, and registering must stay quiet
             from .simulator import Simulator
 
-            self.simulator = Simulator(timestep=self.timestep, self_collision=self.self_collision,
-                                       servo_tau=self.servo_tau)
+            self.simulator = Simulator(spec=self.spec, timestep=self.timestep,
+                                       self_collision=self.self_collision, servo_tau=self.servo_tau)
 
     def close(self) -> None:
         if self.simulator is not None:
@@ -72,7 +82,7 @@ class _PhysicsTask(Task):
         return {**self.__dict__, "simulator": None}
 
     def trajectories(self, genomes: np.ndarray) -> np.ndarray:
-        """Joint targets (n, steps, 18) rad of genomes (n, genome_dim), as evaluate() runs them."""
+        """Joint targets (n, steps, spec.n_joints) rad of genomes (n, genome_dim), as evaluate() runs them."""
         raise NotImplementedError
 
     def evaluate(self, genomes: np.ndarray, seeds: np.ndarray | None = None) -> Evaluation:
@@ -101,17 +111,15 @@ class _PhysicsTask(Task):
         )
 
 
-class HexapodPrimitiveTask(Task):
-    """Layer 1 for one leg: genome (a1, a2, phi) in [-1, 1]^3 -> descriptor (p_s, p_e, h) in [0, 1]^3.
+class PrimitiveTask(Task):
+    """Layer 1 for one leg of ``spec``: genome (a1, a2, phi) in [-1, 1]^3 -> descriptor
+    (p_s, p_e, h) in [0, 1]^3; kinematic (no physics), vectorised, fitness 0 (see primitives.py)."""
 
-    Kinematic (no physics), vectorised; fitness 0 (novelty search has no quality). Genotypes with
-    p_e outside [0, 1] are invalid (see primitives.py). All legs share the same kinematics; ``leg``
-    (0..5, order in robot.py) names the repertoire being built.
-    """
+    spec: ClassVar[LeggedSpec] = PEXOD
 
     def __init__(self, *, leg: int = 0) -> None:
-        if not 0 <= leg < 6:
-            raise ValueError(f"leg must be in 0..5, got {leg}")
+        if not 0 <= leg < self.spec.n_legs:
+            raise ValueError(f"leg must be in 0..{self.spec.n_legs - 1}, got {leg}")
         self.leg = leg
         self.genome_dim = 3
         self.genome_low = primitives.GENOME_LOW.copy()
@@ -127,15 +135,21 @@ class HexapodPrimitiveTask(Task):
                           valid=primitives.is_valid(g))
 
 
-class HexapodWalkTask(_PhysicsTask):
-    """Layer 2: genome (12,) in [0, 1] (p_s of legs 0..5, then p_e) -> descriptor final (x, y) m in
-    the start frame, fitness -|theta| (fitness.py); extras yaw, orientation_error, max_tilt, flipped,
-    launched.
+class HexapodPrimitiveTask(PrimitiveTask):
+    """Layer 1 for one hexapod leg: genome (a1, a2, phi) in [-1, 1]^3 -> descriptor (p_s, p_e, h) in
+    [0, 1]^3.
 
-    repertoires: 6 leg repertoires (run folders or .npz paths; in Python also dicts of arrays or
-    gait.Repertoire), leg order of robot.py; None uses the exact inverse map (an ideal repertoire).
-    swing_height, coupling: the swing-height parameter x in [0, 0.4] and its coupling (gait.py).
+    Kinematic (no physics), vectorised; fitness 0 (novelty search has no quality). Genotypes with
+    p_e outside [0, 1] are invalid (see primitives.py). All legs share the same kinematics; ``leg``
+    (0..5, order in robot.py) names the repertoire being built.
     """
+
+
+class WalkTask(_PhysicsTask):
+    """Layer 2 of ``spec`` (L legs): genome (2 L,) in [0, 1] (p_s of each leg, then p_e), the legs
+    in ``swing_first`` starting with their swing -> final (x, y) m, fitness -|theta| (fitness.py)."""
+
+    swing_first: ClassVar[Sequence[int]] = gait.TRIPOD_SWING_FIRST
 
     def __init__(
         self,
@@ -150,17 +164,18 @@ class HexapodWalkTask(_PhysicsTask):
         min_distance: float = fitness.MIN_DISTANCE,
     ) -> None:
         super().__init__(timestep, self_collision, servo_tau, min_distance)
-        gait.primitive_queries(np.zeros((1, 12)), swing_height, coupling)  # validates both
-        if repertoires is not None and len(repertoires) != 6:
-            raise ValueError(f"repertoires must list 6 legs, got {len(repertoires)}")
+        n_legs = self.spec.n_legs
+        gait.primitive_queries(np.zeros((1, 2 * n_legs)), swing_height, coupling)  # validates both
+        if repertoires is not None and len(repertoires) != n_legs:
+            raise ValueError(f"repertoires must list {n_legs} legs, got {len(repertoires)}")
         primitives.steps_per(0.5, timestep)
         self.repertoire_sources = repertoires
         self.swing_height = swing_height
         self.coupling = coupling
         self.cycles = cycles
-        self.genome_dim = 12
-        self.genome_low = np.zeros(12)
-        self.genome_high = np.ones(12)
+        self.genome_dim = 2 * n_legs
+        self.genome_low = np.zeros(2 * n_legs)
+        self.genome_high = np.ones(2 * n_legs)
         self.repertoires: list[gait.Repertoire] | None = None
 
     def setup(self) -> None:
@@ -171,12 +186,23 @@ class HexapodWalkTask(_PhysicsTask):
     def trajectories(self, genomes: np.ndarray) -> np.ndarray:
         return gait.walk_trajectories(genomes, self.timestep, repertoires=self.repertoires,
                                       swing_height=self.swing_height, coupling=self.coupling,
-                                      cycles=self.cycles)
+                                      cycles=self.cycles, swing_first=self.swing_first)
 
 
-class HexapodSingleLayerTask(_PhysicsTask):
-    """Baseline: genome (18,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py) -> the same descriptor,
-    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to +-pi/8."""
+class HexapodWalkTask(WalkTask):
+    """Layer 2: genome (12,) in [0, 1] (p_s of legs 0..5, then p_e) -> descriptor final (x, y) m in
+    the start frame, fitness -|theta| (fitness.py); extras yaw, orientation_error, max_tilt, flipped,
+    launched. Tripod gait: legs 0, 2, 4 swing first.
+
+    repertoires: 6 leg repertoires (run folders or .npz paths; in Python also dicts of arrays or
+    gait.Repertoire), leg order of robot.py; None uses the exact inverse map (an ideal repertoire).
+    swing_height, coupling: the swing-height parameter x in [0, 0.4] and its coupling (gait.py).
+    """
+
+
+class SingleLayerTask(_PhysicsTask):
+    """Baseline of ``spec`` (L legs): genome (3 L,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py)
+    -> the walks' descriptor and fitness; full 1 Hz cycles for ``duration`` s."""
 
     def __init__(
         self,
@@ -190,9 +216,14 @@ class HexapodSingleLayerTask(_PhysicsTask):
         super().__init__(timestep, self_collision, servo_tau, min_distance)
         primitives.steps_per(duration, timestep)
         self.duration = duration
-        self.genome_dim = baseline.GENOME_DIM
-        self.genome_low = -np.ones(baseline.GENOME_DIM)
-        self.genome_high = np.ones(baseline.GENOME_DIM)
+        self.genome_dim = self.spec.n_joints
+        self.genome_low = -np.ones(self.genome_dim)
+        self.genome_high = np.ones(self.genome_dim)
 
     def trajectories(self, genomes: np.ndarray) -> np.ndarray:
         return baseline.baseline_trajectories(genomes, self.timestep, self.duration)
+
+
+class HexapodSingleLayerTask(SingleLayerTask):
+    """Baseline: genome (18,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py) -> the same descriptor,
+    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to +-pi/8."""

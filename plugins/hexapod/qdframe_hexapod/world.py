@@ -1,5 +1,8 @@
 """The hexapod as a planning robot: qdframe.robot.Robot over one pybullet world (registered "hexapod").
 
+WalkingRobot works for any robot.LeggedSpec: a robot plugin subclasses it and sets ``spec``,
+``swing_first`` and ``walk_task`` (the task type of its layer-2 runs), as HexapodRobot does.
+
 A planner builds the world once (walls and terrain obstacles as static boxes) and asks for one
 walking controller (a layer-2 genome, 12 genes) at a time from a world pose with a swing-height
 parameter x in [0, 0.4]; each call restores the world, places and settles the robot at the pose
@@ -32,24 +35,24 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal, Optional, Sequence
+from typing import ClassVar, Literal, Optional, Sequence
 
 import numpy as np
 from qdframe.errors import UserError
 from qdframe.robot import BoxSpec, Robot, Step
 
 from . import gait, primitives
-from .robot import N_LEGS, PEXOD, HexapodSpec
+from .robot import JOINTS_PER_LEG, PEXOD, LeggedSpec
 
 DEFAULT_TIMESTEP = 1 / 240
 
 
-def footprint_radius(spec: HexapodSpec = PEXOD) -> float:
+def footprint_radius(spec: LeggedSpec = PEXOD) -> float:
     """Largest distance, m, from the body centre to a foot's outer edge with the tibia vertical and the
     leg yaw anywhere in +-YAW_SCALE (the primitives' range): the robot's planar footprint."""
     reach = spec.coxa_length + spec.femur_length
     best = 0.0
-    for leg in range(N_LEGS):
+    for leg in range(spec.n_legs):
         hx, hy = spec.hips[leg]
         d = spec.leg_direction(leg)
         for yaw in np.linspace(-primitives.YAW_SCALE, primitives.YAW_SCALE, 33):
@@ -58,31 +61,35 @@ def footprint_radius(spec: HexapodSpec = PEXOD) -> float:
     return max(best + spec.foot_radius, half_body)
 
 
-def walks_settings(run_dir: str | Path) -> dict:
+def walks_settings(run_dir: str | Path, task_type: str = "hexapod_walk", n_legs: int = PEXOD.n_legs) -> dict:
     """task.repertoires, task.timestep, task.coupling of a layer-2 run folder's recipe.yaml."""
     from qdframe.results import RunDir
 
     recipe = RunDir(run_dir).read_recipe()
     task = recipe.get("task") if isinstance(recipe, dict) else None
-    if not isinstance(task, dict) or task.get("type") != "hexapod_walk":
-        raise UserError(f"{run_dir}: recipe.yaml: task: not a hexapod_walk run (task {task!r})")
+    if not isinstance(task, dict) or task.get("type") != task_type:
+        raise UserError(f"{run_dir}: recipe.yaml: task: not a {task_type} run (task {task!r})")
     reps = task.get("repertoires")
-    if not isinstance(reps, list) or len(reps) != N_LEGS:
-        raise UserError(f"{run_dir}: recipe.yaml: task.repertoires: expected the {N_LEGS} layer-1 run "
+    if not isinstance(reps, list) or len(reps) != n_legs:
+        raise UserError(f"{run_dir}: recipe.yaml: task.repertoires: expected the {n_legs} layer-1 run "
                         f"folders, got {reps!r}")
     return {"repertoires": [str(r) for r in reps], "timestep": float(task.get("timestep", DEFAULT_TIMESTEP)),
             "coupling": task.get("coupling", "swing_only")}
 
 
-class HexapodRobot(Robot):
-    """The pybullet hexapod executing layer-2 walking controllers (see the module docstring).
+class WalkingRobot(Robot):
+    """A pybullet robot of ``spec`` executing layer-2 walking controllers (see the module docstring).
 
-    repertoires: the 6 layer-1 run folders (or .npz) of the walks, leg order 0..5; None with walks
+    repertoires: the layer-1 run folders (or .npz) of the walks, one per leg in leg order; None with walks
     unset: the exact inverse map (gait's ideal repertoire). walks: a layer-2 run folder to read
     repertoires / timestep / coupling from (explicit parameters win). timestep: s per physics step
     (None: the walks' or 1/240). coupling: gait coupling of x. radius: m, None = footprint_radius() +
     margin. spawn_clearance: m above the tallest terrain box the robot is dropped from.
     """
+
+    spec: ClassVar[LeggedSpec] = PEXOD
+    swing_first: ClassVar[Sequence[int]] = gait.TRIPOD_SWING_FIRST
+    walk_task: ClassVar[str] = "hexapod_walk"
 
     def __init__(
         self,
@@ -97,14 +104,15 @@ class HexapodRobot(Robot):
         spawn_clearance: float = 0.01,
         side_normal: float = 0.7,
     ) -> None:
-        settings = walks_settings(walks) if walks is not None else {}
+        n_legs = self.spec.n_legs
+        settings = walks_settings(walks, self.walk_task, n_legs) if walks is not None else {}
         self.repertoire_sources = repertoires if repertoires is not None else settings.get("repertoires")
-        if self.repertoire_sources is not None and len(self.repertoire_sources) != N_LEGS:
-            raise UserError(f"repertoires: expected {N_LEGS} layer-1 run folders, got {len(self.repertoire_sources)}")
+        if self.repertoire_sources is not None and len(self.repertoire_sources) != n_legs:
+            raise UserError(f"repertoires: expected {n_legs} layer-1 run folders, got {len(self.repertoire_sources)}")
         self.timestep = float(timestep if timestep is not None else settings.get("timestep", DEFAULT_TIMESTEP))
         primitives.steps_per(0.5, self.timestep)
         self.coupling = coupling if coupling is not None else settings.get("coupling", "swing_only")
-        self.radius = float(radius) if radius is not None else footprint_radius() + margin
+        self.radius = float(radius) if radius is not None else footprint_radius(self.spec) + margin
         self.cycles = cycles
         self.spawn_clearance = spawn_clearance
         self.side_normal = side_normal
@@ -124,15 +132,17 @@ class HexapodRobot(Robot):
         wall_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in walls]
         obstacle_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in obstacles]
         top = max((b.centre[2] + b.half_extents[2] for b in obstacle_boxes), default=0.0)
-        self.simulator = Simulator(timestep=self.timestep, walls=wall_boxes, obstacles=obstacle_boxes,
+        self.simulator = Simulator(spec=self.spec, timestep=self.timestep, walls=wall_boxes,
+                                   obstacles=obstacle_boxes,
                                    spawn_clearance=self.spawn_clearance + top)
         self.wall_ids = self.simulator.wall_ids
         self.obstacle_ids = self.simulator.obstacle_ids
 
     def trajectory(self, genome: np.ndarray, swing_height: float) -> np.ndarray:
-        return gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * N_LEGS), self.timestep,
-                                      repertoires=self.repertoires, swing_height=float(swing_height),
-                                      coupling=self.coupling, cycles=self.cycles)[0]
+        return gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * self.spec.n_legs),
+                                      self.timestep, repertoires=self.repertoires,
+                                      swing_height=float(swing_height), coupling=self.coupling,
+                                      cycles=self.cycles, swing_first=self.swing_first)[0]
 
     def execute(self, genome: np.ndarray, pose: Sequence[float], swing_height: float) -> Step:
         if self.simulator is None:
@@ -143,9 +153,7 @@ class HexapodRobot(Robot):
         contacts = sim.client.getContactPoints
         robot, side = sim.robot, self.side_normal
         half = primitives.steps_per(0.5, self.timestep)
-        first = np.zeros(N_LEGS, dtype=bool)
-        first[list(gait.TRIPOD_SWING_FIRST)] = True
-        links_per_leg = 3  # coxa, femur, tibia (robot.py)
+        first = gait.swing_first_mask(self.swing_first, self.spec.n_legs)
         state = {"obst": set(), "trips": 0, "other": 0}
 
         def on_step(k: int) -> None:
@@ -156,9 +164,9 @@ class HexapodRobot(Robot):
                 if c[2] in obstacles:
                     now.setdefault((c[3], c[2]), abs(c[7][2]) < side)
             if k > 0:  # contacts present at the first step belong to where the robot stands
-                swing_first = (k // half) % 2 == 0  # tripod TRIPOD_SWING_FIRST is swinging
+                swing_first = (k // half) % 2 == 0  # the legs of self.swing_first are swinging
                 for link, body in now.keys() - state["obst"]:
-                    swinging = link >= 0 and first[link // links_per_leg] == swing_first
+                    swinging = link >= 0 and first[link // JOINTS_PER_LEG] == swing_first
                     if swinging and now[(link, body)]:
                         state["trips"] += 1
                     else:
@@ -174,3 +182,7 @@ class HexapodRobot(Robot):
         if self.simulator is not None:
             self.simulator.close()
             self.simulator = None
+
+
+class HexapodRobot(WalkingRobot):
+    """The pybullet hexapod executing its layer-2 (hexapod_walk) walking controllers, tripod gait."""
