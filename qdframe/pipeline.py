@@ -11,7 +11,9 @@ earlier stage's folder(s) to the recipe's ``inputs.NAME`` (or the plugin stage's
 A stage whose recipe (or parameters) and inputs are unchanged is reused, not recomputed; an
 interrupted run is resumed; a stage whose recipe or inputs changed is run again. A plugin stage
 may name, with ``digest_files() -> list[Path]``, files whose contents decide its result (a plan
-file, an arena): they count too. Every stage folder's run.json records the ``stage_hash`` that
+file, an arena): they count too. A plugin stage listing ``base_dir`` in its ``context_params`` is
+given the pipeline file's folder, to resolve the relative paths in its params against (as recipe
+stages' ``recipe:`` paths are). Every stage folder's run.json records the ``stage_hash`` that
 makes this decision.
 """
 
@@ -186,7 +188,7 @@ def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, lo
             registry = load_registry()
             cls = registry.get("stage", stage.component, where=f"{path}: {stage.name}.stage")
             params = check_params(cls, stage.params, f"{path}: {stage.name}.params")
-            component = cls(**params)
+            component = cls(**params, **stage_context(cls, path))
             files = [Path(f) for f in getattr(component, "digest_files", lambda: [])()]
             contents = {str(f): hashlib.sha256(f.read_bytes()).hexdigest() for f in files}
             digest = _stage_hash({"stage": stage.component, "params": params, "inputs": input_hashes,
@@ -205,6 +207,12 @@ def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, lo
         log(f"{name}: stage {stage.name}: " + ", ".join(
             f"{f.relative_to(out)} {r}" for f, r in zip(folders, results)))
     return out
+
+
+def stage_context(cls: type, pipeline_file: Path) -> dict:
+    """The context params a plugin stage class asks for: ``base_dir``, the pipeline file's folder."""
+    wanted = getattr(cls, "context_params", ())
+    return {"base_dir": Path(pipeline_file).resolve().parent} if "base_dir" in wanted else {}
 
 
 def stage_inputs(stages: list[Stage], stage: Stage, outputs: dict[str, list[str]]) -> dict:
@@ -228,7 +236,10 @@ def validate_pipeline(path: str | Path) -> list[str]:
             from .plugins import load_registry
 
             cls = load_registry().get("stage", stage.component, where=f"{path}: {stage.name}.stage")
-            check_params(cls, stage.params, f"{path}: {stage.name}.params")
+            params = check_params(cls, stage.params, f"{path}: {stage.name}.params")
+            component = cls(**params, **stage_context(cls, path))
+            if hasattr(component, "digest_files"):
+                component.digest_files()  # the files it names exist and can be read
         else:
             for item in stage.items():
                 build(_recipe_for(stage, inputs, item, check_inputs=False))

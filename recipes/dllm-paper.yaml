@@ -5,7 +5,7 @@
 # interrupted pipeline resumes where it stopped (run the same command again). To evaluate on a
 # Dask cluster, set executor: {type: dask, address: ...} in hexapod-layer2.yaml and
 # hexapod-single-layer.yaml (docs/tutorials/dask.md).
-# Run from the repository root: qdframe run recipes/dllm-paper.yaml
+# Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-paper.yaml
 name: dllm-paper
 description: >
   The thesis's budgets: this takes hours on 2 cores (layer 1 about 6 minutes, layer 2 and the
@@ -20,10 +20,10 @@ stages:
     inputs: {repertoires: layer1}
   - name: single_layer
     recipe: hexapod-single-layer.yaml
-  - {name: goals, stage: plan, params: {plan: recipes/planning-goals.yaml}, inputs: {repertoire: layer2}}
-  - {name: wall, stage: plan, params: {plan: recipes/planning-wall.yaml}, inputs: {repertoire: layer2}}
-  - {name: uneven, stage: plan, params: {plan: recipes/planning-uneven.yaml}, inputs: {repertoire: layer2}}
-  - {name: changing, stage: plan, params: {plan: recipes/planning-changing.yaml}, inputs: {repertoire: layer2}}
+  - {name: goals, stage: plan, params: {plan: planning-goals.yaml}, inputs: {repertoire: layer2}}
+  - {name: wall, stage: plan, params: {plan: planning-wall.yaml}, inputs: {repertoire: layer2}}
+  - {name: uneven, stage: plan, params: {plan: planning-uneven.yaml}, inputs: {repertoire: layer2}}
+  - {name: changing, stage: plan, params: {plan: planning-changing.yaml}, inputs: {repertoire: layer2}}
   - name: report
     stage: dllm_report
     inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,

@@ -2,7 +2,7 @@
 # controllers) and the single-layer baseline -> planning with Bayesian swing-height adaptation
 # (eight goals, a wall, uneven and changing terrain) -> the reproduction report
 # (runs/dllm-quick/report/report.md and report.html). About 10 minutes on 2 cores.
-# Run from the repository root: qdframe run recipes/dllm-quick.yaml
+# Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-quick.yaml
 name: dllm-quick
 stages:
   - name: layer1
@@ -14,10 +14,10 @@ stages:
     inputs: {repertoires: layer1}
   - name: single_layer
     recipe: hexapod-single-layer-quick.yaml
-  - {name: goals, stage: plan, params: {plan: recipes/planning-goals-quick.yaml}, inputs: {repertoire: layer2}}
-  - {name: wall, stage: plan, params: {plan: recipes/planning-wall-quick.yaml}, inputs: {repertoire: layer2}}
-  - {name: uneven, stage: plan, params: {plan: recipes/planning-uneven-quick.yaml}, inputs: {repertoire: layer2}}
-  - {name: changing, stage: plan, params: {plan: recipes/planning-changing-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: goals, stage: plan, params: {plan: planning-goals-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: wall, stage: plan, params: {plan: planning-wall-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: uneven, stage: plan, params: {plan: planning-uneven-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: changing, stage: plan, params: {plan: planning-changing-quick.yaml}, inputs: {repertoire: layer2}}
   - name: report
     stage: dllm_report
     inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,

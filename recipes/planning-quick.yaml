@@ -1,6 +1,6 @@
 # The quick planning scenarios as one pipeline: a small repertoire (layer 1 quick, layer 2 quick:
-# 1,100 walks), then the four quick plan recipes with it (plan stage; plan paths are relative to the
-# working directory: run from the repository root). `qdframe run recipes/planning-quick.yaml`.
+# 1,100 walks), then the four quick plan recipes with it (plan stage; plan paths are relative to
+# this file). `qdframe run recipes/planning-quick.yaml`.
 name: planning-quick
 stages:
   - name: layer1
@@ -10,7 +10,7 @@ stages:
   - name: layer2
     recipe: hexapod-layer2-quick.yaml
     inputs: {repertoires: layer1}
-  - {name: goals, stage: plan, params: {plan: recipes/planning-goals-quick.yaml}, inputs: {repertoire: layer2}}
-  - {name: wall, stage: plan, params: {plan: recipes/planning-wall-quick.yaml}, inputs: {repertoire: layer2}}
-  - {name: uneven, stage: plan, params: {plan: recipes/planning-uneven-quick.yaml}, inputs: {repertoire: layer2}}
-  - {name: changing, stage: plan, params: {plan: recipes/planning-changing-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: goals, stage: plan, params: {plan: planning-goals-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: wall, stage: plan, params: {plan: planning-wall-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: uneven, stage: plan, params: {plan: planning-uneven-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: changing, stage: plan, params: {plan: planning-changing-quick.yaml}, inputs: {repertoire: layer2}}

@@ -48,14 +48,18 @@ class PlanStage:
     """Pipeline stage: run the plan ``plan`` with overrides ``set``; the input ``repertoire`` (an earlier
     stage's run folder), when given, replaces the plan's.
 
-    plan: a plan file (relative to the working directory: the stage is not told where the pipeline
-    file is) or the plan itself as a mapping (its paths relative to the working directory). The
-    pipeline reuses a finished stage when its params, inputs and ``digest_files`` (the plan file
-    and its arena file) are unchanged.
+    plan: a plan file, relative to the pipeline file's folder, or the plan itself as a mapping
+    (its paths relative to that folder too). The pipeline reuses a finished stage when its params,
+    inputs and ``digest_files`` (the plan file and its arena file) are unchanged.
+    base_dir: given by the pipeline (the pipeline file's folder); the working directory otherwise.
     """
 
-    def __init__(self, *, plan: Union[str, dict[str, Any]], set: Optional[list[str]] = None) -> None:
-        self.plan = plan
+    context_params = ("base_dir",)
+
+    def __init__(self, *, plan: Union[str, dict[str, Any]], set: Optional[list[str]] = None,
+                 base_dir: Optional[Path] = None) -> None:
+        self.base_dir = Path(base_dir) if base_dir is not None else Path.cwd()
+        self.plan = plan if isinstance(plan, dict) else self.base_dir / plan
         self.overrides = list(set or [])
 
     def digest_files(self) -> list[Path]:
@@ -64,7 +68,7 @@ class PlanStage:
 
         if isinstance(self.plan, dict):
             data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")
-            return [resolve_arena_path(data.get("arena", ""), Path.cwd())]
+            return [resolve_arena_path(data.get("arena", ""), self.base_dir)]
         data = read_plan_dict(self.plan, self.overrides)
         return [Path(self.plan), resolve_arena_path(data.get("arena", ""), Path(self.plan).parent)]
 
@@ -81,7 +85,7 @@ class PlanStage:
             data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")
             if repertoire is not None:
                 data["repertoire"] = str(repertoire)
-            plan = plan_from_dict(data, source="plan stage: params.plan", base_dir=Path.cwd())
+            plan = plan_from_dict(data, source="plan stage: params.plan", base_dir=self.base_dir)
         else:
             plan = load_plan(self.plan, self.overrides, repertoire=repertoire)
         run_plan(plan, out, progress=progress)

@@ -157,6 +157,33 @@ def test_plan_stage_takes_an_inline_plan(tmp_path, repertoire, monkeypatch):
     assert row["steps"] == 1 and row["status"] == "step_cap"
 
 
+def test_pipeline_plan_paths_are_relative_to_the_pipeline_file(tmp_path, repertoire, monkeypatch):
+    from qdframe.pipeline import run_pipeline, validate_pipeline
+
+    folder = tmp_path / "pipes"
+    folder.mkdir()
+    _plan_file(folder, repertoire)  # pipes/plan.yaml naming pipes/arena.yaml
+    pipe = folder / "pipe.yaml"
+    pipe.write_text(yaml.safe_dump({"name": "p", "stages": [
+        {"name": "near", "stage": "plan", "params": {"plan": "plan.yaml", "set": ["max_steps=1"]}}]}))
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.chdir(elsewhere)  # neither the plan nor the arena is here
+    assert validate_pipeline(pipe) == ["near: ok"]
+    said = []
+    run_pipeline(pipe, tmp_path / "out", progress=False, log=said.append)
+    assert (tmp_path / "out" / "near" / "summary.json").exists() and said[-1].endswith("near ran")
+    run_pipeline(pipe, tmp_path / "out", progress=False, log=said.append)
+    assert said[-1].endswith("near reused")
+    arena = folder / "arena.yaml"  # the arena is one of the stage's digest files: an edit reruns it
+    arena.write_text(arena.read_text().replace("goal_radius: 0.3", "goal_radius: 0.35"))
+    run_pipeline(pipe, tmp_path / "out", progress=False, log=said.append)
+    assert said[-1].endswith("near ran")
+    (folder / "plan.yaml").unlink()
+    with pytest.raises(UserError, match=r"pipes/plan.yaml: no such plan file"):
+        validate_pipeline(pipe)
+
+
 RECIPES = Path(__file__).resolve().parents[3] / "recipes"
 SHIPPED_PLANS = sorted(p for p in RECIPES.glob("planning-*.yaml") if "arena" in yaml.safe_load(p.read_text()))
 
