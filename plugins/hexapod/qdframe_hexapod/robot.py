@@ -23,7 +23,6 @@ import tempfile
 from dataclasses import astuple, dataclass
 from pathlib import Path
 
-import numpy as np
 
 JOINTS_PER_LEG = 3  # yaw, elevation, extension; links coxa, femur, tibia
 
