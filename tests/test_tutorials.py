@@ -101,3 +101,26 @@ def test_dask_examples(tmp_path):
             p.terminate()
             p.wait(timeout=20)
     assert "address" in remote
+
+
+QUADRUPED = REPO / "plugins" / "quadruped"
+
+
+def test_robot_plugin_tutorial_shows_the_real_files():
+    sources = [p.read_text() for p in QUADRUPED.rglob("*") if p.suffix in (".py", ".toml", ".yaml")]
+    shown = [b for lang in ("python", "toml", "yaml") for b in blocks("robot-plugin.md", lang)]
+    assert len(shown) >= 6
+    for block in shown:
+        assert any(block.strip() in text for text in sources), block
+    tree = blocks("robot-plugin.md", "")[0]
+    for name in re.findall(r"([\w.-]+\.(?:py|toml|yaml))\b", tree):
+        assert list(QUADRUPED.rglob(name)), name
+
+
+def test_robot_plugin_tutorial_commands_name_real_recipes():
+    pytest.importorskip("qdframe_quadruped")
+    commands = blocks("robot-plugin.md", "bash")[0].strip().splitlines()
+    assert commands[0] == "pip install -e plugins/quadruped"
+    for path in re.findall(r"plugins/quadruped/\S+\.yaml", " ".join(commands)):
+        r = qdframe("validate", path, cwd=REPO)
+        assert r.returncode == 0, r.stderr

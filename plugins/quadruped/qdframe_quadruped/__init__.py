@@ -1,0 +1,1 @@
+"""A 12-DoF quadruped for qdframe: the robot of docs/tutorials/robot-plugin.md."""
