@@ -16,15 +16,36 @@ from __future__ import annotations
 
 import functools
 import math
+import os
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
-import pybullet
 
 from .fitness import wrap_angle
 from .robot import PEXOD, LeggedSpec, urdf_path
+
+
+def _import_pybullet_quietly():
+    """pybullet prints its build time to stderr (from C) when imported, once per worker process:
+    import it with file descriptor 2 pointing to /dev/null. Import errors still raise."""
+    if "pybullet" in sys.modules:
+        return sys.modules["pybullet"]
+    sys.stderr.flush()
+    saved, devnull = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        import pybullet
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+    return pybullet
+
+
+pybullet = _import_pybullet_quietly()
 
 
 @dataclass(frozen=True)

@@ -66,7 +66,7 @@ class _PhysicsTask(Task):
 
     def setup(self) -> None:
         if self.simulator is None:
-            # imported here: pybullet prints a banner on import, and registering must stay quiet
+            # imported here, not at the top: registering the plugin must not load pybullet
             from .simulator import Simulator
 
             self.simulator = Simulator(spec=self.spec, timestep=self.timestep,

@@ -142,3 +142,12 @@ def test_deterministic_in_a_fresh_process(sim):
 def test_standing_still_does_not_creep(sim):
     r = sim.run(np.zeros((1200, 18)), start_pose=(1.0, 1.0, 0.5))
     assert np.abs(r.pose[:2]).max() < 1e-3 and abs(r.pose[2]) < 2e-3
+
+
+def test_importing_the_simulator_prints_nothing():
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-c", "import qdframe_hexapod.simulator"], capture_output=True,
+                       text=True)
+    assert r.returncode == 0 and r.stdout == "" and r.stderr == ""  # pybullet's banner is silenced
