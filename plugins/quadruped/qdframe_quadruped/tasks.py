@@ -1,4 +1,5 @@
-"""The quadruped's tasks: the hexapod plugin's generic legged tasks with this robot's spec and gait.
+"""The quadruped's tasks and planning robot: the hexapod plugin's generic legged classes with this
+robot's spec and gait.
 
 A subclass only sets class attributes: ``spec`` (the robot), ``swing_first`` (the legs whose
 gait starts with a swing) and ``walk_low`` / ``walk_high`` (the walks' descriptor box: the reach
