@@ -24,7 +24,8 @@ class Command:
 
 def _add_set(parser):
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
-                        help="override a recipe value, e.g. --set container.shape=[50,50]")
+                        help="override a recipe value, e.g. --set container.shape=[50,50]; on a "
+                             "pipeline, in every recipe stage (after its own set:)")
 
 
 class Run(Command):
@@ -43,11 +44,8 @@ class Run(Command):
         from .run import start_run
 
         if is_pipeline(read_yaml(Path(args.recipe))):
-            if args.overrides:
-                raise UserError("--set applies to recipes, not pipelines; put overrides in the "
-                                "stage's 'set:' list")
             out = Path(args.out) if args.out else Path("runs") / Path(args.recipe).stem
-            run_pipeline(args.recipe, out, progress=not args.quiet)
+            run_pipeline(args.recipe, out, overrides=args.overrides, progress=not args.quiet)
             print(f"pipeline complete: {out}")
             return 0
         recipe = load_recipe(args.recipe, args.overrides)
@@ -87,7 +85,7 @@ class Validate(Command):
         from .schema import is_placeholder
 
         if is_pipeline(read_yaml(Path(args.recipe))):
-            for line in validate_pipeline(args.recipe):
+            for line in validate_pipeline(args.recipe, args.overrides):
                 print(line)
             print(f"{args.recipe}: ok")
             return 0

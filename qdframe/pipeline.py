@@ -123,12 +123,17 @@ def _stage_hash(payload: dict) -> str:
 
 
 def _recipe_for(stage: Stage, inputs: dict[str, Any], item: dict | None,
-                check_inputs: bool = True) -> dict:
+                check_inputs: bool = True, overrides: list[str] = ()) -> dict:
     raw = read_yaml(stage.recipe)
     texts = list(stage.overrides)
     texts += [f"{k}={json.dumps(v)}" for k, v in (item or {}).items()]
     for text in texts:
         apply_override(raw, *parse_override(text))
+    for text in overrides:
+        try:
+            apply_override(raw, *parse_override(text))
+        except RecipeError as exc:
+            raise RecipeError(f"--set {text}: {exc}") from None
     raw["inputs"] = {**(raw.get("inputs") or {}), **inputs}
     try:
         recipe = resolve(raw, check_inputs=check_inputs)
@@ -156,8 +161,10 @@ def _run_one(args: tuple) -> str:
     return "ran"
 
 
-def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, log=print) -> Path:
-    """Run every stage of the pipeline at path into out; returns out."""
+def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = (), progress: bool = True,
+                 log=print) -> Path:
+    """Run every stage of the pipeline at path into out; returns out. overrides (KEY.PATH=YAML)
+    apply to every recipe stage after its own ``set:`` (e.g. an executor for all of them)."""
     from .plugins import load_registry
 
     name, stages = load_pipeline(path)
@@ -175,7 +182,7 @@ def run_pipeline(path: str | Path, out: str | Path, *, progress: bool = True, lo
         if stage.recipe is not None:
             jobs = []
             for folder, item in zip(folders, stage.items()):
-                recipe = _recipe_for(stage, inputs, item)
+                recipe = _recipe_for(stage, inputs, item, overrides=overrides)
                 digest = _stage_hash({"recipe": recipe_hash(recipe), "budget": recipe["budget"],
                                       "inputs": input_hashes})
                 jobs.append((recipe, folder, digest, progress and stage.parallel == 1))
@@ -222,7 +229,7 @@ def stage_inputs(stages: list[Stage], stage: Stage, outputs: dict[str, list[str]
             for k, src in stage.inputs.items()}
 
 
-def validate_pipeline(path: str | Path) -> list[str]:
+def validate_pipeline(path: str | Path, overrides: list[str] = ()) -> list[str]:
     """Check a pipeline and every recipe in it (inputs of later stages are not yet there, so
     their existence is not checked); returns one line per stage."""
     from .build import build
@@ -242,6 +249,6 @@ def validate_pipeline(path: str | Path) -> list[str]:
                 component.digest_files()  # the files it names exist and can be read
         else:
             for item in stage.items():
-                build(_recipe_for(stage, inputs, item, check_inputs=False))
+                build(_recipe_for(stage, inputs, item, check_inputs=False, overrides=overrides))
         lines.append(f"{stage.name}: ok")
     return lines

@@ -3,8 +3,8 @@
 # every elite re-checked at 240 Hz), the four planning scenarios tens of minutes, then the report
 # (runs/dllm-paper/report/report.html). Every stage shows its progress on a terminal; an
 # interrupted pipeline resumes where it stopped (run the same command again). To evaluate on a
-# Dask cluster, set executor: {type: dask, address: ...} in hexapod-layer2.yaml and
-# hexapod-single-layer.yaml (docs/tutorials/dask.md).
+# Dask cluster: qdframe run recipes/dllm-paper.yaml --set 'executor={type: dask, address: "tcp://HOST:8786"}'
+# (applied to every recipe stage; docs/tutorials/dask.md).
 # Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-paper.yaml
 name: dllm-paper
 description: >

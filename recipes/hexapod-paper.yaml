@@ -2,8 +2,8 @@
 # Takes hours on 2 cores: layer 1 about 5 minutes (6 legs, 2 at a time), layer 2 and the
 # baseline about 2.5 hours each (100 Hz fast mode, elites re-checked at 240 Hz). Progress is
 # shown per stage; an interrupted pipeline resumes where it stopped (qdframe run again), and
-# budgets live in the stage recipes. For a cluster, set executor: {type: dask,
-# address: ...} in hexapod-layer2.yaml and hexapod-single-layer.yaml.
+# budgets live in the stage recipes. For a cluster:
+# --set 'executor={type: dask, address: "tcp://HOST:8786"}' (applied to every recipe stage).
 name: hexapod-paper
 stages:
   - name: layer1

@@ -126,3 +126,22 @@ def test_plugin_stage_reruns_when_a_file_it_names_changes(tmp_path, monkeypatch)
     run_pipeline(tmp_path / "p.yaml", tmp_path / "out", progress=False, log=logs.append)
     assert ["ran" in logs[0], "reused" in logs[1], "ran" in logs[2]] == [True, True, True]
     assert (tmp_path / "out" / "c" / "copy.txt").read_text() == "two"
+
+
+def test_overrides_apply_to_every_recipe_stage(pipe, tmp_path):
+    out = tmp_path / "out"
+    run_pipeline(pipe, out, progress=False, log=lambda s: None)
+    before = (out / "second" / "container.npz").read_bytes()
+    logs = []  # the executor is not part of a stage's hash: the stages are reused
+    run_pipeline(pipe, out, overrides=["executor={type: process, workers: 2}"], progress=False,
+                 log=logs.append)
+    assert logs[1].count("reused") == 2 and "reused" in logs[2]
+    logs.clear()  # a budget is: every recipe stage runs again with it
+    run_pipeline(pipe, out, overrides=["budget.generations=3"], progress=False, log=logs.append)
+    assert logs[1].count("ran") == 2 and "ran" in logs[2]
+    assert {RunDir(out / p).read_recipe()["budget"]["generations"] for p in
+            ("first/seed1", "first/seed2", "second")} == {3}
+    assert (out / "second" / "container.npz").read_bytes() != before
+    assert validate_pipeline(pipe, ["executor={type: serial}"]) == ["first: ok", "second: ok"]
+    with pytest.raises(RecipeError, match=r"--set budget.generations: .*KEY.PATH=VALUE"):
+        run_pipeline(pipe, out, overrides=["budget.generations"], progress=False, log=lambda s: None)

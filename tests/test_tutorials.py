@@ -96,6 +96,14 @@ def test_dask_examples(tmp_path):
                     timeout=120)
         assert r.returncode == 0, r.stderr
         assert results(tmp_path / "local") == results(tmp_path / "remote")  # same on both
+        # a pipeline's --set reaches every recipe stage: its evaluations go to the cluster too
+        (tmp_path / "pipe.yaml").write_text(
+            f"stages:\n  - {{name: arm, recipe: {recipe}, set: [budget.generations=2]}}\n")
+        r = qdframe("run", tmp_path / "pipe.yaml", "--set", f"executor={{type: dask, address: {address}}}",
+                    "--out", tmp_path / "pipe", "--quiet", timeout=120)
+        assert r.returncode == 0, r.stderr
+        assert "dask" in (tmp_path / "pipe" / "arm" / "recipe.yaml").read_text()
+        assert results(tmp_path / "local") == results(tmp_path / "pipe" / "arm")
     finally:
         for p in (worker, scheduler):
             p.terminate()
