@@ -173,7 +173,9 @@ class DllmReport:
             rows.append(["eight goals", f"{reached} of {len(goals)} reached; path / A* optimum {ratio:.2f}; "
                          f"{sum(r['steps'] for r in goals)} controllers", THESIS["goals"]])
         for r in _plan_rows(get.get("wall")):
-            rows.append([f"wall, {r['variant']}", f"{r['status']}, {r['steps']} controllers, path "
+            search = (f" ({'A*-guided' if r['expansion'] == 'astar' else 'uniform'} expansion, "
+                      f"{r['iterations']:,} iterations)" if "iterations" in r else "")
+            rows.append([f"wall, {r['variant']}{search}", f"{r['status']}, {r['steps']} controllers, path "
                          f"{r['path_length']:.1f} m vs A* {r['astar_length']:.1f} m, {r['collisions']} "
                          f"collisions, {r['wall_contacts']} wall contacts",
                          THESIS["wall_astar"] if "astar" in r["variant"] else THESIS["wall_mcts"]])

@@ -82,7 +82,9 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
         (folder / variants[0]).mkdir(parents=True)
         (folder / variants[0] / "trajectories.png").write_bytes((tmp_path / "l1" / "layer1_evolution.png").read_bytes())
         rows = [{"variant": v, "status": "reached", "steps": 10, "path_length": 4.4, "astar_length": 4.0,
-                 "collisions": 3, "wall_contacts": 0, "energy": 7.6, "mean_x": 0.24} for v in variants]
+                 "collisions": 3, "wall_contacts": 0, "energy": 7.6, "mean_x": 0.24,
+                 "iterations": 1000 if "astar" in v else 10000, "expansion": "astar" if "astar" in v else "uniform"}
+                for v in variants]
         (folder / "summary.json").write_text(__import__("json").dumps({"rows": rows}))
         plans[key] = str(folder)
     report_dir = tmp_path / "report"
@@ -93,6 +95,8 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert f"| leg 5 | {len(load_archive(out / 'layer1' / 'leg5')['fitness']):,} |" in md
     assert f"| hierarchical | {len(walk['fitness']):,} |" in md and "5,347" in md
     assert "path / A* optimum 1.10" in md and "energy 7.6 (0.76 per step)" in md
+    assert "| wall, mcts (uniform expansion, 10,000 iterations) |" in md
+    assert "| wall, mcts_astar (A*-guided expansion, 1,000 iterations) |" in md
     assert "<table>" in (report_dir / "report.html").read_text()
     for image in __import__("re").findall(r"\]\((figures/[^)]+)\)", md):
         assert (report_dir / image).exists()

@@ -469,7 +469,8 @@ def _trajectory_doc(plan: Plan, variant: Variant, episodes: list[Episode], per_g
                  for s, r in zip(ep.steps, recs)]
         optimum = astar_optimum(ep)
         length = path_length(ep.poses)
-        row = {"variant": variant.name, "goal": ep.goal.tolist(), "status": ep.status, "steps": len(ep.steps),
+        row = {"variant": variant.name, "iterations": variant.mcts.iterations, "expansion": variant.mcts.expansion,
+               "goal": ep.goal.tolist(), "status": ep.status, "steps": len(ep.steps),
                "path_length": length, "astar_length": optimum,
                "straight_line": float(np.hypot(*(ep.goal - ep.start[:2]))),
                "collisions": ep.collisions, "wall_contacts": int(sum(r["wall_contacts"] for r in recs)),

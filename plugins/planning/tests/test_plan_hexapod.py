@@ -85,6 +85,7 @@ def test_quick_mpc_reaches_a_near_goal_in_the_simulator(tmp_path, repertoire, ca
     (row,) = summary["rows"]
     assert row["status"] == "reached", row
     assert 1 <= row["steps"] <= 6 and row["wall_contacts"] == 0
+    assert row["iterations"] == 300 and row["expansion"] in ("astar", "uniform")  # what searched
     traj = json.loads((out / "main" / "trajectory.json").read_text())
     steps = traj["goals"][0]["steps"]
     assert len(steps) == row["steps"]
