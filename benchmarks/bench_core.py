@@ -15,7 +15,7 @@ its measured evaluation time is framework overhead ("overhead us/eval").
 
 Tables:
   1. MAP-Elites, 100x100 grid, N generations from scratch: qdframe ask/tell, qdframe's full run
-     path (start_run: recipe build, serial executor, metrics.csv, status.json, checkpoints every
+     path (start_run: recipe build, serial executor, metrics.csv, run.json, checkpoints every
      10 generations - the default - or only the final one, in a temp folder), pyribs Scheduler
      ask/tell. The start_run rows' overhead is their us/eval minus the ask/tell row's measured
      evaluation time (same seed, same genomes), marked '~'. Seconds per generation and us per evaluation (median
