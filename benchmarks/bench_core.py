@@ -1,7 +1,7 @@
 """Speed and memory of qdframe's core loop, side by side with pyribs (when installed).
 
     python benchmarks/bench_core.py            # full: 200 generations, 5 repeats (a few minutes)
-    python benchmarks/bench_core.py --quick    # 30 generations, 2 repeats, 2,000-cell CVT (~40 s)
+    python benchmarks/bench_core.py --quick    # 30 generations, 2 repeats, 2,000-cell CVT (~12 s)
     python benchmarks/bench_core.py --profile  # also cProfile qdframe's ask/tell on a full grid
 
 The workload is pyribs's sphere example: MAP-Elites on the 100-D sphere (genome in
@@ -50,6 +50,7 @@ import numpy as np
 from qdframe.algorithm import QDAlgorithm
 from qdframe.containers import CVTGrid, Grid
 from qdframe.individuals import Individuals
+from qdframe.metrics import measure
 from qdframe.selectors import Uniform
 from qdframe.tasks.functions import Sphere
 from qdframe.variation import GaussianMutation, IsoLine
@@ -146,9 +147,9 @@ def run_qdframe(container, operator, generations, seed, prefill=False):
         genomes = algo.ask()
         algo.tell(timer.evaluate(genomes))
     total = time.perf_counter() - t0
-    fit = container.members().fitness
-    return {"total_s": total, "eval_s": timer.eval_s, "coverage": container.coverage(),
-            "qd_score": float(fit.sum()), "batches": generations if prefill else generations + 1,
+    stats = measure(container, qd_offset=0.0)  # the fitness column only, as a run's metrics
+    return {"total_s": total, "eval_s": timer.eval_s, "coverage": stats["coverage"],
+            "qd_score": stats["qd_score"], "batches": generations if prefill else generations + 1,
             "_keep": algo}
 
 
