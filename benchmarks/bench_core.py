@@ -1,6 +1,6 @@
 """Speed and memory of qdframe's core loop, side by side with pyribs (when installed).
 
-    python benchmarks/bench_core.py            # full: 200 generations, 5 repeats (a few minutes)
+    python benchmarks/bench_core.py            # full: 200 generations, 5 repeats (about a minute)
     python benchmarks/bench_core.py --quick    # 30 generations, 2 repeats, 2,000-cell CVT (~12 s)
     python benchmarks/bench_core.py --profile  # also cProfile qdframe's ask/tell on a full grid
 
