@@ -1,7 +1,7 @@
 # The DLLM pipeline, quick: layer 1 (one Novelty Search per leg) -> layer 2 (MAP-Elites walking
 # controllers) and the single-layer baseline -> planning with Bayesian swing-height adaptation
 # (eight goals, a wall, uneven and changing terrain) -> the reproduction report
-# (runs/dllm-quick/report/report.md and report.html). About 10 minutes on 2 cores.
+# (runs/dllm-quick/report/report.md and report.html). About 3-4 minutes on 2 cores.
 # Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-quick.yaml
 name: dllm-quick
 stages:
