@@ -73,7 +73,9 @@ TOP: dict[str, tuple[Any, Any, str]] = {
     "outputs": (Section({
         "metrics": (Literal["csv", "jsonl"], "csv", "Format of the per-generation metrics file."),
         "qd_offset": (float, 0.0, "QD score = sum over members of (fitness - qd_offset)."),
-        "progress": (bool, True, "Show a progress bar when attached to a terminal."),
+        "progress": (bool, True, "Show progress: a bar on a terminal, else lines on stderr."),
+        "progress_every": (float, 60.0, "Seconds between progress lines when stderr is not a "
+                                        "terminal (the log of a long run)."),
     }), {}, "What the run writes."),
 }
 

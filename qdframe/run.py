@@ -95,7 +95,7 @@ class Runner:
     # -- loop --------------------------------------------------------------------------------
     def loop(self, progress: bool = True) -> None:
         every = self.recipe["checkpoint"]["every"]
-        bar = _progress(self.recipe, self.algo.generation, progress)
+        bar = _progress(self.recipe, self.algo.generation, self.algo.evaluations, progress)
         executor = make_executor(self.recipe, self.built.registry)
         try:
             executor.start(self.built.spec)
@@ -111,9 +111,7 @@ class Runner:
                 row = self.metrics_row(result, status, len(genomes), dt)
                 self.metrics.append(row)
                 if bar is not None:
-                    bar.update(1)
-                    bar.set_postfix(evals_s=f"{row['evals_per_s']:.0f}", size=row["size"],
-                                    coverage=f"{row['coverage']:.1%}", refresh=False)
+                    bar.update(row)
                 if every and self.algo.generation % every == 0 and not self.done():
                     self.save_checkpoint()
         finally:
@@ -192,17 +190,86 @@ class Runner:
         atomic_write_text(self.run.path / "recheck.json", json.dumps(report, indent=1))
 
 
-def _progress(recipe: dict, initial: int, enabled: bool):
-    """A tqdm bar over generations, or None when disabled or not on a terminal."""
-    if not (enabled and recipe["outputs"]["progress"] and sys.stderr.isatty()):
+def _progress(recipe: dict, generation: int, evaluations: int, enabled: bool):
+    """The run's progress display: a tqdm bar on a terminal, progress lines on stderr otherwise,
+    or None when disabled."""
+    if not (enabled and recipe["outputs"]["progress"]):
         return None
-    from tqdm import tqdm
+    if sys.stderr.isatty():
+        return _Bar(recipe, generation)
+    return _Lines(recipe, generation, evaluations, recipe["outputs"]["progress_every"])
 
-    b = recipe["budget"]
-    total = b["generations"] + 1 if b["generations"] is not None else None
-    size = shutil.get_terminal_size((100, 20))  # a terminal may report 0 x 0, which hides tqdm
-    return tqdm(total=total, initial=initial, desc=recipe["name"], unit="gen", ncols=size.columns,
-                nrows=size.lines)
+
+class _Bar:
+    """A tqdm bar over generations."""
+
+    def __init__(self, recipe: dict, initial: int) -> None:
+        from tqdm import tqdm
+
+        b = recipe["budget"]
+        total = b["generations"] + 1 if b["generations"] is not None else None
+        size = shutil.get_terminal_size((100, 20))  # a terminal may report 0 x 0, which hides tqdm
+        self.bar = tqdm(total=total, initial=initial, desc=recipe["name"], unit="gen",
+                        ncols=size.columns, nrows=size.lines)
+
+    def update(self, row: dict) -> None:
+        self.bar.update(1)
+        self.bar.set_postfix(evals_s=f"{row['evals_per_s']:.0f}", size=row["size"],
+                             coverage=f"{row['coverage']:.1%}", refresh=False)
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+class _Lines:
+    """One line on stderr at most every ``interval`` s, for logs: generation / budget, size,
+    coverage, evaluations/s and the time left at this session's pace; a last line at the end
+    if any was written."""
+
+    def __init__(self, recipe: dict, generation: int, evaluations: int, interval: float) -> None:
+        self.name, self.budget, self.interval = recipe["name"], recipe["budget"], interval
+        self.start = self.last = time.monotonic()
+        self.first_generation, self.first_evaluations = generation, evaluations
+        self.row: dict | None = None
+        self.written = 0
+
+    def update(self, row: dict) -> None:
+        self.row = row
+        now = time.monotonic()
+        if now - self.last >= self.interval:
+            self.last = now
+            self.write(now)
+
+    def write(self, now: float) -> None:
+        row, b = self.row, self.budget
+        if b["generations"] is not None:
+            done, total = row["generation"] + 1, b["generations"] + 1
+            made = done - self.first_generation
+        else:
+            done, total = row["evaluations"], b["evaluations"]
+            made = done - self.first_evaluations
+        left = (total - done) * (now - self.start) / made if made > 0 else float("nan")
+        unit = "generation" if b["generations"] is not None else "evaluations"
+        print(f"{self.name}: {unit} {done:,}/{total:,} ({done / total:.0%}), {row['evaluations']:,} "
+              f"evaluations, {row['size']:,} members, coverage {row['coverage']:.1%}, "
+              f"{row['evals_per_s']:,.1f} evals/s, {_duration(left)} left", file=sys.stderr, flush=True)
+        self.written += 1
+
+    def close(self) -> None:
+        if self.written and self.row is not None:
+            self.write(time.monotonic())
+
+
+def _duration(seconds: float) -> str:
+    """'2 h 05 min', '4 min 10 s', '12 s'; '?' for nan."""
+    if seconds != seconds:
+        return "?"
+    s = int(round(seconds))
+    if s >= 3600:
+        return f"{s // 3600} h {s % 3600 // 60:02d} min"
+    if s >= 60:
+        return f"{s // 60} min {s % 60:02d} s"
+    return f"{s} s"
 
 
 def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progress: bool = True,

@@ -231,6 +231,22 @@ def test_progress_bar_on_a_terminal_only(tmp_path):
     assert "coverage=" not in piped.stderr
 
 
+def test_progress_lines_in_a_log(tmp_path):
+    """Not on a terminal (nohup, CI, a pipeline's log), progress is a line every progress_every s."""
+    recipe = slow(tmp_path, gens=3)
+    run = [sys.executable, "-m", "qdframe.cli", "run", str(recipe)]
+    r = subprocess.run(run + ["--out", str(tmp_path / "a"), "--set", "outputs.progress_every=0"],
+                       capture_output=True, text=True)
+    lines = [line for line in r.stderr.splitlines() if line.startswith("r: generation")]
+    assert r.returncode == 0 and len(lines) == 5  # the 4 batches, then the final line again
+    assert lines[0].startswith("r: generation 1/4 (25%), 20 evaluations, ")
+    assert lines[-2].startswith("r: generation 4/4 (100%), 80 evaluations, ") and lines[-2].endswith("0 s left")
+    quiet = subprocess.run(run + ["--out", str(tmp_path / "b"), "--quiet", "--set", "outputs.progress_every=0"],
+                           capture_output=True, text=True)
+    default = subprocess.run(run + ["--out", str(tmp_path / "c")], capture_output=True, text=True)
+    assert "generation" not in quiet.stderr and "generation" not in default.stderr  # 60 s apart
+
+
 def test_recheck_rebuilds_the_container_from_re_evaluations(tmp_path):
     text = slow(tmp_path).read_text() + "recheck: {task: {shift: 0.05}}\n"
     run = start_run(load_recipe(write(tmp_path, text, "re.yaml")), tmp_path / "out", progress=False)
