@@ -135,6 +135,20 @@ class Plugins(Command):
         return 0
 
 
+class Status(Command):
+    name, help = "status", "where a run or a pipeline's runs stand (done / budget, pace, time left)"
+
+    def add_arguments(self, parser):
+        parser.add_argument("path", help="a run folder, or a pipeline's output folder")
+
+    def run(self, args):
+        from .status import status_lines
+
+        for line in status_lines(args.path):
+            print(line)
+        return 0
+
+
 class Report(Command):
     name, help = "report", "write PNG figures of a run (archive heat map or projections, metric curves)"
 
@@ -184,4 +198,4 @@ class Reference(Command):
         return 0
 
 
-BUILTIN = [Run(), Resume(), Validate(), Plugins(), Report(), Compare(), Reference()]
+BUILTIN = [Run(), Resume(), Validate(), Status(), Plugins(), Report(), Compare(), Reference()]

@@ -26,6 +26,7 @@ from .errors import CheckpointError, UserError
 from .metrics import MetricsFile, measure
 from .recipe import plain, recipe_hash
 from .results import RunDir
+from .status import format_duration
 
 
 def _now() -> str:
@@ -252,24 +253,12 @@ class _Lines:
         unit = "generation" if b["generations"] is not None else "evaluations"
         print(f"{self.name}: {unit} {done:,}/{total:,} ({done / total:.0%}), {row['evaluations']:,} "
               f"evaluations, {row['size']:,} members, coverage {row['coverage']:.1%}, "
-              f"{row['evals_per_s']:,.1f} evals/s, {_duration(left)} left", file=sys.stderr, flush=True)
+              f"{row['evals_per_s']:,.1f} evals/s, {format_duration(left)} left", file=sys.stderr, flush=True)
         self.written += 1
 
     def close(self) -> None:
         if self.written and self.row is not None:
             self.write(time.monotonic())
-
-
-def _duration(seconds: float) -> str:
-    """'2 h 05 min', '4 min 10 s', '12 s'; '?' for nan."""
-    if seconds != seconds:
-        return "?"
-    s = int(round(seconds))
-    if s >= 3600:
-        return f"{s // 3600} h {s % 3600 // 60:02d} min"
-    if s >= 60:
-        return f"{s // 60} min {s % 60:02d} s"
-    return f"{s} s"
 
 
 def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progress: bool = True,

@@ -45,3 +45,28 @@ def test_a_component_refusing_its_parameters_names_the_file(tmp_path):
         r = qdframe(command, bad, "--out", tmp_path / "out") if command == "run" else qdframe(command, bad)
         assert r.returncode == 2 and f"{bad}: container (grid)" in r.stderr and "low < high" in r.stderr
     assert not (tmp_path / "out").exists()  # nothing written for a recipe that cannot run
+
+
+def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
+    import json
+
+    recipe = REPO / "recipes" / "quick-sphere.yaml"
+    (tmp_path / "pipe.yaml").write_text(
+        f"stages:\n  - {{name: a, recipe: {recipe}, foreach: {{seed: [1, 2]}}, set: [budget.generations=4]}}\n"
+        f"  - {{name: b, recipe: {recipe}, set: [budget.generations=2]}}\n")
+    assert qdframe("run", tmp_path / "pipe.yaml", "--out", tmp_path / "out", "--quiet").returncode == 0
+    r = qdframe("status", tmp_path / "out")
+    lines = r.stdout.splitlines()
+    assert r.returncode == 0 and [line.split(":")[0] for line in lines] == ["a/seed1", "a/seed2", "b"]
+    assert lines[2].startswith("b: complete, generations 3/3 (100%), 300 evaluations, ")
+    status = tmp_path / "out" / "a" / "seed2" / "run.json"  # as if it were still running
+    status.write_text(json.dumps({**json.loads(status.read_text()), "status": "running"}))
+    metrics = (tmp_path / "out" / "a" / "seed2" / "metrics.csv").read_text().splitlines()
+    rows = [",".join(row.split(",")[:-1] + [f"{i}.0"]) for i, row in enumerate(metrics[1:-2])]
+    (tmp_path / "out" / "a" / "seed2" / "metrics.csv").write_text("\n".join(metrics[:1] + rows) + "\n")
+    line = qdframe("status", tmp_path / "out" / "a" / "seed2").stdout.strip()
+    assert line.startswith(f"{tmp_path / 'out' / 'a' / 'seed2'}: running, generations 3/5 (60%), 300 evaluations")
+    assert ", about 2 s left at this pace; last written " in line  # 1 s a generation, 2 to go
+    (tmp_path / "void").mkdir()
+    none = qdframe("status", tmp_path / "void")
+    assert none.returncode == 2 and none.stderr.strip() == f"qdframe: error: {tmp_path / 'void'}: no run folders here (none has a run.json)"

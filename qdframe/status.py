@@ -1,0 +1,89 @@
+"""Where a run or a pipeline stands: ``qdframe status DIR`` on a run folder or a pipeline's output.
+
+A line per run folder found at DIR or up to two levels below it (a pipeline's stages and their
+foreach runs), in path order: its status, generations (or evaluations) done of the budget, size
+and coverage from the newest metrics row, the pace (over the last PACE_ROWS rows of a run that
+is not complete, with the time left at that pace and how long ago it last wrote; over all rows
+of a finished one). Read-only: it can be
+pointed at a run another process is writing.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from .errors import UserError
+from .results import RunDir, read_metrics
+
+PACE_ROWS = 20  # the pace is measured over this many newest metrics rows
+
+
+def run_folders(path: Path) -> list[Path]:
+    """path itself if it is a run folder, else the run folders one or two levels below it."""
+    if (path / "run.json").exists():
+        return [path]
+    return sorted({p.parent for pattern in ("*/run.json", "*/*/run.json") for p in path.glob(pattern)})
+
+
+def describe(folder: Path, now: float | None = None) -> str:
+    """One line on the run folder (see the module docstring)."""
+    run = RunDir(folder)
+    status = run.read_status()
+    state = status.get("status", "?")
+    if "recipe_hash" not in status:  # a plugin stage's folder: its status is all there is
+        return f"{state}"
+    try:
+        rows = read_metrics(folder)
+    except UserError:
+        rows = []
+    if not rows:
+        return f"{state}, nothing evaluated yet"
+    budget = (run.read_recipe() or {}).get("budget") or {}
+    last = rows[-1]
+    if budget.get("generations") is not None:
+        done, total, unit = int(last["generation"]) + 1, int(budget["generations"]) + 1, "generations"
+        key = "generation"
+    else:
+        done, total, unit = int(last["evaluations"]), int(budget.get("evaluations") or 0), "evaluations"
+        key = "evaluations"
+    text = (f"{state}, {unit} {done:,}/{total:,}" + (f" ({done / total:.0%})" if total else "")
+            + f", {int(last['evaluations']):,} evaluations, {int(last['size']):,} members, "
+              f"coverage {last['coverage']:.1%}")
+    recent = rows[-PACE_ROWS:] if state != "complete" else rows  # a finished run: its whole pace
+    seconds = recent[-1]["elapsed_s"] - recent[0]["elapsed_s"]
+    if len(recent) > 1 and seconds > 0:
+        evals = recent[-1]["evaluations"] - recent[0]["evaluations"]
+        text += f", {evals / seconds:,.1f} evals/s"
+        steps = recent[-1][key] - recent[0][key]
+        if state != "complete" and total and steps > 0:
+            text += f", about {format_duration((total - done) * seconds / steps)} left at this pace"
+    metrics_file = next((p for p in (run.metrics("csv"), run.metrics("jsonl")) if p.exists()), None)
+    if state != "complete" and metrics_file is not None:
+        age = (now if now is not None else time.time()) - metrics_file.stat().st_mtime
+        text += f"; last written {format_duration(age)} ago"
+    return text
+
+
+def status_lines(path: str | Path) -> list[str]:
+    """'FOLDER: description' for every run folder at or below path."""
+    root = Path(path)
+    if not root.is_dir():
+        raise UserError(f"{root}: no such folder")
+    folders = run_folders(root)
+    if not folders:
+        raise UserError(f"{root}: no run folders here (none has a run.json)")
+    return [f"{folder.relative_to(root) if folder != root else folder}: {describe(folder)}"
+            for folder in folders]
+
+
+def format_duration(seconds: float) -> str:
+    """'2 h 05 min', '4 min 10 s', '12 s'; '?' for nan."""
+    if seconds != seconds:
+        return "?"
+    s = int(round(seconds))
+    if s >= 3600:
+        return f"{s // 3600} h {s % 3600 // 60:02d} min"
+    if s >= 60:
+        return f"{s // 60} min {s % 60:02d} s"
+    return f"{s} s"
