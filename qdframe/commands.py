@@ -8,7 +8,7 @@ import argparse
 from contextlib import contextmanager
 from pathlib import Path
 
-from .errors import RecipeError, UserError
+from .errors import RecipeError
 
 
 class Command:
