@@ -3,8 +3,9 @@
 Genome (3 L,) in [-1, 1] for L legs (18 for the hexapod): leg-major [a1, a2, phi] per leg, run as
 full 1 Hz cycles for ``duration`` s with no gait constraint. Leg interpenetration is handled by
 bounding the yaw: the commanded yaw is clipped to the physical limit +-primitives.YAW_SCALE
-(pi/8), the range layer 1 allows, where neighbouring feet do not meet. (Unclipped, a1 and phi in [-1, 1] reach +-3 pi/8.)
-Self-collision between legs can be switched on in addition through the task.
+(pi/8), the range layer 1 allows, where neighbouring feet do not meet. (Unclipped, a1 and phi in
+[-1, 1] reach +-3 pi/8.) Self-collision between legs can be switched on in addition through the
+task.
 """
 
 from __future__ import annotations
