@@ -26,7 +26,7 @@ from .errors import CheckpointError, UserError
 from .metrics import MetricsFile, measure
 from .recipe import plain, recipe_hash
 from .results import RunDir
-from .status import format_duration
+from .status import budget_progress, format_duration
 
 
 def _now() -> str:
@@ -242,15 +242,10 @@ class _Lines:
             self.write(now)
 
     def write(self, now: float) -> None:
-        row, b = self.row, self.budget
-        if b["generations"] is not None:
-            done, total = row["generation"] + 1, b["generations"] + 1
-            made = done - self.first_generation
-        else:
-            done, total = row["evaluations"], b["evaluations"]
-            made = done - self.first_evaluations
+        row = self.row
+        done, total, unit = budget_progress(row, self.budget)
+        made = done - (self.first_generation if unit == "generation" else self.first_evaluations)
         left = (total - done) * (now - self.start) / made if made > 0 else float("nan")
-        unit = "generation" if b["generations"] is not None else "evaluations"
         print(f"{self.name}: {unit} {done:,}/{total:,} ({done / total:.0%}), {row['evaluations']:,} "
               f"evaluations, {row['size']:,} members, coverage {row['coverage']:.1%}, "
               f"{row['evals_per_s']:,.1f} evals/s, {format_duration(left)} left", file=sys.stderr, flush=True)

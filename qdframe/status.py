@@ -26,6 +26,14 @@ def run_folders(path: Path) -> list[Path]:
     return sorted({p.parent for pattern in ("*/run.json", "*/*/run.json") for p in path.glob(pattern)})
 
 
+def budget_progress(row: dict, budget: dict) -> tuple[int, int, str]:
+    """(done, total, metrics key) of a metrics row against a recipe's budget: batches of a
+    generation budget (the initial one included), else evaluations; total 0 if none is set."""
+    if budget.get("generations") is not None:
+        return int(row["generation"]) + 1, int(budget["generations"]) + 1, "generation"
+    return int(row["evaluations"]), int(budget.get("evaluations") or 0), "evaluations"
+
+
 def describe(folder: Path, now: float | None = None) -> str:
     """One line on the run folder (see the module docstring)."""
     run = RunDir(folder)
@@ -41,12 +49,8 @@ def describe(folder: Path, now: float | None = None) -> str:
         return f"{state}, nothing evaluated yet"
     budget = (run.read_recipe() or {}).get("budget") or {}
     last = rows[-1]
-    if budget.get("generations") is not None:
-        done, total, unit = int(last["generation"]) + 1, int(budget["generations"]) + 1, "generations"
-        key = "generation"
-    else:
-        done, total, unit = int(last["evaluations"]), int(budget.get("evaluations") or 0), "evaluations"
-        key = "evaluations"
+    done, total, key = budget_progress(last, budget)
+    unit = "generations" if key == "generation" else "evaluations"
     text = (f"{state}, {unit} {done:,}/{total:,}" + (f" ({done / total:.0%})" if total else "")
             + f", {int(last['evaluations']):,} evaluations, {int(last['size']):,} members, "
               f"coverage {last['coverage']:.1%}")
