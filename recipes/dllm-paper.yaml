@@ -18,12 +18,13 @@ stages:
   - name: layer2
     recipe: hexapod-layer2.yaml
     inputs: {repertoires: layer1}
-  - name: single_layer
-    recipe: hexapod-single-layer.yaml
   - {name: goals, stage: plan, params: {plan: planning-goals.yaml}, inputs: {repertoire: layer2}}
   - {name: wall, stage: plan, params: {plan: planning-wall.yaml}, inputs: {repertoire: layer2}}
   - {name: uneven, stage: plan, params: {plan: planning-uneven.yaml}, inputs: {repertoire: layer2}}
   - {name: changing, stage: plan, params: {plan: planning-changing.yaml}, inputs: {repertoire: layer2}}
+  # the baseline needs nothing above and takes hours: last, so planning on layer 2 is ready first
+  - name: single_layer
+    recipe: hexapod-single-layer.yaml
   - name: report
     stage: dllm_report
     inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,
