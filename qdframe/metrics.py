@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial import Delaunay, QhullError
 
 from .checkpoint import atomic_write_text
 
@@ -27,6 +28,28 @@ def measure(container, *, qd_offset: float) -> dict:
         "mean_fitness": float(fitness.mean()) if has else float("nan"),
         "max_fitness": float(fitness.max()) if has else float("nan"),
     }
+
+
+def reach_fill(slots: np.ndarray, shape: tuple[int, ...]) -> float:
+    """Share of a grid's cells inside the convex hull of its filled cells that are filled.
+
+    slots: (m,) flat indices of the filled cells of a grid of ``shape`` (2 or 3 dimensions).
+    Unlike coverage it does not depend on how far the grid's bounds reach past what a run can
+    reach, so it compares grids of different extents. nan for other dimensions or fewer filled
+    cells than span a hull. Cells are equal-width, so the hull is taken in cell coordinates.
+    """
+    if len(shape) not in (2, 3):
+        return float("nan")
+    filled = np.stack(np.unravel_index(np.asarray(slots, dtype=np.int64), shape), axis=1)
+    if len(filled) <= len(shape):
+        return float("nan")
+    try:
+        hull = Delaunay(filled)
+    except QhullError:  # too few cells, or all on one line or plane
+        return float("nan")
+    cells = np.stack(np.unravel_index(np.arange(int(np.prod(shape))), shape), axis=1)
+    inside = int(np.count_nonzero(hull.find_simplex(cells, tol=1e-9) >= 0))
+    return len(filled) / inside
 
 
 class MetricsFile:

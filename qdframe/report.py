@@ -17,6 +17,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .errors import UserError
+from .metrics import reach_fill
 from .results import RunDir, check_complete, load_archive, read_metrics
 
 DPI = 120
@@ -238,21 +239,30 @@ def _number(value: float, fmt: str) -> str:
     return "n/a" if not np.isfinite(value) else format(value, fmt)
 
 
-def _table(labels: list[str], finals: list[dict]) -> str:
-    head = ["run", "evaluations", "size", "coverage (%)", "QD score", "mean fitness",
-            "max fitness"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] + ["---:"] * 6) + "|"]
-    for label, r in zip(labels, finals):
+def _reach_fill(path: Path, recipe: dict) -> float:
+    """metrics.reach_fill of a grid run's final archive; nan for other containers."""
+    container = recipe.get("container") or {}
+    if container.get("type") != "grid":
+        return float("nan")
+    return reach_fill(load_archive(path)["slot"], tuple(container["shape"]))
+
+
+def _table(labels: list[str], finals: list[dict], fills: list[float]) -> str:
+    head = ["run", "evaluations", "size", "coverage (%)", "reach fill (%)", "QD score",
+            "mean fitness", "max fitness"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] + ["---:"] * 7) + "|"]
+    for label, r, fill in zip(labels, finals, fills):
         cells = [label.replace("|", "\\|"), f"{int(r['evaluations'])}", f"{int(r['size'])}",
-                 _number(100 * r["coverage"], ".2f"), _number(r["qd_score"], ".6g"),
-                 _number(r["mean_fitness"], ".6g"), _number(r["max_fitness"], ".6g")]
+                 _number(100 * r["coverage"], ".2f"), _number(100 * fill, ".1f"),
+                 _number(r["qd_score"], ".6g"), _number(r["mean_fitness"], ".6g"),
+                 _number(r["max_fitness"], ".6g")]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
 def compare(run_dirs: list[str | Path], out: str | Path) -> tuple[str, list[Path]]:
     """(Markdown table of final metrics, PNGs of overlaid curves) of complete runs; the table is
-    also written to out/comparison.md."""
+    also written to out/comparison.md. Reach fill (grids): metrics.reach_fill."""
     if not run_dirs:
         raise UserError("compare: give at least one run folder")
     loaded = [_load(d, "compare") for d in run_dirs]
@@ -260,7 +270,8 @@ def compare(run_dirs: list[str | Path], out: str | Path) -> tuple[str, list[Path
     labels = _labels(paths, recipes, [str(d) for d in run_dirs])
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    table = _table(labels, [rows[-1] for rows in all_rows])
+    table = _table(labels, [rows[-1] for rows in all_rows],
+                   [_reach_fill(p, r) for p, r in zip(paths, recipes)])
     (out / "comparison.md").write_text(table)
     figures = []
     for key in COMPARED:

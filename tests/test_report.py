@@ -233,7 +233,26 @@ def test_empty_archive(tmp_path):
     assert [t.get_text() for t in fig.axes[0].texts] == ["empty archive"]
     assert all(p.exists() for p in rp.report(run))
     table, _ = rp.compare([run], tmp_path / "cmp")
-    assert table.splitlines()[-1] == "| fake | 40 | 0 | 50.00 | 0 | n/a | n/a |"
+    assert table.splitlines()[-1] == "| fake | 40 | 0 | 50.00 | n/a | 0 | n/a | n/a |"
+
+
+def test_compare_reach_fill_ignores_empty_grid_beyond_the_reach(tmp_path):
+    """The same filled square in a 10x10 and a 20x20 grid: coverage differs, reach fill not;
+    half the square filled reads 50 %; an archive has none."""
+    square = [i * 10 + j for i in range(2, 6) for j in range(2, 6)]
+    half = [s for s in square if (s // 10 + s % 10) % 2 == 0 or s in (22, 25, 52, 55)]
+    runs = []
+    for name, n, slots in (("small", 10, square), ("large", 20, [s // 10 * 20 + s % 10 for s in square]),
+                           ("half", 10, half)):
+        runs.append(fake_run(tmp_path / name, np.zeros((len(slots), 2)), np.zeros(len(slots)),
+                             {"type": "grid", "shape": [n, n], "bounds": [[0, 1], [0, 1]]},
+                             name=name, slots=slots, capacity=n * n))
+    runs.append(fake_run(tmp_path / "archive", [[0.0, 0.0]], [1.0], {"type": "archive", "threshold": 0.1},
+                         name="archive"))
+    table, _ = rp.compare(runs, tmp_path / "cmp")
+    fill = {line.split("|")[1].strip(): line.split("|")[5].strip() for line in table.splitlines()[2:]}
+    assert fill == {"small": "100.0", "large": "100.0", "half": f"{100 * len(half) / 16:.1f}",
+                    "archive": "n/a"}
 
 
 def test_compare_labels_runs_by_folder_when_names_collide(runs, tmp_path):

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from qdframe.report import compare, report
-from qdframe.results import load_archive
+from qdframe.metrics import reach_fill
+from qdframe.results import RunDir, load_archive
 
 from .layer1_study import write_study
 from .versatility import versatility
@@ -147,11 +148,16 @@ class DllmReport:
                         f"archive-{name.replace(' ', '_')}.png")
             if fig:
                 page.image(fig, f"{name}: final position, fitness and arrival orientation (thesis figure 4.4)")
-            rows.append([name, f"{len(a['fitness']):,}", f"{a['fitness'].mean():.3f}",
-                         f"{np.sum(a['fitness'] + np.pi):.0f}"])
-        rows += [["thesis, hierarchical", THESIS["layer2_size"], THESIS["layer2_fitness"], ""],
-                 ["thesis, single layer", THESIS["single_size"], THESIS["single_fitness"], ""]]
-        page.table(["repertoire", "controllers", "mean fitness (rad)", "QD score (offset -pi)"], rows)
+            shape = tuple(RunDir(folder).read_recipe()["container"]["shape"])
+            rows.append([name, f"{len(a['fitness']):,}", f"{reach_fill(a['slot'], shape):.0%}",
+                         f"{a['fitness'].mean():.3f}", f"{np.sum(a['fitness'] + np.pi):.0f}"])
+        rows += [["thesis, hierarchical", THESIS["layer2_size"], "", THESIS["layer2_fitness"], ""],
+                 ["thesis, single layer", THESIS["single_size"], "", THESIS["single_fitness"], ""]]
+        page.table(["repertoire", "controllers", "reach fill", "mean fitness (rad)",
+                    "QD score (offset -pi)"], rows)
+        page.text("Reach fill: the share of the grid cells inside the convex hull of the filled ones "
+                  "that are filled; unlike the count it does not depend on how far the grid's bounds "
+                  "reach past where the robot can walk (the thesis does not state its bounds).")
         if len(runs) == 2:
             _, figures = compare([layer2, single], out / "layer2" / "compare")
             for f in figures:

@@ -5,6 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from qdframe.metrics import reach_fill
 from qdframe.pipeline import run_pipeline
 from qdframe.results import load_archive, read_metrics
 
@@ -93,7 +94,8 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     DllmReport().run({"layer1": layer1, "layer2": str(out / "layer2"), **plans}, report_dir, False)
     md = (report_dir / "report.md").read_text()
     assert f"| leg 5 | {len(load_archive(out / 'layer1' / 'leg5')['fitness']):,} |" in md
-    assert f"| hierarchical | {len(walk['fitness']):,} |" in md and "5,347" in md
+    fill = reach_fill(walk["slot"], (100, 100))
+    assert f"| hierarchical | {len(walk['fitness']):,} | {fill:.0%} |" in md and "5,347" in md
     assert "path / A* optimum 1.10" in md and "energy 7.6 (0.76 per step)" in md
     assert "| wall, mcts (uniform expansion, 10,000 iterations) |" in md
     assert "| wall, mcts_astar (A*-guided expansion, 1,000 iterations) |" in md
