@@ -7,6 +7,7 @@ earlier stage's folder(s) to the recipe's ``inputs.NAME`` (or the plugin stage's
 
     OUT/STAGE/                 a recipe stage's run folder, or
     OUT/STAGE/KEYVALUE/        one per foreach value (e.g. layer1/leg0 ... layer1/leg5)
+    OUT/pipeline.json          the stages and their folders, in order (for ``qdframe status``)
 
 A stage whose recipe (or parameters) and inputs are unchanged is reused, not recomputed; an
 interrupted run is resumed; a stage whose recipe or inputs changed is run again. A plugin stage
@@ -32,6 +33,7 @@ from .recipe import apply_override, parse_override, read_yaml, recipe_hash, reso
 from .results import RunDir
 from .schema import check, check_params
 
+PLAN_FILE = "pipeline.json"
 STAGE_KEYS = {"name", "recipe", "stage", "set", "foreach", "inputs", "params", "parallel"}
 
 
@@ -173,6 +175,9 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
         log(f"{name}: {' '.join(str(description).split())}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out / PLAN_FILE, json.dumps({"name": name, "stages": [
+        {"name": s.name, "folders": [str(f.relative_to(out)) for f in s.folders(out)]} for s in stages]},
+        indent=1))
     outputs: dict[str, list[Path]] = {}
     for stage in stages:
         folders = stage.folders(out)

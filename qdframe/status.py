@@ -1,19 +1,22 @@
 """Where a run or a pipeline stands: ``qdframe status DIR`` on a run folder or a pipeline's output.
 
-A line per run folder found at DIR or up to two levels below it (a pipeline's stages and their
-foreach runs), in path order: its status, generations (or evaluations) done of the budget, size
-and coverage from the newest metrics row, the pace (over the last PACE_ROWS rows of a run that
-is not complete, with the time left at that pace and how long ago it last wrote; over all rows
-of a finished one). Read-only: it can be
-pointed at a run another process is writing.
+A line per run folder at DIR or up to two levels below it (a pipeline's stages and their
+foreach runs): in stage order for a pipeline's output (its pipeline.json; stages not reached
+yet say 'not started'), else in path order. Each gives the status, generations (or evaluations)
+done of the budget, size and coverage from the newest metrics row, and the pace (over the last
+PACE_ROWS rows of a run that is not complete, with the time left at that pace and how long ago
+it last wrote; over all rows of a finished one). Read-only: it can be pointed at a run another
+process is writing.
 """
 
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
 from .errors import UserError
+from .pipeline import PLAN_FILE
 from .results import RunDir, read_metrics
 
 PACE_ROWS = 20  # the pace is measured over this many newest metrics rows
@@ -69,16 +72,28 @@ def describe(folder: Path, now: float | None = None) -> str:
     return text
 
 
+def planned_folders(root: Path) -> list[Path]:
+    """A pipeline output's stage folders in stage order, from its pipeline.json ([] without)."""
+    try:
+        plan = json.loads((root / PLAN_FILE).read_text())
+        return [root / f for stage in plan["stages"] for f in stage["folders"]]
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+
+
 def status_lines(path: str | Path) -> list[str]:
-    """'FOLDER: description' for every run folder at or below path."""
+    """'FOLDER: description' for every run folder at or below path; a pipeline's output lists
+    its stages in order, the ones not reached yet as 'not started'."""
     root = Path(path)
     if not root.is_dir():
         raise UserError(f"{root}: no such folder")
-    folders = run_folders(root)
-    if not folders:
+    found = run_folders(root)
+    planned = planned_folders(root)
+    folders = planned + [f for f in found if f not in planned]
+    if not found and not planned:
         raise UserError(f"{root}: no run folders here (none has a run.json)")
-    return [f"{folder.relative_to(root) if folder != root else folder}: {describe(folder)}"
-            for folder in folders]
+    return [f"{folder.relative_to(root) if folder != root else folder}: "
+            f"{describe(folder) if folder in found else 'not started'}" for folder in folders]
 
 
 def format_duration(seconds: float) -> str:

@@ -49,6 +49,7 @@ def test_a_component_refusing_its_parameters_names_the_file(tmp_path):
 
 def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
     import json
+    import shutil
 
     recipe = REPO / "recipes" / "quick-sphere.yaml"
     (tmp_path / "pipe.yaml").write_text(
@@ -59,6 +60,12 @@ def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
     lines = r.stdout.splitlines()
     assert r.returncode == 0 and [line.split(":")[0] for line in lines] == ["a/seed1", "a/seed2", "b"]
     assert lines[2].startswith("b: complete, generations 3/3 (100%), 300 evaluations, ")
+    shutil.rmtree(tmp_path / "out" / "a" / "seed1")  # stage order, and stages not reached yet
+    shutil.move(tmp_path / "out" / "b", tmp_path / "b")
+    lines = qdframe("status", tmp_path / "out").stdout.splitlines()
+    assert lines[0] == "a/seed1: not started" and lines[2] == "b: not started"
+    assert lines[1].startswith("a/seed2: complete")
+    shutil.move(tmp_path / "b", tmp_path / "out" / "b")
     status = tmp_path / "out" / "a" / "seed2" / "run.json"  # as if it were still running
     status.write_text(json.dumps({**json.loads(status.read_text()), "status": "running"}))
     metrics = (tmp_path / "out" / "a" / "seed2" / "metrics.csv").read_text().splitlines()
