@@ -5,8 +5,8 @@ foreach runs): in stage order for a pipeline's output (its pipeline.json; stages
 yet say 'not started'), else in path order. Each gives the status, generations (or evaluations)
 done of the budget, size and coverage from the newest metrics row, and the pace (over the last
 PACE_ROWS rows of a run that is not complete, with the time left at that pace and how long ago
-it last wrote; over all rows of a finished one). Read-only: it can be pointed at a run another
-process is writing.
+it last wrote; over all rows of a finished one; a run past its budget re-checking its members
+says so). Read-only: it can be pointed at a run another process is writing.
 """
 
 from __future__ import annotations
@@ -57,14 +57,19 @@ def describe(folder: Path, now: float | None = None) -> str:
     text = (f"{state}, {unit} {done:,}/{total:,}" + (f" ({done / total:.0%})" if total else "")
             + f", {int(last['evaluations']):,} evaluations, {int(last['size']):,} members, "
               f"coverage {last['coverage']:.1%}")
+    # the budget is spent and the final members are being re-evaluated (the recipe's recheck)
+    rechecking = state == "running" and (folder / "container-unchecked.npz").exists() \
+        and not (folder / "recheck.json").exists()
     recent = rows[-PACE_ROWS:] if state != "complete" else rows  # a finished run: its whole pace
     seconds = recent[-1]["elapsed_s"] - recent[0]["elapsed_s"]
     if len(recent) > 1 and seconds > 0:
         evals = recent[-1]["evaluations"] - recent[0]["evaluations"]
         text += f", {evals / seconds:,.1f} evals/s"
         steps = recent[-1][key] - recent[0][key]
-        if state != "complete" and total and steps > 0:
+        if state != "complete" and not rechecking and total and steps > 0:
             text += f", about {format_duration((total - done) * seconds / steps)} left at this pace"
+    if rechecking:
+        text += f", re-checking its {int(last['size']):,} members (recheck.task)"
     metrics_file = next((p for p in (run.metrics("csv"), run.metrics("jsonl")) if p.exists()), None)
     if state != "complete" and metrics_file is not None:
         age = (now if now is not None else time.time()) - metrics_file.stat().st_mtime

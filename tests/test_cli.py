@@ -1,4 +1,5 @@
 from pathlib import Path
+import re
 import subprocess
 import sys
 
@@ -74,6 +75,12 @@ def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
     line = qdframe("status", tmp_path / "out" / "a" / "seed2").stdout.strip()
     assert line.startswith(f"{tmp_path / 'out' / 'a' / 'seed2'}: running, generations 3/5 (60%), 300 evaluations")
     assert ", about 2 s left at this pace; last written " in line  # 1 s a generation, 2 to go
+    b = tmp_path / "out" / "b"  # past its budget, re-checking its members
+    (b / "run.json").write_text(json.dumps({**json.loads((b / "run.json").read_text()), "status": "running"}))
+    (b / "container-unchecked.npz").write_bytes(b"")
+    line = qdframe("status", b).stdout.strip()
+    assert "generations 3/3 (100%)" in line and "left at this pace" not in line
+    assert re.search(r", re-checking its \d+ members \(recheck.task\); last written ", line), line
     (tmp_path / "void").mkdir()
     none = qdframe("status", tmp_path / "void")
     assert none.returncode == 2 and none.stderr.strip() == f"qdframe: error: {tmp_path / 'void'}: no run folders here (none has a run.json)"
