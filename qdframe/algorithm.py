@@ -23,8 +23,9 @@ from .variation import Variation
 class QDAlgorithm:
     """The loop's state: containers, operators, RNG, generation and id counters.
 
-    The first ``ask()`` returns ``init_size`` uniform random genomes, later ones ``batch_size``
-    offspring of selected parents. ``tell(evaluation, status)`` inserts the valid, successfully
+    The first ``ask()`` returns ``init_genomes`` if set ((n, genome_dim), e.g. an earlier run's
+    members), else ``init_size`` uniform random genomes; later ones ``batch_size`` offspring of
+    selected parents. ``tell(evaluation, status)`` inserts the valid, successfully
     evaluated ones into the container (and the population, if any) and credits curiosity.
     ``seeds`` (n,) uint64 are the per-individual seeds of the last ask, for stochastic tasks.
     """
@@ -58,6 +59,7 @@ class QDAlgorithm:
         self.generation = 0
         self.evaluations = 0
         self.next_id = 0
+        self.init_genomes: np.ndarray | None = None
         self._pending: tuple[np.ndarray, np.ndarray] | None = None
         self.seeds = np.zeros(0, dtype=np.uint64)
 
@@ -65,10 +67,15 @@ class QDAlgorithm:
     def ask(self, limit: int | None = None) -> np.ndarray:
         """Genomes to evaluate next, (n, genome_dim); at most ``limit`` of them if given."""
         source = self.population if self.selector.source == "population" else self.container
-        n = self.init_size if self.generation == 0 else self.batch_size
+        seeded = self.generation == 0 and self.init_genomes is not None
+        n = (len(self.init_genomes) if seeded else self.init_size) if self.generation == 0 \
+            else self.batch_size
         if limit is not None:
             n = min(n, limit)
-        if self.generation == 0 or self.selector.random_genomes or len(source) == 0:
+        if seeded:
+            genomes = np.array(self.init_genomes[:n], dtype=float)
+            parents = np.full(n, -1, dtype=np.int64)
+        elif self.generation == 0 or self.selector.random_genomes or len(source) == 0:
             genomes = self.rng.uniform(self.low, self.high, size=(n, self.low.size))
             parents = np.full(n, -1, dtype=np.int64)
         else:

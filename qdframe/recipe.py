@@ -57,6 +57,10 @@ TOP: dict[str, tuple[Any, Any, str]] = {
                   "``type``); an empty list copies parents."),
     "batch_size": (int, REQUIRED, "Offspring per generation."),
     "init_size": (int | None, None, "Size of the random initial batch (default: batch_size)."),
+    "init_from": (str | None, None, "A complete run folder (or ``${inputs.NAME}``): the genomes "
+                  "of its final container, re-evaluated by this recipe's task, are the initial "
+                  "batch instead of init_size random ones. To refine a repertoire with other task "
+                  "parameters, or carry it to another task with the same genomes."),
     "budget": (Section({
         "generations": (int | None, None, "Generations after the initial batch."),
         "evaluations": (int | None, None, "Evaluations in all, initial batch included."),
@@ -193,6 +197,12 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
     raw = {**raw, "inputs": inputs}
     if isinstance(raw.get("task"), dict):
         raw["task"] = substitute_inputs(raw["task"], inputs, placeholders=not check_inputs)
+    if isinstance(raw.get("init_from"), str):
+        raw["init_from"] = substitute_inputs(raw["init_from"], inputs, not check_inputs, "init_from")
+        if check_inputs:
+            from .results import check_complete
+
+            raw["init_from"] = str(check_complete(Path(raw["init_from"]), "init_from"))
     registry = load_registry(tuple(plugins))
     out: dict[str, Any] = {}
     for key, (ann, default, _doc) in TOP.items():
@@ -262,19 +272,20 @@ def check_input(name: str, value: str | list[str]) -> str | list[str]:
     return resolved[0] if isinstance(value, str) else resolved
 
 
-def substitute_inputs(value: Any, inputs: dict, placeholders: bool = False) -> Any:
-    """Replace '${inputs.NAME}' strings anywhere in value by the input's path(s)."""
+def substitute_inputs(value: Any, inputs: dict, placeholders: bool = False, where: str = "task") -> Any:
+    """Replace '${inputs.NAME}' strings anywhere in value (the recipe's ``where``) by the
+    input's path(s)."""
     if isinstance(value, dict):
-        return {k: substitute_inputs(v, inputs, placeholders) for k, v in value.items()}
+        return {k: substitute_inputs(v, inputs, placeholders, where) for k, v in value.items()}
     if isinstance(value, list):
-        return [substitute_inputs(v, inputs, placeholders) for v in value]
+        return [substitute_inputs(v, inputs, placeholders, where) for v in value]
     if isinstance(value, str) and value.startswith("${inputs.") and value.endswith("}"):
         name = value[len("${inputs."):-1]
         if name in inputs:
             return inputs[name]
         if placeholders:
             return f"<inputs.{name}>"
-        raise RecipeError(f"task: {value} names no entry of 'inputs' (inputs: "
+        raise RecipeError(f"{where}: {value} names no entry of 'inputs' (inputs: "
                           f"{', '.join(inputs) or 'none'}); give it with --set "
                           f"'inputs.{name}=...' or run the recipe as a pipeline stage")
     return value

@@ -25,7 +25,7 @@ from .checkpoint import atomic_write_text
 from .errors import CheckpointError, UserError
 from .metrics import MetricsFile, measure
 from .recipe import plain, recipe_hash
-from .results import RunDir
+from .results import RunDir, load_archive
 from .status import budget_progress, format_duration
 
 
@@ -256,12 +256,31 @@ class _Lines:
             self.write(time.monotonic())
 
 
+def seed_initial(recipe: dict, built: Built) -> None:
+    """Give the loop the genomes of ``init_from``'s final container as its initial batch
+    (UserError if they do not fit the task's genome: length and bounds)."""
+    if recipe["init_from"] is None:
+        return
+    path, task = recipe["init_from"], built.task
+    genomes = load_archive(path)["genome"]
+    if genomes.shape[0] == 0:
+        raise UserError(f"init_from: {path} has no members to start from")
+    if genomes.shape[1] != task.genome_dim:
+        raise UserError(f"init_from: {path} has genomes of {genomes.shape[1]} values; the task "
+                        f"({recipe['task']['type']}) takes {task.genome_dim}")
+    low, high = np.asarray(task.genome_low, dtype=float), np.asarray(task.genome_high, dtype=float)
+    if np.any(genomes < low - 1e-9) or np.any(genomes > high + 1e-9):
+        raise UserError(f"init_from: {path} has genomes outside the task's genome bounds")
+    built.algorithm.init_genomes = genomes
+
+
 def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progress: bool = True,
               extra_status: dict | None = None) -> RunDir:
     """Run a resolved recipe into a new run folder ``out``; ``extra_status`` is kept in its
     run.json (a pipeline records its stage hash there)."""
     run = RunDir(out)
-    built = build(recipe)  # every component is built before anything is written
+    built = build(recipe)  # every component is built, and the initial genomes read,
+    seed_initial(recipe, built)  # before anything is written
     if run.path.exists() and any(run.path.iterdir()):
         if not overwrite:
             raise UserError(f"{run.path}: run folder exists; use `qdframe resume {run.path}` to "
@@ -296,6 +315,7 @@ def resume_run(out: str | Path, *, progress: bool = True) -> RunDir:
     if stems:
         runner.restore(stems[-1])
     else:
+        seed_initial(recipe, built)
         runner.metrics.path.unlink(missing_ok=True)
     runner.loop(progress)
     return run

@@ -262,3 +262,37 @@ def test_recheck_rebuilds_the_container_from_re_evaluations(tmp_path):
     assert rows[-1]["evaluations"] == rows[-2]["evaluations"] + report["members_before"]
     with pytest.raises(RecipeError, match="recheck.task: unknown key 'shfit'"):
         load_recipe(write(tmp_path, text.replace("shift:", "shfit:"), "bad.yaml"))
+
+
+def test_init_from_starts_from_an_earlier_runs_members(tmp_path):
+    first = start_run(load_recipe(slow(tmp_path)), tmp_path / "first", progress=False)
+    members = load_archive(first.path)
+    base = SLOW % {"sleep": 0.0, "gens": 0, "executor": "serial"}
+    text = base.replace("sleep: 0.0}", "sleep: 0.0, shift: 0.05}") + f"init_from: {first.path}\n"
+    seeded = start_run(load_recipe(write(tmp_path, text, "seeded.yaml")), tmp_path / "seeded", progress=False)
+    assert read_metrics(seeded.path)[0]["evaluations"] == len(members["genome"])  # not batch_size
+    again = load_archive(seeded.path)
+    assert {tuple(g) for g in again["genome"]} <= {tuple(g) for g in members["genome"]}
+    assert np.allclose(again["descriptor"], again["genome"][:, :2] + 0.05)  # re-evaluated
+    assert np.all(again["parent_id"] == -1)
+    # through a pipeline-style input, and on with evolution: deterministic
+    piped = base + f"inputs: {{init: {first.path}}}\ninit_from: ${{inputs.init}}\n"
+    piped = piped.replace("generations: 0", "generations: 3")
+    runs = [start_run(load_recipe(write(tmp_path, piped, "piped.yaml")), tmp_path / f"p{i}", progress=False)
+            for i in range(2)]
+    assert archive_equal(runs[0].path, runs[1].path)
+    assert read_metrics(runs[0].path)[1]["evaluations"] == len(members["genome"]) + 20
+
+
+def test_init_from_errors_name_the_problem_and_write_nothing(tmp_path):
+    first = start_run(load_recipe(slow(tmp_path)), tmp_path / "first", progress=False)
+    base = SLOW % {"sleep": 0.0, "gens": 1, "executor": "serial"}
+    with pytest.raises(UserError, match=r"init_from: .*nope does not exist"):
+        load_recipe(write(tmp_path, base + f"init_from: {tmp_path / 'nope'}\n", "a.yaml"))
+    cube = (f"plugins: [qdtest_tasks]\ntask: {{type: cube}}\ncontainer: {{type: archive, threshold: 0.1}}\n"
+            f"selector: {{type: uniform}}\nbatch_size: 5\nbudget: {{generations: 1}}\ninit_from: {first.path}\n")
+    with pytest.raises(UserError, match=r"init_from: .*first has genomes of 4 values; the task \(cube\) takes 3"):
+        start_run(load_recipe(write(tmp_path, cube, "b.yaml")), tmp_path / "out", progress=False)
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(RecipeError, match=r"init_from: \$\{inputs.init\} names no entry of 'inputs'"):
+        load_recipe(write(tmp_path, base + "init_from: ${inputs.init}\n", "c.yaml"))
