@@ -86,11 +86,15 @@ TOP: dict[str, tuple[Any, Any, str]] = {
 # Sections that do not change results: excluded from the recipe hash, so a run may be resumed
 # on another executor, with another checkpoint period or a longer budget.
 UNHASHED = ("executor", "checkpoint", "budget", "outputs")
+# Keys added after runs were made: hashed only when set, so those runs keep their hashes (and
+# can still be resumed and reused by pipelines).
+HASHED_WHEN_SET = ("init_from",)
 
 
 def recipe_hash(recipe: dict) -> str:
     """sha256 of the result-relevant part of a resolved recipe."""
-    core = {k: v for k, v in recipe.items() if k not in UNHASHED}
+    core = {k: v for k, v in recipe.items()
+            if k not in UNHASHED and not (k in HASHED_WHEN_SET and v is None)}
     return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()
 
 

@@ -86,6 +86,14 @@ def test_hash_ignores_executor_and_budget_but_not_seed(tmp_path):
     assert recipe_hash(load_recipe(p, ["seed=1"])) != h
 
 
+def test_saved_runs_keep_their_hash():
+    """The hash of a shipped recipe, pinned: a change to it (a new key or parameter default in
+    the hash) makes every saved run refuse to resume and every pipeline stage rerun. New keys
+    go in HASHED_WHEN_SET; change the pin only for a change of results, and say so."""
+    assert recipe_hash(load_recipe(REPO / "recipes" / "quick-sphere.yaml")) == \
+        "2ab48935cf2db76e7adf8167ce96461232909ee72668d92b20a96884abcff9dc"
+
+
 def test_schema_check_and_describe():
     assert check(3, float, "x") == 3.0
     assert check([1, 2], tuple[float, float], "x") == (1.0, 2.0)
