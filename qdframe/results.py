@@ -29,6 +29,7 @@ class RunDir:
         self.status = self.path / "run.json"
         self.checkpoints = self.path / "checkpoints"
         self.final = self.path / "container"
+        self.unchecked = self.path / "container-unchecked"  # as evolved, before a recheck
 
     def metrics(self, fmt: str = "csv") -> Path:
         return self.path / f"metrics.{fmt}"
@@ -68,9 +69,10 @@ def check_complete(path: Path, where: str) -> Path:
     return run.path.resolve()
 
 
-def load_archive(path: str | Path, part: str = "container") -> dict[str, np.ndarray]:
+def load_archive(path: str | Path, part: str = "container", *, unchecked: bool = False) -> dict[str, np.ndarray]:
     """The final container (or, with part="population", the NS population) of a complete run,
-    as arrays of its m members.
+    as arrays of its m members; ``unchecked``: as evolved, before the recipe's recheck
+    (UserError if the run had none).
 
     Keys: genome (m, genome_dim), descriptor (m, d), fitness (m,), id (m,), parent_id (m,),
     slot (m,) (the cell index for grids), and each extra by its own name (m, ...). Ids count
@@ -78,7 +80,10 @@ def load_archive(path: str | Path, part: str = "container") -> dict[str, np.ndar
     """
     run = RunDir(path)
     check_complete(run.path, str(path))
-    _meta, arrays = checkpoint.load(run.final)
+    stem = run.unchecked if unchecked else run.final
+    if unchecked and not stem.with_suffix(".npz").exists():
+        raise UserError(f"{path}: the run was not re-checked (its recipe has no recheck)")
+    _meta, arrays = checkpoint.load(stem)
     prefix = part + "/"
     if prefix + "occupied" not in arrays:
         raise UserError(f"{path}: the run has no {part}")

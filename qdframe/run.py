@@ -147,7 +147,7 @@ class Runner:
 
         old = self.algo.container
         meta, arrays = self.algo.state()
-        checkpoint.save(self.run.path / "container-unchecked", {**meta, "recipe_hash": self.hash},
+        checkpoint.save(self.run.unchecked, {**meta, "recipe_hash": self.hash},
                         arrays)
         members = old.members()
         spec = self.built.spec

@@ -1,6 +1,7 @@
 # The DLLM pipeline at the thesis's budgets. TAKES HOURS on 2 cores: layer 1 about 6 minutes
-# (6 legs, 2 at a time), layer 2 and the baseline about 2.7 hours each (100 Hz fast mode with
-# every elite re-checked at 240 Hz), the four planning scenarios tens of minutes, then the report
+# (6 legs, 2 at a time), layer 2 and the baseline 2.5-3 hours each (100 Hz fast mode with
+# every elite re-checked at 240 Hz), layer 2 refined at 240 Hz about 20 minutes (100 more
+# generations from the re-checked repertoire), the four planning scenarios tens of minutes, then the report
 # (runs/dllm-paper/report/report.html). Every stage shows its progress on a terminal; an
 # interrupted pipeline resumes where it stopped (run the same command again). To evaluate on a
 # Dask cluster: qdframe run recipes/dllm-paper.yaml --set 'executor={type: dask, address: "tcp://HOST:8786"}'
@@ -9,7 +10,8 @@
 name: dllm-paper
 description: >
   The thesis's budgets: this takes hours on 2 cores (layer 1 about 6 minutes, layer 2 and the
-  baseline about 2.7 hours each, planning tens of minutes); it resumes where it stopped when run again.
+  baseline 2.5-3 hours each, layer 2's refinement at 240 Hz about 20 minutes, planning tens of
+  minutes); it resumes where it stopped when run again.
 stages:
   - name: layer1
     recipe: hexapod-layer1.yaml
@@ -18,14 +20,17 @@ stages:
   - name: layer2
     recipe: hexapod-layer2.yaml
     inputs: {repertoires: layer1}
-  - {name: goals, stage: plan, params: {plan: planning-goals.yaml}, inputs: {repertoire: layer2}}
-  - {name: wall, stage: plan, params: {plan: planning-wall.yaml}, inputs: {repertoire: layer2}}
-  - {name: uneven, stage: plan, params: {plan: planning-uneven.yaml}, inputs: {repertoire: layer2}}
-  - {name: changing, stage: plan, params: {plan: planning-changing.yaml}, inputs: {repertoire: layer2}}
+  - name: refined   # layer 2 evolved on at 240 Hz, refilling the cells its re-check lost
+    recipe: hexapod-layer2-refine.yaml
+    inputs: {repertoires: layer1, init: layer2}
+  - {name: goals, stage: plan, params: {plan: planning-goals.yaml}, inputs: {repertoire: refined}}
+  - {name: wall, stage: plan, params: {plan: planning-wall.yaml}, inputs: {repertoire: refined}}
+  - {name: uneven, stage: plan, params: {plan: planning-uneven.yaml}, inputs: {repertoire: refined}}
+  - {name: changing, stage: plan, params: {plan: planning-changing.yaml}, inputs: {repertoire: refined}}
   # the baseline needs nothing above and takes hours: last, so planning on layer 2 is ready first
   - name: single_layer
     recipe: hexapod-single-layer.yaml
   - name: report
     stage: dllm_report
-    inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,
-             uneven: uneven, changing: changing}
+    inputs: {layer1: layer1, layer2: layer2, refined: refined, single_layer: single_layer, goals: goals,
+             wall: wall, uneven: uneven, changing: changing}

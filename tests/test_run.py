@@ -254,12 +254,17 @@ def test_recheck_rebuilds_the_container_from_re_evaluations(tmp_path):
     before = load_archive(run.path, "container")
     _, unchecked = checkpoint.load(run.path / "container-unchecked")
     assert report["members_before"] == int(unchecked["container/occupied"].sum())
+    evolved = load_archive(run.path, unchecked=True)
+    assert np.array_equal(evolved["genome"], unchecked["container/genome"][unchecked["container/occupied"]])
     assert report["descriptor_shift_median"] == pytest.approx(0.05 * 2 ** 0.5)
     assert report["members_after"] == len(before["fitness"]) <= report["members_before"]
     assert np.all(before["descriptor"] >= -1 + 0.05 - 1e-9)  # every member is a re-evaluation
     rows = read_metrics(run.path)
     assert rows[-1]["size"] == report["members_after"]  # the metrics end on the rebuilt container
     assert rows[-1]["evaluations"] == rows[-2]["evaluations"] + report["members_before"]
+    plain = start_run(load_recipe(slow(tmp_path)), tmp_path / "plain", progress=False)
+    with pytest.raises(UserError, match="was not re-checked"):
+        load_archive(plain.path, unchecked=True)
     with pytest.raises(RecipeError, match="recheck.task: unknown key 'shfit'"):
         load_recipe(write(tmp_path, text.replace("shift:", "shfit:"), "bad.yaml"))
 

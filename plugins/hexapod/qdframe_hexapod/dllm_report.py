@@ -1,7 +1,8 @@
 """The DLLM reproduction report: a pipeline stage (``dllm_report``) that gathers every stage's
 figures and puts our numbers beside the thesis's, as report.md and report.html.
 
-Inputs (earlier stages' folders): ``layer1`` (the 6 leg runs), ``layer2``, ``single_layer``, and
+Inputs (earlier stages' folders): ``layer1`` (the 6 leg runs), ``layer2``, ``single_layer``,
+``refined`` (layer 2 evolved on at 240 Hz), and
 the planning plan-stage folders ``goals``, ``wall``, ``uneven``, ``changing`` (their
 summary.json and figures, read as files). Any input may be missing; its rows then say so.
 """
@@ -109,7 +110,7 @@ class DllmReport:
         page = Page(self.title)
         get = {k: (Path(v) if isinstance(v, str) else [Path(p) for p in v]) for k, v in inputs.items()}
         self._layer1(page, get.get("layer1"), out)
-        self._layer2(page, get.get("layer2"), get.get("single_layer"), out)
+        self._layer2(page, get.get("layer2"), get.get("single_layer"), out, get.get("refined"))
         self._planning(page, get, out)
         (out / "report.md").write_text(page.markdown())
         (out / "report.html").write_text(page.html())
@@ -134,31 +135,41 @@ class DllmReport:
         if fig:
             page.image(fig, "Layer 1, leg 0: archive size and coverage over generations (thesis figure 4.2)")
 
-    def _layer2(self, page: Page, layer2: Path | None, single: Path | None, out: Path) -> None:
+    def _layer2(self, page: Page, layer2: Path | None, single: Path | None, out: Path,
+                refined: Path | None = None) -> None:
         page.heading("Layer 2: walking controllers, hierarchical and single-layer (MAP-Elites)")
-        runs = [(n, p) for n, p in (("hierarchical", layer2), ("single layer", single)) if p]
+        runs = [(n, slug, p) for n, slug, p in (("hierarchical", "hierarchical", layer2),
+                                                ("single layer", "single_layer", single),
+                                                ("hierarchical, refined", "refined", refined)) if p]
         if not runs:
             page.text("No layer-2 runs were given.")
             return
         rows = []
-        for name, folder in runs:
-            a = load_archive(folder)
-            report(folder, out / "layer2" / name.replace(" ", "_"))
-            fig = _copy(out / "layer2" / name.replace(" ", "_") / "archive.png", out,
-                        f"archive-{name.replace(' ', '_')}.png")
+        for name, slug, folder in runs:
+            report(folder, out / "layer2" / slug)
+            fig = _copy(out / "layer2" / slug / "archive.png", out, f"archive-{slug}.png")
             if fig:
                 page.image(fig, f"{name}: final position, fitness and arrival orientation (thesis figure 4.4)")
             shape = tuple(RunDir(folder).read_recipe()["container"]["shape"])
-            rows.append([name, f"{len(a['fitness']):,}", f"{reach_fill(a['slot'], shape):.0%}",
-                         f"{a['fitness'].mean():.3f}", f"{np.sum(a['fitness'] + np.pi):.0f}"])
+            rechecked = RunDir(folder).unchecked.with_suffix(".npz").exists()
+            versions = [(f"{name}, as evolved", True), (f"{name}, re-checked", False)] if rechecked \
+                else [(name, False)]
+            for label, unchecked in versions:
+                a = load_archive(folder, unchecked=unchecked)
+                rows.append([label, f"{len(a['fitness']):,}", f"{reach_fill(a['slot'], shape):.0%}",
+                             f"{a['fitness'].mean():.3f}", f"{np.sum(a['fitness'] + np.pi):.0f}"])
         rows += [["thesis, hierarchical", THESIS["layer2_size"], "", THESIS["layer2_fitness"], ""],
                  ["thesis, single layer", THESIS["single_size"], "", THESIS["single_fitness"], ""]]
         page.table(["repertoire", "controllers", "reach fill", "mean fitness (rad)",
                     "QD score (offset -pi)"], rows)
-        page.text("Reach fill: the share of the grid cells inside the convex hull of the filled ones "
-                  "that are filled; unlike the count it does not depend on how far the grid's bounds "
-                  "reach past where the robot can walk (the thesis does not state its bounds).")
-        if len(runs) == 2:
+        page.text("As evolved: the container the run evolved (in fast mode, at the recipe's timestep); "
+                  "re-checked: its members re-evaluated at the recheck's (the default 240 Hz), one per "
+                  "cell; refined: evolved on at 240 Hz from the re-checked repertoire (init_from), the "
+                  "repertoire planning uses when given. Reach fill: the share of the grid cells inside "
+                  "the convex hull of the filled ones that are filled; unlike the count it does not "
+                  "depend on how far the grid's bounds reach past where the robot can walk (the thesis "
+                  "does not state its bounds).")
+        if layer2 and single:
             _, figures = compare([layer2, single], out / "layer2" / "compare")
             for f in figures:
                 if "coverage" in f.name or "mean-fitness" in f.name:

@@ -7,7 +7,7 @@ import pytest
 
 from qdframe.metrics import reach_fill
 from qdframe.pipeline import run_pipeline
-from qdframe.results import load_archive, read_metrics
+from qdframe.results import RunDir, load_archive, read_metrics
 
 RECIPES = Path(__file__).resolve().parents[3] / "recipes"
 
@@ -21,7 +21,12 @@ stages:
   - name: layer2
     recipe: {RECIPES / 'hexapod-layer2-quick.yaml'}
     inputs: {{repertoires: layer1}}
-    set: [init_size=40, batch_size=20, budget.generations=2, executor.workers=2]
+    set: [init_size=40, batch_size=20, budget.generations=2, executor.workers=2,
+          "recheck={{task: {{timestep: 0.004166666666666667}}}}"]
+  - name: refined
+    recipe: {RECIPES / 'hexapod-layer2-refine.yaml'}
+    inputs: {{repertoires: layer1, init: layer2}}
+    set: [batch_size=10, budget.generations=1, executor.workers=2]
 """
 
 
@@ -37,7 +42,13 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert len(sizes) > 1  # each leg's repertoire is its own run
     walk = load_archive(out / "layer2")
     rows = read_metrics(out / "layer2")
-    assert rows[-1]["evaluations"] == 80
+    evolved = load_archive(out / "layer2", unchecked=True)
+    assert rows[-1]["evaluations"] == 80 + len(evolved["fitness"])  # the re-check counts too
+    # refined at 240 Hz from layer 2's members: they are re-evaluated first, then 10 offspring
+    refined = read_metrics(out / "refined")
+    assert [r["evaluations"] for r in refined] == [len(walk["fitness"]), len(walk["fitness"]) + 10]
+    assert RunDir(out / "refined").read_recipe()["task"]["timestep"] == pytest.approx(1 / 240)
+    assert set(map(tuple, load_archive(out / "refined")["genome"])) & set(map(tuple, walk["genome"]))
     assert len(walk["fitness"]) >= 15  # distinct cells of the 100 x 100 grid
     distance = np.linalg.norm(walk["descriptor"], axis=1)
     assert distance.max() > 0.2  # some controllers really walk
@@ -91,11 +102,15 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     report_dir = tmp_path / "report"
     report_dir.mkdir()
     layer1 = [str(out / "layer1" / f"leg{leg}") for leg in range(6)]
-    DllmReport().run({"layer1": layer1, "layer2": str(out / "layer2"), **plans}, report_dir, False)
+    DllmReport().run({"layer1": layer1, "layer2": str(out / "layer2"), "refined": str(out / "refined"),
+                      **plans}, report_dir, False)
     md = (report_dir / "report.md").read_text()
     assert f"| leg 5 | {len(load_archive(out / 'layer1' / 'leg5')['fitness']):,} |" in md
-    fill = reach_fill(walk["slot"], (100, 100))
-    assert f"| hierarchical | {len(walk['fitness']):,} | {fill:.0%} |" in md and "5,347" in md
+    for label, a in (("as evolved", evolved), ("re-checked", walk)):
+        fill = reach_fill(a["slot"], (100, 100))
+        assert f"| hierarchical, {label} | {len(a['fitness']):,} | {fill:.0%} |" in md
+    assert "5,347" in md
+    assert f"| hierarchical, refined | {len(load_archive(out / 'refined')['fitness']):,} |" in md
     assert "path / A* optimum 1.10" in md and "energy 7.6 (0.76 per step)" in md
     assert "| wall, mcts (uniform expansion, 10,000 iterations) |" in md
     assert "| wall, mcts_astar (A*-guided expansion, 1,000 iterations) |" in md
