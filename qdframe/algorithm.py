@@ -68,8 +68,10 @@ class QDAlgorithm:
         """Genomes to evaluate next, (n, genome_dim); at most ``limit`` of them if given."""
         source = self.population if self.selector.source == "population" else self.container
         seeded = self.generation == 0 and self.init_genomes is not None
-        n = (len(self.init_genomes) if seeded else self.init_size) if self.generation == 0 \
-            else self.batch_size
+        if self.generation > 0:
+            n = self.batch_size
+        else:
+            n = len(self.init_genomes) if seeded else self.init_size
         if limit is not None:
             n = min(n, limit)
         if seeded:

@@ -147,8 +147,7 @@ class Runner:
 
         old = self.algo.container
         meta, arrays = self.algo.state()
-        checkpoint.save(self.run.unchecked, {**meta, "recipe_hash": self.hash},
-                        arrays)
+        checkpoint.save(self.run.unchecked, {**meta, "recipe_hash": self.hash}, arrays)
         members = old.members()
         spec = self.built.spec
         spec = TaskSpec(spec.name, {**spec.params, **self.recipe["recheck"]["task"]}, spec.plugins)
