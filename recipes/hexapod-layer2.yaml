@@ -3,7 +3,8 @@
 # repertoire (inputs.repertoires: the 6 layer-1 run folders, leg order 0..5; a pipeline fills
 # them, or --set 'inputs.repertoires=[DIR0, ..., DIR5]'). Fitness -|arrival orientation error|.
 # Paper scale: initial 100 + 2000 generations of 90 (the thesis gives no batch size; 90 keeps
-# the run under 3 hours on 2 cores: about 2.7 h measured-projected, see docs/hexapod-physics.md);
+# the run under 3 hours on 2 cores: 2 h 59 min measured with other work running, about 2.5 h
+# alone, see docs/hexapod-physics.md);
 # polynomial mutation 3 % per gene, no crossover.
 seed: 0
 task: {type: hexapod_walk, repertoires: "${inputs.repertoires}", timestep: 0.01}
