@@ -144,7 +144,7 @@ class DllmReport:
         if not runs:
             page.text("No layer-2 runs were given.")
             return
-        rows = []
+        rows, any_rechecked = [], False
         for name, slug, folder in runs:
             report(folder, out / "layer2" / slug)
             fig = _copy(out / "layer2" / slug / "archive.png", out, f"archive-{slug}.png")
@@ -152,6 +152,7 @@ class DllmReport:
                 page.image(fig, f"{name}: final position, fitness and arrival orientation (thesis figure 4.4)")
             shape = tuple(RunDir(folder).read_recipe()["container"]["shape"])
             rechecked = RunDir(folder).unchecked.with_suffix(".npz").exists()
+            any_rechecked |= rechecked
             versions = [(f"{name}, as evolved", True), (f"{name}, re-checked", False)] if rechecked \
                 else [(name, False)]
             for label, unchecked in versions:
@@ -162,13 +163,18 @@ class DllmReport:
                  ["thesis, single layer", THESIS["single_size"], "", THESIS["single_fitness"], ""]]
         page.table(["repertoire", "controllers", "reach fill", "mean fitness (rad)",
                     "QD score (offset -pi)"], rows)
-        page.text("As evolved: the container the run evolved (in fast mode, at the recipe's timestep); "
-                  "re-checked: its members re-evaluated at the recheck's (the default 240 Hz), one per "
-                  "cell; refined: evolved on at 240 Hz from the re-checked repertoire (init_from), the "
-                  "repertoire planning uses when given. Reach fill: the share of the grid cells inside "
-                  "the convex hull of the filled ones that are filled; unlike the count it does not "
-                  "depend on how far the grid's bounds reach past where the robot can walk (the thesis "
-                  "does not state its bounds).")
+        notes = []
+        if any_rechecked:
+            notes.append("As evolved: the container the run evolved (in fast mode, at the recipe's "
+                         "timestep); re-checked: its members re-evaluated at the recheck's timestep "
+                         "(the default 240 Hz), one per cell.")
+        if refined:
+            notes.append("Refined: evolved on at 240 Hz from the re-checked repertoire (init_from); "
+                         "planning uses it.")
+        notes.append("Reach fill: the share of the grid cells inside the convex hull of the filled "
+                     "ones that are filled; unlike the count it does not depend on how far the grid's "
+                     "bounds reach past where the robot can walk (the thesis does not state its bounds).")
+        page.text(" ".join(notes))
         if layer2 and single:
             _, figures = compare([layer2, single], out / "layer2" / "compare")
             for f in figures:

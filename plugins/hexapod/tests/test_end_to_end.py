@@ -111,6 +111,7 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
         assert f"| hierarchical, {label} | {len(a['fitness']):,} | {fill:.0%} |" in md
     assert "5,347" in md
     assert f"| hierarchical, refined | {len(load_archive(out / 'refined')['fitness']):,} |" in md
+    assert "As evolved: " in md and "Refined: evolved on at 240 Hz" in md and "Reach fill: " in md
     assert "path / A* optimum 1.10" in md and "energy 7.6 (0.76 per step)" in md
     assert "| wall, mcts (uniform expansion, 10,000 iterations) |" in md
     assert "| wall, mcts_astar (A*-guided expansion, 1,000 iterations) |" in md
