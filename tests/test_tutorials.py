@@ -3,6 +3,7 @@
 import json
 import os
 import re
+import shlex
 import signal
 import socket
 import subprocess
@@ -37,6 +38,20 @@ def test_composing_examples_run(tmp_path, i):
                   "container={type: cvt, cells: 100, samples: 2000}", "--out", "cvt", "--quiet",
                   cwd=tmp_path)
     assert cvt.returncode == 0, cvt.stderr
+
+
+def test_starting_from_an_earlier_run(tmp_path):
+    me = [b for b in blocks("composing-algorithms.md", "yaml") if "task:" in b][0]
+    (tmp_path / "me.yaml").write_text(me)
+    commands = next(b for b in blocks("composing-algorithms.md", "bash") if "init_from" in b)
+    first, second = (shlex.split(line)[1:] for line in commands.strip().splitlines())
+    for args in (first, second):
+        r = qdframe(*args, "--set", "budget.generations=2", "--quiet", cwd=tmp_path)
+        assert r.returncode == 0, r.stderr
+    from qdframe.results import load_archive, read_metrics
+
+    members = len(load_archive(tmp_path / "runs" / "me")["fitness"])
+    assert read_metrics(tmp_path / "runs" / "me-fine")[0]["evaluations"] == members != 200
 
 
 def test_resume_after_a_kill(tmp_path):
