@@ -30,6 +30,7 @@ class RunDir:
         self.checkpoints = self.path / "checkpoints"
         self.final = self.path / "container"
         self.unchecked = self.path / "container-unchecked"  # as evolved, before a recheck
+        self.recheck_report = self.path / "recheck.json"
 
     def metrics(self, fmt: str = "csv") -> Path:
         return self.path / f"metrics.{fmt}"

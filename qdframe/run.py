@@ -187,7 +187,7 @@ class Runner:
                                                      members.fitness[usable])) if shift.size else None,
             "added": int(added.added.sum()),
         }
-        atomic_write_text(self.run.path / "recheck.json", json.dumps(report, indent=1))
+        atomic_write_text(self.run.recheck_report, json.dumps(report, indent=1))
 
 
 def _progress(recipe: dict, generation: int, evaluations: int, enabled: bool):

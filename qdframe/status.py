@@ -59,7 +59,7 @@ def describe(folder: Path, now: float | None = None) -> str:
               f"coverage {last['coverage']:.1%}")
     # the budget is spent and the final members are being re-evaluated (the recipe's recheck)
     rechecking = state == "running" and run.unchecked.with_suffix(".npz").exists() \
-        and not (folder / "recheck.json").exists()
+        and not run.recheck_report.exists()
     recent = rows[-PACE_ROWS:] if state != "complete" else rows  # a finished run: its whole pace
     seconds = recent[-1]["elapsed_s"] - recent[0]["elapsed_s"]
     if len(recent) > 1 and seconds > 0:

@@ -150,8 +150,9 @@ class DllmReport:
             fig = _copy(out / "layer2" / slug / "archive.png", out, f"archive-{slug}.png")
             if fig:
                 page.image(fig, f"{name}: final position, fitness and arrival orientation (thesis figure 4.4)")
-            shape = tuple(RunDir(folder).read_recipe()["container"]["shape"])
-            rechecked = RunDir(folder).unchecked.with_suffix(".npz").exists()
+            run = RunDir(folder)
+            shape = tuple(run.read_recipe()["container"]["shape"])
+            rechecked = run.unchecked.with_suffix(".npz").exists()
             any_rechecked |= rechecked
             versions = [(f"{name}, as evolved", True), (f"{name}, re-checked", False)] if rechecked \
                 else [(name, False)]
