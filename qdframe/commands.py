@@ -1,6 +1,9 @@
 """The built-in command-line commands. A plugin adds its own the same way: register, under
 kind ``command``, an object with ``name``, ``help``, ``add_arguments(parser)`` and
-``run(args) -> int`` (the exit code)."""
+``run(args) -> int`` (the exit code). A command whose files are not recipes (the planning
+plugin's plan files) may also offer ``claims(raw: dict) -> bool`` and
+``check_file(path, overrides) -> str`` (the "ok" line): ``qdframe validate`` then checks such
+files with it."""
 
 from __future__ import annotations
 
@@ -84,10 +87,15 @@ class Validate(Command):
         from .recipe import load_recipe, read_yaml
         from .schema import is_placeholder
 
-        if is_pipeline(read_yaml(Path(args.recipe))):
+        raw = read_yaml(Path(args.recipe))
+        if is_pipeline(raw):
             for line in validate_pipeline(args.recipe, args.overrides):
                 print(line)
             print(f"{args.recipe}: ok")
+            return 0
+        owner = _claiming_command(raw)
+        if owner is not None:
+            print(owner.check_file(args.recipe, args.overrides))
             return 0
         recipe = load_recipe(args.recipe, args.overrides, check_inputs=False)
         with _in_file(args.recipe):
@@ -96,6 +104,18 @@ class Validate(Command):
         note = f" (inputs to give when run: {', '.join(missing)})" if missing else ""
         print(f"{args.recipe}: ok{note}")
         return 0
+
+
+def _claiming_command(raw: dict):
+    """The registered command that claims a non-recipe file (``claims(raw)``), or None."""
+    from .plugins import load_registry
+
+    registry = load_registry()
+    for name in registry.names("command"):
+        command = registry.get("command", name)
+        if hasattr(command, "claims") and command.claims(raw):
+            return command
+    return None
 
 
 @contextmanager

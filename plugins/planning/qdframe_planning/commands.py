@@ -23,17 +23,26 @@ class PlanCommand:
                             "repertoire and robot parameters) without running it")
         parser.add_argument("--quiet", action="store_true", help="no line per controller")
 
+    def claims(self, raw: dict) -> bool:
+        """A plan file, not a recipe: no ``task``, and at least one key only plans have."""
+        return "task" not in raw and bool(set(raw) & {"arena", "repertoire", "robot", "variants", "swing"})
+
+    def check_file(self, path: str, overrides: list[str]) -> str:
+        """Validate a plan (its arena, repertoire and robot parameters too); the "ok" line."""
+        from .plan import load_plan, make_robot
+
+        plan = load_plan(path, overrides)
+        make_robot(plan).close()
+        return (f"{path}: ok ({len(plan.variants)} variant(s), {len(plan.arena.goals)} arena goal(s), "
+                f"robot {plan.robot['type']}, repertoire {plan.repertoire})")
+
     def run(self, args) -> int:
         from .plan import load_plan, run_plan
 
-        plan = load_plan(args.plan, args.overrides)
         if args.check:
-            from .plan import make_robot
-
-            make_robot(plan).close()
-            print(f"{args.plan}: ok ({len(plan.variants)} variant(s), {len(plan.arena.goals)} arena goal(s), "
-                  f"robot {plan.robot['type']}, repertoire {plan.repertoire})")
+            print(self.check_file(args.plan, args.overrides))
             return 0
+        plan = load_plan(args.plan, args.overrides)
         if not args.out:
             raise UserError("qdframe plan: --out DIR is required (or --check to validate only)")
         out = Path(args.out)

@@ -143,6 +143,16 @@ def test_check_validates_robot_parameters_without_running(tmp_path, repertoire, 
     assert "--out DIR is required" in capsys.readouterr().err
 
 
+def test_validate_checks_a_plan_file_as_a_plan(tmp_path, repertoire, capsys):
+    plan = _plan_file(tmp_path, repertoire)
+    assert cli_main(["validate", str(plan)]) == 0
+    assert "plan.yaml: ok (1 variant(s)" in capsys.readouterr().out
+    assert cli_main(["validate", str(plan), "--set", "robot.timestep=0.3"]) == 2
+    assert "robot: hexapod refused its parameters: timestep 0.3 s" in capsys.readouterr().err
+    assert cli_main(["validate", str(plan), "--set", "mcts.iteratons=5"]) == 2
+    assert "unknown key" in capsys.readouterr().err
+
+
 def test_plan_stage_takes_an_inline_plan(tmp_path, repertoire, monkeypatch):
     from qdframe.plugins import load_registry
     from qdframe.schema import check_params
