@@ -139,8 +139,8 @@ class DllmReport:
                 refined: Path | None = None) -> None:
         page.heading("Layer 2: walking controllers, hierarchical and single-layer (MAP-Elites)")
         runs = [(n, slug, p) for n, slug, p in (("hierarchical", "hierarchical", layer2),
-                                                ("single layer", "single_layer", single),
-                                                ("hierarchical, refined", "refined", refined)) if p]
+                                                ("hierarchical, refined", "refined", refined),
+                                                ("single layer", "single_layer", single)) if p]
         if not runs:
             page.text("No layer-2 runs were given.")
             return
