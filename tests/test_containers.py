@@ -119,6 +119,39 @@ class TestArchive:
         assert r.status.tolist() == [NOT_ADDED, IMPROVED, NEW]
         assert len(a) == 2 and sorted(a.members().fitness.tolist()) == [0.0, 2.0]
 
+    @pytest.mark.parametrize("include_batch", [False, True])
+    @pytest.mark.parametrize("threshold", [0.0, 0.03, 0.1, 0.3])
+    def test_replace_mode_matches_one_by_one_reference(self, batch, include_batch, threshold):
+        # Duplicated descriptors (in the batch and of members) and coarse fitness make distance
+        # and fitness ties common.
+        rng = np.random.default_rng(int(threshold * 100) + include_batch)
+        a = self.arch(mode="replace", threshold=threshold, include_batch=include_batch)
+        members_d, members_f, next_id = np.empty((0, 2)), np.empty(0), 0
+        for _ in range(6):
+            d = rng.random((60, 2))
+            d[rng.integers(0, 60, 15)] = d[rng.integers(0, 60, 15)]
+            if members_d.shape[0]:
+                d[rng.integers(0, 60, 5)] = members_d[rng.integers(0, members_d.shape[0], 5)]
+            f = rng.integers(0, 4, 60).astype(float)
+            want, members_d, members_f = _replace_reference(members_d, members_f, d, f, threshold,
+                                                            include_batch)
+            r = a.add(batch(d, f, start_id=next_id))
+            next_id += 60
+            assert r.status.tolist() == want
+            got = a.members()
+            assert np.array_equal(got.descriptor, members_d) and np.array_equal(got.fitness, members_f)
+
+    def test_replace_mode_distance_ties(self, batch):
+        # exact binary distances: an archive member and an equally near newcomer -> the member;
+        # two equally near newcomers -> the earlier one
+        a = self.arch(mode="replace", threshold=0.375)
+        a.add(batch([[0.25, 0.25]], [0.0]))
+        r = a.add(batch([[0.75, 0.25], [0.5, 0.25]], [0.0, 1.0], start_id=1))
+        assert r.status.tolist() == [NEW, IMPROVED] and r.slot.tolist() == [1, 0]
+        b = self.arch(mode="replace", threshold=0.375)
+        r = b.add(batch([[0.25, 0.5], [1.0, 0.5], [0.625, 0.5]], [0.0, 0.0, 1.0]))
+        assert r.status.tolist() == [NEW, NEW, IMPROVED] and r.slot.tolist() == [0, 1, 0]
+
     def test_passive_grid_coverage(self, batch):
         a = Archive(threshold=0.0, k=1, coverage_shape=[2, 2], coverage_bounds=[(0, 1), (0, 1)],
                     genome_dim=2)
@@ -151,3 +184,36 @@ class TestPopulation:
         p = Population(size=2, replacement="plus", k=1, genome_dim=2, descriptor_dim=2)
         p.add(batch([[0, 0], [0.01, 0], [5, 5]]))
         assert 2 in p.members().id.tolist() and len(p) == 2
+
+
+def _replace_reference(members_d, members_f, d, f, threshold, include_batch):
+    """Replace-mode insertion one newcomer at a time, the spec: its nearest entry is the archive
+    member nearest before the batch, or the nearest newcomer added as new so far when strictly
+    closer (the earliest on a tie); it is new when that is farther than threshold and, with
+    include_batch, no other newcomer is within it; else it replaces that entry when strictly
+    fitter. Returns the statuses and the members after the batch."""
+    before = members_d.copy()
+    members_d, members_f = members_d.copy(), members_f.copy()
+    fresh: dict[int, np.ndarray] = {}  # slot -> descriptor of a newcomer added as new
+    status = []
+    for j in range(d.shape[0]):
+        d1, s1 = np.inf, -1
+        if before.shape[0]:
+            dist = np.linalg.norm(before - d[j], axis=1)
+            s1 = int(dist.argmin())
+            d1 = dist[s1]
+        for s, at in fresh.items():
+            if np.linalg.norm(at - d[j]) < d1:
+                d1, s1 = np.linalg.norm(at - d[j]), s
+        others = np.delete(d, j, axis=0)
+        blocked = include_batch and np.linalg.norm(others - d[j], axis=1).min() <= threshold
+        if d1 > threshold and not blocked:
+            fresh[members_d.shape[0]] = d[j]
+            members_d, members_f = np.vstack([members_d, d[j]]), np.append(members_f, f[j])
+            status.append(NEW)
+        elif d1 <= threshold and f[j] > members_f[s1]:
+            members_d[s1], members_f[s1] = d[j], f[j]
+            status.append(IMPROVED)
+        else:
+            status.append(NOT_ADDED)
+    return status, members_d, members_f

@@ -9,7 +9,7 @@ from scipy.spatial import cKDTree
 
 from ..individuals import IMPROVED, NEW, AddResult, Individuals
 from ..neighbours import knn, mean_knn_distance
-from .base import Container, Store, descriptor_bounds
+from .base import Container, Store, descriptor_bounds, last_per_slot, sequential_winners
 
 
 class Archive(Container):
@@ -120,34 +120,57 @@ class Archive(Container):
         slot[rows] = slots
 
     def _add_replace(self, batch, ok, status, slot) -> None:
+        """Replace mode with sequential semantics, vectorised. Newcomer j (in batch order) sees
+        the archive as it was before the batch and the earlier newcomers added as new entries
+        (at their own descriptors). It is new when the nearest of those is farther than the
+        threshold (and, with include_batch, no other newcomer is that close); otherwise it
+        replaces that nearest entry when strictly fitter than it and every earlier replacer."""
         desc = batch.descriptor[ok]
-        d_arch, i_arch = self.knn(desc, 1)
-        d_arch, i_arch = d_arch[:, 0], i_arch[:, 0]
-        if self.include_batch and desc.shape[0] > 1:
-            d_b, _ = knn(desc, desc, 1, self_index=np.arange(desc.shape[0]))
-            blocked_by_batch = d_b[:, 0] <= self.threshold
-        else:
-            blocked_by_batch = np.zeros(desc.shape[0], dtype=bool)
-        fresh_rows: list[int] = []  # batch rows added as new entries so far (sequential)
-        fresh_slots: list[int] = []
-        for j, row in enumerate(ok):
-            d1, s1 = d_arch[j], i_arch[j]
-            if fresh_rows:
-                dd = np.linalg.norm(batch.descriptor[fresh_rows] - desc[j], axis=1)
-                m = int(dd.argmin())
-                if dd[m] < d1:
-                    d1, s1 = dd[m], fresh_slots[m]
-            if d1 > self.threshold and not blocked_by_batch[j]:
-                s = self._size
-                self.store.ensure_capacity(s + 1)
-                self.store.write(np.array([s]), batch, np.array([row]))
-                self._size += 1
-                fresh_rows.append(row)
-                fresh_slots.append(s)
-                status[row], slot[row] = NEW, s
-            elif d1 <= self.threshold and batch.fitness[row] > self.store.arrays["fitness"][s1]:
-                self.store.write(np.array([s1]), batch, np.array([row]))
-                status[row], slot[row] = IMPROVED, s1
+        n, thr = desc.shape[0], self.threshold
+        d_arch, i_arch = (a[:, 0] for a in self.knn(desc, 1))
+        # Pairs (i < j) of newcomers within the threshold: the only ones that change a decision.
+        pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)
+        pairs = np.sort(pairs, axis=1)
+        dist = np.linalg.norm(desc[pairs[:, 0]] - desc[pairs[:, 1]], axis=1)
+        pairs, dist = pairs[dist <= thr], dist[dist <= thr]
+        blocked = np.zeros(n, dtype=bool)
+        if self.include_batch:
+            blocked[pairs.ravel()] = True
+        is_new = (d_arch > thr) & ~blocked
+        # A candidate stays new unless an earlier candidate within the threshold was added.
+        conflict = pairs[is_new[pairs[:, 0]] & is_new[pairs[:, 1]]]
+        if conflict.size:
+            conflict = conflict[np.argsort(conflict[:, 1], kind="stable")]
+            for j in np.unique(conflict[:, 1]):
+                is_new[j] = not is_new[conflict[conflict[:, 1] == j, 0]].any()
+        new_pos = np.flatnonzero(is_new)
+        new_slot = np.full(n, -1, dtype=np.int64)
+        new_slot[new_pos] = self._size + np.arange(new_pos.size)
+        self.store.ensure_capacity(self._size + new_pos.size)
+        self.store.write(new_slot[new_pos], batch, ok[new_pos])
+        self._size += new_pos.size
+        status[ok[new_pos]], slot[ok[new_pos]] = NEW, new_slot[new_pos]
+        # The others target their nearest entry: the archive's, or an earlier new one strictly
+        # closer (the nearest such, the earliest on a tie).
+        target = np.where(~is_new & (d_arch <= thr), i_arch, -1)
+        to_new = is_new[pairs[:, 0]] & ~is_new[pairs[:, 1]]
+        if to_new.any():
+            p, d = pairs[to_new], dist[to_new]
+            order = np.lexsort((p[:, 0], d, p[:, 1]))
+            p, d = p[order], d[order]
+            nearest = np.r_[True, p[1:, 1] != p[:-1, 1]]
+            j, i, d = p[nearest, 1], p[nearest, 0], d[nearest]
+            closer = d < d_arch[j]
+            target[j[closer]] = new_slot[i[closer]]
+        rep = np.flatnonzero(target >= 0)
+        if rep.size:
+            t = target[rep]
+            won = sequential_winners(t, batch.fitness[ok[rep]], self.store.arrays["fitness"][t],
+                                     np.ones(rep.size, dtype=bool))
+            status[ok[rep[won]]], slot[ok[rep[won]]] = IMPROVED, t[won]
+            final = last_per_slot(t, won)
+            if final.size:
+                self.store.write(t[final], batch, ok[rep[final]])
 
     def _adapt(self, added: int) -> None:
         if not self.adapt:

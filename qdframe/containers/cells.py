@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
-from .base import Container, Store
+from .base import Container, Store, last_per_slot, sequential_winners
 
 
 class CellContainer(Container):
@@ -35,31 +35,16 @@ class CellContainer(Container):
             return AddResult(status, slot)
         cells_ok = cells[rows]
         occ = self.store.occupied[cells_ok]
-        fit = batch.fitness[rows]
-        inc_fit = self.store.arrays["fitness"][cells_ok[occ]]
-        # Sequential semantics, vectorised: within each cell (in batch order) an individual is
-        # added when it strictly beats the incumbent and every earlier batch member of that cell.
-        # Dense ranks (>= 1; 0 = empty cell) make a segmented running maximum exact.
-        ranks = np.unique(np.concatenate([fit, inc_fit]), return_inverse=True)[1].astype(np.int64) + 1
-        r_new = ranks[: rows.size]
-        r_inc = np.zeros(rows.size, dtype=np.int64)
-        r_inc[occ] = ranks[rows.size:]
-        order = np.lexsort((rows, cells_ok))  # by cell, then batch order
-        c = cells_ok[order]
-        r, inc = r_new[order], r_inc[order]
-        start = np.r_[True, c[1:] != c[:-1]]
-        base = (np.cumsum(start) - 1) * (int(ranks.max()) + 1)
-        prefix = np.maximum.accumulate(base + r)
-        earlier = np.maximum(np.r_[0, prefix[:-1]] - base, 0)  # best rank earlier in the cell
-        won = r > np.maximum(earlier, inc)
-        is_new = won & (inc == 0) & (earlier == 0)
-        status[rows[order]] = np.where(won, np.where(is_new, NEW, IMPROVED), NOT_ADDED)
-        slot[rows[order][won]] = c[won]
-        winners = np.flatnonzero(won)
-        if winners.size:  # the last winner of each cell is its final elite
-            wc = c[winners]
-            final = winners[np.r_[wc[1:] != wc[:-1], True]]
-            self.store.write(c[final], batch, rows[order][final])
+        won = sequential_winners(cells_ok, batch.fitness[rows], self.store.arrays["fitness"][cells_ok], occ)
+        # NEW: the first newcomer of a cell empty before the batch (it always wins it).
+        first = np.zeros(rows.size, dtype=bool)
+        first[np.unique(cells_ok, return_index=True)[1]] = True
+        first &= ~occ
+        status[rows] = np.where(won, np.where(first, NEW, IMPROVED), NOT_ADDED)
+        slot[rows[won]] = cells_ok[won]
+        final = last_per_slot(cells_ok, won)
+        if final.size:
+            self.store.write(cells_ok[final], batch, rows[final])
         return AddResult(status, slot)
 
     def coverage(self) -> float:
