@@ -139,10 +139,11 @@ class Archive(Container):
         is_new = (d_arch > thr) & ~blocked
         # A candidate stays new unless an earlier candidate within the threshold was added.
         conflict = pairs[is_new[pairs[:, 0]] & is_new[pairs[:, 1]]]
-        if conflict.size:
+        if conflict.size:  # in batch order of the later one: earlier decisions are final
             conflict = conflict[np.argsort(conflict[:, 1], kind="stable")]
-            for j in np.unique(conflict[:, 1]):
-                is_new[j] = not is_new[conflict[conflict[:, 1] == j, 0]].any()
+            later, first = np.unique(conflict[:, 1], return_index=True)
+            for j, a, b in zip(later, first, np.r_[first[1:], conflict.shape[0]]):
+                is_new[j] = not is_new[conflict[a:b, 0]].any()
         new_pos = np.flatnonzero(is_new)
         new_slot = np.full(n, -1, dtype=np.int64)
         new_slot[new_pos] = self._size + np.arange(new_pos.size)
