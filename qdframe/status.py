@@ -6,7 +6,7 @@ yet say 'not started'), else in path order. Each gives the status, generations (
 done of the budget, size and coverage from the newest metrics row, and the pace (over the last
 PACE_ROWS rows of a run that is not complete, with the time left at that pace and how long ago
 it last wrote; over all rows of a finished one; a run past its budget re-checking its members
-says so). Read-only: it can be pointed at a run another process is writing.
+says so, and a re-checked one counts its generations without the re-check's row). Read-only: it can be pointed at a run another process is writing.
 """
 
 from __future__ import annotations
@@ -52,11 +52,12 @@ def describe(folder: Path, now: float | None = None) -> str:
         return f"{state}, nothing evaluated yet"
     budget = (run.read_recipe() or {}).get("budget") or {}
     last = rows[-1]
-    done, total, key = budget_progress(last, budget)
+    rechecked = run.recheck_report.exists() and len(rows) > 1  # its last row is the re-check's
+    done, total, key = budget_progress(rows[-2] if rechecked else last, budget)
     unit = "generations" if key == "generation" else "evaluations"
     text = (f"{state}, {unit} {done:,}/{total:,}" + (f" ({done / total:.0%})" if total else "")
-            + f", {int(last['evaluations']):,} evaluations, {int(last['size']):,} members, "
-              f"coverage {last['coverage']:.1%}")
+            + f", {int(last['evaluations']):,} evaluations, {int(last['size']):,} members"
+            + (" after the re-check" if rechecked else "") + f", coverage {last['coverage']:.1%}")
     # the budget is spent and the final members are being re-evaluated (the recipe's recheck)
     rechecking = state == "running" and run.unchecked.with_suffix(".npz").exists() \
         and not run.recheck_report.exists()

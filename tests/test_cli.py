@@ -81,6 +81,13 @@ def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
     line = qdframe("status", b).stdout.strip()
     assert "generations 3/3 (100%)" in line and "left at this pace" not in line
     assert re.search(r", re-checking its \d+ members \(recheck.task\); last written ", line), line
+    (b / "container-unchecked.npz").unlink()  # re-checked: the re-check wrote the last row
+    (b / "run.json").write_text(json.dumps({**json.loads((b / "run.json").read_text()), "status": "complete"}))
+    (b / "recheck.json").write_text("{}")
+    metrics = (b / "metrics.csv").read_text().splitlines()
+    (b / "metrics.csv").write_text("\n".join(metrics + ["3" + metrics[-1][1:]]) + "\n")
+    line = qdframe("status", b).stdout.strip()
+    assert "complete, generations 3/3 (100%)" in line and " members after the re-check, " in line, line
     (tmp_path / "void").mkdir()
     none = qdframe("status", tmp_path / "void")
     assert none.returncode == 2 and none.stderr.strip() == f"qdframe: error: {tmp_path / 'void'}: no run folders here (none has a run.json)"
