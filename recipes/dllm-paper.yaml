@@ -1,6 +1,6 @@
 # The DLLM pipeline at the thesis's budgets. TAKES HOURS on 2 cores: layer 1 about 6 minutes
-# (6 legs, 2 at a time), layer 2 and the baseline 2.5-3 hours each (100 Hz fast mode with
-# every elite re-checked at 240 Hz), layer 2 refined at 240 Hz about 20 minutes (100 more
+# (6 legs, 2 at a time), layer 2 and the baseline about 3 hours each (100 Hz fast mode with
+# every elite re-checked at 240 Hz; measured 3 h 05 min and 3 h 36 min with other work running), layer 2 refined at 240 Hz about 20 minutes (100 more
 # generations from the re-checked repertoire), the four planning scenarios tens of minutes, then the report
 # (runs/dllm-paper/report/report.html). Every stage shows its progress on a terminal; an
 # interrupted pipeline resumes where it stopped (run the same command again). To evaluate on a
@@ -9,8 +9,8 @@
 # Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-paper.yaml
 name: dllm-paper
 description: >
-  The thesis's budgets: this takes hours on 2 cores (layer 1 about 6 minutes, layer 2 and the
-  baseline 2.5-3 hours each, layer 2's refinement at 240 Hz about 20 minutes, planning tens of
+  The thesis's budgets: this takes about 7 hours on 2 cores (layer 1 about 6 minutes, layer 2 and the
+  baseline about 3 hours each, layer 2's refinement at 240 Hz about 20 minutes, planning tens of
   minutes); it resumes where it stopped when run again.
 stages:
   - name: layer1
