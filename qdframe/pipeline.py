@@ -12,7 +12,7 @@ earlier stage's folder(s) to the recipe's ``inputs.NAME`` (or the plugin stage's
 A stage whose recipe (or parameters) and inputs are unchanged is reused, not recomputed; an
 interrupted run is resumed; a stage whose recipe or inputs changed is run again. A plugin stage
 may name, with ``digest_files() -> list[Path]``, files whose contents decide its result (a plan
-file, an arena): they count too. A plugin stage listing ``base_dir`` in its ``context_params`` is
+file, an arena): they count too, by their contents and their paths relative to the pipeline file. A plugin stage listing ``base_dir`` in its ``context_params`` is
 given the pipeline file's folder, to resolve the relative paths in its params against (as recipe
 stages' ``recipe:`` paths are). Every stage folder's run.json records the ``stage_hash`` that
 makes this decision.
@@ -23,6 +23,7 @@ from __future__ import annotations
 import hashlib
 import json
 import multiprocessing as mp
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -202,7 +203,8 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
             params = check_params(cls, stage.params, f"{path}: {stage.name}.params")
             component = cls(**params, **stage_context(cls, path))
             files = [Path(f) for f in getattr(component, "digest_files", lambda: [])()]
-            contents = {str(f): hashlib.sha256(f.read_bytes()).hexdigest() for f in files}
+            contents = {_relative_name(f, Path(path)): hashlib.sha256(f.read_bytes()).hexdigest()
+                        for f in files}
             digest = _stage_hash({"stage": stage.component, "params": params, "inputs": input_hashes,
                                   "files": contents})
             folder = folders[0]
@@ -219,6 +221,12 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
         log(f"{name}: stage {stage.name}: " + ", ".join(
             f"{f.relative_to(out)} {r}" for f, r in zip(folders, results)))
     return out
+
+
+def _relative_name(file: Path, pipeline_file: Path) -> str:
+    """A digest file's name relative to the pipeline file's folder (as a POSIX path), so a
+    pipeline and its files moved together (a fresh clone elsewhere) keep their stage hashes."""
+    return Path(os.path.relpath(file.resolve(), pipeline_file.resolve().parent)).as_posix()
 
 
 def stage_context(cls: type, pipeline_file: Path) -> dict:

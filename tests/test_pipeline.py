@@ -128,6 +128,38 @@ def test_plugin_stage_reruns_when_a_file_it_names_changes(tmp_path, monkeypatch)
     assert (tmp_path / "out" / "c" / "copy.txt").read_text() == "two"
 
 
+def test_plugin_stage_is_reused_when_its_pipeline_moves_with_its_files(tmp_path, monkeypatch):
+    import shutil
+    from pathlib import Path
+
+    from qdframe.plugins import load_registry
+
+    class Copy:
+        """Copies a file, relative to the pipeline file's folder, into the stage folder."""
+
+        context_params = ("base_dir",)
+
+        def __init__(self, *, path: str, base_dir: Path):
+            self.file = Path(base_dir) / path
+
+        def digest_files(self):
+            return [self.file]
+
+        def run(self, inputs, out, progress):
+            (out / "copy.txt").write_text(self.file.read_text())
+
+    registry = load_registry()
+    monkeypatch.setitem(registry._entries["stage"], "copy", type("E", (), {"obj": Copy, "source": "test"}))
+    (tmp_path / "a").mkdir()
+    (tmp_path / "a" / "note.txt").write_text("one")
+    (tmp_path / "a" / "p.yaml").write_text("stages:\n  - {name: c, stage: copy, params: {path: note.txt}}\n")
+    logs = []
+    run_pipeline(tmp_path / "a" / "p.yaml", tmp_path / "a" / "out", progress=False, log=logs.append)
+    shutil.move(tmp_path / "a", tmp_path / "b")  # a clone elsewhere, its outputs with it
+    run_pipeline(tmp_path / "b" / "p.yaml", tmp_path / "b" / "out", progress=False, log=logs.append)
+    assert "ran" in logs[0] and "reused" in logs[1]
+
+
 def test_overrides_apply_to_every_recipe_stage(pipe, tmp_path):
     out = tmp_path / "out"
     run_pipeline(pipe, out, progress=False, log=lambda s: None)
