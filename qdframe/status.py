@@ -6,7 +6,8 @@ yet say 'not started'), else in path order. Each gives the status, generations (
 done of the budget, size and coverage from the newest metrics row, and the pace (over the last
 PACE_ROWS rows of a run that is not complete, with the time left at that pace and how long ago
 it last wrote; over all rows of a finished one; a run past its budget re-checking its members
-says so, and a re-checked one counts its generations without the re-check's row). Read-only: it can be pointed at a run another process is writing.
+says so, and a re-checked one counts its generations without the re-check's row). Read-only:
+it can be pointed at a run another process is writing.
 """
 
 from __future__ import annotations
