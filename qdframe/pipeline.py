@@ -12,9 +12,10 @@ earlier stage's folder(s) to the recipe's ``inputs.NAME`` (or the plugin stage's
 A stage whose recipe (or parameters) and inputs are unchanged is reused, not recomputed; an
 interrupted run is resumed; a stage whose recipe or inputs changed is run again. A plugin stage
 may name, with ``digest_files() -> list[Path]``, files whose contents decide its result (a plan
-file, an arena): they count too, by their contents and their paths relative to the pipeline file. A plugin stage listing ``base_dir`` in its ``context_params`` is
-given the pipeline file's folder, to resolve the relative paths in its params against (as recipe
-stages' ``recipe:`` paths are). Every stage folder's run.json records the ``stage_hash`` that
+file, an arena): they count too, by their contents and their paths relative to the pipeline
+file. A plugin stage listing ``base_dir`` in its ``context_params`` is given the pipeline
+file's folder, to resolve the relative paths in its params against (as recipe stages'
+``recipe:`` paths are). Every stage folder's run.json records the ``stage_hash`` that
 makes this decision.
 """
 

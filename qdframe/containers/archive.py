@@ -9,7 +9,7 @@ from scipy.spatial import cKDTree
 
 from ..individuals import IMPROVED, NEW, AddResult, Individuals
 from ..neighbours import knn, mean_knn_distance
-from .base import Container, Store, descriptor_bounds, last_per_slot, sequential_winners
+from .base import Container, Store, descriptor_bounds, sequential_winners
 
 
 class Archive(Container):
@@ -130,7 +130,6 @@ class Archive(Container):
         d_arch, i_arch = (a[:, 0] for a in self.knn(desc, 1))
         # Pairs (i < j) of newcomers within the threshold: the only ones that change a decision.
         pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)
-        pairs = np.sort(pairs, axis=1)
         dist = np.linalg.norm(desc[pairs[:, 0]] - desc[pairs[:, 1]], axis=1)
         pairs, dist = pairs[dist <= thr], dist[dist <= thr]
         blocked = np.zeros(n, dtype=bool)
@@ -166,10 +165,9 @@ class Archive(Container):
         rep = np.flatnonzero(target >= 0)
         if rep.size:
             t = target[rep]
-            won = sequential_winners(t, batch.fitness[ok[rep]], self.store.arrays["fitness"][t],
-                                     np.ones(rep.size, dtype=bool))
+            won, _, final = sequential_winners(t, batch.fitness[ok[rep]], self.store.arrays["fitness"][t],
+                                               np.ones(rep.size, dtype=bool))
             status[ok[rep[won]]], slot[ok[rep[won]]] = IMPROVED, t[won]
-            final = last_per_slot(t, won)
             if final.size:
                 self.store.write(t[final], batch, ok[rep[final]])
 

@@ -31,13 +31,14 @@ def descriptor_bounds(name: str, bounds, low, high) -> np.ndarray:
 
 
 def sequential_winners(target: np.ndarray, fitness: np.ndarray, incumbent: np.ndarray,
-                       occupied: np.ndarray) -> np.ndarray:
+                       occupied: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Which newcomers win their slot when inserted one by one, vectorised.
 
     target: (n,) slot of each newcomer, in batch order; fitness: (n,) theirs; incumbent: (n,)
     the fitness the target slot holds now, counted where occupied (n,) is True. A newcomer wins
     when it is strictly fitter than the incumbent and than every earlier newcomer of its slot.
-    Returns won (n,) bool. Dense ranks make a segmented running maximum exact.
+    Returns (won (n,) bool, first (n,) bool: the slot's first newcomer, final: indices of each
+    slot's last winner, the entries to write). Dense ranks make a segmented running maximum exact.
     """
     n = target.size
     ranks = np.unique(np.concatenate([fitness, incumbent[occupied]]),
@@ -51,18 +52,12 @@ def sequential_winners(target: np.ndarray, fitness: np.ndarray, incumbent: np.nd
     base = (np.cumsum(start) - 1) * (int(ranks.max()) + 1)
     prefix = np.maximum.accumulate(base + r)
     earlier = np.maximum(np.r_[0, prefix[:-1]] - base, 0)  # best rank earlier in the slot
-    won = np.zeros(n, dtype=bool)
-    won[order] = r > np.maximum(earlier, inc)
-    return won
-
-
-def last_per_slot(target: np.ndarray, won: np.ndarray) -> np.ndarray:
-    """Indices of the last winner of each slot (batch order): the entries to write."""
-    w = np.flatnonzero(won)
-    order = np.lexsort((w, target[w]))
-    w, t = w[order], target[w][order]
-    return w[np.r_[t[1:] != t[:-1], True]] if w.size else w
-
+    won_sorted = r > np.maximum(earlier, inc)
+    won, first = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    won[order], first[order] = won_sorted, start
+    winners = np.flatnonzero(won_sorted)  # by slot, then batch order: the last of a slot is final
+    final = order[winners[np.r_[t[winners][1:] != t[winners][:-1], True]]] if winners.size else winners
+    return won, first, final
 
 class Store:
     """Column arrays indexed by slot: core fields, extras ("extra/NAME") and scores ("score/NAME").

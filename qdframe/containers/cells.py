@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
-from .base import Container, Store, last_per_slot, sequential_winners
+from .base import Container, Store, sequential_winners
 
 
 class CellContainer(Container):
@@ -35,14 +35,11 @@ class CellContainer(Container):
             return AddResult(status, slot)
         cells_ok = cells[rows]
         occ = self.store.occupied[cells_ok]
-        won = sequential_winners(cells_ok, batch.fitness[rows], self.store.arrays["fitness"][cells_ok], occ)
+        won, first, final = sequential_winners(cells_ok, batch.fitness[rows],
+                                               self.store.arrays["fitness"][cells_ok], occ)
         # NEW: the first newcomer of a cell empty before the batch (it always wins it).
-        first = np.zeros(rows.size, dtype=bool)
-        first[np.unique(cells_ok, return_index=True)[1]] = True
-        first &= ~occ
-        status[rows] = np.where(won, np.where(first, NEW, IMPROVED), NOT_ADDED)
+        status[rows] = np.where(won, np.where(first & ~occ, NEW, IMPROVED), NOT_ADDED)
         slot[rows[won]] = cells_ok[won]
-        final = last_per_slot(cells_ok, won)
         if final.size:
             self.store.write(cells_ok[final], batch, rows[final])
         return AddResult(status, slot)
