@@ -108,6 +108,33 @@ def resolve(doc: str, name: str) -> list[Path]:
     return []
 
 
+# every user-facing text file: the docs, the plugins' own docs, recipes and arenas
+USER_FILES = sorted(str(p.relative_to(REPO)) for pattern in ("*.md", "*.yaml", "*.yml")
+                    for p in REPO.rglob(pattern)
+                    if not {".venv", "runs", ".git", ".pytest_cache"} & set(p.relative_to(REPO).parts))
+UP = re.compile(r"(?<![\w.])((?:\.\./)+[\w.-]+(?:/[\w.*-]+)*)")
+MACHINE = re.compile(r"(?<![\w.])/(?:work|home|root|Users|mnt)/[\w./-]+")
+
+
+@pytest.mark.parametrize("path", USER_FILES)
+def test_names_nothing_outside_the_repository(path):
+    """A clone stands alone: no doc, recipe or arena names a file beside the repository (a
+    relative path climbing out of it) or on one machine (an absolute home or work path)."""
+    body = (REPO / path).read_text()
+    outside = [name for name in UP.findall(body)
+               if not (REPO / path).parent.joinpath(name).resolve().is_relative_to(REPO)]
+    outside += MACHINE.findall(body)
+    assert not outside, f"{path} names paths outside the repository: {outside}"
+
+
+def test_outside_path_check_catches_a_sibling_folder():
+    """The check above would see the two ways a doc can point outside the clone."""
+    assert UP.findall("read `../shared/docs/notes.md` first") == ["../shared/docs/notes.md"]
+    assert not (REPO / "docs").joinpath("../../shared/x.md").resolve().is_relative_to(REPO)
+    assert (REPO / "docs").joinpath("../recipes.md").resolve().is_relative_to(REPO)
+    assert MACHINE.findall("see /work/shared/data/x.map") == ["/work/shared/data/x.map"]
+
+
 @pytest.mark.parametrize("doc", sorted(DOCS))
 def test_named_files_exist(doc):
     missing = [name for name in named_files(doc) if not resolve(doc, name)]
