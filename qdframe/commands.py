@@ -25,6 +25,12 @@ class Command:
         raise NotImplementedError
 
 
+def add_overwrite(parser: argparse.ArgumentParser) -> None:
+    """The one flag every command that writes an output folder takes to replace an existing one."""
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace an existing output folder (only one qdframe made)")
+
+
 def _add_set(parser):
     parser.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
                         help="override a recipe value, e.g. --set container.shape=[50,50]; on a "
@@ -38,7 +44,7 @@ class Run(Command):
         parser.add_argument("recipe", help="the recipe YAML file")
         _add_set(parser)
         parser.add_argument("--out", help="run folder (default: runs/<recipe name>)")
-        parser.add_argument("--overwrite", action="store_true", help="replace an existing run folder")
+        add_overwrite(parser)
         parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
     def run(self, args):
@@ -48,7 +54,8 @@ class Run(Command):
 
         if is_pipeline(read_yaml(Path(args.recipe))):
             out = Path(args.out) if args.out else Path("runs") / Path(args.recipe).stem
-            run_pipeline(args.recipe, out, overrides=args.overrides, progress=not args.quiet)
+            run_pipeline(args.recipe, out, overrides=args.overrides, progress=not args.quiet,
+                         overwrite=args.overwrite)
             print(f"pipeline complete: {out}")
             return 0
         recipe = load_recipe(args.recipe, args.overrides)
@@ -175,12 +182,18 @@ class Report(Command):
     def add_arguments(self, parser):
         parser.add_argument("run_dir")
         parser.add_argument("--out", help="figure folder (default: RUN_DIR/report)")
+        add_overwrite(parser)
 
     def run(self, args):
+        from .outputs import OutputFolder
         from .report import report
+        from .results import check_complete
 
-        for path in report(args.run_dir, args.out):
-            print(path)
+        check_complete(Path(args.run_dir), "report")
+        out = Path(args.out) if args.out else Path(args.run_dir) / "report"
+        with OutputFolder(out, "report", overwrite=args.overwrite, inputs=[args.run_dir]):
+            for path in report(args.run_dir, out):
+                print(path)
         return 0
 
 
@@ -190,11 +203,17 @@ class Compare(Command):
     def add_arguments(self, parser):
         parser.add_argument("run_dirs", nargs="+")
         parser.add_argument("--out", default="comparison", help="output folder (default: comparison)")
+        add_overwrite(parser)
 
     def run(self, args):
+        from .outputs import OutputFolder
         from .report import compare
+        from .results import check_complete
 
-        table, figures = compare(args.run_dirs, args.out)
+        for run_dir in args.run_dirs:
+            check_complete(Path(run_dir), "compare")
+        with OutputFolder(args.out, "compare", overwrite=args.overwrite, inputs=args.run_dirs):
+            table, figures = compare(args.run_dirs, args.out)
         print(table)
         for path in figures:
             print(path)

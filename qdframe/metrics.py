@@ -12,9 +12,13 @@ from scipy.spatial import Delaunay, QhullError
 from .checkpoint import atomic_write_text
 
 COLUMNS = ("generation", "evaluations", "size", "coverage", "qd_score", "mean_fitness",
-           "max_fitness", "new", "improved", "invalid", "failed", "evals_per_s", "elapsed_s")
+           "max_fitness", "new", "improved", "invalid", "failed", "evals_per_s", "elapsed_s",
+           "checkpoint_s")
 """qd_score = sum(fitness - qd_offset) over members; coverage in [0, 1]; evals_per_s is the
-wall-clock rate of the last generation; elapsed_s the run's wall-clock time so far."""
+wall-clock rate of the last generation (ask, evaluate, tell); failed counts individuals with
+no usable result (the task raised, hung or died, or returned NaN or an infinity for a valid
+individual), invalid those the task itself marked invalid; elapsed_s the run's wall-clock
+time so far, everything included; checkpoint_s the part of it spent writing checkpoints."""
 
 
 def measure(container, *, qd_offset: float) -> dict:
@@ -58,15 +62,19 @@ class MetricsFile:
 
     def __init__(self, path: Path, fmt: str):
         self.path, self.fmt = Path(path), fmt
+        self.columns: tuple[str, ...] | None = None  # an existing file's own (an older run's)
 
     def append(self, row: dict) -> None:
-        new = not self.path.exists()
+        new = not self.path.exists() or self.path.stat().st_size == 0
+        if self.columns is None:
+            self.columns = COLUMNS if new or self.fmt != "csv" else tuple(
+                self.path.read_text().splitlines()[0].split(","))
         with open(self.path, "a", newline="") as f:
             if self.fmt == "csv":
-                w = csv.DictWriter(f, fieldnames=COLUMNS)
+                w = csv.DictWriter(f, fieldnames=self.columns)
                 if new:
                     w.writeheader()
-                w.writerow({k: row[k] for k in COLUMNS})
+                w.writerow({k: row.get(k, "") for k in self.columns})
             else:
                 f.write(json.dumps({k: row[k] for k in COLUMNS}) + "\n")
 

@@ -31,6 +31,7 @@ from typing import Any
 
 from .checkpoint import atomic_write_text
 from .errors import RecipeError, UserError
+from .outputs import OutputFolder
 from .recipe import apply_override, parse_override, read_yaml, recipe_hash, resolve
 from .results import RunDir
 from .schema import check, check_params
@@ -166,20 +167,37 @@ def _run_one(args: tuple) -> str:
 
 
 def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = (), progress: bool = True,
-                 log=print) -> Path:
+                 overwrite: bool = False, log=print) -> Path:
     """Run every stage of the pipeline at path into out; returns out. overrides (KEY.PATH=YAML)
-    apply to every recipe stage after its own ``set:`` (e.g. an executor for all of them)."""
-    from .plugins import load_registry
-
+    apply to every recipe stage after its own ``set:`` (e.g. an executor for all of them).
+    An existing out is continued only if it is this pipeline's (same name); ``overwrite``
+    replaces any other qdframe output there."""
     name, stages = load_pipeline(path)
     description = read_yaml(Path(path)).get("description")
-    if description:  # said up front: a paper-scale pipeline warns that it takes hours
-        log(f"{name}: {' '.join(str(description).split())}")
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(out / PLAN_FILE, json.dumps({"name": name, "stages": [
-        {"name": s.name, "folders": [str(f.relative_to(out)) for f in s.folders(out)]} for s in stages]},
-        indent=1))
+    with OutputFolder(out, "pipeline", overwrite=overwrite, reuse=_pipeline_name(out) == name,
+                      marker=False) as claim:
+        if description:  # said up front: a paper-scale pipeline warns that it takes hours
+            log(f"{name}: {' '.join(str(description).split())}")
+        atomic_write_text(out / PLAN_FILE, json.dumps({"name": name, "stages": [
+            {"name": s.name, "folders": [str(f.relative_to(out)) for f in s.folders(out)]} for s in stages]},
+            indent=1))
+        _run_stages(path, name, stages, out, overrides, progress, log, claim)
+    return out
+
+
+def _pipeline_name(out: Path) -> str | None:
+    """The name in out's pipeline.json, None if there is none."""
+    try:
+        return json.loads((out / PLAN_FILE).read_text())["name"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _run_stages(path, name: str, stages: list[Stage], out: Path, overrides, progress: bool, log,
+                claim: OutputFolder) -> None:
+    from .plugins import load_registry
+
     outputs: dict[str, list[Path]] = {}
     for stage in stages:
         folders = stage.folders(out)
@@ -219,9 +237,9 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
                     {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=1))
                 results = ["ran"]
         outputs[stage.name] = folders
+        claim.produced()  # a finished stage is kept whatever happens later
         log(f"{name}: stage {stage.name}: " + ", ".join(
             f"{f.relative_to(out)} {r}" for f, r in zip(folders, results)))
-    return out
 
 
 def _relative_name(file: Path, pipeline_file: Path) -> str:

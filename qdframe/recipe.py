@@ -71,7 +71,10 @@ TOP: dict[str, tuple[Any, Any, str]] = {
     }), None, "Re-evaluate the final members with changed task parameters (a fast run's elites "
               "at the fine timestep, say) and rebuild the container from those results."),
     "checkpoint": (Section({
-        "every": (int, 10, "Write a checkpoint every this many generations (0: only at the end)."),
+        "every": (int, 10, "Write a checkpoint at every this many generations (0: only at the end) ..."),
+        "min_seconds": (float, 30.0, "... once at least this many seconds of wall time have passed "
+                                     "since the last one (0: at each such generation), so a cheap "
+                                     "task does not pay for bookkeeping."),
         "keep": (int, 2, "How many recent checkpoints to keep."),
     }), {}, "Periodic checkpoints for resume."),
     "outputs": (Section({

@@ -1,7 +1,8 @@
 """The run folder: its layout, and reading what a run produced (for reports and later layers).
 
     RUN/recipe.yaml        the resolved recipe
-    RUN/run.json           status (running | complete), recipe hash, versions, counters
+    RUN/run.json           status (running | complete | failed | interrupted), recipe hash,
+                           versions, counters; while running, the pid and host of its process
     RUN/metrics.csv|jsonl  one row per generation
     RUN/checkpoints/       checkpoint-GGGGGG.{npz,json}, the newest few
     RUN/container.{npz,json}  the final container, once complete
@@ -11,6 +12,8 @@ from __future__ import annotations
 
 import csv
 import json
+import os
+import socket
 from pathlib import Path
 
 import numpy as np
@@ -56,6 +59,21 @@ class RunDir:
             raise UserError(f"{self.path}: no recipe.yaml in the run folder") from None
         except (OSError, yaml.YAMLError) as exc:
             raise CheckpointError(f"{self.recipe}: unreadable or corrupt ({exc})") from None
+
+
+def process_alive(status: dict) -> bool:
+    """Whether the process a run.json says is running it is alive (on this host)."""
+    if status.get("status") != "running" or "pid" not in status or status.get("host") != socket.gethostname():
+        return False
+    if status["pid"] == os.getpid():
+        return False
+    try:
+        os.kill(int(status["pid"]), 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def check_complete(path: Path, where: str) -> Path:

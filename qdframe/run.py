@@ -8,7 +8,9 @@ where the uninterrupted run would have.
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import socket
 import sys
 import time
 from datetime import datetime, timezone
@@ -24,8 +26,9 @@ from .task import Status
 from .checkpoint import atomic_write_text
 from .errors import CheckpointError, UserError
 from .metrics import MetricsFile, measure
+from .outputs import OutputFolder
 from .recipe import plain, recipe_hash
-from .results import RunDir, load_archive
+from .results import RunDir, load_archive, process_alive
 from .status import budget_progress, format_duration
 
 
@@ -36,16 +39,25 @@ def _now() -> str:
 class Runner:
     """Drives one run: ask, evaluate on the executor, tell, record, checkpoint."""
 
-    def __init__(self, recipe: dict, run: RunDir, built: Built, extra_status: dict | None = None):
+    def __init__(self, recipe: dict, run: RunDir, built: Built, extra_status: dict | None = None,
+                 on_first_generation=None):
         self.recipe, self.run, self.built = recipe, run, built
         self.extra_status = dict(extra_status or {})
+        self.on_first_generation = on_first_generation  # called once a generation is recorded
         self.algo = built.algorithm
         self.hash = recipe_hash(recipe)
         out = recipe["outputs"]
         self.metrics = MetricsFile(run.metrics(out["metrics"]), out["metrics"])
         self.failed = 0
         self.invalid = 0
-        self.elapsed = 0.0
+        self.elapsed_before = 0.0  # s of wall time in earlier sessions of this run (checkpointed)
+        self.checkpoint_seconds = 0.0  # s of that and this session's time spent checkpointing
+        self.session_start = time.perf_counter()
+
+    @property
+    def elapsed(self) -> float:
+        """Wall time of the run so far, s: earlier sessions (to their last checkpoint) and this one."""
+        return self.elapsed_before + time.perf_counter() - self.session_start
 
     # -- budget ------------------------------------------------------------------------------
     def done(self) -> bool:
@@ -64,14 +76,18 @@ class Runner:
         doc = {"status": status, "qdframe_version": __version__, "recipe_hash": self.hash,
                "name": self.recipe["name"], "generation": self.algo.generation,
                "evaluations": self.algo.evaluations, "failed": self.failed,
-               "invalid": self.invalid, "elapsed_s": round(self.elapsed, 3), "updated": _now(),
+               "invalid": self.invalid, "elapsed_s": round(self.elapsed, 3),
+               "checkpoint_s": round(self.checkpoint_seconds, 3), "updated": _now(),
                **self.extra_status, **extra}
+        if status == "running":  # so that `qdframe status` can tell a run whose process is gone
+            doc.update(pid=os.getpid(), host=socket.gethostname())
         atomic_write_text(self.run.status, json.dumps(doc, indent=1))
 
     def save_checkpoint(self) -> None:
+        t0 = time.perf_counter()
         meta, arrays = self.algo.state()
         meta.update(recipe_hash=self.hash, failed=self.failed, invalid=self.invalid,
-                    elapsed_s=self.elapsed)
+                    elapsed_s=self.elapsed, checkpoint_s=self.checkpoint_seconds)
         self.run.checkpoints.mkdir(exist_ok=True)
         checkpoint.save(self.run.checkpoints / f"checkpoint-{self.algo.generation:06d}", meta, arrays)
         keep = max(1, self.recipe["checkpoint"]["keep"])
@@ -79,6 +95,7 @@ class Runner:
             old.with_suffix(".json").unlink(missing_ok=True)
             old.with_suffix(".npz").unlink(missing_ok=True)
         self.write_status("running")
+        self.checkpoint_seconds += time.perf_counter() - t0
 
     def restore(self, stem: Path) -> None:
         meta, arrays = checkpoint.load(stem)
@@ -90,14 +107,35 @@ class Runner:
         except (KeyError, ValueError) as exc:
             raise CheckpointError(f"{stem}.npz: does not fit this recipe's containers ({exc})") from None
         self.failed, self.invalid = int(meta["failed"]), int(meta["invalid"])
-        self.elapsed = float(meta["elapsed_s"])
+        self.elapsed_before = float(meta["elapsed_s"])
+        self.checkpoint_seconds = float(meta.get("checkpoint_s", 0.0))
+        self.session_start = time.perf_counter()
         self.metrics.truncate(self.algo.generation - 1)
 
     # -- loop --------------------------------------------------------------------------------
     def loop(self, progress: bool = True) -> None:
-        every = self.recipe["checkpoint"]["every"]
+        """Run to the budget; on an error or an interrupt, run.json says so and the run can be
+        resumed from its newest checkpoint."""
+        try:
+            self._loop(progress)
+        except KeyboardInterrupt:
+            self.write_status("interrupted", stopped=_now())
+            raise
+        except BaseException as exc:
+            self.write_status("failed", stopped=_now(), error=f"{type(exc).__name__}: {exc}")
+            raise
+
+    def checkpoint_due(self, last: float) -> bool:
+        """A periodic checkpoint is due at a multiple of ``every`` generations once at least
+        ``min_seconds`` of wall time have passed since the last one (``last``, perf_counter s)."""
+        policy = self.recipe["checkpoint"]
+        return bool(policy["every"]) and self.algo.generation % policy["every"] == 0 \
+            and time.perf_counter() - last >= policy["min_seconds"] and not self.done()
+
+    def _loop(self, progress: bool) -> None:
         bar = _progress(self.recipe, self.algo.generation, self.algo.evaluations, progress)
         executor = make_executor(self.recipe, self.built.registry)
+        last_checkpoint = time.perf_counter()
         try:
             executor.start(self.built.spec)
             while not self.done():
@@ -106,15 +144,18 @@ class Runner:
                 evaluation, status = executor.evaluate(genomes, self.algo.seeds)
                 result = self.algo.tell(evaluation, status)
                 dt = time.perf_counter() - t0
-                self.elapsed += dt
                 self.failed += int((status == Status.FAILED).sum())
                 self.invalid += int((status == Status.INVALID).sum())
                 row = self.metrics_row(result, status, len(genomes), dt)
                 self.metrics.append(row)
+                if self.on_first_generation is not None:
+                    self.on_first_generation()
+                    self.on_first_generation = None
                 if bar is not None:
                     bar.update(row)
-                if every and self.algo.generation % every == 0 and not self.done():
+                if self.checkpoint_due(last_checkpoint):
                     self.save_checkpoint()
+                    last_checkpoint = time.perf_counter()
         finally:
             executor.close()
             if bar is not None:
@@ -134,7 +175,8 @@ class Runner:
                 "invalid": int((status == Status.INVALID).sum()),
                 "failed": int((status == Status.FAILED).sum()),
                 "evals_per_s": round(n / dt, 3) if dt > 0 else 0.0,
-                "elapsed_s": round(self.elapsed, 3)}
+                "elapsed_s": round(self.elapsed, 3),
+                "checkpoint_s": round(self.checkpoint_seconds, 3)}
 
     def recheck(self) -> None:
         """Re-evaluate the final members with the task parameters of ``recheck.task`` (say, a
@@ -167,7 +209,6 @@ class Runner:
         added = container.add(fresh)
         self.algo.container = container
         dt = time.perf_counter() - t0
-        self.elapsed += dt
         self.algo.generation += 1
         self.algo.evaluations += len(members)
         result = AddResult(np.zeros(len(members), dtype=np.int8), np.full(len(members), -1))
@@ -280,16 +321,16 @@ def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progres
     run = RunDir(out)
     built = build(recipe)  # every component is built, and the initial genomes read,
     seed_initial(recipe, built)  # before anything is written
-    if run.path.exists() and any(run.path.iterdir()):
-        if not overwrite:
-            raise UserError(f"{run.path}: run folder exists; use `qdframe resume {run.path}` to "
-                            f"continue it, --overwrite to replace it, or choose another --out")
-        shutil.rmtree(run.path)
-    run.path.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(run.recipe, yaml.safe_dump(plain(recipe), sort_keys=False))
-    runner = Runner(recipe, run, built, {**(extra_status or {}), "created": _now()})
-    runner.write_status("running")
-    runner.loop(progress)
+    inputs = [p for v in recipe["inputs"].values() for p in ([v] if isinstance(v, str) else v)]
+    with OutputFolder(run.path, "run", overwrite=overwrite, marker=False,
+                      inputs=inputs + [recipe["init_from"]] * (recipe["init_from"] is not None),
+                      hint=f"`qdframe resume {run.path}` continues it") as folder:
+        # a run that fails before its first generation is recorded leaves no folder behind
+        atomic_write_text(run.recipe, yaml.safe_dump(plain(recipe), sort_keys=False))
+        runner = Runner(recipe, run, built, {**(extra_status or {}), "created": _now()},
+                        on_first_generation=folder.produced)
+        runner.write_status("running")
+        runner.loop(progress)
     return run
 
 
@@ -301,8 +342,12 @@ def resume_run(out: str | Path, *, progress: bool = True) -> RunDir:
     if not run.path.is_dir():
         raise UserError(f"{run.path}: no such run folder")
     status = run.read_status()
+    if "recipe_hash" not in status:
+        raise UserError(f"{run.path}: not a qdframe run folder (its run.json is a pipeline stage's)")
     if status.get("status") == "complete":
         raise UserError(f"{run.path}: run is already complete")
+    if process_alive(status):
+        raise UserError(f"{run.path}: still running in process {status['pid']}; stop it first")
     recipe = resolve(run.read_recipe())
     built = build(recipe)
     keep = {k: status[k] for k in ("stage_hash", "created") if k in status}

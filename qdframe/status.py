@@ -13,12 +13,13 @@ it can be pointed at a run another process is writing.
 from __future__ import annotations
 
 import json
+import socket
 import time
 from pathlib import Path
 
 from .errors import UserError
 from .pipeline import PLAN_FILE
-from .results import RunDir, read_metrics
+from .results import RunDir, process_alive, read_metrics
 
 PACE_ROWS = 20  # the pace is measured over this many newest metrics rows
 
@@ -31,10 +32,11 @@ def run_folders(path: Path) -> list[Path]:
 
 
 def budget_progress(row: dict, budget: dict) -> tuple[int, int, str]:
-    """(done, total, metrics key) of a metrics row against a recipe's budget: batches of a
-    generation budget (the initial one included), else evaluations; total 0 if none is set."""
+    """(done, total, metrics key) of a metrics row against a recipe's budget: generations
+    after the initial batch (generation 0) of a generation budget, else evaluations; total 0
+    if none is set."""
     if budget.get("generations") is not None:
-        return int(row["generation"]) + 1, int(budget["generations"]) + 1, "generation"
+        return int(row["generation"]), int(budget["generations"]), "generation"
     return int(row["evaluations"]), int(budget.get("evaluations") or 0), "evaluations"
 
 
@@ -45,6 +47,13 @@ def describe(folder: Path, now: float | None = None) -> str:
     state = status.get("status", "?")
     if "recipe_hash" not in status:  # a plugin stage's folder: its status is all there is
         return f"{state}"
+    if state == "running" and "pid" in status and status.get("host") == socket.gethostname() \
+            and not process_alive(status):
+        state = (f"stopped (its process {status['pid']} ended without finishing: killed, or an "
+                 f"evaluation ended the process; `qdframe resume {folder}` continues it)")
+    elif state in ("failed", "interrupted"):
+        why = f": {status['error']}" if status.get("error") else ""
+        state = f"{state}{why} (`qdframe resume {folder}` continues it)"
     try:
         rows = read_metrics(folder)
     except UserError:
@@ -60,20 +69,21 @@ def describe(folder: Path, now: float | None = None) -> str:
             + f", {int(last['evaluations']):,} evaluations, {int(last['size']):,} members"
             + (" after the re-check" if rechecked else "") + f", coverage {last['coverage']:.1%}")
     # the budget is spent and the final members are being re-evaluated (the recipe's recheck)
-    rechecking = state == "running" and run.unchecked.with_suffix(".npz").exists() \
+    rechecking = status.get("status") == "running" and run.unchecked.with_suffix(".npz").exists() \
         and not run.recheck_report.exists()
-    recent = rows[-PACE_ROWS:] if state != "complete" else rows  # a finished run: its whole pace
+    finished = status.get("status") == "complete"
+    recent = rows[-PACE_ROWS:] if not finished else rows  # a finished run: its whole pace
     seconds = recent[-1]["elapsed_s"] - recent[0]["elapsed_s"]
     if len(recent) > 1 and seconds > 0:
         evals = recent[-1]["evaluations"] - recent[0]["evaluations"]
         text += f", {evals / seconds:,.1f} evals/s"
         steps = recent[-1][key] - recent[0][key]
-        if state != "complete" and not rechecking and total and steps > 0:
+        if not finished and not rechecking and total and steps > 0:
             text += f", about {format_duration((total - done) * seconds / steps)} left at this pace"
     if rechecking:
         text += f", re-checking its {int(last['size']):,} members (recheck.task)"
     metrics_file = next((p for p in (run.metrics("csv"), run.metrics("jsonl")) if p.exists()), None)
-    if state != "complete" and metrics_file is not None:
+    if not finished and metrics_file is not None:
         age = (now if now is not None else time.time()) - metrics_file.stat().st_mtime
         text += f"; last written {format_duration(age)} ago"
     return text

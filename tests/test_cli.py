@@ -60,7 +60,7 @@ def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
     r = qdframe("status", tmp_path / "out")
     lines = r.stdout.splitlines()
     assert r.returncode == 0 and [line.split(":")[0] for line in lines] == ["a/seed1", "a/seed2", "b"]
-    assert lines[2].startswith("b: complete, generations 3/3 (100%), 300 evaluations, ")
+    assert lines[2].startswith("b: complete, generations 2/2 (100%), 300 evaluations, ")
     shutil.rmtree(tmp_path / "out" / "a" / "seed1")  # stage order, and stages not reached yet
     shutil.move(tmp_path / "out" / "b", tmp_path / "b")
     lines = qdframe("status", tmp_path / "out").stdout.splitlines()
@@ -70,16 +70,18 @@ def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
     status = tmp_path / "out" / "a" / "seed2" / "run.json"  # as if it were still running
     status.write_text(json.dumps({**json.loads(status.read_text()), "status": "running"}))
     metrics = (tmp_path / "out" / "a" / "seed2" / "metrics.csv").read_text().splitlines()
-    rows = [",".join(row.split(",")[:-1] + [f"{i}.0"]) for i, row in enumerate(metrics[1:-2])]
+    col = metrics[0].split(",").index("elapsed_s")  # 1 s a generation
+    rows = [",".join(row.split(",")[:col] + [f"{i}.0"] + row.split(",")[col + 1:])
+            for i, row in enumerate(metrics[1:-2])]
     (tmp_path / "out" / "a" / "seed2" / "metrics.csv").write_text("\n".join(metrics[:1] + rows) + "\n")
     line = qdframe("status", tmp_path / "out" / "a" / "seed2").stdout.strip()
-    assert line.startswith(f"{tmp_path / 'out' / 'a' / 'seed2'}: running, generations 3/5 (60%), 300 evaluations")
+    assert line.startswith(f"{tmp_path / 'out' / 'a' / 'seed2'}: running, generations 2/4 (50%), 300 evaluations")
     assert ", about 2 s left at this pace; last written " in line  # 1 s a generation, 2 to go
     b = tmp_path / "out" / "b"  # past its budget, re-checking its members
     (b / "run.json").write_text(json.dumps({**json.loads((b / "run.json").read_text()), "status": "running"}))
     (b / "container-unchecked.npz").write_bytes(b"")
     line = qdframe("status", b).stdout.strip()
-    assert "generations 3/3 (100%)" in line and "left at this pace" not in line
+    assert "generations 2/2 (100%)" in line and "left at this pace" not in line
     assert re.search(r", re-checking its \d+ members \(recheck.task\); last written ", line), line
     (b / "container-unchecked.npz").unlink()  # re-checked: the re-check wrote the last row
     (b / "run.json").write_text(json.dumps({**json.loads((b / "run.json").read_text()), "status": "complete"}))
@@ -87,7 +89,7 @@ def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
     metrics = (b / "metrics.csv").read_text().splitlines()
     (b / "metrics.csv").write_text("\n".join(metrics + ["3" + metrics[-1][1:]]) + "\n")
     line = qdframe("status", b).stdout.strip()
-    assert "complete, generations 3/3 (100%)" in line and " members after the re-check, " in line, line
+    assert "complete, generations 2/2 (100%)" in line and " members after the re-check, " in line, line
     (tmp_path / "void").mkdir()
     none = qdframe("status", tmp_path / "void")
     assert none.returncode == 2 and none.stderr.strip() == f"qdframe: error: {tmp_path / 'void'}: no run folders here (none has a run.json)"

@@ -238,7 +238,7 @@ def test_nan_result_is_a_failure(kind, make, tmp_path):
     assert status[3] == status[7] == Status.INVALID
     assert (np.delete(status, [2, 3, 7]) == Status.OK).all()
     c = ex.counters
-    assert (c.nan_results, c.retried, c.failed, c.invalid, c.errors) == (2, 1, 1, 2, 0)
+    assert (c.non_finite, c.retried, c.failed, c.invalid, c.errors) == (2, 1, 1, 2, 0)
     assert "NaN" in ex.last_failures[2]
 
 

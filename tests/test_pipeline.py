@@ -15,7 +15,7 @@ selector: {type: uniform}
 variation: [{type: gaussian, sigma: 0.1}]
 batch_size: 10
 budget: {generations: 4}
-checkpoint: {every: 2}
+checkpoint: {every: 2, min_seconds: 0}
 """
 
 SECOND = """

@@ -26,7 +26,7 @@ selector: {type: uniform}
 variation: [{type: gaussian, sigma: 0.1}]
 batch_size: 20
 budget: {generations: %(gens)d}
-checkpoint: {every: 3, keep: 2}
+checkpoint: {every: 3, keep: 2, min_seconds: 0}
 executor: {type: %(executor)s}
 """
 
@@ -239,8 +239,8 @@ def test_progress_lines_in_a_log(tmp_path):
                        capture_output=True, text=True)
     lines = [line for line in r.stderr.splitlines() if line.startswith("r: generation")]
     assert r.returncode == 0 and len(lines) == 5  # the 4 batches, then the final line again
-    assert lines[0].startswith("r: generation 1/4 (25%), 20 evaluations, ")
-    assert lines[-2].startswith("r: generation 4/4 (100%), 80 evaluations, ") and lines[-2].endswith("0 s left")
+    assert lines[0].startswith("r: generation 0/3 (0%), 20 evaluations, ")  # the initial batch
+    assert lines[-2].startswith("r: generation 3/3 (100%), 80 evaluations, ") and lines[-2].endswith("0 s left")
     quiet = subprocess.run(run + ["--out", str(tmp_path / "b"), "--quiet", "--set", "outputs.progress_every=0"],
                            capture_output=True, text=True)
     default = subprocess.run(run + ["--out", str(tmp_path / "c")], capture_output=True, text=True)

@@ -56,7 +56,7 @@ def test_starting_from_an_earlier_run(tmp_path):
 
 def test_resume_after_a_kill(tmp_path):
     me = [b for b in blocks("composing-algorithms.md", "yaml") if "task:" in b][0]
-    (tmp_path / "my.yaml").write_text(me + "checkpoint: {every: 2}\nexecutor: {type: process, workers: 1}\n")
+    (tmp_path / "my.yaml").write_text(me + "checkpoint: {every: 2, min_seconds: 0}\nexecutor: {type: process, workers: 1}\n")
     proc = subprocess.Popen([sys.executable, "-m", "qdframe.cli", "run", "my.yaml", "--out",
                              "runs/my-run", "--quiet"], cwd=tmp_path)
     ckpt = tmp_path / "runs" / "my-run" / "checkpoints"

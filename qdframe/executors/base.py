@@ -2,13 +2,13 @@
 
 An executor builds a task once per worker (``start``), evaluates batches with it (``evaluate``)
 and releases the workers (``close``). Work is sent as *jobs*: arrays of indices into the batch.
-A batch starts as consecutive chunks; a failed job (the task raised, returned NaN for a valid
-individual, hung past its deadline, or its worker died) is retried one individual per job, so one
+A batch starts as consecutive chunks; a failed job (the task raised, returned NaN or an infinity for a
+valid individual, hung past its deadline, or its worker died) is retried one individual per job, so one
 bad individual never takes others with it and nothing is silently dropped:
 
 - a failed job of several individuals is split into single-individual jobs (the culprit is
   unknown, so no individual is charged an attempt);
-- a failed single-individual job, or a NaN result (the culprit is known), charges that
+- a failed single-individual job, or a non-finite result (the culprit is known), charges that
   individual one attempt; after ``1 + retries`` attempts it is recorded FAILED (fitness and
   descriptors NaN, valid False) and the batch goes on.
 
@@ -38,7 +38,7 @@ class Counters:
     failed: int = 0
     retried: int = 0  # individual re-evaluations after a failed job
     errors: int = 0  # jobs in which the task raised (or returned a malformed Evaluation)
-    nan_results: int = 0  # valid individuals returned with NaN fitness or descriptors
+    non_finite: int = 0  # valid individuals returned with NaN or infinite fitness or descriptors
     timeouts: int = 0  # jobs killed for running past their deadline
     worker_deaths: int = 0  # jobs lost because their worker process died
 
@@ -113,8 +113,8 @@ class Batch:
             c.worker_deaths += outcome.kind == "death"
             self._failed(job, outcome.message, charge=len(job) == 1)
             return
-        nan = outcome.valid & (
-            np.isnan(outcome.fitness) | np.isnan(outcome.descriptors).any(axis=1)
+        nan = outcome.valid & ~(
+            np.isfinite(outcome.fitness) & np.isfinite(outcome.descriptors).all(axis=1)
         )
         good = job[~nan]
         if not self.template and outcome.extras:
@@ -129,8 +129,9 @@ class Batch:
         for i in good:
             self.failures.pop(int(i), None)
         if nan.any():
-            c.nan_results += int(nan.sum())
-            self._failed(job[nan], "valid individual with NaN fitness or descriptors", charge=True)
+            c.non_finite += int(nan.sum())
+            self._failed(job[nan], "valid individual with NaN or infinite fitness or descriptors",
+                         charge=True)
 
     def _failed(self, indices: np.ndarray, message: str, charge: bool) -> None:
         """Charge an attempt if the culprits are known; queue each one alone if it has retries left."""

@@ -1,5 +1,7 @@
-"""A plugin module for the tests: a slow task (to interrupt runs) and a 3-D descriptor task."""
+"""A plugin module for the tests: a slow task (to interrupt runs), a 3-D descriptor task and a
+faulty one (infinite fitness, a process ended by its evaluation)."""
 
+import os
 import time
 
 import numpy as np
@@ -37,7 +39,33 @@ class Cube(Task):
         return Evaluation(np.zeros(len(genomes)), genomes)
 
 
+class Faulty(Task):
+    """The 2-D sphere whose first ``infinite`` individuals of each batch get fitness +inf and -inf
+    in turn, and whose evaluation ends its process with exit code 3 on batch ``exit_on`` (counted
+    in this process from 0; -1: never); ``broken_setup``: its setup in each worker raises."""
+
+    def __init__(self, *, infinite: int = 0, exit_on: int = -1, broken_setup: bool = False):
+        self.infinite, self.exit_on, self.batches = infinite, exit_on, 0
+        self.broken_setup = broken_setup
+        self.genome_dim = self.descriptor_dim = 2
+        self.genome_low = self.descriptor_low = np.full(2, -1.0)
+        self.genome_high = self.descriptor_high = np.full(2, 1.0)
+
+    def setup(self):
+        if self.broken_setup:
+            raise RuntimeError("this task cannot start")
+
+    def evaluate(self, genomes, seeds):
+        if self.batches == self.exit_on:
+            os._exit(3)
+        self.batches += 1
+        fitness = -np.sum(genomes ** 2, axis=1)
+        fitness[:self.infinite] = np.where(np.arange(min(self.infinite, len(genomes))) % 2, -np.inf, np.inf)
+        return Evaluation(fitness, genomes.copy())
+
+
 @hookimpl
 def qdframe_register(registry):
     registry.add("task", "slow_sphere", SlowSphere)
     registry.add("task", "cube", Cube)
+    registry.add("task", "faulty", Faulty)

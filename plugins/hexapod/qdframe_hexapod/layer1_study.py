@@ -14,7 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from qdframe.results import RunDir, load_archive
+from qdframe.commands import add_overwrite
+from qdframe.outputs import OutputFolder
+from qdframe.results import RunDir, check_complete, load_archive
 
 from . import primitives
 
@@ -67,14 +69,14 @@ def study(run_dir: str | Path, seed: int = 0) -> dict:
     }
 
 
-def write_study(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
-    """Write layer1_study.json and the figure 4.2 panels (PNG) into out (default RUN/report)."""
+def write_study(run_dir: str | Path, out: str | Path) -> list[Path]:
+    """Write layer1_study.json and the figure 4.2 panels (PNG) into the folder out."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out = Path(out) if out else Path(run_dir) / "report"
+    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     s = study(run_dir)
     (out / "layer1_study.json").write_text(json.dumps(s, indent=1))
@@ -110,10 +112,14 @@ class Layer1StudyCommand:
 
     def add_arguments(self, parser):
         parser.add_argument("run_dir")
-        parser.add_argument("--out", help="output folder (default RUN_DIR/report)")
+        parser.add_argument("--out", help="output folder (default RUN_DIR/layer1-study)")
+        add_overwrite(parser)
 
     def run(self, args) -> int:
-        paths = write_study(args.run_dir, args.out)
+        check_complete(Path(args.run_dir), "layer1-study")
+        out = Path(args.out) if args.out else Path(args.run_dir) / "layer1-study"
+        with OutputFolder(out, "layer1-study", overwrite=args.overwrite, inputs=[args.run_dir]):
+            paths = write_study(args.run_dir, out)
         final = json.loads(paths[0].read_text())["final"]
         for name, row in final.items():
             cov = ", ".join(f"{g}^3 {row[f'coverage_{g}']:.1%}" for g in GRIDS)

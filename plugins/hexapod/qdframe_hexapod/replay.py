@@ -9,7 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
+from qdframe.commands import add_overwrite
 from qdframe.errors import UserError
+from qdframe.outputs import OutputFolder
 from qdframe.results import RunDir, load_archive
 
 TASKS = ("hexapod_walk", "hexapod_single_layer")
@@ -35,8 +37,10 @@ def pick(archive: dict, cell: int | None, index: int | None) -> int:
 
 
 def replay(run_dir: str | Path, *, cell: int | None = None, index: int | None = None,
-           gui: bool | None = None, out: str | Path | None = None, every: int = 8) -> dict:
-    """Play the chosen controller; returns what was done (pose, frames, gif)."""
+           gui: bool | None = None, out: str | Path | None = None, every: int = 8,
+           overwrite: bool = False) -> dict:
+    """Play the chosen controller; returns what was done (pose, frames, gif). Frames go to a
+    new folder ``out`` (an existing replay folder only with ``overwrite``)."""
     from qdframe.plugins import load_registry
 
     run = RunDir(run_dir)
@@ -61,17 +65,21 @@ def replay(run_dir: str | Path, *, cell: int | None = None, index: int | None = 
             result = sim.run(trajectory, on_step=lambda k: time.sleep(task.timestep))
             return {"row": row, "pose": result.pose.tolist(), "frames": [], "gif": None}
         folder = Path(out) if out else run.path / "replay" / f"member{row}"
-        result, frames = sim.render(trajectory, folder, every=every)
+        with OutputFolder(folder, "replay", overwrite=overwrite, inputs=[run.path]):
+            result, frames = sim.render(trajectory, folder, every=every)
+            gif = _write_gif(frames, folder / "replay.gif", 1000 * task.timestep * every)
     finally:
         sim.close()
+    return {"row": row, "pose": result.pose.tolist(), "frames": [str(f) for f in frames],
+            "gif": str(gif)}
+
+
+def _write_gif(frames: list[Path], path: Path, frame_ms: float) -> Path:
     from PIL import Image
 
     images = [Image.open(f) for f in frames]
-    gif = folder / "replay.gif"
-    images[0].save(gif, save_all=True, append_images=images[1:],
-                   duration=int(1000 * task.timestep * every), loop=0)
-    return {"row": row, "pose": result.pose.tolist(), "frames": [str(f) for f in frames],
-            "gif": str(gif)}
+    images[0].save(path, save_all=True, append_images=images[1:], duration=int(frame_ms), loop=0)
+    return path
 
 
 class ReplayCommand:
@@ -88,10 +96,11 @@ class ReplayCommand:
         shown.add_argument("--headless", dest="gui", action="store_false", help="render to files")
         parser.add_argument("--out", help="frame folder (default RUN_DIR/replay/memberN)")
         parser.add_argument("--every", type=int, default=8, help="render every N-th step")
+        add_overwrite(parser)
 
     def run(self, args) -> int:
         done = replay(args.run_dir, cell=args.cell, index=args.index, gui=args.gui,
-                      out=args.out, every=args.every)
+                      out=args.out, every=args.every, overwrite=args.overwrite)
         x, y, yaw = done["pose"]
         print(f"member {done['row']}: final pose x={x:.3f} m, y={y:.3f} m, yaw={yaw:.3f} rad")
         if done["gif"]:

@@ -6,7 +6,9 @@ from pathlib import Path
 import copy
 from typing import Any, Optional, Union
 
+from qdframe.commands import add_overwrite
 from qdframe.errors import UserError
+from qdframe.outputs import OutputFolder
 
 
 class PlanCommand:
@@ -22,6 +24,7 @@ class PlanCommand:
         parser.add_argument("--check", action="store_true", help="validate the plan (and its arena, "
                             "repertoire and robot parameters) without running it")
         parser.add_argument("--quiet", action="store_true", help="no line per controller")
+        add_overwrite(parser)
 
     def claims(self, raw: dict) -> bool:
         """A plan file, not a recipe: no ``task``, and at least one key only plans have."""
@@ -46,9 +49,8 @@ class PlanCommand:
         if not args.out:
             raise UserError("qdframe plan: --out DIR is required (or --check to validate only)")
         out = Path(args.out)
-        if out.exists() and not out.is_dir():
-            raise UserError(f"--out {out}: exists and is not a folder")
-        run_plan(plan, out, progress=not args.quiet)
+        with OutputFolder(out, "plan", overwrite=args.overwrite, inputs=[plan.repertoire]):
+            run_plan(plan, out, progress=not args.quiet)
         print(f"plan complete: {out} (summary: {out / 'summary.md'})")
         return 0
 
