@@ -151,7 +151,8 @@ class Plugins(Command):
     def run(self, args):
         from .plugins import load_registry
 
-        entries = load_registry().entries()
+        registry = load_registry()
+        entries = registry.entries()
         width = max(len(e.name) for e in entries)
         kind = None
         for e in entries:
@@ -159,6 +160,10 @@ class Plugins(Command):
                 kind = e.kind
                 print(f"{kind}s:")
             print(f"  {e.name:<{width}}  {e.source}")
+        if registry.broken:
+            print("broken plugins (skipped):")
+            for b in registry.broken:
+                print(f"  {b.name:<{width}}  {b.distribution}: {b.error}")
         return 0
 
 

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import difflib
 import importlib
+import importlib.metadata
+import sys
 from dataclasses import dataclass
 from typing import Any
 
@@ -54,6 +56,7 @@ class Registry:
     def __init__(self) -> None:
         self._entries: dict[str, dict[str, Entry]] = {k: {} for k in KINDS}
         self._source = "?"
+        self.broken: list[Broken] = []  # installed plugins that failed to load, skipped
 
     def add(self, kind: str, name: str, obj: Any) -> None:
         """Register obj (usually a class) under kind/name. Names are unique per kind."""
@@ -73,7 +76,8 @@ class Registry:
             hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
             known = ", ".join(sorted(self._entries[kind])) or "none"
             prefix = f"{where}: " if where else ""
-            raise RecipeError(f"{prefix}unknown {kind} {name!r}{hint} (known: {known})") from None
+            broken = "".join(f"; the broken plugin {b.label} may provide it ({b.error})" for b in self.broken)
+            raise RecipeError(f"{prefix}unknown {kind} {name!r}{hint} (known: {known}){broken}") from None
 
     def names(self, kind: str) -> list[str]:
         return sorted(self._entries[kind])
@@ -82,7 +86,33 @@ class Registry:
         return [e for k in KINDS for _, e in sorted(self._entries[k].items())]
 
 
+@dataclass(frozen=True)
+class Broken:
+    """An installed plugin that could not be imported or whose registration hook raised."""
+
+    name: str
+    distribution: str
+    error: str
+
+    @property
+    def label(self) -> str:
+        return f"{self.name!r} (distribution {self.distribution})"
+
+
 _cache: dict[tuple[str, ...], Registry] = {}
+_warned: set[str] = set()
+
+
+def _warn(broken: Broken) -> None:
+    """One warning line per broken plugin and process."""
+    if broken.name not in _warned:
+        _warned.add(broken.name)
+        print(f"qdframe: warning: plugin {broken.label} is broken and was skipped: {broken.error}",
+              file=sys.stderr)
+
+
+def _error_text(exc: BaseException) -> str:
+    return f"{type(exc).__name__}: {exc}".splitlines()[0]
 
 
 def load_registry(extra_modules: tuple[str, ...] | list[str] = (), refresh: bool = False) -> Registry:
@@ -98,22 +128,44 @@ def load_registry(extra_modules: tuple[str, ...] | list[str] = (), refresh: bool
         return _cache[key]
     pm = pluggy.PluginManager("qdframe")
     pm.add_hookspecs(_Hooks)
-    pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP)
+    registry = Registry()
+    plugins = []  # (module, source label, broken if it fails, or None for a recipe's module)
+    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+        dist = f"{ep.dist.name} {ep.dist.version}" if ep.dist is not None else "?"
+        try:
+            module = ep.load()
+        except Exception as exc:  # a broken installed plugin must not take qdframe down
+            registry.broken.append(Broken(ep.name, dist, _error_text(exc)))
+            continue
+        if not pm.is_registered(module):
+            pm.register(module, name=ep.name)
+            plugins.append((module, f"{ep.name} ({dist})", Broken(ep.name, dist, "")))
     for module_name in extra_modules:
         try:
             module = importlib.import_module(module_name)
-        except ImportError as exc:
-            raise RecipeError(f"plugins: cannot import plugin module {module_name!r}: {exc}") from None
-        if pm.is_registered(module):
+        except Exception as exc:  # the recipe needs it: an error, not a warning
+            raise RecipeError(f"plugins: cannot import plugin module {module_name!r}: "
+                              f"{_error_text(exc)}") from None
+        if not pm.is_registered(module):
+            pm.register(module, name=module_name)
+            plugins.append((module, module_name, None))
+    for module, source, broken in plugins:
+        impls = [i for i in pm.hook.qdframe_register.get_hookimpls() if i.plugin is module]
+        if not impls:
             continue
-        pm.register(module, name=module_name)
-    registry = Registry()
-    dists = {pm.get_name(p): d for p, d in pm.list_plugin_distinfo()}
-    for impl in reversed(pm.hook.qdframe_register.get_hookimpls()):
-        dist = dists.get(impl.plugin_name)
-        registry._source = (
-            f"{impl.plugin_name} ({dist.project_name} {dist.version})" if dist else impl.plugin_name
-        )
-        impl.function(registry=registry)
+        trial = Registry()  # a hook that raises part-way registers nothing at all
+        trial._entries = {k: dict(v) for k, v in registry._entries.items()}
+        trial._source = source
+        try:
+            impls[0].function(registry=trial)
+        except Exception as exc:
+            if broken is None:
+                raise RecipeError(f"plugins: plugin module {source!r} failed to register its "
+                                  f"components: {_error_text(exc)}") from None
+            registry.broken.append(Broken(broken.name, broken.distribution, _error_text(exc)))
+            continue
+        registry._entries = trial._entries
+    for broken in registry.broken:
+        _warn(broken)
     _cache[key] = registry
     return registry

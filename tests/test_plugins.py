@@ -84,3 +84,79 @@ def test_builtin_parts_register_through_entry_points():
                        ("variation", "sbx"), ("executor", "dask"), ("task", "arm"),
                        ("command", "report")]:
         assert reg.get(kind, name) is not None
+
+
+def _broken_distribution(root):
+    """An installed distribution with three plugins: one that fails to import, one whose hook
+    raises after registering a component, and one that works."""
+    import textwrap
+
+    (root / "qdbroken_import.py").write_text("import no_such_module_anywhere\n")
+    (root / "qdbroken_hook.py").write_text(textwrap.dedent("""
+        from qdframe.plugins import hookimpl
+        from qdframe.tasks.functions import Sphere
+
+        @hookimpl
+        def qdframe_register(registry):
+            registry.add("task", "half_registered", Sphere)
+            raise ValueError("the hook fails")
+    """))
+    info = root / "qdbroken-1.2.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: qdbroken\nVersion: 1.2\n")
+    (info / "entry_points.txt").write_text(
+        "[qdframe.plugins]\nbad_import = qdbroken_import\nbad_hook = qdbroken_hook\n")
+
+
+def test_a_broken_plugin_is_a_warning_not_an_outage(tmp_path):
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    _broken_distribution(tmp_path)
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
+    quick = Path(__file__).resolve().parents[1] / "recipes" / "quick-sphere.yaml"
+
+    def qdframe(*args):
+        return subprocess.run([sys.executable, "-m", "qdframe.cli", *map(str, args)], capture_output=True,
+                              text=True, env=env)
+
+    def warnings(r):
+        return [line for line in r.stderr.splitlines() if line.startswith("qdframe: warning:")]
+
+    version = qdframe("--version")
+    assert version.returncode == 0 and version.stdout.startswith("qdframe ")
+    assert "Traceback" not in version.stderr and len(warnings(version)) == 2
+    assert any("'bad_import' (distribution qdbroken 1.2)" in w and "ModuleNotFoundError" in w
+               for w in warnings(version))
+    assert any("'bad_hook' (distribution qdbroken 1.2)" in w and "ValueError: the hook fails" in w
+               for w in warnings(version))
+    listing = qdframe("plugins")
+    assert listing.returncode == 0 and "broken plugins (skipped):" in listing.stdout
+    assert "half_registered" not in listing.stdout  # a failing hook registers nothing
+    assert qdframe("run", quick, "--out", tmp_path / "run", "--quiet").returncode == 0
+    needs = qdframe("run", quick, "--set", "task.type=half_registered", "--out", tmp_path / "x")
+    errors = [line for line in needs.stderr.splitlines() if line.startswith("qdframe: error:")]
+    assert needs.returncode == 2 and len(errors) == 1 and "Traceback" not in needs.stderr
+    assert "unknown task 'half_registered'" in errors[0] and "broken plugin 'bad_hook'" in errors[0]
+
+
+def test_a_recipe_plugin_module_that_raises_is_one_error(tmp_path):
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    (tmp_path / "qdraising.py").write_text("raise RuntimeError('not today')\n")
+    recipe = tmp_path / "r.yaml"
+    quick = Path(__file__).resolve().parents[1] / "recipes" / "quick-sphere.yaml"
+    recipe.write_text(quick.read_text() + "\nplugins: [qdraising]\n")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
+    for command in ("validate", "run"):
+        r = subprocess.run([sys.executable, "-m", "qdframe.cli", command, str(recipe)], capture_output=True,
+                           text=True, env=env, cwd=tmp_path)
+        assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+        assert r.stderr.strip().splitlines() == [
+            f"qdframe: error: {recipe}: plugins: cannot import plugin module 'qdraising': RuntimeError: not today"]
+    assert not (tmp_path / "runs").exists()
