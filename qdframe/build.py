@@ -47,6 +47,21 @@ def task_context(task: Task) -> dict:
     }
 
 
+def _container(registry: Registry, recipe: dict, key: str, task: Task, ctx: dict):
+    """The container at recipe[key]; its errors, and a dimension that is not the task's, name
+    the task and its descriptor dimension."""
+    try:
+        container = make(registry, "container", recipe[key], key, ctx)
+    except RecipeError as exc:
+        raise RecipeError(f"{exc} (task {recipe['task']['type']}, descriptor dimension "
+                          f"{task.descriptor_dim})") from None
+    dim = getattr(container, "descriptor_dim", task.descriptor_dim)
+    if dim != task.descriptor_dim:
+        raise RecipeError(f"{key} ({recipe[key]['type']}): is {dim}-dimensional but task "
+                          f"{recipe['task']['type']} has {task.descriptor_dim}-dimensional descriptors")
+    return container
+
+
 def build(recipe: dict) -> Built:
     """Task, containers, scores, selector, variation and the loop of a resolved recipe."""
     registry = load_registry(tuple(recipe["plugins"]))
@@ -55,10 +70,10 @@ def build(recipe: dict) -> Built:
                     tuple(recipe["plugins"]))
     task = make(registry, "task", task_conf, "task")
     ctx = task_context(task)
-    container = make(registry, "container", recipe["container"], "container", ctx)
+    container = _container(registry, recipe, "container", task, ctx)
     population = None
     if recipe["population"] is not None:
-        population = make(registry, "container", recipe["population"], "population", ctx)
+        population = _container(registry, recipe, "population", task, ctx)
     scores = {name: make(registry, "score", conf, f"scores.{name}", ctx)
               for name, conf in recipe["scores"].items()}
     selector = make(registry, "selector", recipe["selector"], "selector", ctx)

@@ -43,7 +43,7 @@ def folder_kind(path: str | Path) -> str | None:
         return "pipeline"
     if (path / "run.json").exists():
         try:
-            return "run" if "recipe_hash" in json.loads((path / "run.json").read_text()) else "stage"
+            return "stage" if "stage" in json.loads((path / "run.json").read_text()) else "run"
         except (OSError, ValueError):
             return "run"
     if (path / "summary.json").exists() and (path / "plan.yaml").exists():

@@ -20,7 +20,7 @@ import yaml
 
 from .errors import RecipeError, UserError
 from .plugins import Registry, load_registry
-from .schema import check, check_params
+from .schema import check, check_params, non_finite, params_of
 
 # Top-level sections: name -> (annotation or a component kind, default, doc). REQUIRED marks
 # the ones a recipe must give. Component sections are mappings with a ``type`` key naming a
@@ -128,33 +128,65 @@ def parse_override(text: str) -> tuple[list[str], Any]:
 
 
 def apply_override(recipe: dict, parts: list[str], value: Any) -> None:
+    """Set recipe[parts[0]][parts[1]]... = value; list entries by index. Setting the ``type`` of
+    a component to another one keeps only the keys the new type accepts (its defaults fill the
+    rest), so ``--set executor.type=serial`` works on an executor with ``workers``."""
     node: Any = recipe
     for i, part in enumerate(parts[:-1]):
         if isinstance(node, list):
-            node = node[_index(part, parts, i)]
-        else:
+            node = node[_index(node, part, parts, i)]
+        elif isinstance(node, dict):
             node = node.setdefault(part, {})
+        else:
+            raise RecipeError(f"--set {'.'.join(parts)}: {'.'.join(parts[:i])} is "
+                              f"{node!r}, not a mapping or a list")
     last = parts[-1]
     if isinstance(node, list):
-        node[_index(last, parts, len(parts) - 1)] = value
+        node[_index(node, last, parts, len(parts) - 1)] = value
     elif isinstance(node, dict):
+        if last == "type" and node.get("type") not in (None, value):
+            _retype(recipe, parts, node, value)
         node[last] = value
     else:
-        raise RecipeError(f"--set {'.'.join(parts)}: {'.'.join(parts[:-1])} is not a mapping")
+        raise RecipeError(f"--set {'.'.join(parts)}: {'.'.join(parts[:-1])} is {node!r}, not a mapping")
 
 
-def _index(part: str, parts: list[str], i: int) -> int:
+def _retype(recipe: dict, parts: list[str], node: dict, new: Any) -> None:
+    """Drop from the component mapping node the keys its new type ``new`` does not accept."""
+    top = TOP.get(parts[0], (None,))[0]
+    kind = top.kind if isinstance(top, Component) and len(parts) == 2 else \
+        "variation" if parts[0] == "variation" and len(parts) == 3 else None
+    if kind is None or not isinstance(new, str):
+        return
     try:
-        return int(part)
+        registry = load_registry(tuple(recipe.get("plugins") or ()))
+        accepted = {p.name for p in params_of(registry.get(kind, new))}
+    except RecipeError:
+        return  # an unknown type: the recipe check names it
+    for key in [k for k in node if k != "type" and k not in accepted]:
+        del node[key]
+
+
+def _index(node: list, part: str, parts: list[str], i: int) -> int:
+    where = f"--set {'.'.join(parts)}: {'.'.join(parts[:i])}"
+    try:
+        index = int(part)
     except ValueError:
-        raise RecipeError(f"--set {'.'.join(parts)}: {part!r} must be a list index") from None
+        raise RecipeError(f"{where} is a list: {part!r} must be an index") from None
+    if not 0 <= index < len(node):
+        raise RecipeError(f"{where} has {len(node)} entries (indices 0 to {len(node) - 1}), "
+                          f"not {index}")
+    return index
 
 
 def read_yaml(path: Path) -> dict:
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise UserError(f"{path}: no such recipe file") from None
+    except UnicodeDecodeError as exc:
+        raise RecipeError(f"{path}: not a text file (a recipe is UTF-8 YAML; byte "
+                          f"{exc.object[exc.start]:#04x} at offset {exc.start} is not text)") from None
     except OSError as exc:
         raise UserError(f"{path}: cannot read ({exc.strerror})") from None
     try:
@@ -163,6 +195,8 @@ def read_yaml(path: Path) -> dict:
         mark = getattr(exc, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         raise RecipeError(f"{path}: not valid YAML{at}: {getattr(exc, 'problem', exc)}") from None
+    if data is None:
+        raise RecipeError(f"{path}: the file is empty (a recipe is a mapping of sections)")
     if not isinstance(data, dict):
         raise RecipeError(f"{path}: a recipe must be a mapping of sections, got {type(data).__name__}")
     return data
@@ -184,6 +218,15 @@ def load_recipe(path: str | Path, overrides: list[str] = (), check_inputs: bool 
     return recipe
 
 
+def _at(raw: Any, path: str) -> Any:
+    """The value at a key path of non_finite's form ('container.bounds[0][1]')."""
+    import re
+
+    for name, index in re.findall(r"([^.\[\]]+)|\[(\d+)\]", path):
+        raw = raw[int(index)] if index else raw[name]
+    return raw
+
+
 def resolve(raw: dict, check_inputs: bool = True) -> dict:
     """Validate a raw recipe mapping and fill in every default (RecipeError names the key).
 
@@ -197,6 +240,9 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
         close = difflib.get_close_matches(unknown[0], list(TOP), n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
         raise RecipeError(f"unknown key {unknown[0]!r}{hint} (sections: {', '.join(TOP)})")
+    bad = non_finite(raw)
+    if bad:  # nowhere in a recipe is NaN or infinity a meaningful value
+        raise RecipeError(f"{bad}: expected a finite number, got {_at(raw, bad)!r}")
     plugins = check(raw.get("plugins", []), list[str], "plugins")
     inputs = check(raw.get("inputs") or {}, TOP["inputs"][0], "inputs")
     if check_inputs:

@@ -82,9 +82,12 @@ def check_complete(path: Path, where: str) -> Path:
     if not run.path.is_dir():
         raise UserError(f"{where}: {path} does not exist")
     status = run.read_status()
-    if status.get("status") != "complete" or not run.final.with_suffix(".npz").exists():
+    if status.get("status") != "complete":
         raise UserError(f"{where}: {path} is not a complete run (status: "
                         f"{status.get('status', '?')}); finish it with `qdframe resume {path}`")
+    if not run.final.with_suffix(".npz").exists() or not run.final.with_suffix(".json").exists():
+        raise UserError(f"{where}: {path} says it is complete but its final container "
+                        f"({run.final.name}.npz + .json) is missing; run it again (--overwrite)")
     return run.path.resolve()
 
 

@@ -9,6 +9,7 @@ None) are the types a recipe must give; a parameter without a default is require
 from __future__ import annotations
 
 import inspect
+import math
 import types
 import typing
 from dataclasses import dataclass
@@ -99,6 +100,8 @@ def check(value: Any, ann: Any, where: str) -> Any:
     if ann is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise bad
+        if not math.isfinite(value):
+            raise RecipeError(f"{where}: expected a finite number, got {value!r}")
         return float(value)
     if ann is str:
         if not isinstance(value, str):
@@ -137,6 +140,19 @@ def check(value: Any, ann: Any, where: str) -> Any:
         return {check(k, args[0], where): check(v, args[1], f"{where}.{k}") for k, v in value.items()} \
             if args else dict(value)
     return value
+
+
+def non_finite(value: Any, where: str = "") -> str | None:
+    """The key path of the first NaN or infinity anywhere in value (mappings and lists), or None."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return where or "value"
+    if isinstance(value, dict):
+        items = ((f"{where}.{k}" if where else str(k), v) for k, v in value.items())
+    elif isinstance(value, (list, tuple)):
+        items = ((f"{where}[{i}]", v) for i, v in enumerate(value))
+    else:
+        return None
+    return next((found for path, v in items if (found := non_finite(v, path))), None)
 
 
 def is_placeholder(value: Any) -> bool:

@@ -50,6 +50,10 @@ class Archive(Container):
         coverage_bounds = descriptor_bounds("archive", coverage_bounds, descriptor_low,
                                             descriptor_high).tolist()
         self.descriptor_dim = len(coverage_bounds)
+        if coverage_shape is not None and len(coverage_shape) != self.descriptor_dim:
+            given = "the task's descriptors have" if descriptor_low is not None else "coverage_bounds has"
+            raise ValueError(f"archive: coverage_shape has {len(coverage_shape)} entries but {given} "
+                             f"{self.descriptor_dim} dimensions (one entry per descriptor dimension)")
         from .grid import Grid
 
         self.coverage_grid = Grid(

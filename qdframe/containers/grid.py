@@ -35,7 +35,9 @@ class Grid(CellContainer):
         if any(s < 1 for s in self.shape):
             raise ValueError(f"grid: every entry of shape must be >= 1, got {list(self.shape)}")
         if b.shape != (len(self.shape), 2):
-            raise ValueError(f"grid: bounds must give (low, high) for each of the {len(self.shape)} dimensions")
+            given = ("the task's descriptors have" if bounds is None else "bounds has") + f" {len(b)}"
+            raise ValueError(f"grid: shape has {len(self.shape)} entries but {given} dimensions "
+                             f"(shape and bounds need one entry per descriptor dimension)")
         self.low, self.high = b[:, 0], b[:, 1]
         self.out_of_bounds = out_of_bounds
         self.descriptor_dim = len(self.shape)

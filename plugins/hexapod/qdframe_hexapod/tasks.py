@@ -28,21 +28,36 @@ WALK_DESCRIPTOR_HIGH = np.array([1.25, 0.8])
 _CHUNK = 64  # genomes whose trajectories are built at once (memory: 64 x 1200 x 18 floats)
 
 
-def load_repertoire(source) -> gait.Repertoire:
+def load_repertoire(source, where: str = "repertoire") -> gait.Repertoire:
     """A leg repertoire from a run folder (qdframe.results.load_archive), an .npz file with arrays
-    "genome" (m, 3) and "descriptor" (m, 3), a dict of those arrays, or a Repertoire."""
+    "genome" (m, 3) and "descriptor" (m, 3), a dict of those arrays, or a Repertoire. A source
+    that is not a leg repertoire (a layer-2 run, say) is a ValueError naming ``where``."""
     if isinstance(source, gait.Repertoire):
         return source
+    name = source if isinstance(source, (str, Path)) else "the given arrays"
     if isinstance(source, (str, Path)):
         path = Path(source)
         if path.is_dir():
             from qdframe.results import load_archive  # provided by the core
 
             source = load_archive(path)
+        elif not path.exists():
+            raise ValueError(f"{where}: {path} does not exist")
         else:
-            with np.load(path) as data:
-                source = {k: data[k] for k in data.files}
-    return gait.Repertoire(source["genome"], source["descriptor"])
+            try:
+                with np.load(path) as data:
+                    source = {k: data[k] for k in data.files}
+            except (OSError, ValueError) as exc:
+                raise ValueError(f"{where}: {path} is not a run folder or an .npz file ({exc})") from None
+    genome, descriptor = (np.asarray(source.get(k, np.zeros((0, 0)))) for k in ("genome", "descriptor"))
+    if genome.ndim != 2 or descriptor.ndim != 2 or genome.shape[1:] != (3,) or descriptor.shape[1:] != (3,):
+        raise ValueError(f"{where}: {name} is not a layer-1 leg repertoire: its genomes have "
+                         f"{genome.shape[1] if genome.ndim == 2 else '?'} values and its descriptors "
+                         f"{descriptor.shape[1] if descriptor.ndim == 2 else '?'} (a leg repertoire, "
+                         f"a run of a primitive task, has 3 and 3)")
+    if len(genome) == 0:
+        raise ValueError(f"{where}: {name} has no primitives")
+    return gait.Repertoire(genome, descriptor)
 
 
 class _PhysicsTask(Task):
@@ -169,19 +184,15 @@ class WalkTask(_PhysicsTask):
         if repertoires is not None and len(repertoires) != n_legs:
             raise ValueError(f"repertoires must list {n_legs} legs, got {len(repertoires)}")
         primitives.steps_per(0.5, timestep)
-        self.repertoire_sources = repertoires
+        # read (and checked) here, before any worker starts: a run of the wrong kind is refused
+        self.repertoires = None if repertoires is None else [
+            load_repertoire(s, f"repertoires[{leg}]") for leg, s in enumerate(repertoires)]
         self.swing_height = swing_height
         self.coupling = coupling
         self.cycles = cycles
         self.genome_dim = 2 * n_legs
         self.genome_low = np.zeros(2 * n_legs)
         self.genome_high = np.ones(2 * n_legs)
-        self.repertoires: list[gait.Repertoire] | None = None
-
-    def setup(self) -> None:
-        super().setup()
-        if self.repertoire_sources is not None and self.repertoires is None:
-            self.repertoires = [load_repertoire(s) for s in self.repertoire_sources]
 
     def trajectories(self, genomes: np.ndarray) -> np.ndarray:
         return gait.walk_trajectories(genomes, self.timestep, repertoires=self.repertoires,

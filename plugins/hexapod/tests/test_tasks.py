@@ -140,3 +140,32 @@ def test_load_repertoire_accepts_arrays_and_objects(tmp_path):
     np.testing.assert_array_equal(load_repertoire(str(tmp_path / "r.npz")).descriptors, d)
     with pytest.raises(ValueError):
         load_repertoire({"genome": np.zeros((3, 3)), "descriptor": np.zeros((2, 3))})
+
+
+def test_layer2_refuses_repertoires_that_are_not_layer1_runs(tmp_path):
+    """A layer-2 run given where leg repertoires are expected is refused before anything starts."""
+    import json
+    import subprocess
+    import sys
+
+    from pathlib import Path
+
+    from qdframe import checkpoint
+
+    run = tmp_path / "layer2"
+    run.mkdir()
+    n = 5
+    checkpoint.save(run / "container", {"generation": 0}, {
+        "container/occupied": np.ones(n, dtype=bool), "container/genome": np.full((n, 12), 0.5),
+        "container/descriptor": np.zeros((n, 2)), "container/fitness": np.zeros(n),
+        "container/id": np.arange(n), "container/parent_id": -np.ones(n, int)})
+    (run / "run.json").write_text(json.dumps({"status": "complete", "recipe_hash": "x"}))
+    recipe = Path(__file__).resolve().parents[3] / "recipes" / "hexapod-layer2-quick.yaml"
+    legs = json.dumps([str(run)] * 6)
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(recipe), "--set", f"inputs.repertoires={legs}",
+                        "--out", str(tmp_path / "out"), "--quiet"], capture_output=True, text=True)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
+    assert "task (hexapod_walk): repertoires[0]:" in lines[0] and "is not a layer-1 leg repertoire" in lines[0]
+    assert "genomes have 12 values and its descriptors 2" in lines[0]
+    assert not (tmp_path / "out").exists()

@@ -27,13 +27,25 @@ class PlanCommand:
         add_overwrite(parser)
 
     def claims(self, raw: dict) -> bool:
-        """A plan file, not a recipe: no ``task``, and at least one key only plans have."""
-        return "task" not in raw and bool(set(raw) & {"arena", "repertoire", "robot", "variants", "swing"})
+        """A plan file or an arena file, not a recipe: no ``task``, and at least one key only
+        plans have, or an arena's required keys."""
+        return "task" not in raw and (bool(set(raw) & {"arena", "repertoire", "robot", "variants", "swing"})
+                                      or _is_arena(raw))
 
     def check_file(self, path: str, overrides: list[str]) -> str:
-        """Validate a plan (its arena, repertoire and robot parameters too); the "ok" line."""
+        """Validate a plan (its arena, repertoire and robot parameters too) or an arena; the "ok" line."""
+        from qdframe.recipe import read_yaml
+
+        from .arena import load_arena
         from .plan import load_plan, make_robot
 
+        if _is_arena(read_yaml(Path(path))):
+            if overrides:
+                raise UserError(f"{path}: an arena file takes no --set")
+            arena = load_arena(path)
+            return (f"{path}: ok (arena {arena.bounds[2] - arena.bounds[0]:g} x "
+                    f"{arena.bounds[3] - arena.bounds[1]:g} m, {len(arena.walls)} wall(s), "
+                    f"{len(arena.goals)} goal(s))")
         plan = load_plan(path, overrides)
         make_robot(plan).close()
         return (f"{path}: ok ({len(plan.variants)} variant(s), {len(plan.arena.goals)} arena goal(s), "
@@ -53,6 +65,11 @@ class PlanCommand:
             run_plan(plan, out, progress=not args.quiet)
         print(f"plan complete: {out} (summary: {out / 'summary.md'})")
         return 0
+
+
+def _is_arena(raw: dict) -> bool:
+    """An arena file: its required keys, and nothing a plan has."""
+    return {"size", "start", "goals"} <= set(raw) and not set(raw) & {"arena", "repertoire", "robot"}
 
 
 class PlanStage:

@@ -290,6 +290,10 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
         seed = v.number(f"{key}.seed", rv["seed"], integer=True, low=0) if "seed" in rv else base_seed
         goals = v.goals(f"{key}.goals", rv["goals"], arena) if "goals" in rv else base_goals
         variants.append(Variant(vname, cfg, swing, steps, seed, goals))
+    try:  # a repertoire that cannot be planned with is refused before anything runs
+        load_repertoire(repertoire, min_distance)
+    except UserError as exc:
+        raise PlanError(f"{source}: repertoire: {exc}") from None
     return Plan(source=source, name=name, arena=arena, arena_path=arena_path, repertoire=repertoire, robot=robot,
                 goal_radius=goal_radius, grid=grid, border_walls=border, from_start=from_start, min_distance=min_distance,
                 bo_figures=bo_figures, variants=variants, raw=data)
@@ -311,6 +315,8 @@ def load_repertoire(run_dir: Path, min_distance: float = 0.0, with_slots: bool =
     from qdframe.results import load_archive
 
     archive = load_archive(run_dir)
+    if len(archive["genome"]) == 0:
+        raise PlanError(f"{run_dir}: the repertoire is empty (its final container has no controllers)")
     if "yaw" not in archive:
         raise PlanError(f"{run_dir}: the archive has no 'yaw' extra (final yaw in the start frame); "
                         "it is not a walking-controller repertoire")

@@ -212,3 +212,49 @@ def test_every_shipped_plan_validates(path, repertoire):
     plan = load_plan(path, repertoire=str(repertoire))
     assert plan.robot["type"] == "hexapod" and plan.robot["walks"] == str(repertoire.resolve())
     assert plan.variants and all(len(v.goals) for v in plan.variants)
+
+
+def test_a_repertoire_that_cannot_be_planned_with_is_refused_up_front(tmp_path, repertoire, capsys):
+    """Empty, or not walking controllers (no 'yaw' extra): `plan --check` and `validate` say so."""
+    arrays = load_archive(repertoire)
+    empty = write_fake_run(tmp_path / "empty", arrays["genome"][:0], arrays["descriptor"][:0],
+                           arrays["fitness"][:0], arrays["yaw"][:0])
+    plan = _plan_file(tmp_path, repertoire)
+    for command in (["plan", str(plan), "--check"], ["validate", str(plan)]):
+        assert cli_main(command + ["--set", f"repertoire={empty}"]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "repertoire:" in err[0] and "is empty" in err[0], err
+    no_yaw = tmp_path / "no-yaw"
+    write_fake_run(no_yaw, arrays["genome"], arrays["descriptor"], arrays["fitness"], arrays["yaw"])
+    _meta, stored = checkpoint.load(no_yaw / "container")
+    del stored["container/extra/yaw"]
+    checkpoint.save(no_yaw / "container", {"generation": 0}, stored)
+    assert cli_main(["plan", str(plan), "--check", "--set", f"repertoire={no_yaw}"]) == 2
+    assert "not a walking-controller repertoire" in capsys.readouterr().err
+
+
+def test_validate_recognises_an_arena(tmp_path, capsys):
+    arena = Path(__file__).resolve().parents[1] / "arenas" / "wall.yaml"
+    assert cli_main(["validate", str(arena)]) == 0
+    assert capsys.readouterr().out.strip() == f"{arena}: ok (arena 8 x 8 m, 1 wall(s), 1 goal(s))"
+    bad = tmp_path / "arena.yaml"
+    bad.write_text("size: [4, 4]\nstart: [0, 0, 0]\ngoals: [[1, 1]]\nwalls: [{min: [1, 1]}]\n")
+    assert cli_main(["validate", str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(bad) in err[0] and "walls[0]" in err[0], err
+
+
+def test_plan_refuses_a_run_folder_and_its_own_finished_output(tmp_path, repertoire, capsys, monkeypatch):
+    plan = _plan_file(tmp_path, repertoire)
+    before = sorted(p.name for p in repertoire.iterdir())
+    assert cli_main(["plan", str(plan), "--out", str(repertoire), "--quiet"]) == 2
+    assert "holds a qdframe run" in capsys.readouterr().err and sorted(p.name for p in repertoire.iterdir()) == before
+    import qdframe_planning.plan as plan_module
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("the planner broke")
+
+    monkeypatch.setattr(plan_module, "run_mpc", broken)  # a plan that fails leaves no folder
+    with pytest.raises(RuntimeError, match="the planner broke"):
+        cli_main(["plan", str(plan), "--out", str(tmp_path / "fails"), "--quiet"])
+    assert not (tmp_path / "fails").exists()

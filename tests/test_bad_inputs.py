@@ -1,0 +1,126 @@
+"""Every class of bad input gets one line naming what and where, exit code 2, no traceback, and
+nothing written (issue classes: files that are not text, non-finite numbers, --set past a list's
+end or through a scalar, shapes of the wrong length, inputs that are not complete runs, infinite
+results, a component's type replaced by --set)."""
+
+import gzip
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+QUICK = REPO / "recipes" / "quick-sphere.yaml"
+ARM = REPO / "recipes" / "ns-arm.yaml"
+
+
+def qdframe(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "qdframe.cli", *map(str, args)], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+def error_line(r) -> str:
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and "Traceback" not in r.stderr and len(lines) == 1, r.stderr
+    assert lines[0].startswith("qdframe: error: ")
+    return lines[0][len("qdframe: error: "):]
+
+
+@pytest.mark.parametrize("make", ["gzip", "npz", "empty", "folder"])
+def test_a_recipe_file_that_is_not_yaml_text(tmp_path, make):
+    path = tmp_path / f"recipe.{make}"
+    if make == "gzip":
+        path.write_bytes(gzip.compress(QUICK.read_bytes()))
+    elif make == "npz":
+        np.savez(path, a=np.arange(1000.0))
+        path = path.with_suffix(".npz.npz") if not path.exists() else path
+    elif make == "empty":
+        path.write_text("")
+    else:
+        path.mkdir()
+    expected = {"gzip": "not a text file", "npz": "not a text file", "empty": "the file is empty",
+                "folder": "cannot read"}[make]
+    for command in ("validate", "run"):
+        line = error_line(qdframe(command, path, cwd=tmp_path))
+        assert line.startswith(f"{path}: ") and expected in line, line
+    assert not (tmp_path / "runs").exists()
+
+
+@pytest.mark.parametrize("value, shown", [(".nan", "nan"), (".inf", "inf"), ("-.inf", "-inf")])
+def test_non_finite_numbers_are_refused_wherever_they_are(tmp_path, value, shown):
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text(QUICK.read_text() + f"\noutputs: {{qd_offset: {value}}}\n")
+    assert error_line(qdframe("validate", recipe)) == \
+        f"{recipe}: outputs.qd_offset: expected a finite number, got {shown}"
+    line = error_line(qdframe("validate", QUICK, "--set", f"container.bounds=[[-1, 1], [0, {value}]]"))
+    assert line.endswith(f"container.bounds[1][1]: expected a finite number, got {shown}")
+    line = error_line(qdframe("run", QUICK, "--set", f"task.shift={value}", "--out", tmp_path / "o"))
+    assert "task.shift" in line and "finite" in line and not (tmp_path / "o").exists()
+
+
+def test_set_through_lists_and_scalars(tmp_path):
+    assert error_line(qdframe("validate", QUICK, "--set", "variation.3.rate=0.1")) == \
+        "--set variation.3.rate: variation has 1 entries (indices 0 to 0), not 3"
+    assert error_line(qdframe("validate", QUICK, "--set", "variation.-1.rate=0.1")).startswith(
+        "--set variation.-1.rate: variation has 1 entries")
+    assert error_line(qdframe("validate", QUICK, "--set", "variation.first.rate=0.1")) == \
+        "--set variation.first.rate: variation is a list: 'first' must be an index"
+    line = error_line(qdframe("validate", QUICK, "--set", "batch_size.x=1"))
+    assert line.startswith("--set batch_size.x: batch_size is ") and line.endswith(", not a mapping")
+
+
+def test_replacing_a_components_type_keeps_only_the_keys_it_takes(tmp_path):
+    arm = tmp_path / "arm.yaml"
+    arm.write_text((REPO / "recipes" / "map-elites-arm.yaml").read_text().replace(
+        "executor: {type: process}", "executor: {type: process, workers: 2, chunk_size: 8}"))
+    assert "workers: 2" in arm.read_text()
+    r = qdframe("validate", arm, "--set", "executor.type=serial")
+    assert r.returncode == 0 and r.stdout.strip() == f"{arm}: ok", r.stderr
+    from qdframe.recipe import load_recipe
+
+    recipe = load_recipe(arm, ["executor.type=serial"])
+    assert recipe["executor"]["type"] == "serial" and recipe["executor"]["chunk_size"] == 8
+    # the keys the new type takes are kept, and later --set entries apply to the new type
+    recipe = load_recipe(QUICK, ["container.type=cvt", "container.cells=50"])
+    assert recipe["container"]["type"] == "cvt" and recipe["container"]["cells"] == 50
+    assert "shape" not in recipe["container"]
+    line = error_line(qdframe("validate", QUICK, "--set", "executor.type=seriall"))
+    assert "unknown executor 'seriall'" in line and "did you mean 'serial'" in line
+
+
+def test_shapes_of_the_wrong_length_name_shape_and_the_task(tmp_path):
+    line = error_line(qdframe("validate", QUICK, "--set", "container.shape=[5, 5, 5]"))
+    assert "container (grid)" in line and "shape has 3 entries" in line and "bounds must" not in line
+    assert "task sphere, descriptor dimension 2" in line
+    line = error_line(qdframe("validate", ARM, "--set", "container.coverage_shape=[5, 5, 5]"))
+    assert "archive: coverage_shape has 3 entries" in line and "task arm, descriptor dimension 2" in line
+    line = error_line(qdframe("validate", QUICK, "--set", "container.shape=[2, 2, 2]",
+                              "--set", "container.bounds=[[0, 1], [0, 1], [0, 1]]"))
+    assert "container (grid): is 3-dimensional but task sphere has 2-dimensional descriptors" in line
+
+
+def test_an_input_run_without_its_final_container(tmp_path):
+    assert qdframe("run", QUICK, "--out", tmp_path / "a", "--quiet").returncode == 0
+    (tmp_path / "a" / "container.npz").unlink()
+    line = error_line(qdframe("run", QUICK, "--set", f"init_from={tmp_path / 'a'}", "--out", tmp_path / "b"))
+    assert "says it is complete but its final container" in line and "resume" not in line
+    assert not (tmp_path / "b").exists()
+    assert error_line(qdframe("resume", tmp_path / "a")) == f"{tmp_path / 'a'}: run is already complete"
+
+
+def test_infinite_results_are_failures_and_counted(tmp_path):
+    from qdframe.results import load_archive, read_metrics
+
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text("seed: 1\nplugins: [qdtest_tasks]\ntask: {type: faulty, infinite: 2}\n"
+                      "container: {type: grid, shape: [5, 5]}\nselector: {type: uniform}\n"
+                      "variation: [{type: gaussian, sigma: 0.1}]\nbatch_size: 10\n"
+                      "budget: {generations: 3}\nexecutor: {type: serial, retries: 0}\n")
+    assert qdframe("run", recipe, "--out", tmp_path / "o", "--quiet").returncode == 0
+    rows = read_metrics(tmp_path / "o")
+    assert [r["failed"] for r in rows] == [2, 2, 2, 2]
+    assert json.loads((tmp_path / "o" / "run.json").read_text())["failed"] == 8
+    assert np.isfinite(load_archive(tmp_path / "o")["fitness"]).all()
