@@ -26,6 +26,10 @@ Tables:
      i.e. how the per-generation cost scales with container size in a long run.
   4. Memory (tracemalloc, a separate pass so timings are not perturbed): memory held after
      the steady-state run and peak during it, per container size.
+  5. The command itself: `qdframe run recipes/map-elites-sphere.yaml` (1,000 generations; quick:
+     200) as a user runs it, with the default checkpoint policy against `checkpoint.every=0`
+     (only the final container): wall time of the whole command, run.json's elapsed_s (the
+     run's wall time) and checkpoint_s (the part spent writing checkpoints), and the ratio.
 
 Each generation counts as one ask + evaluate + tell; "from scratch" runs do N + 1 batches (the
 random initial batch is generation 0, as in qdframe's budget).
@@ -193,6 +197,38 @@ def run_qdframe_full_path(shape, operator, generations, seed, folder, every=10):
         last = list(csv.DictReader(f))[-1]
     return {"total_s": total, "eval_s": None, "coverage": float(last["coverage"]),
             "qd_score": float(last["qd_score"]), "batches": generations + 1}
+
+
+def bench_command(args, tmp):
+    """Table 5: the qdframe run command, default checkpoints against none, interleaved."""
+    import json
+    import subprocess
+    import sys
+
+    recipe = Path(__file__).resolve().parents[1] / "recipes" / "map-elites-sphere.yaml"
+    policies = {"default checkpoints": [], "checkpoint.every=0": []}
+    times = {name: [] for name in policies}
+    for r in range(args.repeats):
+        for name, extra in policies.items():
+            out = Path(tmp) / f"cmd-{r}-{name.split()[0]}"
+            sets = ["--set", f"budget.generations={args.command_generations}"]
+            sets += [] if not name.startswith("checkpoint") else ["--set", "checkpoint.every=0"]
+            t0 = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(recipe), "--out", str(out),
+                            "--quiet", *sets], check=True, capture_output=True)
+            wall = time.perf_counter() - t0
+            status = json.loads((out / "run.json").read_text())
+            times[name].append((wall, status["elapsed_s"], status["checkpoint_s"],
+                                len(list((out / "checkpoints").glob("*.npz"))) if (out / "checkpoints").exists() else 0))
+    print(f"\n5. `qdframe run recipes/map-elites-sphere.yaml`, {args.command_generations} generations x 540 "
+          f"evaluations, serial (median of {args.repeats}; the command's wall time includes start-up)")
+    print(f"{'policy':<22}{'command s':>11}{'elapsed_s':>11}{'checkpoint_s':>14}{'checkpoints kept':>18}")
+    med = {}
+    for name, rows in times.items():
+        wall, elapsed, ckpt, kept = (float(np.median([row[i] for row in rows])) for i in range(4))
+        med[name] = wall
+        print(f"{name:<22}{wall:>11.2f}{elapsed:>11.2f}{ckpt:>14.2f}{kept:>18.0f}")
+    print(f"ratio default / none: {med['default checkpoints'] / med['checkpoint.every=0']:.3f} (target <= 1.1)")
 
 
 # -- pyribs ---------------------------------------------------------------------------------
@@ -412,12 +448,15 @@ def main(argv=None):
     p.add_argument("--cvt-cells", type=int, help="CVT cells (default 10,000; quick 2,000)")
     p.add_argument("--no-full-path", action="store_true", help="skip the start_run column")
     p.add_argument("--no-memory", action="store_true")
+    p.add_argument("--no-command", action="store_true", help="skip table 5 (the qdframe run command)")
+    p.add_argument("--command-generations", type=int, help="generations of table 5 (default 1,000; quick 200)")
     p.add_argument("--profile", action="store_true", help="cProfile qdframe on a full grid")
     args = p.parse_args(argv)
     args.generations = args.generations or (30 if args.quick else 200)
     args.steady = args.steady or (20 if args.quick else 100)
     args.repeats = args.repeats or (2 if args.quick else 5)
     args.cvt_cells = args.cvt_cells or (2_000 if args.quick else 10_000)
+    args.command_generations = args.command_generations or (200 if args.quick else 1_000)
     args.operators = ["gaussian", "iso_line"] if args.operator == "both" else [args.operator]
 
     print(f"qdframe core benchmark  {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
@@ -439,6 +478,9 @@ def main(argv=None):
     bench_steady(args, cvt)
     if not args.no_memory:
         bench_memory(args, cvt)
+    if not args.no_command:
+        with tempfile.TemporaryDirectory(prefix="qdbench-") as tmp:
+            bench_command(args, tmp)
     if args.profile:
         profile_qdframe(args)
     try:

@@ -20,6 +20,7 @@ class Built:
     task: Task  # a main-process instance, never set up: bounds and dimensions only
     algorithm: QDAlgorithm
     registry: Registry
+    qd_offset: float  # outputs.qd_offset, or the task's fitness_low
 
 
 def make(registry: Registry, kind: str, conf: dict, where: str, context: dict | None = None) -> Any:
@@ -62,8 +63,9 @@ def _container(registry: Registry, recipe: dict, key: str, task: Task, ctx: dict
     return container
 
 
-def build(recipe: dict) -> Built:
-    """Task, containers, scores, selector, variation and the loop of a resolved recipe."""
+def build(recipe: dict, check_offset: bool = True) -> Built:
+    """Task, containers, scores, selector, variation and the loop of a resolved recipe.
+    ``check_offset=False`` (resuming a saved run) takes its qd_offset as it was saved."""
     registry = load_registry(tuple(recipe["plugins"]))
     task_conf = recipe["task"]
     spec = TaskSpec(task_conf["type"], {k: v for k, v in task_conf.items() if k != "type"},
@@ -88,7 +90,24 @@ def build(recipe: dict) -> Built:
         )
     except ValueError as exc:
         raise RecipeError(f"selector: {exc}") from None
-    return Built(spec, task, algorithm, registry)
+    return Built(spec, task, algorithm, registry, qd_offset(recipe, task, check_offset))
+
+
+def qd_offset(recipe: dict, task: Task, check: bool = True) -> float:
+    """The QD score's offset: outputs.qd_offset, else the task's fitness_low; a RecipeError if
+    neither is there, or if the offset is above the task's lowest fitness (the QD score could
+    then fall as elites are added)."""
+    given, low = recipe["outputs"]["qd_offset"], getattr(task, "fitness_low", None)
+    name = recipe["task"]["type"]
+    if not check:
+        return float(given if given is not None else low if low is not None else 0.0)
+    if given is None and low is None:
+        raise RecipeError(f"outputs.qd_offset: task {name} declares no lowest fitness "
+                          f"(fitness_low); set outputs.qd_offset to a value no fitness goes below")
+    if given is not None and low is not None and given > low:
+        raise RecipeError(f"outputs.qd_offset: {given} is above task {name}'s lowest fitness {low}: "
+                          f"QD scores could fall as elites are added; leave it out (default) or lower it")
+    return float(low if given is None else given)
 
 
 def make_executor(recipe: dict, registry: Registry | None = None):

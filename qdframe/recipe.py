@@ -79,7 +79,10 @@ TOP: dict[str, tuple[Any, Any, str]] = {
     }), {}, "Periodic checkpoints for resume."),
     "outputs": (Section({
         "metrics": (Literal["csv", "jsonl"], "csv", "Format of the per-generation metrics file."),
-        "qd_offset": (float, 0.0, "QD score = sum over members of (fitness - qd_offset)."),
+        "qd_offset": (float | None, None, "QD score = sum over members of (fitness - qd_offset); "
+                      "default (null): the task's lowest fitness (``fitness_low``), so the QD "
+                      "score never falls as elites are added. A task that declares none needs "
+                      "it set; it may not exceed the task's lowest fitness."),
         "progress": (bool, True, "Show progress: a bar on a terminal, else lines on stderr."),
         "progress_every": (float, 60.0, "Seconds between progress lines when stderr is not a "
                                         "terminal (the log of a long run)."),

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import inspect
 
+import numpy as np
+
 from .plugins import KINDS, load_registry
 from .recipe import TOP, Component, Section
 from .schema import describe, params_of
@@ -57,4 +59,28 @@ def recipe_reference() -> str:
                 d = "required" if p.required else f"`{p.default!r}`"
                 lines.append(f"| `{p.name}` | {p.describe()} | {d} |")
             lines.append("")
+            if kind == "task":
+                lines += _task_spaces(entry.obj)
     return "\n".join(lines).rstrip() + "\n"
+
+
+def _range(low, high) -> str:
+    low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+    if low.size and np.all(low == low[0]) and np.all(high == high[0]):
+        return f"[{low[0]:.4g}, {high[0]:.4g}] each"
+    return ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in zip(low, high))
+
+
+def _task_spaces(cls) -> list[str]:
+    """What a task with its default parameters evaluates: genome, descriptors, fitness (for
+    sizing containers and QD-score offsets)."""
+    try:
+        task = cls()
+    except Exception:  # required parameters: nothing to show without them
+        return []
+    names = ", ".join(getattr(task, "descriptor_names", ()) or ()) or "unnamed"
+    low = getattr(task, "fitness_low", None)
+    return [f"With its defaults: genome {task.genome_dim} values in {_range(task.genome_low, task.genome_high)}; "
+            f"descriptors {task.descriptor_dim} ({names}) in {_range(task.descriptor_low, task.descriptor_high)}; "
+            f"fitness: {getattr(task, 'fitness_name', 'fitness')}, higher is better, lowest "
+            f"{'not declared' if low is None else f'{low:.6g}'} (the default QD-score offset).", ""]

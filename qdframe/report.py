@@ -57,6 +57,11 @@ def _task(recipe: dict):
         return None
 
 
+def _fitness_label(recipe: dict) -> str:
+    """The colour-bar label of fitness: the task's ``fitness_name`` (with its unit), else 'fitness'."""
+    return getattr(_task(recipe), "fitness_name", None) or "fitness"
+
+
 def _names(recipe: dict, dim: int) -> list[str]:
     """Axis labels of the descriptors: the task's ``descriptor_names``, else 'descriptor i'."""
     names = list(getattr(_task(recipe), "descriptor_names", ()) or ())
@@ -118,6 +123,36 @@ def _grid_image(ax, arch: dict, shape: tuple, bounds: np.ndarray, i: int, j: int
                      vmin=arch["fitness"].min(), vmax=arch["fitness"].max())
 
 
+def _cvt_image(ax, arch: dict, centroids: np.ndarray, bounds: np.ndarray, pixels: int = 400):
+    """The Voronoi cells of a 2-D CVT, each coloured by its member's fitness (grey: empty),
+    drawn as the nearest centroid of every pixel of a pixels x pixels raster."""
+    from scipy.spatial import cKDTree
+
+    xs = np.linspace(*bounds[0], pixels)
+    ys = np.linspace(*bounds[1], pixels)
+    grid = np.stack(np.meshgrid(xs, ys, indexing="xy"), axis=-1).reshape(-1, 2)
+    cell = cKDTree(centroids).query(grid)[1]
+    value = np.full(len(centroids), np.nan)
+    value[arch["slot"]] = arch["fitness"]
+    cmap = matplotlib.colormaps[CMAP].with_extremes(bad="0.9")
+    return ax.imshow(value[cell].reshape(pixels, pixels), origin="lower", cmap=cmap, aspect="auto",
+                     interpolation="nearest", extent=(*bounds[0], *bounds[1]),
+                     vmin=arch["fitness"].min(), vmax=arch["fitness"].max())
+
+
+def _filled_share(ax, desc: np.ndarray, shape: tuple, bounds: np.ndarray, i: int, j: int, k: int):
+    """For members with no quality to show: the share of the cells along hidden dimension k
+    that hold a member, per (i, j) cell of a grid of ``shape`` over bounds (grey: none)."""
+    cells = np.stack([np.clip(((desc[:, d] - bounds[d, 0]) / np.ptp(bounds[d]) * shape[d]).astype(np.int64),
+                              0, shape[d] - 1) for d in (i, j, k)], axis=1)
+    filled = np.zeros((shape[i], shape[j], shape[k]), dtype=bool)
+    filled[cells[:, 0], cells[:, 1], cells[:, 2]] = True
+    share = filled.mean(axis=2)
+    cmap = matplotlib.colormaps[CMAP].with_extremes(bad="0.9")
+    return ax.imshow(np.where(share > 0, share, np.nan).T, origin="lower", cmap=cmap, aspect="auto",
+                     interpolation="nearest", extent=(*bounds[i], *bounds[j]), vmin=0.0, vmax=1.0)
+
+
 def _scatter(ax, desc: np.ndarray, colour: np.ndarray, i: int, j: int, vrange):
     """Points in dimensions (i, j), the highest colour values drawn on top."""
     order = np.argsort(colour, kind="stable")
@@ -147,19 +182,23 @@ def _yaw_marks(ax, arch: dict, recipe: dict, bounds: np.ndarray) -> None:
     ax.set_aspect("equal")
 
 
-def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
-    """The final members of load_archive in descriptor space (fitness against it in 1-D)."""
+def _archive_figure(arch: dict, recipe: dict, title: str, centroids: np.ndarray | None = None) -> Figure:
+    """The final members of load_archive in descriptor space (fitness against it in 1-D): a
+    grid's cells or a 2-D CVT's cells (given its ``centroids``) coloured by fitness, else points;
+    with no quality to show in 3-D (novelty search), each projection shows how much of the
+    hidden dimension is filled."""
     desc, fit = arch["descriptor"], arch["fitness"]
     m, dim = desc.shape
     conf = recipe["container"]
     bounds = _bounds(recipe, desc)
     names = _names(recipe, dim)
+    fitness = _fitness_label(recipe)
     title = f"{title} ({conf['type']}, {m} members" + (f", dimensions 1-2 of {dim})" if dim > 3
                                                           else ")")
     if dim == 1:
         fig, axes = _figure(1, 1, (6, 4))
         axes[0, 0].scatter(desc[:, 0], fit, s=8)
-        axes[0, 0].set(xlim=bounds[0], xlabel=names[0], ylabel="fitness", title=title)
+        axes[0, 0].set(xlim=bounds[0], xlabel=names[0], ylabel=fitness, title=title)
         return fig
     pairs = list(combinations(range(3), 2)) if dim == 3 else [(0, 1)]
     yaw = dim == 2 and "yaw" in arch  # positions in a plane: drawn to scale
@@ -173,15 +212,18 @@ def _archive_figure(arch: dict, recipe: dict, title: str) -> Figure:
             ax.text(0.5, 0.5, "empty archive", ha="center", va="center", transform=ax.transAxes)
             continue
         if conf["type"] == "grid" and not (constant and dim > 2):
-            mappable, label = _grid_image(ax, arch, tuple(conf["shape"]), bounds, i, j), "fitness"
+            mappable, label = _grid_image(ax, arch, tuple(conf["shape"]), bounds, i, j), fitness
             if dim > 2:
-                label = "best fitness over hidden dimensions"
-        elif constant and dim > 2:  # no quality to show (novelty search): show the hidden axis
+                label = f"best over hidden dimensions: {fitness}"
+        elif constant and dim > 2:  # no quality to show (novelty search): the hidden axis's fill
             k = next(k for k in range(dim) if k not in (i, j))
-            mappable = _scatter(ax, desc, desc[:, k], i, j, bounds[k])
-            label = names[k]
+            shape = tuple(conf.get("shape") or conf.get("coverage_shape") or [10] * dim)
+            mappable = _filled_share(ax, desc, shape, bounds, i, j, k)
+            label = f"share of cells filled along {names[k]}"
+        elif conf["type"] == "cvt" and dim == 2 and centroids is not None:
+            mappable, label = _cvt_image(ax, arch, centroids, bounds), fitness
         else:
-            mappable, label = _scatter(ax, desc, fit, i, j, (fit.min(), fit.max())), "fitness"
+            mappable, label = _scatter(ax, desc, fit, i, j, (fit.min(), fit.max())), fitness
         fig.colorbar(mappable, ax=ax, label=label)
         if yaw:
             _yaw_marks(ax, arch, recipe, bounds)
@@ -214,6 +256,14 @@ def _metrics_figure(rows: list[dict], title: str) -> Figure:
     return fig
 
 
+def _centroids(path: Path) -> np.ndarray | None:
+    """A CVT run's cell centroids (cells, d), None for other containers."""
+    from . import checkpoint
+
+    _meta, arrays = checkpoint.load(RunDir(path).final)
+    return arrays.get("container/centroids")
+
+
 def report(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
     """Write archive.png and metrics.png of a complete run into out (default RUN_DIR/report)."""
     path, recipe, rows = _load(run_dir, "report")
@@ -221,7 +271,7 @@ def report(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     name = recipe.get("name") or path.name
     arch = load_archive(path)
-    return [_save(_archive_figure(arch, recipe, f"{name}: archive"), out / "archive.png"),
+    return [_save(_archive_figure(arch, recipe, f"{name}: archive", _centroids(path)), out / "archive.png"),
             _save(_metrics_figure(rows, name), out / "metrics.png")]
 
 

@@ -169,7 +169,7 @@ class Runner:
     def metrics_row(self, result, status: np.ndarray, n: int, dt: float) -> dict:
         """The metrics of the generation just told (``result``: its AddResult)."""
         return {"generation": self.algo.generation - 1, "evaluations": self.algo.evaluations,
-                **measure(self.algo.container, qd_offset=self.recipe["outputs"]["qd_offset"]),
+                **measure(self.algo.container, qd_offset=self.built.qd_offset),
                 "new": int((result.status == NEW).sum()),
                 "improved": int((result.status == IMPROVED).sum()),
                 "invalid": int((status == Status.INVALID).sum()),
@@ -349,7 +349,7 @@ def resume_run(out: str | Path, *, progress: bool = True) -> RunDir:
     if process_alive(status):
         raise UserError(f"{run.path}: still running in process {status['pid']}; stop it first")
     recipe = resolve(run.read_recipe())
-    built = build(recipe)
+    built = build(recipe, check_offset=False)  # a saved run keeps the offset it was started with
     keep = {k: status[k] for k in ("stage_hash", "created") if k in status}
     runner = Runner(recipe, run, built, keep)
     if status.get("recipe_hash") != runner.hash:

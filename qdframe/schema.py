@@ -156,8 +156,9 @@ def non_finite(value: Any, where: str = "") -> str | None:
 
 
 def is_placeholder(value: Any) -> bool:
-    """True for "<inputs.NAME>", what validation puts where an input folder will go."""
-    return isinstance(value, str) and value.startswith("<inputs.") and value.endswith(">")
+    """True for "<inputs.NAME>" or "<STAGE/FOLDER>", what validation puts where an input folder
+    will go (a recipe's input, a pipeline stage's folder)."""
+    return isinstance(value, str) and value.startswith("<") and value.endswith(">")
 
 
 def check_params(cls: type, given: dict, where: str) -> dict:

@@ -73,10 +73,17 @@ class Task:
       genome_low, genome_high: (genome_dim,) bounds of the genotype
       descriptor_dim: int
       descriptor_low, descriptor_high: (descriptor_dim,) the natural descriptor range
-    Optional: descriptor_names, one label per descriptor with its unit, for figures.
+    Optional, for figures and QD scores:
+      descriptor_names: one label per descriptor, with its unit;
+      fitness_name: the fitness's label, with its unit (higher is always better);
+      fitness_low: the lowest fitness the task can return. The QD score counts each member's
+        fitness - qd_offset, and qd_offset defaults to fitness_low, so the QD score never falls
+        as elites are added. A recipe on a task without it must set ``outputs.qd_offset``.
     """
 
     descriptor_names: tuple[str, ...] = ()
+    fitness_name: str = "fitness"
+    fitness_low: float | None = None
     genome_dim: int
     descriptor_dim: int
     genome_low: np.ndarray

@@ -124,3 +124,31 @@ def test_infinite_results_are_failures_and_counted(tmp_path):
     assert [r["failed"] for r in rows] == [2, 2, 2, 2]
     assert json.loads((tmp_path / "o" / "run.json").read_text())["failed"] == 8
     assert np.isfinite(load_archive(tmp_path / "o")["fitness"]).all()
+
+
+def test_the_qd_score_offset_is_the_tasks_lowest_fitness_and_is_checked(tmp_path):
+    """The arm's fitness is -variance of angles in [-pi, pi], so at least -pi^2: with the
+    default offset the QD score of MAP-Elites never falls; an offset above that is refused."""
+    from qdframe.results import read_metrics
+
+    arm = REPO / "recipes" / "map-elites-arm.yaml"
+    r = qdframe("run", arm, "--set", "budget.generations=15", "--set", "executor.type=serial",
+                "--out", tmp_path / "o", "--quiet")
+    assert r.returncode == 0, r.stderr
+    rows = read_metrics(tmp_path / "o")
+    qd = np.array([row["qd_score"] for row in rows])
+    assert np.all(np.diff(qd) >= 0) and qd[-1] > qd[0] > 0
+    from qdframe.results import load_archive
+
+    fitness = load_archive(tmp_path / "o")["fitness"]
+    assert qd[-1] == pytest.approx(np.sum(fitness + np.pi ** 2))  # the offset is -pi^2
+    line = error_line(qdframe("validate", arm, "--set", "outputs.qd_offset=0"))
+    assert line.startswith(f"{arm}: outputs.qd_offset: 0.0 is above task arm's lowest fitness -9.8696")
+    recipe = tmp_path / "r.yaml"  # a task that declares no lowest fitness needs the offset set
+    recipe.write_text("plugins: [qdtest_tasks]\ntask: {type: unbounded}\ncontainer: {type: grid, shape: [4, 4]}\n"
+                      "selector: {type: uniform}\nbatch_size: 4\nbudget: {generations: 1}\n")
+    line = error_line(qdframe("run", recipe, "--out", tmp_path / "u", "--quiet"))
+    assert "outputs.qd_offset: task unbounded declares no lowest fitness" in line
+    assert not (tmp_path / "u").exists()
+    r = qdframe("run", recipe, "--set", "outputs.qd_offset=-2", "--out", tmp_path / "u", "--quiet")
+    assert r.returncode == 0, r.stderr

@@ -21,6 +21,7 @@ class Ring(Task):
         self.genome_dim, self.descriptor_dim = 2, 2
         self.genome_low, self.genome_high = np.array([0.0, 0.0]), np.array([6.3, 1.0])
         self.descriptor_low, self.descriptor_high = np.full(2, -1.0), np.full(2, 1.0)
+        self.fitness_low = -max(0.5, abs(self.radius - 0.5))  # -|r - 0.5|, r in [0, radius]
 
     def evaluate(self, genomes, seeds):
         a, r = genomes[:, 0], genomes[:, 1] * self.radius

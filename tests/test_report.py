@@ -33,6 +33,9 @@ def runs(tmp_path_factory):
     return out
 
 
+SPHERE_FITNESS = "fitness (0-100, 100 at the optimum)"  # the sphere task's label for its fitness
+
+
 def fake_run(path, descriptor, fitness, container, extras=None, name="fake", task=None,
              generations=3, status="complete", slots=None, capacity=None):
     """A run folder as the core writes it, from given final members in slots of a container of
@@ -117,23 +120,30 @@ def test_three_dimensional_projections_and_constant_fitness(tmp_path):
     ns = fake_run(tmp_path / "ns", desc, np.zeros(50),
                   {"type": "archive", "threshold": 0.1, "coverage_bounds": [[0, 1]] * 3})
     fig = rp._archive_figure(rp.load_archive(ns), RunDir(ns).read_recipe(), "t")
-    # fitness is constant: each projection is coloured by the coordinate it hides
-    assert colorbar_labels(fig) == ["descriptor 3", "descriptor 2", "descriptor 1"]
-    for ax, hidden in zip(fig.axes[:3], (2, 1, 0)):
-        np.testing.assert_allclose(np.sort(ax.collections[0].get_array()), np.sort(desc[:, hidden]))
+    # fitness is constant: each projection shows the share of the hidden axis's cells filled,
+    # on the archive's coverage grid (10 cells a side by default), counted here one by one
+    assert colorbar_labels(fig) == [f"share of cells filled along descriptor {k}" for k in (3, 2, 1)]
+    cell = np.minimum((desc * 10).astype(int), 9)
+    for ax, (i, j, k) in zip(fig.axes[:3], [(0, 1, 2), (0, 2, 1), (1, 2, 0)]):
+        image = np.asarray(ax.images[0].get_array(), dtype=float)  # (j cells, i cells)
+        for a in range(10):
+            for b in range(10):
+                hidden = {c[k] for c in cell if c[i] == a and c[j] == b}
+                expected = len(hidden) / 10 if hidden else np.nan
+                np.testing.assert_equal(image[b, a], expected)
     h, w, _ = png_shape(rp.report(ns)[0])
     assert w > 2.5 * h  # three panels side by side
 
     flat = fake_run(tmp_path / "flat", desc[:, :2], np.zeros(50),
                     {"type": "archive", "threshold": 0.1, "coverage_bounds": [[0, 1]] * 2})
     fig = rp._archive_figure(rp.load_archive(flat), RunDir(flat).read_recipe(), "t")
-    assert colorbar_labels(fig) == ["fitness"]  # 2-D: no hidden coordinate to show instead
+    assert colorbar_labels(fig) == [SPHERE_FITNESS]  # 2-D: no hidden coordinate to show instead
 
     me_fit = rng.uniform(0, 1, 50)
     me = fake_run(tmp_path / "me", desc, me_fit,
                   {"type": "cvt", "cells": 50, "bounds": [[0, 1]] * 3})
     fig = rp._archive_figure(rp.load_archive(me), RunDir(me).read_recipe(), "t")
-    assert colorbar_labels(fig) == ["fitness"] * 3
+    assert colorbar_labels(fig) == [SPHERE_FITNESS] * 3
     assert {ax.collections[0].get_clim() for ax in fig.axes[:3]} == {(me_fit.min(), me_fit.max())}
 
 
@@ -156,7 +166,7 @@ def test_one_dimensional_descriptor_plots_fitness_against_it(tmp_path):
                    {"type": "archive", "threshold": 0.1, "coverage_bounds": [[0, 1]]})
     fig = rp._archive_figure(rp.load_archive(run), RunDir(run).read_recipe(), "t")
     ax = fig.axes[0]
-    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_xlim()) == ("descriptor 1", "fitness", (0, 1))
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_xlim()) == ("descriptor 1", SPHERE_FITNESS, (0, 1))
     np.testing.assert_allclose(ax.collections[0].get_offsets(), [[0.2, 3.0], [0.7, -1.0]])
     assert ax.get_title() == "t (archive, 2 members)"
 
@@ -292,4 +302,23 @@ def test_axis_labels_come_from_the_task():
     arm = load_recipe(Path(__file__).resolve().parents[1] / "recipes" / "map-elites-arm.yaml")
     assert _names(arm, 2) == ["end-effector x (m)", "end-effector y (m)"]
     sphere = load_recipe(Path(__file__).resolve().parents[1] / "recipes" / "quick-sphere.yaml")
-    assert _names(sphere, 2) == ["descriptor 1", "descriptor 2"]
+    assert _names(sphere, 2) == ["sum of the clipped first half of x", "sum of the clipped second half"]
+    assert _names(sphere, 3) == ["descriptor 1", "descriptor 2", "descriptor 3"]  # not the task's
+
+
+def test_a_two_dimensional_cvt_is_drawn_as_its_cells():
+    rng = np.random.default_rng(3)
+    centroids = rng.uniform(0, 1, (12, 2))
+    slots = np.array([0, 3, 4, 9])
+    arch = {"descriptor": centroids[slots] + 0.001, "fitness": np.array([1.0, 2.0, 3.0, 4.0]),
+            "slot": slots}
+    recipe = {"plugins": [], "task": {"type": "sphere", "dim": 4},
+              "container": {"type": "cvt", "cells": 12, "bounds": [[0, 1], [0, 1]]}}
+    fig = rp._archive_figure(arch, recipe, "t", centroids)
+    image = np.asarray(fig.axes[0].images[0].get_array(), dtype=float)  # (y pixels, x pixels)
+    pixels = image.shape[0]
+    xs = np.linspace(0, 1, pixels)
+    by_cell = dict(zip(slots.tolist(), arch["fitness"]))
+    for px, py in rng.integers(0, pixels, (300, 2)):  # brute-force nearest centroid per pixel
+        nearest = int(np.argmin(np.hypot(*(centroids - [xs[px], xs[py]]).T)))
+        np.testing.assert_equal(image[py, px], by_cell.get(nearest, np.nan))

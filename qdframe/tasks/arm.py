@@ -23,6 +23,8 @@ class PlanarArm(Task):
         self.descriptor_names = ("end-effector x (m)", "end-effector y (m)")
         self.descriptor_low = np.array([-1.0, -1.0])
         self.descriptor_high = np.array([1.0, 1.0])
+        self.fitness_name = "-variance of the joint angles (rad^2)"
+        self.fitness_low = -np.pi ** 2  # the largest variance of values in [-pi, pi]
 
     def evaluate(self, genomes, seeds):
         q = np.asarray(genomes, dtype=float)

@@ -12,8 +12,12 @@ class _Projected(Task):
 
     fitness: 100 * (f(x) - f_max) / (0 - f_max) mapped to [0, 100] (100 best), f the function at
     x - shift; descriptors: sum of the clipped first and second halves of x, each in
-    [-bound * dim/2, bound * dim/2].
+    [-bound * dim/2, bound * dim/2]. f_max is f at the corner (-bound, ..., -bound), the
+    sphere's maximum over the box; Rastrigin's is a little higher, so its lowest fitness is a
+    little below 0 (``fitness_low``, computed exactly per coordinate: f is separable).
     """
+
+    fitness_name = "fitness (0-100, 100 at the optimum)"
 
     def __init__(self, *, dim: int = 100, bound: float = 5.12):
         if dim < 2:
@@ -25,11 +29,23 @@ class _Projected(Task):
         half = self.bound * (dim // 2)
         self.descriptor_low = np.array([-half, -half])
         self.descriptor_high = np.array([half, half])
+        self.descriptor_names = ("sum of the clipped first half of x", "sum of the clipped second half")
         self.shift = 0.4 * self.bound
         self._worst = self.raw(np.full((1, dim), -self.bound))[0]
+        # <= 0: the corner is in the box (min() drops rounding in the sphere's exact case)
+        self.fitness_low = min(0.0, float(100.0 * (self._worst - self.raw_max()) / self._worst))
 
     def raw(self, x: np.ndarray) -> np.ndarray:
         raise NotImplementedError
+
+    def raw_max(self) -> float:
+        """The largest f over the genome box: f is a sum of one function per coordinate, so dim
+        times that function's maximum on a grid 5e-5 apart; exact when it lies at an end (the
+        sphere's), else plus 1e-6 per coordinate for what the grid can miss between points."""
+        x = np.linspace(-self.bound, self.bound, 200_001)[:, None]
+        f = self.raw(x)
+        best = int(np.argmax(f))
+        return self.genome_dim * (float(f[best]) + (0.0 if best in (0, len(f) - 1) else 1e-6))
 
     def evaluate(self, genomes, seeds):
         x = np.asarray(genomes, dtype=float)

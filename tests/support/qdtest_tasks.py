@@ -18,6 +18,7 @@ class SlowSphere(Task):
         self.genome_dim, self.descriptor_dim = 4, 2
         self.genome_low, self.genome_high = np.full(4, -1.0), np.full(4, 1.0)
         self.descriptor_low, self.descriptor_high = np.full(2, -1.0), np.full(2, 1.0)
+        self.fitness_low = -4.1  # -4 at a corner, and the noise
 
     def evaluate(self, genomes, seeds):
         time.sleep(self.sleep)
@@ -34,6 +35,7 @@ class Cube(Task):
         self.genome_dim = self.descriptor_dim = 3
         self.genome_low = self.descriptor_low = np.zeros(3)
         self.genome_high = self.descriptor_high = np.ones(3)
+        self.fitness_low = 0.0
 
     def evaluate(self, genomes, seeds):
         return Evaluation(np.zeros(len(genomes)), genomes)
@@ -50,6 +52,7 @@ class Faulty(Task):
         self.genome_dim = self.descriptor_dim = 2
         self.genome_low = self.descriptor_low = np.full(2, -1.0)
         self.genome_high = self.descriptor_high = np.full(2, 1.0)
+        self.fitness_low = -2.0
 
     def setup(self):
         if self.broken_setup:
@@ -64,8 +67,19 @@ class Faulty(Task):
         return Evaluation(fitness, genomes.copy())
 
 
+class Unbounded(Faulty):
+    """Faulty's sphere, declaring no lowest fitness (as a task may not know it)."""
+
+    fitness_low = None
+
+    def __init__(self):
+        super().__init__()
+        del self.fitness_low
+
+
 @hookimpl
 def qdframe_register(registry):
     registry.add("task", "slow_sphere", SlowSphere)
     registry.add("task", "cube", Cube)
     registry.add("task", "faulty", Faulty)
+    registry.add("task", "unbounded", Unbounded)

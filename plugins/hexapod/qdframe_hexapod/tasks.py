@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import ClassVar, Literal, Optional, Sequence
 
 import numpy as np
+from qdframe.schema import is_placeholder
 from qdframe.task import Evaluation, Task
 
 from . import baseline, fitness, gait, primitives
@@ -75,6 +76,8 @@ class _PhysicsTask(Task):
         self.min_distance = min_distance
         self.descriptor_dim = 2
         self.descriptor_names = ("final x in the start frame (m)", "final y (m)")
+        self.fitness_name = "-|arrival-orientation error| (rad)"
+        self.fitness_low = -math.pi  # also what an invalid walk scores
         self.descriptor_low = np.array(self.walk_low, dtype=float)
         self.descriptor_high = np.array(self.walk_high, dtype=float)
         self.simulator = None
@@ -143,6 +146,7 @@ class PrimitiveTask(Task):
         self.descriptor_names = ("start position p_s", "end position p_e", "height h")
         self.descriptor_low = np.zeros(3)
         self.descriptor_high = np.ones(3)
+        self.fitness_name, self.fitness_low = "none: always 0 (novelty search)", 0.0
 
     def evaluate(self, genomes: np.ndarray, seeds: np.ndarray | None = None) -> Evaluation:
         g = np.asarray(genomes, dtype=float).reshape(-1, 3)
@@ -184,8 +188,9 @@ class WalkTask(_PhysicsTask):
         if repertoires is not None and len(repertoires) != n_legs:
             raise ValueError(f"repertoires must list {n_legs} legs, got {len(repertoires)}")
         primitives.steps_per(0.5, timestep)
-        # read (and checked) here, before any worker starts: a run of the wrong kind is refused
-        self.repertoires = None if repertoires is None else [
+        # read (and checked) here, before any worker starts: a run of the wrong kind is refused;
+        # folders a pipeline has not made yet (validation only) are placeholders
+        self.repertoires = None if repertoires is None or any(map(is_placeholder, repertoires)) else [
             load_repertoire(s, f"repertoires[{leg}]") for leg, s in enumerate(repertoires)]
         self.swing_height = swing_height
         self.coupling = coupling
