@@ -6,6 +6,9 @@ NS, MAP-Elites, NSLC and curiosity variants are all this loop with different par
     while ...:
         genomes = algo.ask()                  # (n, genome_dim)
         algo.tell(task.evaluate(genomes, algo.seeds))
+
+A selector and variation are one selection emitter; ``emitters=[...]`` with a ``scheduler``
+shares each batch among several (CMA-ME, CMA-MAE, ...; qdframe.emitters).
 """
 
 from __future__ import annotations
@@ -13,7 +16,8 @@ from __future__ import annotations
 import numpy as np
 
 from .containers.base import Container
-from .individuals import NOT_ADDED, AddResult, Individuals
+from .emitters import Emitter, Fixed, Scheduler, Selection
+from .individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
 from .scores import Curiosity, Fitness, Score
 from .selectors import Selector
 from .task import Evaluation, Status
@@ -24,9 +28,12 @@ class QDAlgorithm:
     """The loop's state: containers, operators, RNG, generation and id counters.
 
     The first ``ask()`` returns ``init_genomes`` if set ((n, genome_dim), e.g. an earlier run's
-    members), else ``init_size`` uniform random genomes; later ones ``batch_size`` offspring of
-    selected parents. ``tell(evaluation, status)`` inserts the valid, successfully
-    evaluated ones into the container (and the population, if any) and credits curiosity.
+    members), else ``init_size`` uniform random genomes (none when 0: the emitters start at
+    once); later ones ``batch_size`` genomes from the emitters, shared by the scheduler (a
+    ``selector`` and ``variation`` are one selection emitter). ``tell(evaluation, status)``
+    inserts the valid, successfully evaluated ones into the container (and the population and
+    the soft archive, if any), credits curiosity and tells each emitter the results of its
+    genomes in the feedback container (the soft archive if any, else the container).
     ``seeds`` (n,) uint64 are the per-individual seeds of the last ask, for stochastic tasks.
     """
 
@@ -34,24 +41,26 @@ class QDAlgorithm:
         self,
         *,
         container: Container,
-        selector: Selector,
-        variation: list[Variation],
         genome_low: np.ndarray,
         genome_high: np.ndarray,
         batch_size: int,
         init_size: int,
         seed: int,
+        selector: Selector | None = None,
+        variation: list[Variation] = (),
+        emitters: list[Emitter] | None = None,
+        scheduler: Scheduler | None = None,
         scores: dict[str, Score] | None = None,
         population: Container | None = None,
+        soft_archive: Container | None = None,
+        emitter_names: list[str] | None = None,
     ):
-        self.container, self.population = container, population
+        if (selector is None) == (emitters is None):
+            raise ValueError("give either a selector (and variation) or a list of emitters")
+        self.container, self.population, self.soft_archive = container, population, soft_archive
+        self.feedback = soft_archive if soft_archive is not None else container
         self.selector, self.variation = selector, list(variation)
         self.scores = {"fitness": Fitness(), **(scores or {})}
-        missing = [s for s in selector.needs if s not in self.scores]
-        if missing:
-            raise ValueError(f"selector needs score(s) {missing} that are not configured")
-        if selector.source == "population" and population is None:
-            raise ValueError("selector draws from the population, but none is configured")
         self.low = np.asarray(genome_low, dtype=float)
         self.high = np.asarray(genome_high, dtype=float)
         self.batch_size, self.init_size = int(batch_size), int(init_size)
@@ -60,41 +69,58 @@ class QDAlgorithm:
         self.evaluations = 0
         self.next_id = 0
         self.init_genomes: np.ndarray | None = None
-        self._pending: tuple[np.ndarray, np.ndarray] | None = None
+        self._pending: tuple[np.ndarray, np.ndarray, np.ndarray | None] | None = None
         self.seeds = np.zeros(0, dtype=np.uint64)
+        # a selector and variation: one selection emitter, no per-emitter metrics
+        self.emitter_names = list(emitter_names or []) if emitters is not None else []
+        if emitters is None:
+            emitters = [Selection(selector=selector, variation=self.variation)]
+        self.emitters = list(emitters)
+        if not self.emitter_names:
+            self.emitter_names = [f"e{i}" for i in range(len(self.emitters))]
+        self.scheduler = scheduler or Fixed(batch_size=self.batch_size, shares=[1.0] * len(self.emitters))
+        if len(self.scheduler.nominal) != len(self.emitters):
+            raise ValueError(f"the scheduler shares {len(self.scheduler.nominal)} ways, there are "
+                             f"{len(self.emitters)} emitters")
+        for i, (emitter, n) in enumerate(zip(self.emitters, self.scheduler.nominal)):
+            try:
+                emitter.setup(int(n), self)
+            except ValueError as exc:
+                if self.selector is not None:
+                    raise
+                raise ValueError(f"emitters[{i}] ({type(emitter).__name__}): {exc}") from None
+        self.emitter_stats: dict[str, float] = {}
 
     # -- ask ---------------------------------------------------------------------------------
+    def initial(self) -> bool:
+        """True when the next ask is the initial batch (seeded or random)."""
+        return self.generation == 0 and (self.init_genomes is not None or self.init_size > 0)
+
     def ask(self, limit: int | None = None) -> np.ndarray:
         """Genomes to evaluate next, (n, genome_dim); at most ``limit`` of them if given."""
-        source = self.population if self.selector.source == "population" else self.container
         seeded = self.generation == 0 and self.init_genomes is not None
-        if self.generation > 0:
-            n = self.batch_size
-        else:
+        counts = None
+        if self.initial():
             n = len(self.init_genomes) if seeded else self.init_size
-        if limit is not None:
-            n = min(n, limit)
-        if seeded:
-            genomes = np.array(self.init_genomes[:n], dtype=float)
-            parents = np.full(n, -1, dtype=np.int64)
-        elif self.generation == 0 or self.selector.random_genomes or len(source) == 0:
-            genomes = self.rng.uniform(self.low, self.high, size=(n, self.low.size))
+            if limit is not None:
+                n = min(n, limit)
+            if seeded:
+                genomes = np.array(self.init_genomes[:n], dtype=float)
+            else:
+                genomes = self.rng.uniform(self.low, self.high, size=(n, self.low.size))
             parents = np.full(n, -1, dtype=np.int64)
         else:
-            slots = source.slots()
-            values = {}
-            if self.selector.needs:
-                members = source.store.view(slots)
-                containers = [c for c in (self.container, self.population) if c is not None]
-                values = {name: self.scores[name].compute(members, source, containers)
-                          for name in self.selector.needs}
-            chosen = slots[self.selector.select(n, values, slots.size, self.rng)]
-            genomes = source.store.arrays["genome"][chosen]
-            for op in self.variation:
-                genomes = op(genomes, self.rng, self.low, self.high)
-            parents = source.store.arrays["id"][chosen]
+            counts = self.scheduler.counts(self.generation)
+            if limit is not None:  # the last batch of an evaluation budget: cut from the end
+                counts = np.diff(np.minimum(np.r_[0, np.cumsum(counts)], limit))
+            parts = [self.emitters[i].ask(int(c), self) for i, c in enumerate(counts) if c > 0]
+            if parts:
+                genomes = np.concatenate([g for g, _ in parts])
+                parents = np.concatenate([p for _, p in parts])
+            else:
+                genomes, parents = np.zeros((0, self.low.size)), np.zeros(0, dtype=np.int64)
         self.seeds = self.rng.integers(0, 2**63, size=genomes.shape[0], dtype=np.uint64)
-        self._pending = (genomes, parents)
+        self._pending = (genomes, parents, counts)
         return genomes
 
     # -- tell --------------------------------------------------------------------------------
@@ -103,7 +129,8 @@ class QDAlgorithm:
         (NOT_ADDED for invalid and failed individuals)."""
         if self._pending is None:
             raise RuntimeError("tell() without a matching ask()")
-        genomes, parents = self._pending
+        genomes, parents, counts = self._pending
+        self.emitter_stats = {}
         n = genomes.shape[0]
         if len(evaluation) != n:
             raise ValueError(f"tell() got {len(evaluation)} results for {n} asked genomes")
@@ -115,21 +142,55 @@ class QDAlgorithm:
         batch = Individuals(genomes, evaluation.descriptors, evaluation.fitness, ids, parents,
                             dict(evaluation.extras))
         usable = (status == Status.OK) & evaluation.valid
-        result = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, dtype=np.int64))
         rows = np.flatnonzero(usable)
         sub = batch.take(rows)
-        added = self.container.add(sub)
-        result.status[rows], result.slot[rows] = added.status, added.slot
+        result = _expand(self.container.add(sub), rows, n)
         if self.population is not None:
             self.population.add(sub)
+        feedback = result if self.soft_archive is None else _expand(self.soft_archive.add(sub), rows, n)
         for score in self.scores.values():
             if isinstance(score, Curiosity):
-                source = self.population if self.selector.source == "population" else self.container
+                source = self.population if self.selector is not None and \
+                    self.selector.source == "population" else self.container
                 has_parent = parents >= 0
                 score.credit(source, parents[has_parent], result.added[has_parent])
+        if counts is not None:
+            self._tell_emitters(counts, batch, result, feedback)
         self._pending = None
         self.generation += 1
         return result
+
+    def _tell_emitters(self, counts: np.ndarray, batch: Individuals, result: AddResult,
+                       feedback: AddResult) -> None:
+        """Tell each emitter its slice of the batch; the scheduler what each added; record
+        the per-emitter metrics of this generation."""
+        ends = np.cumsum(counts)
+        added = np.zeros(len(counts), dtype=np.int64)
+        stats = {}
+        for i, (emitter, name) in enumerate(zip(self.emitters, self.emitter_names)):
+            rows = np.arange(ends[i] - counts[i], ends[i])
+            if rows.size:
+                part = AddResult(feedback.status[rows], feedback.slot[rows],
+                                 None if feedback.value is None else feedback.value[rows])
+                emitter.tell(batch.take(rows), part, self)
+                added[i] = int(np.count_nonzero(part.status != NOT_ADDED))
+            status = result.status[rows]
+            stats.update({f"{name}_evaluations": int(rows.size),
+                          f"{name}_new": int(np.count_nonzero(status == NEW)),
+                          f"{name}_improved": int(np.count_nonzero(status == IMPROVED)),
+                          f"{name}_restarts": int(emitter.restarts)})
+        self.scheduler.tell(counts, added)
+        for name, c in zip(self.emitter_names, self.scheduler.chosen()):
+            stats[f"{name}_chosen"] = int(c)
+        self.emitter_stats = stats
+
+    def metric_columns(self) -> list[str]:
+        """The per-emitter metric names (empty for a selector-and-variation loop)."""
+        if self.selector is not None:
+            return []
+        from .metrics import EMITTER_METRICS
+
+        return [f"{name}_{m}" for name in self.emitter_names for m in EMITTER_METRICS]
 
     # -- state -------------------------------------------------------------------------------
     def state(self) -> tuple[dict, dict[str, np.ndarray]]:
@@ -143,6 +204,13 @@ class QDAlgorithm:
         arrays = {f"container/{k}": v for k, v in self.container.state().items()}
         if self.population is not None:
             arrays.update({f"population/{k}": v for k, v in self.population.state().items()})
+        if self.soft_archive is not None:
+            arrays.update({f"soft_archive/{k}": v for k, v in self.soft_archive.state().items()})
+        if self.selector is None:  # emitters given: their state and the scheduler's
+            for i, emitter in enumerate(self.emitters):
+                arrays.update({f"emitters/{i}/{k}": v for k, v in emitter.state().items()})
+            arrays.update({f"scheduler/{k}": v for k, v in self.scheduler.state().items()})
+            meta["emitter_stats"] = self.emitter_stats
         return meta, arrays
 
     def load_state(self, meta: dict, arrays: dict[str, np.ndarray]) -> None:
@@ -153,7 +221,24 @@ class QDAlgorithm:
         self.container.load_state(_strip(arrays, "container/"))
         if self.population is not None:
             self.population.load_state(_strip(arrays, "population/"))
+        if self.soft_archive is not None:
+            self.soft_archive.load_state(_strip(arrays, "soft_archive/"))
+        if self.selector is None:
+            for i, emitter in enumerate(self.emitters):
+                emitter.load_state(_strip(arrays, f"emitters/{i}/"))
+            self.scheduler.load_state(_strip(arrays, "scheduler/"))
+            self.emitter_stats = dict(meta.get("emitter_stats", {}))
         self._pending = None
+
+
+def _expand(added: AddResult, rows: np.ndarray, n: int) -> AddResult:
+    """The AddResult of the batch's rows (m,) as one for all n (NOT_ADDED, value nan elsewhere)."""
+    out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, dtype=np.int64))
+    out.status[rows], out.slot[rows] = added.status, added.slot
+    if added.value is not None:
+        out.value = np.full(n, np.nan)
+        out.value[rows] = added.value
+    return out
 
 
 def _strip(arrays: dict[str, np.ndarray], prefix: str) -> dict[str, np.ndarray]:

@@ -1,12 +1,13 @@
 """Registers qdframe's built-in components through the same plugin hook as any third party."""
 
-from . import containers, executors, scores, selectors, variation
+from . import containers, emitters, executors, scores, selectors, variation
 from .plugins import hookimpl
 
 
 @hookimpl
 def qdframe_register(registry):
-    """Built-in containers, scores, selectors, variation operators, executors and commands."""
+    """Built-in containers, scores, selectors, variation operators, emitters, schedulers,
+    executors and commands."""
     from . import commands
 
     for name, cls in {"grid": containers.Grid, "cvt": containers.CVTGrid,
@@ -23,6 +24,11 @@ def qdframe_register(registry):
     for name, cls in {"polynomial": variation.PolynomialMutation, "gaussian": variation.GaussianMutation,
                       "iso_line": variation.IsoLine, "sbx": variation.SBX}.items():
         registry.add("variation", name, cls)
+    for name, cls in {"selection": emitters.Selection, "cma_me": emitters.CMAME,
+                      "cma_mae": emitters.CMAMAE}.items():
+        registry.add("emitter", name, cls)
+    for name, cls in {"fixed": emitters.Fixed, "bandit": emitters.Bandit}.items():
+        registry.add("scheduler", name, cls)
     for name, cls in {"serial": executors.SerialExecutor, "process": executors.ProcessExecutor,
                       "dask": executors.DaskExecutor}.items():
         registry.add("executor", name, cls)

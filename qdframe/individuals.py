@@ -46,11 +46,14 @@ class AddResult:
     """What an insertion did, per individual of the batch, in batch order.
 
     status: (n,) int8 in {NOT_ADDED, IMPROVED, NEW}; slot: (n,) int64 index of the entry the
-    individual now occupies, -1 when not added.
+    individual now occupies, -1 when not added; value: (n,) improvement values where the
+    container gives them (cell containers: fitness minus the cell's threshold before the batch,
+    nan for an individual no cell takes), else None.
     """
 
     status: np.ndarray
     slot: np.ndarray
+    value: np.ndarray | None = None
 
     @property
     def added(self) -> np.ndarray:

@@ -14,7 +14,11 @@ from .checkpoint import atomic_write_text
 COLUMNS = ("generation", "evaluations", "size", "coverage", "qd_score", "mean_fitness",
            "max_fitness", "new", "improved", "invalid", "failed", "evals_per_s", "elapsed_s")
 """qd_score = sum(fitness - qd_offset) over members; coverage in [0, 1]; evals_per_s is the
-wall-clock rate of the last generation; elapsed_s the run's wall-clock time so far."""
+wall-clock rate of the last generation; elapsed_s the run's wall-clock time so far. A run with
+``emitters`` adds, per emitter NAME (``e<i>_<type>``): NAME_evaluations, NAME_new and
+NAME_improved (its genomes of the generation and what the container made of them), NAME_restarts
+and NAME_chosen (generations it was active in), both cumulative; 0 for the initial batch."""
+EMITTER_METRICS = ("evaluations", "new", "improved", "restarts", "chosen")
 
 
 def measure(container, *, qd_offset: float) -> dict:
@@ -54,21 +58,23 @@ def reach_fill(slots: np.ndarray, shape: tuple[int, ...]) -> float:
 
 class MetricsFile:
     """Appends rows to metrics.csv or metrics.jsonl, flushed after each row (not fsynced: rows
-    past the last checkpoint are dropped and rewritten on resume anyway)."""
+    past the last checkpoint are dropped and rewritten on resume anyway). ``extra``: columns
+    after COLUMNS (per-emitter metrics), 0 in a row that lacks them."""
 
-    def __init__(self, path: Path, fmt: str):
+    def __init__(self, path: Path, fmt: str, extra: list[str] | tuple[str, ...] = ()):
         self.path, self.fmt = Path(path), fmt
+        self.columns = COLUMNS + tuple(extra)
 
     def append(self, row: dict) -> None:
         new = not self.path.exists()
         with open(self.path, "a", newline="") as f:
             if self.fmt == "csv":
-                w = csv.DictWriter(f, fieldnames=COLUMNS)
+                w = csv.DictWriter(f, fieldnames=self.columns)
                 if new:
                     w.writeheader()
-                w.writerow({k: row[k] for k in COLUMNS})
+                w.writerow({k: row.get(k, 0) for k in self.columns})
             else:
-                f.write(json.dumps({k: row[k] for k in COLUMNS}) + "\n")
+                f.write(json.dumps({k: row.get(k, 0) for k in self.columns}) + "\n")
 
     def truncate(self, generation: int) -> None:
         """Drop rows after ``generation`` (rows a killed run wrote past its last checkpoint)."""

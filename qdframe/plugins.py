@@ -1,6 +1,7 @@
 """Plugin discovery and the component registry.
 
-Every component a recipe can name (containers, scores, selectors, variation operators, tasks,
+Every component a recipe can name (containers, scores, selectors, variation operators, emitters,
+schedulers, tasks,
 executors, command-line commands) is registered by a plugin through the pluggy hook
 ``qdframe_register(registry)``. Plugins are found through the package entry-point group
 ``qdframe.plugins``; the built-in components register through that same group. A recipe may
@@ -27,8 +28,8 @@ import pluggy
 from .errors import RecipeError
 
 ENTRY_POINT_GROUP = "qdframe.plugins"
-KINDS = ("container", "score", "selector", "variation", "task", "executor", "robot", "stage",
-         "command")
+KINDS = ("container", "score", "selector", "variation", "emitter", "scheduler", "task", "executor",
+         "robot", "stage", "command")
 
 hookspec = pluggy.HookspecMarker("qdframe")
 hookimpl = pluggy.HookimplMarker("qdframe")

@@ -20,7 +20,7 @@ import yaml
 
 from .errors import RecipeError, UserError
 from .plugins import Registry, load_registry
-from .schema import check, check_params
+from .schema import check, check_params, params_of
 
 # Top-level sections: name -> (annotation or a component kind, default, doc). REQUIRED marks
 # the ones a recipe must give. Component sections are mappings with a ``type`` key naming a
@@ -52,9 +52,20 @@ TOP: dict[str, tuple[Any, Any, str]] = {
                    "An optional second container parents can be drawn from (classic NS)."),
     "scores": (dict[str, dict], {}, "Scores selectors may read, name -> parameters "
                "(fitness is always available)."),
-    "selector": (Component("selector"), REQUIRED, "How parents are chosen."),
+    "selector": (Component("selector", optional=True), None, "How parents are chosen; with "
+                 "``variation``, one selection emitter. Give it or ``emitters``."),
     "variation": (list[dict], [], "Variation operators applied in order (each a mapping with "
                   "``type``); an empty list copies parents."),
+    "emitters": (list[dict] | None, None, "Several generators sharing each batch, instead of "
+                 "``selector``: each a mapping with ``type`` (an emitter), its parameters and "
+                 "optionally ``share`` (a weight, default 1) or ``batch`` (genomes per "
+                 "generation, given for all or none)."),
+    "scheduler": (Component("scheduler", optional=True), None, "How ``emitters`` share the "
+                  "batch (default: ``fixed``)."),
+    "soft_archive": (Component("container", optional=True), None, "CMA-MAE's threshold "
+                     "archive: a grid or cvt with ``learning_rate`` < 1 and ``threshold_min``; "
+                     "every evaluated individual goes to it too, and emitters are told its "
+                     "results. ``container`` stays the result archive, which is reported."),
     "batch_size": (int, REQUIRED, "Offspring per generation."),
     "init_size": (int | None, None, "Size of the random initial batch (default: batch_size)."),
     "init_from": (str | None, None, "A complete run folder (or ``${inputs.NAME}``): the genomes "
@@ -88,7 +99,7 @@ TOP: dict[str, tuple[Any, Any, str]] = {
 UNHASHED = ("executor", "checkpoint", "budget", "outputs")
 # Keys added after runs were made: hashed only when set, so those runs keep their hashes (and
 # can still be resumed and reused by pipelines).
-HASHED_WHEN_SET = ("init_from",)
+HASHED_WHEN_SET = ("init_from", "emitters", "scheduler", "soft_archive")
 
 
 def recipe_hash(recipe: dict) -> str:
@@ -229,6 +240,20 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
         check_params(task_cls, {k: merged[k] for k in out["recheck"]["task"]}, "recheck.task")
     out["variation"] = [component(registry, "variation", v, f"variation[{i}]")
                         for i, v in enumerate(out["variation"])]
+    if (out["selector"] is None) == (out["emitters"] is None):
+        raise RecipeError("give either 'selector' (and 'variation') or 'emitters'")
+    if out["emitters"] is not None:
+        if out["variation"]:
+            raise RecipeError("variation: give the variation of a selection emitter inside its "
+                              "entry of 'emitters'")
+        if not out["emitters"]:
+            raise RecipeError("emitters: give at least one emitter")
+        out["emitters"] = [emitter_entry(registry, e, f"emitters[{i}]")
+                           for i, e in enumerate(out["emitters"])]
+        out["scheduler"] = component(registry, "scheduler", out["scheduler"] or {"type": "fixed"},
+                                     "scheduler")
+    elif out["scheduler"] is not None:
+        raise RecipeError("scheduler: only with 'emitters'")
     budget = out["budget"]
     if (budget["generations"] is None) == (budget["evaluations"] is None):
         raise RecipeError("budget: give exactly one of 'generations' or 'evaluations'")
@@ -239,6 +264,8 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
         raise RecipeError(f"batch_size: must be >= 1, got {out['batch_size']}")
     if out["init_size"] is None:
         out["init_size"] = out["batch_size"]
+    if out["init_size"] < 0:
+        raise RecipeError(f"init_size: must be >= 0, got {out['init_size']}")
     return plain(out)
 
 
@@ -254,7 +281,30 @@ def component(registry: Registry, kind: str, value: Any, where: str) -> dict:
     name = value["type"]
     cls = registry.get(kind, name, where=f"{where}.type")
     params = check_params(cls, {k: v for k, v in value.items() if k != "type"}, where)
-    return {"type": name, **params}
+    # parameters added after runs were saved are left out at their default (those runs' hashes)
+    defaults = {p.name: p.default for p in params_of(cls)}
+    late = getattr(cls, "late_params", ())
+    return {"type": name, **{k: v for k, v in params.items() if k not in late or v != defaults[k]}}
+
+
+def emitter_entry(registry: Registry, value: Any, where: str) -> dict:
+    """An entry of ``emitters``: an emitter component plus its ``share`` or ``batch``; the
+    emitter's component parameters (a selection emitter's selector, variation) checked too."""
+    if not isinstance(value, dict):
+        raise RecipeError(f"{where}: expected a mapping with 'type', got {value!r}")
+    share = check(value.get("share", 1.0), float, f"{where}.share")
+    batch = check(value.get("batch"), int | None, f"{where}.batch")
+    if share <= 0 or (batch is not None and batch < 1):
+        raise RecipeError(f"{where}: share must be > 0 and batch >= 1")
+    out = component(registry, "emitter", {k: v for k, v in value.items()
+                                          if k not in ("share", "batch")}, where)
+    for name, kind in getattr(registry.get("emitter", out["type"]), "component_params", {}).items():
+        if isinstance(out[name], (list, tuple)):
+            out[name] = [component(registry, kind, v, f"{where}.{name}[{i}]")
+                         for i, v in enumerate(out[name])]
+        else:
+            out[name] = component(registry, kind, out[name], f"{where}.{name}")
+    return {**out, "share": share, "batch": batch}
 
 
 def section(spec: Section, value: Any, where: str) -> dict:

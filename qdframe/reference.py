@@ -9,7 +9,8 @@ from .recipe import TOP, Component, Section
 from .schema import describe, params_of
 
 KIND_SECTIONS = {"task": "task", "container": "container, population", "score": "scores",
-                 "selector": "selector", "variation": "variation", "executor": "executor",
+                 "selector": "selector", "variation": "variation", "emitter": "emitters",
+                 "scheduler": "scheduler", "executor": "executor",
                  "robot": "robot, in planning plans", "stage": "stage, in pipelines"}
 
 

@@ -42,7 +42,7 @@ class Runner:
         self.algo = built.algorithm
         self.hash = recipe_hash(recipe)
         out = recipe["outputs"]
-        self.metrics = MetricsFile(run.metrics(out["metrics"]), out["metrics"])
+        self.metrics = MetricsFile(run.metrics(out["metrics"]), out["metrics"], self.algo.metric_columns())
         self.failed = 0
         self.invalid = 0
         self.elapsed = 0.0
@@ -134,7 +134,7 @@ class Runner:
                 "invalid": int((status == Status.INVALID).sum()),
                 "failed": int((status == Status.FAILED).sum()),
                 "evals_per_s": round(n / dt, 3) if dt > 0 else 0.0,
-                "elapsed_s": round(self.elapsed, 3)}
+                "elapsed_s": round(self.elapsed, 3), **self.algo.emitter_stats}
 
     def recheck(self) -> None:
         """Re-evaluate the final members with the task parameters of ``recheck.task`` (say, a

@@ -13,7 +13,8 @@ class CVTGrid(CellContainer):
     """``cells`` Voronoi cells whose centroids come from k-means on uniform samples in bounds.
 
     The centroids are computed once from ``seed`` and stored with the container's state, so a
-    resumed or reloaded archive uses exactly the same cells.
+    resumed or reloaded archive uses exactly the same cells. ``learning_rate`` and
+    ``threshold_min``: CMA-MAE's per-cell thresholds, as for the grid.
     """
 
     context_params = ("genome_dim", "descriptor_low", "descriptor_high")
@@ -26,6 +27,8 @@ class CVTGrid(CellContainer):
         samples: int = 25000,
         kmeans_iterations: int = 20,
         seed: int = 0,
+        learning_rate: float = 1.0,
+        threshold_min: float | None = None,
         genome_dim: int = 0,
         descriptor_low: list[float] | None = None,
         descriptor_high: list[float] | None = None,
@@ -38,7 +41,10 @@ class CVTGrid(CellContainer):
         self.n_cells = int(cells)
         self.centroids = self._kmeans(samples, kmeans_iterations, seed)
         self._tree = cKDTree(self.centroids)
-        self._init_store(genome_dim)
+        try:
+            self._init_store(genome_dim, learning_rate, threshold_min)
+        except ValueError as exc:
+            raise ValueError(f"cvt: {exc}") from None
 
     def _kmeans(self, samples: int, iterations: int, seed: int) -> np.ndarray:
         from sklearn.cluster import KMeans

@@ -16,6 +16,8 @@ class Grid(CellContainer):
     Cell i of a dimension covers [low + i w, low + (i + 1) w), the last one also includes high;
     descriptors outside ``bounds`` are clipped into the edge cells on both sides
     (``out_of_bounds: clip``) or not added (``reject``). bounds default to the task's range.
+    ``learning_rate`` < 1 with a ``threshold_min`` makes it CMA-MAE's soft archive: per-cell
+    acceptance thresholds (qdframe.containers.cells.CellContainer).
     """
 
     context_params = ("genome_dim", "descriptor_low", "descriptor_high")
@@ -26,6 +28,8 @@ class Grid(CellContainer):
         shape: list[int],
         bounds: list[tuple[float, float]] | None = None,
         out_of_bounds: Literal["clip", "reject"] = "clip",
+        learning_rate: float = 1.0,
+        threshold_min: float | None = None,
         genome_dim: int = 0,
         descriptor_low: list[float] | None = None,
         descriptor_high: list[float] | None = None,
@@ -40,7 +44,10 @@ class Grid(CellContainer):
         self.out_of_bounds = out_of_bounds
         self.descriptor_dim = len(self.shape)
         self.n_cells = int(np.prod(self.shape))
-        self._init_store(genome_dim)
+        try:
+            self._init_store(genome_dim, learning_rate, threshold_min)
+        except ValueError as exc:
+            raise ValueError(f"grid: {exc}") from None
 
     def cell_coords(self, descriptors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(n, dim) integer cell coordinates and an (n,) mask of descriptors inside bounds."""

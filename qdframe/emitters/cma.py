@@ -1,0 +1,177 @@
+"""CMA-ES emitters: CMA-ME (Fontaine et al., GECCO 2020) and CMA-MAE (Fontaine & Nikolaidis,
+GECCO 2023)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+
+from ..containers.cells import CellContainer
+from ..individuals import NOT_ADDED, AddResult, Individuals
+from .base import Emitter
+from .cmaes import CMAES
+
+Ranker = Literal["imp", "2imp", "rd", "2rd", "obj", "2obj"]
+
+
+class CMAME(Emitter):
+    """A CMA-ES whose samples are ranked by what they did to the feedback container.
+
+    ``ranker``: ``imp`` the improvement value (fitness minus the cell's threshold before the
+    batch), ``rd`` the projection of the descriptor on a random direction of descriptor space
+    (drawn again at each restart), ``obj`` the fitness; the ``2`` forms rank first by status
+    (new, improved, not added), then by that value: ``2imp`` is the paper's improvement emitter,
+    ``2rd`` its random direction emitter, ``2obj`` its optimizing emitter. ``selection``:
+    ``filter`` takes as parents the top as many as were added, ``mu`` the top half.
+    Restarts, from a uniformly drawn elite of the feedback container (x0 while it is empty):
+    when CMA-ES converges (condition number > 1e14, step < 1e-11, all ranked values equal),
+    or after ``restart_after`` generations in a row that added nothing (1: the paper's rule;
+    null: convergence only). ``x0`` defaults to the centre of the genome bounds; ``bounds``:
+    ``resample`` draws again samples outside the genome bounds (clipped after 100 draws),
+    ``clip`` clips them, ``ignore`` evaluates them as they are.
+    """
+
+    context_params = ("genome_dim", "genome_low", "genome_high", "descriptor_low", "descriptor_high")
+
+    def __init__(
+        self,
+        *,
+        sigma0: float = 0.5,
+        x0: list[float] | None = None,
+        ranker: Ranker = "2imp",
+        selection: Literal["filter", "mu"] = "filter",
+        restart_after: int | None = 1,
+        bounds: Literal["resample", "clip", "ignore"] = "resample",
+        genome_dim: int = 0,
+        genome_low: list[float] | None = None,
+        genome_high: list[float] | None = None,
+        descriptor_low: list[float] | None = None,
+        descriptor_high: list[float] | None = None,
+    ):
+        if sigma0 <= 0:
+            raise ValueError(f"sigma0 must be > 0, got {sigma0}")
+        if restart_after is not None and restart_after < 1:
+            raise ValueError(f"restart_after must be >= 1 or null, got {restart_after}")
+        low = np.asarray(genome_low if genome_low is not None else [-np.inf] * genome_dim, dtype=float)
+        high = np.asarray(genome_high if genome_high is not None else [np.inf] * genome_dim, dtype=float)
+        if x0 is None:
+            if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
+                raise ValueError("x0 is required when the genome has no finite bounds")
+            x0 = (low + high) / 2
+        self.x0 = np.asarray(x0, dtype=float)
+        if self.x0.shape != (genome_dim,):
+            raise ValueError(f"x0 must have {genome_dim} values (the genome), got {self.x0.size}")
+        if ranker in ("rd", "2rd") and (descriptor_low is None or descriptor_high is None):
+            raise ValueError(f"ranker {ranker!r} needs the task's descriptor range")
+        self.sigma0, self.ranker, self.selection = float(sigma0), ranker, selection
+        self.restart_after, self.bounds = restart_after, bounds
+        self.low, self.high = low, high
+        self.span = None if descriptor_low is None else np.asarray(descriptor_high) - np.asarray(descriptor_low)
+        self.es: CMAES | None = None
+        self.restarts = 0
+        self.stall = 0
+        self.direction = np.full(0 if self.span is None else self.span.size, np.nan)
+
+    def setup(self, batch_size: int, loop) -> None:
+        if self.ranker in ("imp", "2imp") and not isinstance(loop.feedback, CellContainer):
+            raise ValueError(f"ranker {self.ranker!r} needs improvement values, which only cell "
+                             f"containers (grid, cvt) report")
+        self.es = CMAES(dim=self.x0.size, sigma0=self.sigma0, batch_size=max(2, batch_size))
+        self.es.reset(self.x0)
+
+    def ask(self, n: int, loop) -> tuple[np.ndarray, np.ndarray]:
+        rng = loop.rng
+        if self.ranker in ("rd", "2rd") and np.isnan(self.direction).any():
+            self.direction = rng.standard_normal(self.span.size) * self.span
+        x = self.es.ask(n, rng)
+        if self.bounds == "resample":
+            for _ in range(100):
+                out = np.flatnonzero(np.any((x < self.low) | (x > self.high), axis=1))
+                if out.size == 0:
+                    break
+                x[out] = self.es.ask(out.size, rng)
+        if self.bounds != "ignore":
+            x = np.clip(x, self.low, self.high)
+        return x, np.full(n, -1, dtype=np.int64)
+
+    def ranking(self, batch: Individuals, result: AddResult) -> tuple[np.ndarray, np.ndarray]:
+        """(order (n,) best first, the ranked values (n,)) of the last batch."""
+        kind = self.ranker.lstrip("2")
+        if kind == "imp":
+            key = result.value
+        elif kind == "obj":
+            key = batch.fitness
+        else:
+            key = batch.descriptor @ self.direction
+        key = np.nan_to_num(np.asarray(key, dtype=float), nan=-np.inf)
+        if self.ranker.startswith("2"):
+            order = np.lexsort((-key, -result.status.astype(np.int64)))
+        else:
+            order = np.argsort(-key, kind="stable")
+        return order, key[order]
+
+    def tell(self, batch: Individuals, result: AddResult, loop) -> None:
+        n = len(batch)
+        if n == 0:
+            return
+        order, ranked = self.ranking(batch, result)
+        added = int(np.count_nonzero(result.status != NOT_ADDED))
+        mu = added if self.selection == "filter" else n // 2
+        self.es.tell(batch.genome[order[:mu]], n)
+        self.stall = 0 if added else self.stall + 1
+        finite = ranked[np.isfinite(ranked)]
+        flat = finite.size >= 2 and abs(finite[0] - finite[-1]) < 1e-12
+        if self.es.converged() or flat or (self.restart_after is not None and self.stall >= self.restart_after):
+            self.restart(loop)
+
+    def restart(self, loop) -> None:
+        source = loop.feedback
+        slots = source.slots()
+        x0 = self.x0 if slots.size == 0 else source.store.arrays["genome"][slots[loop.rng.integers(slots.size)]]
+        self.es.reset(x0)
+        self.direction[:] = np.nan
+        self.restarts += 1
+        self.stall = 0
+
+    def state(self) -> dict[str, np.ndarray]:
+        return {**{f"es/{k}": v for k, v in self.es.state().items()}, "restarts": np.array(self.restarts),
+                "stall": np.array(self.stall), "direction": self.direction}
+
+    def load_state(self, state: dict[str, np.ndarray]) -> None:
+        self.es.load_state({k[3:]: v for k, v in state.items() if k.startswith("es/")})
+        self.restarts, self.stall = int(state["restarts"]), int(state["stall"])
+        self.direction = np.array(state["direction"], dtype=float)
+
+
+class CMAMAE(CMAME):
+    """CMA-MAE's emitter: CMA-ME ranking by improvement over the soft archive's per-cell
+    thresholds (``imp``), ``mu`` selection, restarts on convergence only. It needs the recipe's
+    ``soft_archive``: a grid or CVT with ``learning_rate`` < 1 and a ``threshold_min``; the
+    run's ``container`` stays the result archive (plain MAP-Elites, what is reported)."""
+
+    def __init__(
+        self,
+        *,
+        sigma0: float = 0.5,
+        x0: list[float] | None = None,
+        ranker: Ranker = "imp",
+        selection: Literal["filter", "mu"] = "mu",
+        restart_after: int | None = None,
+        bounds: Literal["resample", "clip", "ignore"] = "resample",
+        genome_dim: int = 0,
+        genome_low: list[float] | None = None,
+        genome_high: list[float] | None = None,
+        descriptor_low: list[float] | None = None,
+        descriptor_high: list[float] | None = None,
+    ):
+        super().__init__(sigma0=sigma0, x0=x0, ranker=ranker, selection=selection,
+                         restart_after=restart_after, bounds=bounds, genome_dim=genome_dim,
+                         genome_low=genome_low, genome_high=genome_high,
+                         descriptor_low=descriptor_low, descriptor_high=descriptor_high)
+
+    def setup(self, batch_size: int, loop) -> None:
+        if getattr(loop.soft_archive, "thresholds", None) is None:
+            raise ValueError("cma_mae needs a soft_archive with thresholds (a grid or cvt with "
+                             "learning_rate < 1 and threshold_min)")
+        super().setup(batch_size, loop)

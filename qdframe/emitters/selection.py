@@ -1,0 +1,50 @@
+"""Today's generator as an emitter: parents chosen by a selector, changed by variation operators."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..selectors import Selector
+from ..variation import Variation
+from .base import Emitter
+
+
+class Selection(Emitter):
+    """Parents picked by ``selector`` from the container (or the population), offspring made by
+    the ``variation`` operators in order (none: copies); fresh uniform random genomes when the
+    selector is ``random`` or the source is empty. Stateless."""
+
+    component_params = {"selector": "selector", "variation": "variation"}
+
+    def __init__(self, *, selector: dict, variation: list[dict] = ()):
+        # the builder passes the components built from these mappings
+        self.selector: Selector = selector
+        self.variation: list[Variation] = list(variation)
+
+    def setup(self, batch_size: int, loop) -> None:
+        missing = [s for s in self.selector.needs if s not in loop.scores]
+        if missing:
+            raise ValueError(f"selector needs score(s) {missing} that are not configured")
+        if self.selector.source == "population" and loop.population is None:
+            raise ValueError("selector draws from the population, but none is configured")
+
+    def source(self, loop):
+        return loop.population if self.selector.source == "population" else loop.container
+
+    def ask(self, n: int, loop) -> tuple[np.ndarray, np.ndarray]:
+        source, rng = self.source(loop), loop.rng
+        if self.selector.random_genomes or len(source) == 0:
+            genomes = rng.uniform(loop.low, loop.high, size=(n, loop.low.size))
+            return genomes, np.full(n, -1, dtype=np.int64)
+        slots = source.slots()
+        values = {}
+        if self.selector.needs:
+            members = source.store.view(slots)
+            containers = [c for c in (loop.container, loop.population) if c is not None]
+            values = {name: loop.scores[name].compute(members, source, containers)
+                      for name in self.selector.needs}
+        chosen = slots[self.selector.select(n, values, slots.size, rng)]
+        genomes = source.store.arrays["genome"][chosen]
+        for op in self.variation:
+            genomes = op(genomes, rng, loop.low, loop.high)
+        return genomes, source.store.arrays["id"][chosen]
