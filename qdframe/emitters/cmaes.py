@@ -2,7 +2,9 @@
 
 Hansen's tutorial algorithm ("The CMA Evolution Strategy: A Tutorial", 2016): positive
 recombination weights over the ``mu`` best of a generation, cumulative step-size adaptation,
-rank-one and rank-mu covariance updates, a lazily updated eigendecomposition. ``mu`` may change
+rank-one and rank-mu covariance updates, an eigendecomposition updated lazily (every
+0.5 lambda / ((c1 + cmu) dim) evaluations, as Hansen's purecma) on one BLAS thread (at
+100-D a threaded eigh is several times slower on a busy machine). ``mu`` may change
 from one generation to the next (CMA-ME's filter selection: the parents are the solutions the
 archive took), so the weights and learning rates are computed per ``tell`` from it and the
 batch size. Why our own and not ``cma`` or ``cmaes``: benchmarks/bench_cmaes.py.
@@ -10,9 +12,18 @@ batch size. Why our own and not ``cma`` or ``cmaes``: benchmarks/bench_cmaes.py.
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 
 STATE = ("mean", "sigma", "cov", "pc", "ps", "basis", "scales", "evals", "eigen_evals")
+
+
+@cache
+def _blas():
+    from threadpoolctl import ThreadpoolController
+
+    return ThreadpoolController()
 
 
 class CMAES:
@@ -80,10 +91,11 @@ class CMAES:
         self.cov *= 1 - c1a - cmu
         self.cov += c1 * np.outer(self.pc, self.pc) + cmu * ((y.T * w) @ y)
         self.sigma *= np.exp(min(1.0, (cs / damps) * (norm_ps / self.chi_n - 1)))
-        if self.evals - self.eigen_evals > self.batch_size / (c1 + cmu) / self.dim / 10:
+        if self.evals - self.eigen_evals > 0.5 * self.batch_size / (c1 + cmu) / self.dim:
             self.eigen_evals = self.evals
             self.cov = np.triu(self.cov) + np.triu(self.cov, 1).T  # exactly symmetric
-            values, self.basis = np.linalg.eigh(self.cov)
+            with _blas().limit(limits=1, user_api="blas"):
+                values, self.basis = np.linalg.eigh(self.cov)
             self.scales = np.sqrt(np.maximum(values, 1e-300))
 
     def converged(self) -> bool:
