@@ -26,6 +26,11 @@ Tables:
      i.e. how the per-generation cost scales with container size in a long run.
   4. Memory (tracemalloc, a separate pass so timings are not perturbed): memory held after
      the steady-state run and peak during it, per container size.
+  5. CMA-ME (pyribs's sphere example "cma_me_imp"): 15 CMA-ME emitters x 36 (two-stage
+     improvement ranking, filter selection, restart when nothing is added) from x0 = 0, sigma0
+     0.5, 100x100 grid, N generations and no random initial batch: qdframe's QDAlgorithm with
+     cma_me emitters against pyribs's Scheduler with EvolutionStrategyEmitters (``--cma-only``:
+     this table alone).
 
 Each generation counts as one ask + evaluate + tell; "from scratch" runs do N + 1 batches (the
 random initial batch is generation 0, as in qdframe's budget).
@@ -49,6 +54,7 @@ import numpy as np
 
 from qdframe.algorithm import QDAlgorithm
 from qdframe.containers import CVTGrid, Grid
+from qdframe.emitters import CMAME, Fixed
 from qdframe.individuals import Individuals
 from qdframe.metrics import measure
 from qdframe.selectors import Uniform
@@ -58,7 +64,7 @@ from qdframe.variation import GaussianMutation, IsoLine
 try:
     import ribs
     from ribs.archives import CVTArchive, GridArchive
-    from ribs.emitters import GaussianEmitter, IsoLineEmitter
+    from ribs.emitters import EvolutionStrategyEmitter, GaussianEmitter, IsoLineEmitter
     from ribs.schedulers import Scheduler
 except ImportError:  # pyribs columns are skipped
     ribs = None
@@ -129,7 +135,7 @@ def qd_first_ask(algo: QDAlgorithm, seed: int) -> np.ndarray:
     qdframe's own initial batch, identical to pyribs's)."""
     algo.ask()
     genomes = initial_genomes(seed)
-    algo._pending = (genomes, algo._pending[1])
+    algo._pending = (genomes, *algo._pending[1:])
     return genomes
 
 
@@ -389,12 +395,57 @@ def bench_memory(args, cvt_template):
     print("(genome array = cells x 100 x 8 bytes, the unavoidable part of any container)")
 
 
+def run_cma_me(side: str, generations: int, seed: int) -> dict:
+    """One CMA-ME run of ``generations`` batches of 15 x 36 on either side."""
+    timer = Timer()
+    if side == "qdframe":
+        container = qd_grid((100, 100))
+        emitters = [CMAME(x0=[0.0] * DIM, sigma0=0.5, ranker="2imp", selection="filter", restart_after=1,
+                          bounds="ignore", genome_dim=DIM, descriptor_low=DESC_LOW.tolist(),
+                          descriptor_high=DESC_HIGH.tolist()) for _ in range(EMITTERS)]
+        algo = QDAlgorithm(container=container, emitters=emitters, genome_low=TASK.genome_low,
+                           genome_high=TASK.genome_high, batch_size=BATCH, init_size=0, seed=seed,
+                           scheduler=Fixed(batch_size=BATCH, shares=[1.0] * EMITTERS))
+        t0 = time.perf_counter()
+        for _ in range(generations):
+            genomes = algo.ask()
+            algo.tell(timer.evaluate(genomes))
+        total = time.perf_counter() - t0
+        stats = measure(container, qd_offset=0.0)
+    else:
+        archive = rb_grid((100, 100), seed)
+        emitters = [EvolutionStrategyEmitter(archive, x0=np.zeros(DIM), sigma0=0.5, ranker="2imp",
+                                             selection_rule="filter", restart_rule="no_improvement",
+                                             batch_size=EMITTER_BATCH, seed=seed * 100 + i)
+                    for i in range(EMITTERS)]
+        scheduler = Scheduler(archive, emitters)
+        t0 = time.perf_counter()
+        for _ in range(generations):
+            genomes = scheduler.ask()
+            ev = timer.evaluate(genomes)
+            scheduler.tell(ev.fitness, ev.descriptors)
+        total = time.perf_counter() - t0
+        stats = {"coverage": archive.stats.coverage, "qd_score": archive.stats.qd_score}
+    return {"total_s": total, "eval_s": timer.eval_s, "batches": generations,
+            "coverage": stats["coverage"], "qd_score": stats["qd_score"]}
+
+
+def bench_cma_me(args):
+    g = args.generations
+    makers = [("qdframe ask/tell", lambda warmup: run_cma_me("qdframe", 5 if warmup else g, 1))]
+    if ribs:
+        makers.append(("pyribs Scheduler", lambda warmup: run_cma_me("pyribs", 5 if warmup else g, 1)))
+    rows = repeat_interleaved(makers, args.repeats)
+    table(f"5. CMA-ME, 100-D sphere, 100x100 grid, {EMITTERS} emitters x {EMITTER_BATCH}, {g} generations", rows)
+    ratio_line(rows)
+
+
 def profile_qdframe(args):
     import cProfile
     import pstats
 
     op = args.operators[0]
-    print(f"\n5. cProfile of qdframe ask/tell, full 100x100 grid, {args.steady} generations, operator {op}")
+    print(f"\n6. cProfile of qdframe ask/tell, full 100x100 grid, {args.steady} generations, operator {op}")
     prof = cProfile.Profile()
     prof.enable()
     run_qdframe(qd_grid((100, 100)), op, args.steady, 1, prefill=True)
@@ -413,6 +464,7 @@ def main(argv=None):
     p.add_argument("--no-full-path", action="store_true", help="skip the start_run column")
     p.add_argument("--no-memory", action="store_true")
     p.add_argument("--profile", action="store_true", help="cProfile qdframe on a full grid")
+    p.add_argument("--cma-only", action="store_true", help="only table 5 (CMA-ME)")
     args = p.parse_args(argv)
     args.generations = args.generations or (30 if args.quick else 200)
     args.steady = args.steady or (20 if args.quick else 100)
@@ -427,6 +479,9 @@ def main(argv=None):
     blas = {k: os.environ[k] for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE", "OMP_NUM_THREADS",
                                        "OPENBLAS_NUM_THREADS") if k in os.environ}
     print(f"environment: {blas or 'no OPENBLAS_*/OMP_* variables set'}")
+    if args.cma_only:
+        bench_cma_me(args)
+        return
     with tempfile.TemporaryDirectory(prefix="qdbench-") as tmp:
         bench_scratch(args, tmp)
     t = time.perf_counter()
@@ -439,6 +494,7 @@ def main(argv=None):
     bench_steady(args, cvt)
     if not args.no_memory:
         bench_memory(args, cvt)
+    bench_cma_me(args)
     if args.profile:
         profile_qdframe(args)
     try:
