@@ -1,7 +1,8 @@
 """Figures and tables of finished runs: ``qdframe report`` and ``qdframe compare``.
 
 ``report(run_dir)`` draws the final archive (a fitness heat map for 2-D descriptors, the three
-pairwise projections for 3-D, the first two dimensions beyond) and the metric curves.
+pairwise projections for 3-D, the first two dimensions beyond), the metric curves and, for a
+run with ``emitters``, the per-emitter curves.
 ``compare(run_dirs, out)`` tabulates the final metrics of several runs (Markdown) and overlays
 their curves. Figures are drawn on matplotlib's Agg canvas (no pyplot, no display needed).
 """
@@ -214,15 +215,49 @@ def _metrics_figure(rows: list[dict], title: str) -> Figure:
     return fig
 
 
+def emitter_names(rows: list[dict]) -> list[str]:
+    """The emitters of a run's metric rows (``e<i>_<type>``), in order; none for a selector run."""
+    return [k[: -len("_evaluations")] for k in rows[0] if k.endswith("_evaluations")]
+
+
+def _emitters_figure(rows: list[dict], names: list[str], title: str) -> Figure:
+    """Per emitter: additions to the container per evaluation (a 10-generation moving
+    average), generations it was active in so far (the scheduler's choices) and restarts so far."""
+    fig, axes = _figure(1, 3, (15, 4.2), sharex=True)
+    gen = np.array([r["generation"] for r in rows], dtype=float)
+    col = lambda name, m: np.array([r[f"{name}_{m}"] for r in rows], dtype=float)  # noqa: E731
+    window = np.ones(min(10, len(rows)))
+    for name in names:
+        added = np.convolve(col(name, "new") + col(name, "improved"), window, "same")
+        evals = np.convolve(col(name, "evaluations"), window, "same")
+        with np.errstate(invalid="ignore", divide="ignore"):
+            axes[0, 0].plot(gen, np.where(evals > 0, added / evals, np.nan), label=name)
+        axes[0, 1].plot(gen, col(name, "chosen"), label=name)
+        axes[0, 2].plot(gen, col(name, "restarts"), label=name)
+    for ax, t, y in zip(axes[0], ("additions per evaluation", "chosen (scheduler)", "restarts"),
+                        ("new + improved / evaluations (10-gen. mean)", "generations active so far",
+                         "so far")):
+        ax.set(title=t, ylabel=y, xlabel="generation")
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize="small")
+    fig.suptitle(f"{title}: emitters")
+    return fig
+
+
 def report(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
-    """Write archive.png and metrics.png of a complete run into out (default RUN_DIR/report)."""
+    """Write archive.png, metrics.png and (with emitters) emitters.png of a complete run into
+    out (default RUN_DIR/report)."""
     path, recipe, rows = _load(run_dir, "report")
     out = Path(out) if out is not None else path / "report"
     out.mkdir(parents=True, exist_ok=True)
     name = recipe.get("name") or path.name
     arch = load_archive(path)
-    return [_save(_archive_figure(arch, recipe, f"{name}: archive"), out / "archive.png"),
-            _save(_metrics_figure(rows, name), out / "metrics.png")]
+    written = [_save(_archive_figure(arch, recipe, f"{name}: archive"), out / "archive.png"),
+               _save(_metrics_figure(rows, name), out / "metrics.png")]
+    names = emitter_names(rows)
+    if names:
+        written.append(_save(_emitters_figure(rows, names, name), out / "emitters.png"))
+    return written
 
 
 # -- comparison ------------------------------------------------------------------------------

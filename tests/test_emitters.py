@@ -337,3 +337,15 @@ def test_registry_lists_emitters_and_schedulers():
     reg = load_registry()
     assert reg.names("emitter") == ["cma_mae", "cma_me", "selection"]
     assert reg.names("scheduler") == ["bandit", "fixed"]
+
+
+def test_report_draws_the_emitters(tmp_path):
+    from qdframe import report as rp
+
+    run = start_run(load_recipe(small(tmp_path, "bandit")), tmp_path / "r", progress=False)
+    paths = rp.report(run.path)
+    assert [p.name for p in paths] == ["archive.png", "metrics.png", "emitters.png"]
+    assert rp.emitter_names(read_metrics(run.path)) == ["e0_selection", "e1_cma_me", "e2_cma_me"]
+    plain = start_run(load_recipe(REPO / "recipes" / "quick-sphere.yaml", ["budget.generations=2"]),
+                      tmp_path / "q", progress=False)
+    assert [p.name for p in rp.report(plain.path)] == ["archive.png", "metrics.png"]
