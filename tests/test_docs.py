@@ -41,6 +41,7 @@ DOCS = {
                          ["qdframe_planning", "qdframe_hexapod"]),
     "docs/tutorials/composing-algorithms.md": ([REPO], ["qdframe"]),
     "docs/tutorials/dask.md": ([REPO], ["qdframe"]),
+    "docs/tutorials/emitters.md": ([REPO], ["qdframe"]),
     "docs/tutorials/resuming.md": ([REPO], ["qdframe"]),
     "docs/tutorials/robot-plugin.md": ([REPO, QUADRUPED, QUADRUPED / "qdframe_quadruped", QUADRUPED / "recipes"],
                                        ["qdframe_quadruped", "qdframe_hexapod"]),

@@ -147,3 +147,31 @@ def test_robot_plugin_tutorial_commands_name_real_recipes():
     for path in re.findall(r"plugins/quadruped/\S+\.yaml", " ".join(commands)):
         r = qdframe("validate", path, cwd=REPO)
         assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("i", range(3))
+def test_emitters_examples_run(tmp_path, i):
+    recipes = [b for b in blocks("emitters.md", "yaml") if "task:" in b]
+    assert len(recipes) == 3
+    (tmp_path / "my.yaml").write_text(recipes[i])
+    for line in blocks("emitters.md", "bash")[0].strip().splitlines():
+        extra = ["--set", "budget.generations=3", "--quiet"] if " run " in line else []
+        r = qdframe(*shlex.split(line)[1:], *extra, cwd=tmp_path)
+        assert r.returncode == 0, r.stderr
+    assert (tmp_path / "runs" / "my" / "report" / "emitters.png").exists()
+    header = (tmp_path / "runs" / "my" / "metrics.csv").read_text().splitlines()[0].split(",")
+    assert "e0_" + yaml_type(recipes[i]) + "_restarts" in header
+
+
+def yaml_type(recipe: str) -> str:
+    import yaml
+
+    return yaml.safe_load(recipe)["emitters"][0]["type"]
+
+
+def test_emitters_python_example_runs(tmp_path):
+    code = blocks("emitters.md", "python")[0]
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    size, new, restarts = map(int, r.stdout.split())
+    assert size > 100 and new >= 0 and restarts >= 0

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..selectors import Selector
@@ -10,13 +12,14 @@ from .base import Emitter
 
 
 class Selection(Emitter):
-    """Parents picked by ``selector`` from the container (or the population), offspring made by
-    the ``variation`` operators in order (none: copies); fresh uniform random genomes when the
-    selector is ``random`` or the source is empty. Stateless."""
+    """Parents picked by ``selector`` (a selector mapping) from the container (or the
+    population), offspring made by the ``variation`` operators (a list of variation mappings)
+    in order, none: copies; fresh uniform random genomes when the selector is ``random`` or the
+    source is empty. Stateless."""
 
     component_params = {"selector": "selector", "variation": "variation"}
 
-    def __init__(self, *, selector: dict, variation: list[dict] = ()):
+    def __init__(self, *, selector: dict[str, Any], variation: list[dict[str, Any]] = ()):
         # the builder passes the components built from these mappings
         self.selector: Selector = selector
         self.variation: list[Variation] = list(variation)
