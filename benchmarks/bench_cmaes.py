@@ -113,7 +113,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=5)
     args = ap.parse_args()
+    import os
+
     libs = [Ours, PyCMA, PyCMAPassive, CMAESLib]
+    blas = {k: v for k, v in os.environ.items() if k in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}
+    print(f"BLAS threads: {blas or 'not limited'} (ours always eigendecomposes on one thread)\n")
     print("| CMA-ES | ms / generation, 100-D, lambda 36 | evals to 1e-8, sphere 10-D | "
           "evals to 1e-8, rotated ellipsoid 10-D |")
     print("|---|---|---|---|")

@@ -72,12 +72,9 @@ class QDAlgorithm:
         self._pending: tuple[np.ndarray, np.ndarray, np.ndarray | None] | None = None
         self.seeds = np.zeros(0, dtype=np.uint64)
         # a selector and variation: one selection emitter, no per-emitter metrics
-        self.emitter_names = list(emitter_names or []) if emitters is not None else []
-        if emitters is None:
-            emitters = [Selection(selector=selector, variation=self.variation)]
-        self.emitters = list(emitters)
-        if not self.emitter_names:
-            self.emitter_names = [f"e{i}" for i in range(len(self.emitters))]
+        self.emitters = list(emitters) if emitters is not None else \
+            [Selection(selector=selector, variation=self.variation)]
+        self.emitter_names = list(emitter_names or [f"e{i}" for i in range(len(self.emitters))])
         self.scheduler = scheduler or Fixed(batch_size=self.batch_size, shares=[1.0] * len(self.emitters))
         if len(self.scheduler.nominal) != len(self.emitters):
             raise ValueError(f"the scheduler shares {len(self.scheduler.nominal)} ways, there are "
@@ -154,7 +151,7 @@ class QDAlgorithm:
                     self.selector.source == "population" else self.container
                 has_parent = parents >= 0
                 score.credit(source, parents[has_parent], result.added[has_parent])
-        if counts is not None:
+        if counts is not None and self.selector is None:
             self._tell_emitters(counts, batch, result, feedback)
         self._pending = None
         self.generation += 1
@@ -171,7 +168,7 @@ class QDAlgorithm:
             rows = np.arange(ends[i] - counts[i], ends[i])
             if rows.size:
                 part = AddResult(feedback.status[rows], feedback.slot[rows],
-                                 None if feedback.value is None else feedback.value[rows])
+                                 *(None if a is None else a[rows] for a in (feedback.value, feedback.batch_status)))
                 emitter.tell(batch.take(rows), part, self)
                 added[i] = int(np.count_nonzero(part.status != NOT_ADDED))
             status = result.status[rows]
@@ -238,6 +235,9 @@ def _expand(added: AddResult, rows: np.ndarray, n: int) -> AddResult:
     if added.value is not None:
         out.value = np.full(n, np.nan)
         out.value[rows] = added.value
+    if added.batch_status is not None:
+        out.batch_status = np.full(n, NOT_ADDED, dtype=np.int8)
+        out.batch_status[rows] = added.batch_status
     return out
 
 

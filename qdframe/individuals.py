@@ -48,12 +48,15 @@ class AddResult:
     status: (n,) int8 in {NOT_ADDED, IMPROVED, NEW}; slot: (n,) int64 index of the entry the
     individual now occupies, -1 when not added; value: (n,) improvement values where the
     container gives them (cell containers: fitness minus the cell's threshold before the batch,
-    nan for an individual no cell takes), else None.
+    nan for an individual no cell takes), else None; batch_status: (n,) int8 statuses against
+    the container as it was before the batch (pyribs's semantics: every newcomer that beats its
+    cell's threshold is added, NEW where the cell was empty), where the container gives them.
     """
 
     status: np.ndarray
     slot: np.ndarray
     value: np.ndarray | None = None
+    batch_status: np.ndarray | None = None
 
     @property
     def added(self) -> np.ndarray:

@@ -170,6 +170,7 @@ class Runner:
         self.elapsed += dt
         self.algo.generation += 1
         self.algo.evaluations += len(members)
+        self.algo.emitter_stats = {}  # a re-evaluation, not an emitter's generation
         result = AddResult(np.zeros(len(members), dtype=np.int8), np.full(len(members), -1))
         result.status[np.flatnonzero(usable)] = added.status
         self.failed += int((status == Status.FAILED).sum())

@@ -63,6 +63,10 @@ def test_threshold_update_is_the_one_by_one_rule(rate):
         won_cells = np.flatnonzero(elite >= 0)
         res = grid.add(Individuals(d.copy(), d, f, np.arange(n) + 100 * b, np.full(n, -1)))
         np.testing.assert_array_equal(res.status, status)
+        # against the grid before the batch (pyribs's statuses): beats the old threshold
+        beats = value > 0
+        np.testing.assert_array_equal(res.batch_status, np.where(beats, np.where(ids[cells] >= 0, IMPROVED, NEW),
+                                                                 NOT_ADDED))
         np.testing.assert_allclose(res.value, value, rtol=0, atol=1e-12)
         np.testing.assert_allclose(grid.thresholds, thresholds, rtol=0, atol=1e-12)
         # the elite of a cell is its last accepted newcomer (or the one before the batch)
@@ -79,6 +83,11 @@ def test_plain_grid_value_is_improvement_over_the_cell_before_the_batch():
     res = grid.add(batch([[0.5], [0.6], [1.5], [9.0]], [[0.5], [0.6], [1.5], [np.nan]], [4.0, 3.5, 2.0, 1.0]))
     np.testing.assert_array_equal(res.status, [IMPROVED, NOT_ADDED, NEW, NOT_ADDED])
     np.testing.assert_array_equal(res.value, [1.0, 0.5, 2.0, np.nan])
+    np.testing.assert_array_equal(res.batch_status, [IMPROVED, IMPROVED, NEW, NOT_ADDED])
+    empty = Grid(shape=[2], bounds=[(0, 2)], genome_dim=1)
+    res = empty.add(batch([[0.2], [0.3]], [[0.2], [0.3]], [-5.0, -6.0]))
+    np.testing.assert_array_equal(res.status, [NEW, NOT_ADDED])
+    np.testing.assert_array_equal(res.batch_status, [NEW, NEW])
 
 
 def test_thresholds_checkpoint_and_cvt_has_them_too():

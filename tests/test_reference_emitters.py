@@ -9,16 +9,20 @@ rate 0.01, threshold_min 0) and a separate result archive = ``cma_mae`` with a s
 qdframe runs the shipped recipes (recipes/cma-me-sphere.yaml, recipes/cma-mae-sphere.yaml) with
 EMITTERS of their 15 emitters.
 
-The two sides differ where qdframe keeps its sequential insertion semantics (two newcomers to
-one empty cell: the second is IMPROVED or NOT_ADDED, pyribs calls both new; thresholds move one
-newcomer at a time, pyribs's batch rule averages them) and in the CMA-ES (Hansen's tutorial
-step-size rule; pyribs's its own variant), so runs are compared in distribution, with the
-criterion of tests/test_reference.py: |difference of means| <= Z_MAX standard errors over SEEDS
-seeds per side, for coverage and QD score of the result archive. Measured at this budget over
-the 8 seeds (mean +- sd): CMA-ME coverage 0.074 +- 0.005 (qdframe) vs 0.072 +- 0.011 (pyribs),
-QD score 69,900 +- 4,700 vs 68,500 +- 9,700 (z 0.27, 0.38); CMA-MAE 0.077 +- 0.007 vs 0.078 +-
-0.005, 72,900 +- 6,100 vs 73,300 +- 4,700 (z 0.37, 0.14). Random search at the same budget
-(uniform genomes: coverage 0.053, QD score 40,400) is rejected (z 5.2, 8.2).
+The emitters read pyribs's statuses (``statuses: batch``: every sample against the archive as it
+was before the batch); the two sides still differ in the threshold update (qdframe moves a
+threshold one newcomer at a time, pyribs averages a batch), in which of several newcomers to a
+cell the archive keeps, and in the CMA-ES (Hansen's tutorial step-size rule; pyribs's own
+variant), so runs are compared in distribution, with the criterion of tests/test_reference.py:
+|difference of means| <= Z_MAX standard errors over SEEDS seeds per side, for coverage and QD
+score of the result archive. Measured at this budget over the 8 seeds (mean +- sd): CMA-ME
+coverage 0.078 +- 0.006 (qdframe) vs 0.072 +- 0.011 (pyribs), QD score 73,900 +- 5,600 vs 68,500
++- 9,700 (z 1.26, 1.37); CMA-MAE 0.077 +- 0.007 vs 0.078 +- 0.005, 72,900 +- 6,100 vs 73,300 +-
+4,700 (z 0.37, 0.14). Random search at the same budget (uniform genomes: coverage 0.053, QD
+score 40,400) is rejected (z 5.2, 8.2). At the full emitter count (15 x 36) and 300 generations
+(162,000 evaluations), 5 seeds: CMA-ME 0.406 +- 0.015 vs 0.406 +- 0.010, CMA-MAE 0.456 +- 0.011
+vs 0.454 +- 0.020; CMA-ME with ``statuses: sequential`` (the container's one-by-one statuses,
+fewer parents under filter selection) reached 0.388 +- 0.013.
 """
 
 from __future__ import annotations

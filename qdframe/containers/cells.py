@@ -56,18 +56,23 @@ class CellContainer(Container):
         occ = self.store.occupied[cells_ok]
         fit = batch.fitness[rows]
         value = np.full(n, np.nan)
+        batch_status = np.zeros(n, dtype=np.int8)
         if self.thresholds is not None:
             value[rows] = fit - self.thresholds[cells_ok]
+            beats = value[rows] > 0
             won, first, final = self._threshold_winners(cells_ok, fit)
         else:
-            value[rows] = fit - np.where(occ, self.store.arrays["fitness"][cells_ok], 0.0)
-            won, first, final = sequential_winners(cells_ok, fit, self.store.arrays["fitness"][cells_ok], occ)
+            incumbent = self.store.arrays["fitness"][cells_ok]
+            value[rows] = fit - np.where(occ, incumbent, 0.0)
+            beats = ~occ | (fit > incumbent)
+            won, first, final = sequential_winners(cells_ok, fit, incumbent, occ)
+        batch_status[rows] = np.where(beats, np.where(occ, IMPROVED, NEW), NOT_ADDED)
         # NEW: the first winner of a cell empty before the batch.
         status[rows] = np.where(won, np.where(first & ~occ, NEW, IMPROVED), NOT_ADDED)
         slot[rows[won]] = cells_ok[won]
         if final.size:
             self.store.write(cells_ok[final], batch, rows[final])
-        return AddResult(status, slot, value)
+        return AddResult(status, slot, value, batch_status)
 
     def _threshold_winners(self, cells: np.ndarray, fitness: np.ndarray):
         """(won, first winner of its cell, each cell's last winner) of newcomers into cells

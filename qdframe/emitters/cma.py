@@ -24,10 +24,14 @@ class CMAME(Emitter):
     (new, improved, not added), then by that value: ``2imp`` is the paper's improvement emitter,
     ``2rd`` its random direction emitter, ``2obj`` its optimizing emitter. ``selection``:
     ``filter`` takes as parents the top as many as were added, ``mu`` the top half.
+    ``statuses``: ``batch`` judges each sample against the container as it was before the
+    batch (pyribs's semantics: several samples into one empty cell are all new), ``sequential``
+    by the container's own one-by-one statuses (fewer parents; 4 % less coverage on pyribs's
+    sphere benchmark, tests/test_reference_emitters.py).
     Restarts, from a uniformly drawn elite of the feedback container (x0 while it is empty):
-    when CMA-ES converges (condition number > 1e14, step < 1e-11, all ranked values equal),
-    or after ``restart_after`` generations in a row that added nothing (1: the paper's rule;
-    null: convergence only). ``x0`` defaults to the centre of the genome bounds; ``bounds``:
+    when CMA-ES converges (condition number > 1e14, step < 1e-11, best and worst ranked values
+    equal), or after ``restart_after`` generations in a row that added nothing (1: the paper's
+    rule; null: convergence only). ``x0`` defaults to the centre of the genome bounds; ``bounds``:
     ``resample`` draws again samples outside the genome bounds (clipped after 100 draws),
     ``clip`` clips them, ``ignore`` evaluates them as they are.
     """
@@ -42,6 +46,7 @@ class CMAME(Emitter):
         ranker: Ranker = "2imp",
         selection: Literal["filter", "mu"] = "filter",
         restart_after: int | None = 1,
+        statuses: Literal["batch", "sequential"] = "batch",
         bounds: Literal["resample", "clip", "ignore"] = "resample",
         genome_dim: int = 0,
         genome_low: list[float] | None = None,
@@ -65,7 +70,7 @@ class CMAME(Emitter):
         if ranker in ("rd", "2rd") and (descriptor_low is None or descriptor_high is None):
             raise ValueError(f"ranker {ranker!r} needs the task's descriptor range")
         self.sigma0, self.ranker, self.selection = float(sigma0), ranker, selection
-        self.restart_after, self.bounds = restart_after, bounds
+        self.restart_after, self.statuses, self.bounds = restart_after, statuses, bounds
         self.low, self.high = low, high
         self.span = None if descriptor_low is None else np.asarray(descriptor_high) - np.asarray(descriptor_low)
         self.es: CMAES | None = None
@@ -95,8 +100,16 @@ class CMAME(Emitter):
             x = np.clip(x, self.low, self.high)
         return x, np.full(n, -1, dtype=np.int64)
 
+    def status(self, result: AddResult) -> np.ndarray:
+        """(n,) the statuses this emitter reads (``statuses``; the container's own where it
+        gives no batch statuses)."""
+        if self.statuses == "batch" and result.batch_status is not None:
+            return result.batch_status
+        return result.status
+
     def ranking(self, batch: Individuals, result: AddResult) -> tuple[np.ndarray, np.ndarray]:
-        """(order (n,) best first, the ranked values (n,)) of the last batch."""
+        """(order (n,) best first, the ranked values: (n,) or, two-stage, (n, 2) status and
+        value) of the last batch."""
         kind = self.ranker.lstrip("2")
         if kind == "imp":
             key = result.value
@@ -106,9 +119,10 @@ class CMAME(Emitter):
             key = batch.descriptor @ self.direction
         key = np.nan_to_num(np.asarray(key, dtype=float), nan=-np.inf)
         if self.ranker.startswith("2"):
-            order = np.lexsort((-key, -result.status.astype(np.int64)))
-        else:
-            order = np.argsort(-key, kind="stable")
+            status = self.status(result).astype(float)
+            order = np.lexsort((-key, -status))
+            return order, np.column_stack([status, key])[order]
+        order = np.argsort(-key, kind="stable")
         return order, key[order]
 
     def tell(self, batch: Individuals, result: AddResult, loop) -> None:
@@ -116,12 +130,12 @@ class CMAME(Emitter):
         if n == 0:
             return
         order, ranked = self.ranking(batch, result)
-        added = int(np.count_nonzero(result.status != NOT_ADDED))
+        added = int(np.count_nonzero(self.status(result) != NOT_ADDED))
         mu = added if self.selection == "filter" else n // 2
         self.es.tell(batch.genome[order[:mu]], n)
         self.stall = 0 if added else self.stall + 1
-        finite = ranked[np.isfinite(ranked)]
-        flat = finite.size >= 2 and abs(finite[0] - finite[-1]) < 1e-12
+        ends = ranked[[0, -1]]
+        flat = n >= 2 and np.all(np.isfinite(ends)) and np.linalg.norm(ends[0] - ends[1]) < 1e-12
         if self.es.converged() or flat or (self.restart_after is not None and self.stall >= self.restart_after):
             self.restart(loop)
 
@@ -158,6 +172,7 @@ class CMAMAE(CMAME):
         ranker: Ranker = "imp",
         selection: Literal["filter", "mu"] = "mu",
         restart_after: int | None = None,
+        statuses: Literal["batch", "sequential"] = "batch",
         bounds: Literal["resample", "clip", "ignore"] = "resample",
         genome_dim: int = 0,
         genome_low: list[float] | None = None,
@@ -166,7 +181,8 @@ class CMAMAE(CMAME):
         descriptor_high: list[float] | None = None,
     ):
         super().__init__(sigma0=sigma0, x0=x0, ranker=ranker, selection=selection,
-                         restart_after=restart_after, bounds=bounds, genome_dim=genome_dim,
+                         restart_after=restart_after, statuses=statuses, bounds=bounds,
+                         genome_dim=genome_dim,
                          genome_low=genome_low, genome_high=genome_high,
                          descriptor_low=descriptor_low, descriptor_high=descriptor_high)
 
