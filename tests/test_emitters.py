@@ -270,7 +270,7 @@ def test_interrupted_and_resumed_equals_uninterrupted(tmp_path, kind, monkeypatc
     same_run(whole, resumed)
 
 
-@pytest.mark.parametrize("kind", ["cma_me", "bandit"])
+@pytest.mark.parametrize("kind", ["cma_me", "cma_mae", "bandit"])
 def test_process_executor_gives_the_serial_result(tmp_path, kind):
     a = start_run(load_recipe(small(tmp_path, kind)), tmp_path / "a", progress=False)
     b = start_run(load_recipe(small(tmp_path, kind, "process"), ["executor.workers=2"]), tmp_path / "b",
