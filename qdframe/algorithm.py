@@ -85,7 +85,7 @@ class QDAlgorithm:
             except ValueError as exc:
                 if self.selector is not None:
                     raise
-                raise ValueError(f"emitters[{i}] ({type(emitter).__name__}): {exc}") from None
+                raise ValueError(f"emitters[{i}]: {exc}") from None
         self.emitter_stats: dict[str, float] = {}
 
     # -- ask ---------------------------------------------------------------------------------
