@@ -252,8 +252,10 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
                            for i, e in enumerate(out["emitters"])]
         out["scheduler"] = component(registry, "scheduler", out["scheduler"] or {"type": "fixed"},
                                      "scheduler")
-    elif out["scheduler"] is not None:
-        raise RecipeError("scheduler: only with 'emitters'")
+    else:
+        for key in ("scheduler", "soft_archive"):
+            if out[key] is not None:
+                raise RecipeError(f"{key}: only with 'emitters' (the emitters read it)")
     budget = out["budget"]
     if (budget["generations"] is None) == (budget["evaluations"] is None):
         raise RecipeError("budget: give exactly one of 'generations' or 'evaluations'")

@@ -330,6 +330,9 @@ def test_defaults_of_new_container_options_stay_out_of_the_recipe():
      "novelty"),
     ({"emitters": [{"type": "cma_me"}] * 2, "scheduler": {"type": "bandit", "active": 3}}, "active"),
     ({"emitters": [{"type": "cma_me", "share": 2}] * 2, "scheduler": {"type": "bandit"}}, "no share"),
+    ({"emitters": None, "selector": {"type": "uniform"}, "scheduler": {"type": "fixed"}}, "only with"),
+    ({"emitters": None, "selector": {"type": "uniform"},
+      "soft_archive": {"type": "grid", "shape": [5, 5], "learning_rate": 0.1, "threshold_min": 0}}, "only with"),
     ({"emitters": [{"type": "cma_me"}], "soft_archive": {"type": "grid", "shape": [5, 5],
                                                          "learning_rate": 0.1}}, "threshold_min"),
 ])
