@@ -1,7 +1,6 @@
 """Plugin discovery and the component registry.
 
-Every component a recipe can name (containers, scores, selectors, variation operators, emitters,
-schedulers, tasks,
+Every component a recipe can name (containers, scores, selectors, variation operators, tasks,
 executors, command-line commands) is registered by a plugin through the pluggy hook
 ``qdframe_register(registry)``. Plugins are found through the package entry-point group
 ``qdframe.plugins``; the built-in components register through that same group. A recipe may
