@@ -361,3 +361,13 @@ def test_report_draws_the_emitters(tmp_path):
     plain = start_run(load_recipe(REPO / "recipes" / "quick-sphere.yaml", ["budget.generations=2"]),
                       tmp_path / "q", progress=False)
     assert [p.name for p in rp.report(plain.path)] == ["archive.png", "metrics.png"]
+
+
+def test_qdframe_plugins_lists_the_groups():
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "qdframe.cli", "plugins"], capture_output=True, text=True).stdout
+    emitters = out.split("emitters:")[1].split("schedulers:")
+    assert all(n in emitters[0] for n in ("selection", "cma_me", "cma_mae"))
+    assert "bandit" in emitters[1] and "fixed" in emitters[1]
