@@ -29,8 +29,9 @@ Tables:
   5. CMA-ME (pyribs's sphere example "cma_me_imp"): 15 CMA-ME emitters x 36 (two-stage
      improvement ranking, filter selection, restart when nothing is added) from x0 = 0, sigma0
      0.5, 100x100 grid, N generations and no random initial batch: qdframe's QDAlgorithm with
-     cma_me emitters against pyribs's Scheduler with EvolutionStrategyEmitters (``--cma-only``:
-     this table alone).
+     cma_me emitters against pyribs's Scheduler with EvolutionStrategyEmitters; and CMA-MAE
+     ("cma_mae": imp ranking, mu selection, a threshold archive with learning rate 0.01 and
+     threshold_min 0 beside the result archive) the same way (``--cma-only``: these alone).
 
 Each generation counts as one ask + evaluate + tell; "from scratch" runs do N + 1 batches (the
 random initial batch is generation 0, as in qdframe's budget).
@@ -395,17 +396,22 @@ def bench_memory(args, cvt_template):
     print("(genome array = cells x 100 x 8 bytes, the unavoidable part of any container)")
 
 
-def run_cma_me(side: str, generations: int, seed: int) -> dict:
-    """One CMA-ME run of ``generations`` batches of 15 x 36 on either side."""
+def run_cma(side: str, kind: str, generations: int, seed: int) -> dict:
+    """One CMA-ME or CMA-MAE run (kind "me" or "mae") of ``generations`` batches of 15 x 36."""
     timer = Timer()
+    mae = kind == "mae"
+    rules = dict(ranker="imp", selection="mu", restart_after=None) if mae else \
+        dict(ranker="2imp", selection="filter", restart_after=1)
     if side == "qdframe":
         container = qd_grid((100, 100))
-        emitters = [CMAME(x0=[0.0] * DIM, sigma0=0.5, ranker="2imp", selection="filter", restart_after=1,
-                          bounds="ignore", genome_dim=DIM, descriptor_low=DESC_LOW.tolist(),
-                          descriptor_high=DESC_HIGH.tolist()) for _ in range(EMITTERS)]
+        soft = Grid(shape=[100, 100], genome_dim=DIM, descriptor_low=DESC_LOW.tolist(),
+                    descriptor_high=DESC_HIGH.tolist(), learning_rate=0.01, threshold_min=0.0) if mae else None
+        emitters = [CMAME(x0=[0.0] * DIM, sigma0=0.5, bounds="ignore", genome_dim=DIM,
+                          descriptor_low=DESC_LOW.tolist(), descriptor_high=DESC_HIGH.tolist(), **rules)
+                    for _ in range(EMITTERS)]
         algo = QDAlgorithm(container=container, emitters=emitters, genome_low=TASK.genome_low,
                            genome_high=TASK.genome_high, batch_size=BATCH, init_size=0, seed=seed,
-                           scheduler=Fixed(batch_size=BATCH, shares=[1.0] * EMITTERS))
+                           scheduler=Fixed(batch_size=BATCH, shares=[1.0] * EMITTERS), soft_archive=soft)
         t0 = time.perf_counter()
         for _ in range(generations):
             genomes = algo.ask()
@@ -413,31 +419,35 @@ def run_cma_me(side: str, generations: int, seed: int) -> dict:
         total = time.perf_counter() - t0
         stats = measure(container, qd_offset=0.0)
     else:
-        archive = rb_grid((100, 100), seed)
-        emitters = [EvolutionStrategyEmitter(archive, x0=np.zeros(DIM), sigma0=0.5, ranker="2imp",
-                                             selection_rule="filter", restart_rule="no_improvement",
+        result = rb_grid((100, 100), seed)
+        archive = GridArchive(solution_dim=DIM, dims=[100, 100], ranges=list(zip(DESC_LOW, DESC_HIGH)),
+                              learning_rate=0.01, threshold_min=0.0, seed=seed) if mae else result
+        emitters = [EvolutionStrategyEmitter(archive, x0=np.zeros(DIM), sigma0=0.5, ranker=rules["ranker"],
+                                             selection_rule=rules["selection"],
+                                             restart_rule="basic" if mae else "no_improvement",
                                              batch_size=EMITTER_BATCH, seed=seed * 100 + i)
                     for i in range(EMITTERS)]
-        scheduler = Scheduler(archive, emitters)
+        scheduler = Scheduler(archive, emitters, result_archive=result if mae else None)
         t0 = time.perf_counter()
         for _ in range(generations):
             genomes = scheduler.ask()
             ev = timer.evaluate(genomes)
             scheduler.tell(ev.fitness, ev.descriptors)
         total = time.perf_counter() - t0
-        stats = {"coverage": archive.stats.coverage, "qd_score": archive.stats.qd_score}
+        stats = {"coverage": result.stats.coverage, "qd_score": result.stats.qd_score}
     return {"total_s": total, "eval_s": timer.eval_s, "batches": generations,
             "coverage": stats["coverage"], "qd_score": stats["qd_score"]}
 
 
-def bench_cma_me(args):
+def bench_cma(args):
     g = args.generations
-    makers = [("qdframe ask/tell", lambda warmup: run_cma_me("qdframe", 5 if warmup else g, 1))]
-    if ribs:
-        makers.append(("pyribs Scheduler", lambda warmup: run_cma_me("pyribs", 5 if warmup else g, 1)))
-    rows = repeat_interleaved(makers, args.repeats)
-    table(f"5. CMA-ME, 100-D sphere, 100x100 grid, {EMITTERS} emitters x {EMITTER_BATCH}, {g} generations", rows)
-    ratio_line(rows)
+    for kind, label in (("me", "CMA-ME"), ("mae", "CMA-MAE")):
+        makers = [("qdframe ask/tell", lambda warmup, kind=kind: run_cma("qdframe", kind, 5 if warmup else g, 1))]
+        if ribs:
+            makers.append(("pyribs Scheduler", lambda warmup, kind=kind: run_cma("pyribs", kind, 5 if warmup else g, 1)))
+        rows = repeat_interleaved(makers, args.repeats)
+        table(f"5. {label}, 100-D sphere, 100x100 grid, {EMITTERS} emitters x {EMITTER_BATCH}, {g} generations", rows)
+        ratio_line(rows)
 
 
 def profile_qdframe(args):
@@ -464,7 +474,7 @@ def main(argv=None):
     p.add_argument("--no-full-path", action="store_true", help="skip the start_run column")
     p.add_argument("--no-memory", action="store_true")
     p.add_argument("--profile", action="store_true", help="cProfile qdframe on a full grid")
-    p.add_argument("--cma-only", action="store_true", help="only table 5 (CMA-ME)")
+    p.add_argument("--cma-only", action="store_true", help="only table 5 (CMA-ME, CMA-MAE)")
     args = p.parse_args(argv)
     args.generations = args.generations or (30 if args.quick else 200)
     args.steady = args.steady or (20 if args.quick else 100)
@@ -480,7 +490,7 @@ def main(argv=None):
                                        "OPENBLAS_NUM_THREADS") if k in os.environ}
     print(f"environment: {blas or 'no OPENBLAS_*/OMP_* variables set'}")
     if args.cma_only:
-        bench_cma_me(args)
+        bench_cma(args)
         return
     with tempfile.TemporaryDirectory(prefix="qdbench-") as tmp:
         bench_scratch(args, tmp)
@@ -494,7 +504,7 @@ def main(argv=None):
     bench_steady(args, cvt)
     if not args.no_memory:
         bench_memory(args, cvt)
-    bench_cma_me(args)
+    bench_cma(args)
     if args.profile:
         profile_qdframe(args)
     try:
