@@ -26,7 +26,13 @@ Tables:
      i.e. how the per-generation cost scales with container size in a long run.
   4. Memory (tracemalloc, a separate pass so timings are not perturbed): memory held after
      the steady-state run and peak during it, per container size.
-  5. The command itself: `qdframe run recipes/map-elites-sphere.yaml` (1,000 generations; quick:
+  5. CMA-ME (pyribs's sphere example "cma_me_imp"): 15 CMA-ME emitters x 36 (two-stage
+     improvement ranking, filter selection, restart when nothing is added) from x0 = 0, sigma0
+     0.5, 100x100 grid, N generations and no random initial batch: qdframe's QDAlgorithm with
+     cma_me emitters against pyribs's Scheduler with EvolutionStrategyEmitters; and CMA-MAE
+     ("cma_mae": imp ranking, mu selection, a threshold archive with learning rate 0.01 and
+     threshold_min 0 beside the result archive) the same way (``--cma-only``: these alone).
+  6. The command itself: `qdframe run recipes/map-elites-sphere.yaml` (1,000 generations; quick:
      200) as a user runs it, with the default checkpoint policy against `checkpoint.every=0`
      (only the final container): wall time of the whole command, run.json's elapsed_s (the
      run's wall time) and checkpoint_s (the part spent writing checkpoints), and the ratio.
@@ -53,6 +59,7 @@ import numpy as np
 
 from qdframe.algorithm import QDAlgorithm
 from qdframe.containers import CVTGrid, Grid
+from qdframe.emitters import CMAME, Fixed
 from qdframe.individuals import Individuals
 from qdframe.metrics import measure
 from qdframe.selectors import Uniform
@@ -62,7 +69,7 @@ from qdframe.variation import GaussianMutation, IsoLine
 try:
     import ribs
     from ribs.archives import CVTArchive, GridArchive
-    from ribs.emitters import GaussianEmitter, IsoLineEmitter
+    from ribs.emitters import EvolutionStrategyEmitter, GaussianEmitter, IsoLineEmitter
     from ribs.schedulers import Scheduler
 except ImportError:  # pyribs columns are skipped
     ribs = None
@@ -133,7 +140,7 @@ def qd_first_ask(algo: QDAlgorithm, seed: int) -> np.ndarray:
     qdframe's own initial batch, identical to pyribs's)."""
     algo.ask()
     genomes = initial_genomes(seed)
-    algo._pending = (genomes, algo._pending[1])
+    algo._pending = (genomes, *algo._pending[1:])
     return genomes
 
 
@@ -200,7 +207,7 @@ def run_qdframe_full_path(shape, operator, generations, seed, folder, every=10):
 
 
 def bench_command(args, tmp):
-    """Table 5: the qdframe run command, default checkpoints against none, interleaved."""
+    """Table 6: the qdframe run command, default checkpoints against none, interleaved."""
     import json
     import subprocess
     import sys
@@ -220,7 +227,7 @@ def bench_command(args, tmp):
             status = json.loads((out / "run.json").read_text())
             times[name].append((wall, status["elapsed_s"], status["checkpoint_s"],
                                 len(list((out / "checkpoints").glob("*.npz"))) if (out / "checkpoints").exists() else 0))
-    print(f"\n5. `qdframe run recipes/map-elites-sphere.yaml`, {args.command_generations} generations x 540 "
+    print(f"\n6. `qdframe run recipes/map-elites-sphere.yaml`, {args.command_generations} generations x 540 "
           f"evaluations, serial (median of {args.repeats}; the command's wall time includes start-up)")
     print(f"{'policy':<22}{'command s':>11}{'elapsed_s':>11}{'checkpoint_s':>14}{'checkpoints kept':>18}")
     med = {}
@@ -425,12 +432,66 @@ def bench_memory(args, cvt_template):
     print("(genome array = cells x 100 x 8 bytes, the unavoidable part of any container)")
 
 
+def run_cma(side: str, kind: str, generations: int, seed: int) -> dict:
+    """One CMA-ME or CMA-MAE run (kind "me" or "mae") of ``generations`` batches of 15 x 36."""
+    timer = Timer()
+    mae = kind == "mae"
+    rules = dict(ranker="imp", selection="mu", restart_after=None) if mae else \
+        dict(ranker="2imp", selection="filter", restart_after=1)
+    if side == "qdframe":
+        container = qd_grid((100, 100))
+        soft = Grid(shape=[100, 100], genome_dim=DIM, descriptor_low=DESC_LOW.tolist(),
+                    descriptor_high=DESC_HIGH.tolist(), learning_rate=0.01, threshold_min=0.0) if mae else None
+        emitters = [CMAME(x0=[0.0] * DIM, sigma0=0.5, bounds="ignore", genome_dim=DIM,
+                          descriptor_low=DESC_LOW.tolist(), descriptor_high=DESC_HIGH.tolist(), **rules)
+                    for _ in range(EMITTERS)]
+        algo = QDAlgorithm(container=container, emitters=emitters, genome_low=TASK.genome_low,
+                           genome_high=TASK.genome_high, batch_size=BATCH, init_size=0, seed=seed,
+                           scheduler=Fixed(batch_size=BATCH, shares=[1.0] * EMITTERS), soft_archive=soft)
+        t0 = time.perf_counter()
+        for _ in range(generations):
+            genomes = algo.ask()
+            algo.tell(timer.evaluate(genomes))
+        total = time.perf_counter() - t0
+        stats = measure(container, qd_offset=0.0)
+    else:
+        result = rb_grid((100, 100), seed)
+        archive = GridArchive(solution_dim=DIM, dims=[100, 100], ranges=list(zip(DESC_LOW, DESC_HIGH)),
+                              learning_rate=0.01, threshold_min=0.0, seed=seed) if mae else result
+        emitters = [EvolutionStrategyEmitter(archive, x0=np.zeros(DIM), sigma0=0.5, ranker=rules["ranker"],
+                                             selection_rule=rules["selection"],
+                                             restart_rule="basic" if mae else "no_improvement",
+                                             batch_size=EMITTER_BATCH, seed=seed * 100 + i)
+                    for i in range(EMITTERS)]
+        scheduler = Scheduler(archive, emitters, result_archive=result if mae else None)
+        t0 = time.perf_counter()
+        for _ in range(generations):
+            genomes = scheduler.ask()
+            ev = timer.evaluate(genomes)
+            scheduler.tell(ev.fitness, ev.descriptors)
+        total = time.perf_counter() - t0
+        stats = {"coverage": result.stats.coverage, "qd_score": result.stats.qd_score}
+    return {"total_s": total, "eval_s": timer.eval_s, "batches": generations,
+            "coverage": stats["coverage"], "qd_score": stats["qd_score"]}
+
+
+def bench_cma(args):
+    g = args.generations
+    for kind, label in (("me", "CMA-ME"), ("mae", "CMA-MAE")):
+        makers = [("qdframe ask/tell", lambda warmup, kind=kind: run_cma("qdframe", kind, 5 if warmup else g, 1))]
+        if ribs:
+            makers.append(("pyribs Scheduler", lambda warmup, kind=kind: run_cma("pyribs", kind, 5 if warmup else g, 1)))
+        rows = repeat_interleaved(makers, args.repeats)
+        table(f"5. {label}, 100-D sphere, 100x100 grid, {EMITTERS} emitters x {EMITTER_BATCH}, {g} generations", rows)
+        ratio_line(rows)
+
+
 def profile_qdframe(args):
     import cProfile
     import pstats
 
     op = args.operators[0]
-    print(f"\n5. cProfile of qdframe ask/tell, full 100x100 grid, {args.steady} generations, operator {op}")
+    print(f"\n6. cProfile of qdframe ask/tell, full 100x100 grid, {args.steady} generations, operator {op}")
     prof = cProfile.Profile()
     prof.enable()
     run_qdframe(qd_grid((100, 100)), op, args.steady, 1, prefill=True)
@@ -448,9 +509,10 @@ def main(argv=None):
     p.add_argument("--cvt-cells", type=int, help="CVT cells (default 10,000; quick 2,000)")
     p.add_argument("--no-full-path", action="store_true", help="skip the start_run column")
     p.add_argument("--no-memory", action="store_true")
-    p.add_argument("--no-command", action="store_true", help="skip table 5 (the qdframe run command)")
-    p.add_argument("--command-generations", type=int, help="generations of table 5 (default 1,000; quick 200)")
+    p.add_argument("--no-command", action="store_true", help="skip table 6 (the qdframe run command)")
+    p.add_argument("--command-generations", type=int, help="generations of table 6 (default 1,000; quick 200)")
     p.add_argument("--profile", action="store_true", help="cProfile qdframe on a full grid")
+    p.add_argument("--cma-only", action="store_true", help="only table 5 (CMA-ME, CMA-MAE)")
     args = p.parse_args(argv)
     args.generations = args.generations or (30 if args.quick else 200)
     args.steady = args.steady or (20 if args.quick else 100)
@@ -466,6 +528,9 @@ def main(argv=None):
     blas = {k: os.environ[k] for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE", "OMP_NUM_THREADS",
                                        "OPENBLAS_NUM_THREADS") if k in os.environ}
     print(f"environment: {blas or 'no OPENBLAS_*/OMP_* variables set'}")
+    if args.cma_only:
+        bench_cma(args)
+        return
     with tempfile.TemporaryDirectory(prefix="qdbench-") as tmp:
         bench_scratch(args, tmp)
     t = time.perf_counter()
@@ -478,6 +543,7 @@ def main(argv=None):
     bench_steady(args, cvt)
     if not args.no_memory:
         bench_memory(args, cvt)
+    bench_cma(args)
     if not args.no_command:
         with tempfile.TemporaryDirectory(prefix="qdbench-") as tmp:
             bench_command(args, tmp)

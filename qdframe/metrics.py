@@ -18,7 +18,11 @@ COLUMNS = ("generation", "evaluations", "size", "coverage", "qd_score", "mean_fi
 wall-clock rate of the last generation (ask, evaluate, tell); failed counts individuals with
 no usable result (the task raised, hung or died, or returned NaN or an infinity for a valid
 individual), invalid those the task itself marked invalid; elapsed_s the run's wall-clock
-time so far, everything included; checkpoint_s the part of it spent writing checkpoints."""
+time so far, everything included; checkpoint_s the part of it spent writing checkpoints. A
+run with ``emitters`` adds, per emitter NAME (``e<i>_<type>``): NAME_evaluations, NAME_new and
+NAME_improved (its genomes of the generation and what the container made of them), NAME_restarts
+and NAME_chosen (generations it was active in), both cumulative; 0 for the initial batch."""
+EMITTER_METRICS = ("evaluations", "new", "improved", "restarts", "chosen")
 
 
 def measure(container, *, qd_offset: float) -> dict:
@@ -58,25 +62,28 @@ def reach_fill(slots: np.ndarray, shape: tuple[int, ...]) -> float:
 
 class MetricsFile:
     """Appends rows to metrics.csv or metrics.jsonl, flushed after each row (not fsynced: rows
-    past the last checkpoint are dropped and rewritten on resume anyway)."""
+    past the last checkpoint are dropped and rewritten on resume anyway). ``extra``: columns
+    after COLUMNS (per-emitter metrics), 0 in a row that lacks them. Rows appended to an existing
+CSV file (a resumed run) follow that file's header, so an older run's file stays readable."""
 
-    def __init__(self, path: Path, fmt: str):
+    def __init__(self, path: Path, fmt: str, extra: list[str] | tuple[str, ...] = ()):
         self.path, self.fmt = Path(path), fmt
+        self.extra = tuple(extra)
         self.columns: tuple[str, ...] | None = None  # an existing file's own (an older run's)
 
     def append(self, row: dict) -> None:
         new = not self.path.exists() or self.path.stat().st_size == 0
         if self.columns is None:
-            self.columns = COLUMNS if new or self.fmt != "csv" else tuple(
+            self.columns = COLUMNS + self.extra if new or self.fmt != "csv" else tuple(
                 self.path.read_text().splitlines()[0].split(","))
         with open(self.path, "a", newline="") as f:
             if self.fmt == "csv":
                 w = csv.DictWriter(f, fieldnames=self.columns)
                 if new:
                     w.writeheader()
-                w.writerow({k: row.get(k, "") for k in self.columns})
+                w.writerow({k: row.get(k, 0) for k in self.columns})
             else:
-                f.write(json.dumps({k: row[k] for k in COLUMNS}) + "\n")
+                f.write(json.dumps({k: row.get(k, 0) for k in self.columns}) + "\n")
 
     def truncate(self, generation: int) -> None:
         """Drop rows after ``generation`` (rows a killed run wrote past its last checkpoint)."""

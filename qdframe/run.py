@@ -47,7 +47,7 @@ class Runner:
         self.algo = built.algorithm
         self.hash = recipe_hash(recipe)
         out = recipe["outputs"]
-        self.metrics = MetricsFile(run.metrics(out["metrics"]), out["metrics"])
+        self.metrics = MetricsFile(run.metrics(out["metrics"]), out["metrics"], self.algo.metric_columns())
         self.failed = 0
         self.invalid = 0
         self.elapsed_before = 0.0  # s of wall time in earlier sessions of this run (checkpointed)
@@ -176,7 +176,7 @@ class Runner:
                 "failed": int((status == Status.FAILED).sum()),
                 "evals_per_s": round(n / dt, 3) if dt > 0 else 0.0,
                 "elapsed_s": round(self.elapsed, 3),
-                "checkpoint_s": round(self.checkpoint_seconds, 3)}
+                "checkpoint_s": round(self.checkpoint_seconds, 3), **self.algo.emitter_stats}
 
     def recheck(self) -> None:
         """Re-evaluate the final members with the task parameters of ``recheck.task`` (say, a
@@ -211,6 +211,7 @@ class Runner:
         dt = time.perf_counter() - t0
         self.algo.generation += 1
         self.algo.evaluations += len(members)
+        self.algo.emitter_stats = {}  # a re-evaluation, not an emitter's generation
         result = AddResult(np.zeros(len(members), dtype=np.int8), np.full(len(members), -1))
         result.status[np.flatnonzero(usable)] = added.status
         self.failed += int((status == Status.FAILED).sum())

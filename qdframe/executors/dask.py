@@ -139,7 +139,9 @@ class DaskExecutor(Executor):
         if self.address is None:
             with dask.config.set(SCHEDULER_CONFIG):
                 self._cluster = LocalCluster(
-                    n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=None
+                    # the scheduler's HTTP server on a free port: never a "port 8787 is in use"
+                    # warning in the progress output when another cluster runs
+                    n_workers=self.workers, threads_per_worker=1, processes=True, dashboard_address=":0"
                 )
             self._client = Client(self._cluster)
         else:

@@ -526,22 +526,24 @@ def _figures(plan: Plan, episodes_by_variant: dict, policies: dict, out: Path) -
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plot import plot_bo, plot_episodes, plot_progress
+    from .plot import display_title, plot_bo, plot_episodes, plot_progress
 
     for name, episodes in episodes_by_variant.items():
         swing_colours = policies[name].inner.__class__.__name__ == "SwingHeightBO"
         ax = plot_episodes(plan.arena, episodes, swing_colours=swing_colours, goal_radius=plan.goal_radius)
-        ax.set_title(f"{plan.name} / {name}")
+        reached = sum(ep.status == "reached" for ep in episodes)
+        ax.set_title(f"{display_title(plan.name, name)} ({reached}/{len(episodes)} goals reached)")
         ax.figure.savefig(out / name / "trajectories.png", dpi=120, bbox_inches="tight")
         plt.close(ax.figure)
         snaps = policies[name].snapshots
         for i in plan.bo_figures:
             if swing_colours and i <= len(snaps):
                 ax = plot_bo(snaps[i - 1])
-                ax.set_title(f"{name}: GP model before controller {i}")
+                ax.set_title(f"{display_title(plan.name, name)}: the GP before controller {i}")
                 ax.figure.savefig(out / name / f"bo-{i:03d}.png", dpi=120, bbox_inches="tight")
                 plt.close(ax.figure)
     fig = plot_progress(episodes_by_variant)
+    fig.suptitle(display_title(plan.name, "main"))
     fig.savefig(out / "progress.png", dpi=120, bbox_inches="tight")
     plt.close(fig)
 

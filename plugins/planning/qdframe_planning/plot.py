@@ -7,15 +7,23 @@ from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.patches import Circle, Rectangle
+from matplotlib.colors import LinearSegmentedColormap, Normalize
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Rectangle
 
 from .arena import Arena
 from .bo import SwingHeightBO
 from .mpc import Episode
 
 
+# the swing parameter x of thesis figure 4.9a: blue at x = 0.4 (lowest swing), orange at 0 (highest)
+SWING = LinearSegmentedColormap.from_list("swing", [(1.0, 0.5, 0.05), (0.12, 0.47, 0.71)])
+SWING_RANGE = Normalize(0.0, 0.4)
+
+
 def draw_arena(arena: Arena, ax=None):
-    """The arena's border, terrain regions (tan) and walls (grey) on ax (a new figure if None)."""
+    """The arena's border, terrain regions (tan) and walls (grey) on ax (a new figure if None),
+    with axes in metres."""
     if ax is None:
         ax = plt.figure(figsize=(6, 6 * arena.height / arena.width)).add_subplot()
     x0, y0, x1, y1 = arena.bounds
@@ -24,7 +32,43 @@ def draw_arena(arena: Arena, ax=None):
         ax.add_patch(Rectangle(r.box[:2], r.box[2] - r.box[0], r.box[3] - r.box[1], color="tan", alpha=0.4))
     for w in arena.walls:
         ax.add_patch(Rectangle(w[:2], w[2] - w[0], w[3] - w[1], color="0.4"))
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
     return ax
+
+
+def swing_colour(x: np.ndarray) -> list[tuple]:
+    """The colour of each swing parameter x (SWING over [0, 0.4])."""
+    return [tuple(c) for c in SWING(SWING_RANGE(np.asarray(x, dtype=float)))]
+
+
+def add_legend(ax, arena: Arena, episodes, swing_colours: bool) -> None:
+    """What the marks mean: walls, terrain, the A* path, reached and missed goals, and the swing
+    colour scale (a colour bar) when poses are coloured by swing."""
+    handles = [Line2D([], [], color="0.6", marker=".", lw=0.8, label="poses after each controller")]
+    if any(ep.astar_path is not None for ep in episodes):
+        handles.append(Line2D([], [], color="tab:red", lw=1.5, label="A* path"))
+    if len(arena.walls):
+        handles.append(Patch(color="0.4", label="wall"))
+    if len(arena.terrain):
+        handles.append(Patch(color="tan", alpha=0.4, label="uneven terrain"))
+    for status, colour in (("reached", "tab:green"), ("missed", "tab:red")):
+        if any((ep.status == "reached") == (status == "reached") for ep in episodes):
+            handles.append(Line2D([], [], color=colour, marker="o", ls="", markerfacecolor="none",
+                                  markersize=10, label=f"goal {status}"))
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small")
+    if swing_colours:
+        bar = ax.figure.colorbar(plt.cm.ScalarMappable(SWING_RANGE, SWING), ax=ax, shrink=0.6,
+                                 location="bottom", pad=0.12)
+        bar.set_label("swing parameter x (0: highest swing, 0.4: lowest)")
+
+
+def display_title(name: str, variant: str) -> str:
+    """A figure title from a plan's and a variant's names: 'planning-wall', 'mcts_astar' ->
+    'Planning wall: mcts astar'; the default variant 'main' is left out."""
+    words = name.replace("-", " ").replace("_", " ").strip()
+    title = words[:1].upper() + words[1:]
+    return title if variant == "main" else f"{title}: {variant.replace('_', ' ')}"
 
 
 def plot_episode(arena: Arena, episode: Episode, ax=None, swing_colours: bool = True):
@@ -40,9 +84,7 @@ def plot_episode(arena: Arena, episode: Episode, ax=None, swing_colours: bool = 
     ax.plot(poses[:, 0], poses[:, 1], color="0.6", lw=0.8, zorder=2)
     colours = ["k"]
     if swing_colours and episode.steps:
-        blue, orange = np.array([0.12, 0.47, 0.71]), np.array([1.0, 0.5, 0.05])
-        t = (0.4 - episode.swing) / 0.4  # 0: lowest swing, 1: highest
-        colours += [tuple(blue + (orange - blue) * v) for v in t]
+        colours += swing_colour(episode.swing)
     else:
         colours += ["tab:blue"] * len(episode.steps)
     ax.quiver(poses[:, 0], poses[:, 1], np.cos(poses[:, 2]), np.sin(poses[:, 2]), color=colours,
@@ -65,7 +107,8 @@ def plot_bo(bo: SwingHeightBO, ax=None):
     ax.plot(bo.grid, bo.acquisition(bo.grid), color="tab:orange", label="UCB")
     x, y = bo.observations
     ax.scatter(x, y, color="k", zorder=3, label="observations")
-    ax.set_xlabel("x (swing height 1 - x)")
+    ax.set_xlabel("swing parameter x (swing height 1 - x)")
+    ax.set_ylabel("objective x - penalty x collisions")
     ax.legend(loc="lower left")
     return ax
 
@@ -74,10 +117,10 @@ def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False, 
     """Several episodes on one arena (thesis figure 4.6: one trajectory per goal; 4.7, 4.9a for one).
 
     Each episode: its poses with heading arrows (coloured by swing height when swing_colours, else one
-    colour per episode), its goal circle, and the first episode's A* path (red) when there is one goal.
+    colour per episode), its goal circle (green: reached, red: missed), and the first episode's A*
+    path (red) when there is one goal; a legend of these and the swing colour bar.
     """
     ax = draw_arena(arena, ax)
-    blue, orange = np.array([0.12, 0.47, 0.71]), np.array([1.0, 0.5, 0.05])
     cycle = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, ep in enumerate(episodes):
         if ep.astar_path is not None and (len(episodes) == 1 or i == 0 and len(episodes) <= 2):
@@ -85,8 +128,7 @@ def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False, 
         poses = ep.poses
         ax.plot(poses[:, 0], poses[:, 1], color="0.6", lw=0.8, zorder=2)
         if swing_colours and ep.steps:
-            t = (0.4 - ep.swing) / 0.4
-            colours = ["k"] + [tuple(blue + (orange - blue) * v) for v in t]
+            colours = ["k"] + swing_colour(ep.swing)
         else:
             colours = [cycle[i % len(cycle)]] * len(poses)
         ax.scatter(poses[:, 0], poses[:, 1], c=colours, s=12, zorder=3)
@@ -97,6 +139,7 @@ def plot_episodes(arena: Arena, episodes, ax=None, swing_colours: bool = False, 
     ax.set_xlim(arena.bounds[0], arena.bounds[2])
     ax.set_ylim(arena.bounds[1], arena.bounds[3])
     ax.set_aspect("equal")
+    add_legend(ax, arena, episodes, swing_colours)
     return ax
 
 
@@ -114,9 +157,11 @@ def plot_progress(episodes_by_variant: dict):
         a.plot(np.arange(len(dist)), dist, marker=".", label=name)
         b.plot(np.arange(len(energy)), energy, marker=".", label=name)
     a.set_xlabel("controllers executed")
-    a.set_ylabel("distance to goal, m")
+    a.set_ylabel("distance to the current goal (m)")
+    a.set_title("distance to the goal")
     b.set_xlabel("controllers executed")
-    b.set_ylabel("total energy (1 - x per controller)")
+    b.set_ylabel("total energy (1 - x per controller, arbitrary units)")
+    b.set_title("energy")
     a.legend()
     b.legend()
     fig.tight_layout()
