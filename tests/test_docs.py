@@ -43,7 +43,8 @@ DOCS = {
     "docs/tutorials/dask.md": ([REPO], ["qdframe"]),
     "docs/tutorials/emitters.md": ([REPO], ["qdframe"]),
     "docs/tutorials/resuming.md": ([REPO], ["qdframe"]),
-    "docs/tutorials/robot-plugin.md": ([REPO, QUADRUPED, QUADRUPED / "qdframe_quadruped", QUADRUPED / "recipes"],
+    "docs/tutorials/robot-plugin.md": ([REPO, QUADRUPED, QUADRUPED / "qdframe_quadruped", QUADRUPED / "recipes",
+                                        REPO / "docs" / "tutorials" / "rover"],
                                        ["qdframe_quadruped", "qdframe_hexapod"]),
     "benchmarks/README.md": ([REPO, REPO / "benchmarks"], ["qdframe"]),
 }

@@ -129,8 +129,12 @@ def test_dask_examples(tmp_path):
 QUADRUPED = REPO / "plugins" / "quadruped"
 
 
+ROVER = TUTORIALS / "rover"
+
+
 def test_robot_plugin_tutorial_shows_the_real_files():
-    sources = [p.read_text() for p in QUADRUPED.rglob("*") if p.suffix in (".py", ".toml", ".yaml")]
+    sources = [p.read_text() for folder in (QUADRUPED, ROVER) for p in folder.rglob("*")
+               if p.suffix in (".py", ".toml", ".yaml")]
     shown = [b for lang in ("python", "toml", "yaml") for b in blocks("robot-plugin.md", lang)]
     assert len(shown) >= 6
     for block in shown:
@@ -175,3 +179,26 @@ def test_emitters_python_example_runs(tmp_path):
     assert r.returncode == 0, r.stderr
     size, new, restarts = map(int, r.stdout.split())
     assert size > 100 and new >= 0 and restarts >= 0
+
+
+def test_the_rover_a_robot_without_legs_evolves_and_plans(tmp_path):
+    """The tutorial's last section, as written: its commands from a copy of the rover folder,
+    with that folder on the Python path; the plan reaches its goal round the wall."""
+    import json
+    import os
+    import shutil
+
+    pytest.importorskip("qdframe_planning")
+    work = tmp_path / "rover"
+    shutil.copytree(ROVER, work, ignore=shutil.ignore_patterns("runs", "__pycache__"))
+    commands = blocks("robot-plugin.md", "bash")[-1].strip().splitlines()
+    assert commands[0] == "cd docs/tutorials/rover"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(work), os.environ.get("PYTHONPATH", "")])}
+    for line in commands[1:]:
+        assert line.startswith("PYTHONPATH=. qdframe ")
+        r = qdframe(*shlex.split(line)[2:], "--quiet", cwd=work, env=env)
+        assert r.returncode == 0, r.stderr
+    summary = json.loads((work / "runs" / "rover-plan" / "summary.json").read_text())
+    row = summary["rows"][0]
+    assert row["status"] == "reached" and row["wall_contacts"] == 0
+    assert (work / "runs" / "rover-plan" / "main" / "trajectories.png").exists()

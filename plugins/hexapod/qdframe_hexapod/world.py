@@ -90,6 +90,7 @@ class WalkingRobot(Robot):
     spec: ClassVar[LeggedSpec] = PEXOD
     swing_first: ClassVar[Sequence[int]] = gait.TRIPOD_SWING_FIRST
     walk_task: ClassVar[str] = "hexapod_walk"
+    adaptable: ClassVar[dict] = {"swing_height": (0.0, gait.SWING_HEIGHT_MAX)}
 
     def __init__(
         self,
@@ -144,7 +145,9 @@ class WalkingRobot(Robot):
                                       swing_height=float(swing_height), coupling=self.coupling,
                                       cycles=self.cycles, swing_first=self.swing_first)[0]
 
-    def execute(self, genome: np.ndarray, pose: Sequence[float], swing_height: float) -> Step:
+    def execute(self, genome: np.ndarray, pose: Sequence[float], swing_height: float = 0.0) -> Step:
+        """Run a walking controller at swing parameter ``swing_height`` (x: swing height 1 - x);
+        its energy is 1 - x, the thesis's model."""
         if self.simulator is None:
             self.build()
         sim = self.simulator
@@ -176,7 +179,8 @@ class WalkingRobot(Robot):
         result = sim.run(traj, start_pose=tuple(float(v) for v in pose), on_step=on_step)
         self.last_other_contacts = state["other"]
         return Step(pose=np.asarray(result.world_pose, dtype=float), collisions=int(state["trips"]),
-                    wall_contacts=int(result.wall_contacts), valid=bool(result.valid))
+                    wall_contacts=int(result.wall_contacts), valid=bool(result.valid),
+                    energy=1.0 - float(swing_height))
 
     def close(self) -> None:
         if self.simulator is not None:

@@ -1,7 +1,9 @@
 """Model-predictive control: plan, execute the first controller, read the real pose, re-plan.
 
-The robot is an abstract callable execute(action_index, swing_x) -> (new_pose (3,), collisions):
-a physics plugin (pybullet hexapod) or synthetic.KinematicExecutor. Every step builds a fresh tree
+The robot is an abstract callable execute(action_index, swing_x) -> (new_pose (3,), collisions)
+or (new_pose, collisions, energy): a physics plugin's robot (the hexapod) or
+synthetic.KinematicExecutor; without an energy (or with None) a controller costs 1 - x, the
+thesis's model. Every step builds a fresh tree
 from the pose the executor reports; a swing policy picks x for every executed controller and learns
 from the collisions. An episode ends "reached" within goal_radius of the goal, "step_cap" after
 max_steps controllers, or "unreachable" when A* finds no grid path (checked before the first step
@@ -24,7 +26,7 @@ from .guide import AStarGuide
 from .mcts import MCTSPlanner
 from .swing import SwingPolicy, make_swing_policy
 
-Executor = Callable[[int, float], tuple[np.ndarray, int]]
+Executor = Callable[[int, float], tuple]  # (pose (3,), collisions[, energy])
 
 
 @dataclass(frozen=True)
@@ -104,13 +106,14 @@ def run_mpc(planner: MCTSPlanner, grid: OccupancyGrid, start, goal, goal_radius:
         plan = planner.plan(pose, goal, goal_radius, rng, guide)
         seconds = time.perf_counter() - t0
         x = policy.suggest()
-        new_pose, collisions = execute(plan.action, x)
+        new_pose, collisions, *energy = execute(plan.action, x)
         pose = np.asarray(new_pose, dtype=float).reshape(3)
+        energy = energy[0] if energy and energy[0] is not None else energy_per_step(x)
         if not np.isfinite(pose).all():
             raise ValueError(f"the executor returned a non-finite pose {pose.tolist()} for action {plan.action}")
         policy.observe(x, collisions)
         episode.steps.append(Step(plan.action, x, pose, plan.predicted_pose, int(collisions),
-                                  float(energy_per_step(x)), seconds))
+                                  float(energy), seconds))
     if np.hypot(*(pose[:2] - goal)) <= goal_radius:
         episode.status = "reached"
         episode.message = f"goal reached in {len(episode.steps)} controllers"

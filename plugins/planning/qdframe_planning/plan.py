@@ -6,6 +6,7 @@ A plan file (all keys but arena and repertoire optional)::
     arena: arenas/wall.yaml              # relative to the plan file
     repertoire: runs/hexapod/layer2      # a complete layer-2 run folder (relative to the working dir)
     robot: {type: hexapod, walks: "${repertoire}"}   # kind "robot"; "${repertoire}" is replaced
+    plugins: []                          # extra plugin modules (a robot of your own), as in recipes
     mcts: {iterations: 1000, exploration: 200 (or C: 200), alpha: 0.5, expansion: astar, leaf: rollout,
            discount: 0.9, rollout_depth: 20, candidates: 100, r_goal: 1000, r_collision: -1}
     swing: bo                            # or {policy: bo|min_swing|max_swing|fixed, value: 0.2,
@@ -56,7 +57,7 @@ from .mcts import MCTSConfig, MCTSPlanner
 from .mpc import Episode, run_mpc
 from .swing import FixedSwing, make_swing_policy
 
-PLAN_KEYS = {"name", "description", "arena", "repertoire", "robot", "mcts", "swing", "goals", "goal_radius",
+PLAN_KEYS = {"name", "description", "plugins", "arena", "repertoire", "robot", "mcts", "swing", "goals", "goal_radius",
              "max_steps", "seed", "grid", "border_walls", "from_start", "min_distance", "bo_figures", "variants"}
 VARIANT_KEYS = {"name", "mcts", "swing", "max_steps", "seed", "goals"}
 MCTS_KEYS = {f.name for f in fields(MCTSConfig)}
@@ -245,7 +246,14 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
     if isinstance(robot_raw, str):
         robot_raw = {"type": robot_raw}
     robot_raw = _substitute(robot_raw, "${repertoire}", str(repertoire))
-    robot = component(load_registry(), "robot", robot_raw, f"{source}: robot")
+    plugins = data.get("plugins", [])
+    if not isinstance(plugins, list) or not all(isinstance(p, str) for p in plugins):
+        v.fail("plugins", f"must be a list of plugin module names, got {plugins!r}")
+    try:
+        registry = load_registry(tuple(plugins))
+    except UserError as exc:
+        raise PlanError(f"{source}: {exc}") from None
+    robot = component(registry, "robot", robot_raw, f"{source}: robot")
 
     goal_radius = data.get("goal_radius")
     goal_radius = arena.goal_radius if goal_radius is None else v.number("goal_radius", goal_radius, low=1e-9)
@@ -383,13 +391,36 @@ def astar_optimum(episode: Episode) -> float | None:
     return path_length(pts)
 
 
+def adapted_parameter(plan: Plan, robot) -> str | None:
+    """The robot parameter the plan's swing policies set per controller: ``swing_height`` (x in
+    [0, 0.4], the thesis's swing parameter) among the robot's ``adaptable`` ones, else the only
+    one, within whose range the policies' [0, 0.4] must lie; None for a robot with none, which
+    only a fixed swing policy fits (PlanError otherwise)."""
+    adaptable = dict(getattr(robot, "adaptable", {}) or {})
+    policies = {v.swing["policy"] for v in plan.variants}
+    if not adaptable:
+        if policies - {"fixed"}:
+            raise PlanError(f"{plan.source}: swing: robot {plan.robot['type']} has no adaptable parameter; "
+                            f"use swing: {{policy: fixed, value: 0}}")
+        return None
+    name = "swing_height" if "swing_height" in adaptable else next(iter(adaptable)) if len(adaptable) == 1 else None
+    if name is None:
+        raise PlanError(f"{plan.source}: robot {plan.robot['type']} adapts {', '.join(adaptable)}: the swing "
+                        f"policies set one parameter, swing_height or a robot's only one")
+    low, high = adaptable[name]
+    if low > 0.0 or high < 0.4:
+        raise PlanError(f"{plan.source}: robot {plan.robot['type']}'s {name} spans [{low}, {high}]; the swing "
+                        f"policies pick values in [0, 0.4]")
+    return name
+
+
 def make_robot(plan: Plan):
     """The plan's robot, constructed (not built); its refusals become PlanErrors naming the robot key."""
     from qdframe.plugins import load_registry
 
     params = {k: v for k, v in plan.robot.items() if k != "type"}
     try:
-        return load_registry().get("robot", plan.robot["type"])(**params)
+        return load_registry(tuple(plan.raw.get("plugins", []))).get("robot", plan.robot["type"])(**params)
     except UserError as exc:
         raise PlanError(f"{plan.source}: robot: {exc}") from None
     except (TypeError, ValueError) as exc:
@@ -403,6 +434,7 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
     (out / "plan.yaml").write_text(yaml.safe_dump(_plain(plan.raw), sort_keys=False))
     actions, genomes, slots = load_repertoire(plan.repertoire, plan.min_distance, with_slots=True)
     robot = make_robot(plan)
+    adapted = adapted_parameter(plan, robot)
     arena = plan.arena
     walls = [tuple(b) for b in zip(*arena.wall_solids())]
     if plan.border_walls:
@@ -423,7 +455,7 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
 
             def execute(i: int, x: float, _records=records, _state=state):
                 t0 = time.perf_counter()
-                step = robot.execute(genomes[i], _state["pose"], x)
+                step = robot.execute(genomes[i], _state["pose"], **({adapted: x} if adapted else {}))
                 _state["pose"] = np.asarray(step.pose, dtype=float)
                 _records.append({"wall_contacts": int(step.wall_contacts), "valid": bool(step.valid),
                                  "execute_seconds": time.perf_counter() - t0})
@@ -431,7 +463,7 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
                     log(f"{plan.name}/{variant.name}: controller {len(_records)}: action {i}, x {x:.2f}, "
                         f"pose ({step.pose[0]:.2f}, {step.pose[1]:.2f}, {step.pose[2]:.2f}), "
                         f"{step.collisions} collisions, {step.wall_contacts} wall contacts")
-                return _state["pose"], int(step.collisions)
+                return _state["pose"], int(step.collisions), step.energy
 
             rng = np.random.default_rng(variant.seed)
             episodes, per_goal = [], []
