@@ -53,6 +53,9 @@ def _container(registry: Registry, recipe: dict, key: str, task: Task, ctx: dict
     the task and its descriptor dimension."""
     try:
         container = make(registry, "container", recipe[key], key, ctx)
+    except MemoryError:
+        raise RecipeError(f"{key} ({recipe[key]['type']}): too large to hold in this machine's memory "
+                          f"({', '.join(f'{k}: {v}' for k, v in recipe[key].items() if k != 'type')})") from None
     except RecipeError as exc:
         raise RecipeError(f"{exc} (task {recipe['task']['type']}, descriptor dimension "
                           f"{task.descriptor_dim})") from None

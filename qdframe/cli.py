@@ -21,7 +21,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         registry = load_registry()
     except UserError as exc:
-        print(f"qdframe: error: {exc}", file=sys.stderr)
+        print(f"qdframe: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     commands = {}
     for name in registry.names("command"):
@@ -36,12 +36,17 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(commands[args.command].run(args) or 0)
     except UserError as exc:
-        print(f"qdframe: error: {exc}", file=sys.stderr)
+        print(f"qdframe: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("qdframe: interrupted; `qdframe resume RUN_DIR` continues from the last checkpoint",
               file=sys.stderr)
         return 130
+
+
+def one_line(message: str) -> str:
+    """A message on one line: its lines joined by '; ', blank ones and indentation dropped."""
+    return "; ".join(line.strip() for line in message.splitlines() if line.strip())
 
 
 if __name__ == "__main__":

@@ -320,6 +320,16 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
         out["init_size"] = out["batch_size"]
     if out["init_size"] < 0:
         raise RecipeError(f"init_size: must be >= 0, got {out['init_size']}")
+    for key, low in (("seed", 0), ("checkpoint.every", 0), ("checkpoint.keep", 1),
+                     ("checkpoint.min_seconds", 0), ("outputs.progress_every", 0)):
+        section_name, _, field_name = key.rpartition(".")
+        value = out[section_name][field_name] if section_name else out[key]
+        if value < low:
+            raise RecipeError(f"{key}: must be >= {low}, got {value}")
+    name = out["name"]
+    if name is not None and (not name.strip() or name in (".", "..") or any(c in name for c in "/\\\0")):
+        raise RecipeError(f"name: {name!r} cannot name a folder (runs/NAME): use letters, digits, "
+                          f"'-', '_' or '.', without '/'")
     return plain(out)
 
 

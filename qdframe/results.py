@@ -57,8 +57,13 @@ class RunDir:
             return yaml.safe_load(self.recipe.read_text())
         except FileNotFoundError:
             raise UserError(f"{self.path}: no recipe.yaml in the run folder") from None
-        except (OSError, yaml.YAMLError) as exc:
-            raise CheckpointError(f"{self.recipe}: unreadable or corrupt ({exc})") from None
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+            raise CheckpointError(f"{self.recipe}: corrupt, not valid YAML{at}: "
+                                  f"{getattr(exc, 'problem', exc)}") from None
+        except OSError as exc:
+            raise CheckpointError(f"{self.recipe}: unreadable ({exc.strerror})") from None
 
 
 def process_alive(status: dict) -> bool:

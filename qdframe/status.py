@@ -103,7 +103,7 @@ def status_lines(path: str | Path) -> list[str]:
     its stages in order, the ones not reached yet as 'not started'."""
     root = Path(path)
     if not root.is_dir():
-        raise UserError(f"{root}: no such folder")
+        raise UserError(f"{root}: {'not a folder' if root.exists() else 'no such folder'}")
     found = run_folders(root)
     planned = planned_folders(root)
     folders = planned + [f for f in found if f not in planned]

@@ -152,3 +152,30 @@ def test_the_qd_score_offset_is_the_tasks_lowest_fitness_and_is_checked(tmp_path
     assert not (tmp_path / "u").exists()
     r = qdframe("run", recipe, "--set", "outputs.qd_offset=-2", "--out", tmp_path / "u", "--quiet")
     assert r.returncode == 0, r.stderr
+
+
+@pytest.mark.parametrize("override, message", [
+    ("seed=-1", "seed: must be >= 0, got -1"),
+    ("checkpoint.every=-1", "checkpoint.every: must be >= 0, got -1"),
+    ("checkpoint.keep=0", "checkpoint.keep: must be >= 1, got 0"),
+    ("checkpoint.min_seconds=-1", "checkpoint.min_seconds: must be >= 0, got -1.0"),
+    ("outputs.progress_every=-5", "outputs.progress_every: must be >= 0, got -5.0"),
+    ("name=../elsewhere", "name: '../elsewhere' cannot name a folder"),
+    ("name=a/b", "name: 'a/b' cannot name a folder"),
+    ("container.shape=[100000, 100000]", "container (grid): too large to hold in this machine's memory"),
+])
+def test_values_out_of_range_name_their_key(tmp_path, override, message):
+    line = error_line(qdframe("run", QUICK, "--set", override, cwd=tmp_path))
+    assert line == f"{QUICK}: {message}" or line.startswith(f"{QUICK}: {message}"), line
+    assert not (tmp_path / "runs").exists() and not (tmp_path.parent / "elsewhere").exists()
+
+
+def test_a_damaged_run_folder_is_one_line(tmp_path):
+    assert qdframe("run", QUICK, "--out", tmp_path / "r", "--quiet").returncode == 0
+    (tmp_path / "r" / "recipe.yaml").write_text("task: [\n")
+    for command in ("status", "report", "resume"):
+        line = error_line(qdframe(command, tmp_path / "r"))
+        assert "recipe.yaml: corrupt, not valid YAML at line 2" in line or "already complete" in line, line
+    (tmp_path / "r" / "run.json").write_text("{")
+    assert "run.json: unreadable or corrupt" in error_line(qdframe("status", tmp_path / "r"))
+    assert error_line(qdframe("status", QUICK)) == f"{QUICK}: not a folder"
