@@ -3,6 +3,9 @@ import re
 import subprocess
 import sys
 
+import numpy as np
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -36,6 +39,20 @@ def test_run_then_report(tmp_path):
     assert r.returncode == 0, r.stderr
     again = qdframe("run", REPO / "recipes" / "quick-sphere.yaml", "--out", tmp_path / "run")
     assert again.returncode == 2 and "exists" in again.stderr
+    figures = qdframe("report", tmp_path / "run")
+    shown = [Path(line) for line in figures.stdout.split()]
+    assert figures.returncode == 0 and [p.name for p in shown] == ["archive.png", "metrics.png"]
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in shown)
+    # the compare table's numbers are the archive's own, summed here from the final container
+    from qdframe.results import load_archive
+
+    fitness = load_archive(tmp_path / "run")["fitness"]
+    table = qdframe("compare", tmp_path / "run", "--out", tmp_path / "cmp").stdout.splitlines()
+    row = [cell.strip() for cell in table[2].split("|")[1:-1]]
+    assert row[0] == "quick-sphere" and row[1] == str(4 * 100)  # 3 generations + the initial batch
+    assert row[2] == str(len(fitness)) and row[3] == f"{100 * len(fitness) / 400:.2f}"  # 20 x 20 cells
+    assert float(row[5]) == pytest.approx(np.sum(fitness), abs=0.5)  # QD score, the sphere's offset 0
+    assert float(row[6]) == pytest.approx(fitness.mean(), abs=1e-4)
 
 
 def test_a_component_refusing_its_parameters_names_the_file(tmp_path):

@@ -153,11 +153,48 @@ RECIPES = sorted({(doc, p) for doc in DOCS for p in named_recipes(doc)}, key=lam
 RECIPES = list({p: (doc, p) for doc, p in reversed(RECIPES)}.values())
 
 
+@cache
+def walking_repertoire(robot: str) -> Path:
+    """A small complete walking-controller repertoire of robot (hexapod or quadruped), its legs'
+    layer-1 runs included, in the layout the core writes: what a plan file is checked against."""
+    import atexit
+    import shutil
+    import tempfile
+
+    import numpy as np
+
+    from qdframe import checkpoint
+
+    legs, task = {"hexapod": (6, "hexapod_walk"), "quadruped": (4, "quadruped_walk")}[robot]
+    root = Path(tempfile.mkdtemp(prefix=f"qdtest-{robot}-"))
+    atexit.register(shutil.rmtree, root, True)
+    rng = np.random.default_rng(0)
+
+    def complete_run(folder: Path, recipe: dict, genome, descriptor, **extra) -> Path:
+        folder.mkdir(parents=True)
+        m = len(genome)
+        arrays = {"container/occupied": np.ones(m, bool), "container/genome": genome,
+                  "container/descriptor": descriptor, "container/fitness": -rng.uniform(0, 1, m),
+                  "container/id": np.arange(m), "container/parent_id": -np.ones(m, int),
+                  **{f"container/extra/{k}": v for k, v in extra.items()}}
+        checkpoint.save(folder / "container", {"generation": 0}, arrays)
+        (folder / "run.json").write_text(json.dumps({"status": "complete"}))
+        (folder / "recipe.yaml").write_text(yaml.safe_dump(recipe))
+        return folder
+
+    layer1 = [str(complete_run(root / f"leg{leg}", {"task": {"type": f"{robot}_primitive", "leg": leg}},
+                               rng.uniform(-0.5, 0.5, (50, 3)), rng.uniform(0, 1, (50, 3))))
+              for leg in range(legs)]
+    return complete_run(root / "layer2", {"task": {"type": task, "repertoires": layer1, "timestep": 1 / 120}},
+                        rng.uniform(0, 1, (40, 2 * legs)), rng.uniform(-0.5, 0.5, (40, 2)),
+                        yaw=rng.uniform(-1, 1, 40))
+
+
 @pytest.mark.parametrize("doc, path", RECIPES, ids=[str(p.relative_to(REPO)) for _, p in RECIPES])
 def test_named_recipes_validate(doc, path, capsys, monkeypatch):
     """Recipes and pipelines pass `qdframe validate`, arenas load, plans pass `qdframe plan
-    --check` when their repertoire has been made (they are validated against a real one by the
-    planning plugin's tests)."""
+    --check` against a small repertoire of their robot made here (their own comes from a
+    pipeline run)."""
     from qdframe.cli import main
 
     monkeypatch.chdir(REPO)
@@ -168,10 +205,10 @@ def test_named_recipes_validate(doc, path, capsys, monkeypatch):
         load_arena(path)
     elif "arena" in raw:
         assert (path.parent / raw["arena"]).exists(), f"{path}: arena {raw['arena']} is missing"
-        status = REPO / str(raw.get("repertoire", "")) / "run.json"
-        if not status.exists() or json.loads(status.read_text()).get("status") != "complete":
-            pytest.skip(f"plan: its repertoire {raw.get('repertoire')} has not been made")
-        assert main(["plan", str(path), "--check"]) == 0, capsys.readouterr().err
+        robot = raw["robot"]["type"] if isinstance(raw["robot"], dict) else raw["robot"]
+        repertoire = walking_repertoire(robot)  # the plan's own is made by a pipeline run
+        assert main(["plan", str(path), "--check", "--set", f"repertoire={repertoire}"]) == 0, \
+            capsys.readouterr().err
     else:
         assert main(["validate", str(path)]) == 0, capsys.readouterr().err
 

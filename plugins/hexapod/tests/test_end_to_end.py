@@ -108,8 +108,8 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert f"| leg 5 | {len(load_archive(out / 'layer1' / 'leg5')['fitness']):,} |" in md
     for label, a in (("as evolved", evolved), ("re-checked", walk)):
         fill = reach_fill(a["slot"], (100, 100))
-        assert f"| hierarchical, {label} | {len(a['fitness']):,} | {fill:.0%} |" in md
-    assert "5,347" in md
+        qd = np.sum(a["fitness"] + np.pi)  # the QD score with offset -pi, from the archive itself
+        assert f"| hierarchical, {label} | {len(a['fitness']):,} | {fill:.0%} | {a['fitness'].mean():.3f} | {qd:.0f} |" in md
     assert f"| hierarchical, refined | {len(load_archive(out / 'refined')['fitness']):,} |" in md
     assert "As evolved: " in md and "Refined: evolved on at 240 Hz" in md and "Reach fill: " in md
     assert "path / A* optimum 1.10" in md and "energy 7.6 (0.76 per step)" in md

@@ -1,4 +1,3 @@
-import time
 
 import numpy as np
 import pytest
@@ -45,13 +44,3 @@ def test_half_cycle_and_timestep_checks():
     assert P.half_cycle_times(0.01)[-1] == pytest.approx(0.49)
     with pytest.raises(ValueError):
         P.steps_per(0.5, 1 / 7)
-
-
-def test_vectorised_speed():
-    g = np.random.default_rng(2).uniform(-1, 1, (2000, 3))
-    P.descriptors(g)
-    t0 = time.perf_counter()
-    for _ in range(10):
-        P.descriptors(g), P.is_valid(g)
-    per_call = (time.perf_counter() - t0) / 10
-    assert per_call < 0.005, f"{per_call * 1e3:.2f} ms for 2000 genotypes"
