@@ -28,3 +28,12 @@ sys.path.insert(0, str(SUPPORT))
 # worker processes (process pool, Dask) import the test plugins too
 os.environ["PYTHONPATH"] = os.pathsep.join(
     [str(SUPPORT)] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p])
+
+from hypothesis import HealthCheck, settings  # noqa: E402
+
+# "ci" (the default): few examples, derandomized, so the suite's time and results are fixed;
+# HYPOTHESIS_PROFILE=thorough for a longer search
+settings.register_profile("ci", max_examples=40, derandomize=True, deadline=None,
+                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("thorough", max_examples=2_000, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
