@@ -203,22 +203,33 @@ class Report(Command):
 
 
 class Compare(Command):
-    name, help = "compare", "compare runs: a table and overlaid metric curves"
+    name, help = "compare", "compare runs, or groups of runs (seeds): a table and metric curves"
 
     def add_arguments(self, parser):
-        parser.add_argument("run_dirs", nargs="+")
+        parser.add_argument("runs", nargs="+", metavar="RUN_OR_GROUP",
+                            help="a run folder, a folder of run folders (a foreach stage: one group), "
+                                 "or LABEL=DIR,DIR,... (a group)")
         parser.add_argument("--out", default="comparison", help="output folder (default: comparison)")
+        parser.add_argument("--stat", choices=["median", "mean"], default="median",
+                            help="group curves: median and inter-quartile band (default), or mean "
+                                 "and 95 %% interval")
         add_overwrite(parser)
 
     def run(self, args):
+        from .groups import compare_groups, parse_groups
         from .outputs import OutputFolder
         from .report import compare
         from .results import check_complete
 
-        for run_dir in args.run_dirs:
-            check_complete(Path(run_dir), "compare")
-        with OutputFolder(args.out, "compare", overwrite=args.overwrite, inputs=args.run_dirs):
-            table, figures = compare(args.run_dirs, args.out)
+        groups = parse_groups(args.runs)
+        folders = [f for group in groups.values() for f in group]
+        for folder in folders:
+            check_complete(folder, "compare")
+        with OutputFolder(args.out, "compare", overwrite=args.overwrite, inputs=folders):
+            if all(len(group) == 1 for group in groups.values()):
+                table, figures = compare(folders, args.out)
+            else:
+                table, figures = compare_groups(groups, args.out, args.stat)
         print(table)
         for path in figures:
             print(path)

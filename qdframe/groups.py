@@ -1,0 +1,176 @@
+"""Groups of runs compared as QD papers do: several seeds per algorithm or setting, curves with
+their spread, final figures with intervals, and a rank test between groups.
+
+``parse_groups(args)``: each argument is ``LABEL=DIR[,DIR...]`` (a group of run folders), a run
+folder (a group of one), or a folder holding run folders (a pipeline's ``foreach`` stage: a group
+of its runs, labelled by the folder's name). ``compare_groups(groups, out)`` writes
+out/comparison.md and one figure per metric: the median over a group's runs with the
+inter-quartile band (or the mean with its 95 % t-interval), against evaluations.
+
+Final figures per group: median and inter-quartile range, mean and 95 % t-interval. Between each
+pair of groups with at least two runs each: the two-sided Mann-Whitney U test (scipy; exact for
+small samples without ties), its p-value and the effect size A12 = U / (n1 n2) (Vargha and
+Delaney: the probability that a run of the first group scores higher than one of the second,
+ties counted half; 0.5 is no effect).
+"""
+
+from __future__ import annotations
+
+from itertools import combinations
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from .errors import UserError
+from .results import RunDir
+
+METRICS = {  # key -> (label, scale for display, format)
+    "size": ("size", 1.0, ".0f"),
+    "coverage": ("coverage (%)", 100.0, ".2f"),
+    "reach_fill": ("reach fill (%)", 100.0, ".1f"),
+    "qd_score": ("QD score", 1.0, ".6g"),
+    "mean_fitness": ("mean fitness", 1.0, ".4g"),
+}
+CURVES = ("size", "coverage", "qd_score", "mean_fitness")
+
+
+def run_folders_in(path: Path) -> list[Path]:
+    """The run folders directly inside path, in name order."""
+    return sorted(p for p in path.iterdir() if (p / "run.json").is_file()) if path.is_dir() else []
+
+
+def parse_groups(args: list[str]) -> dict[str, list[Path]]:
+    """Group label -> run folders, from the command line's arguments (see the module docstring)."""
+    groups: dict[str, list[Path]] = {}
+    for arg in args:
+        label, sep, rest = arg.partition("=")
+        if sep and label and not Path(arg).exists():
+            folders = [Path(p) for p in rest.split(",") if p]
+            if not folders:
+                raise UserError(f"compare: group {label!r} names no run folder")
+        else:
+            path = Path(arg)
+            if not path.exists():
+                raise UserError(f"compare: {arg} does not exist")
+            inner = [] if (path / "run.json").is_file() else run_folders_in(path)
+            if not (path / "run.json").is_file() and not inner:
+                raise UserError(f"compare: {arg} is neither a run folder nor a folder of run folders")
+            label, folders = path.resolve().name, inner or [path]
+        if label in groups:
+            raise UserError(f"compare: group {label!r} given twice")
+        groups[label] = folders
+    if not groups:
+        raise UserError("compare: give at least one run folder or group")
+    return groups
+
+
+def interval(values: np.ndarray) -> dict[str, float]:
+    """n, median, quartiles, mean and the 95 % t-interval of the mean (nan with one value)."""
+    v = np.asarray(values, dtype=float)
+    q1, med, q3 = np.percentile(v, [25, 50, 75])
+    mean = float(v.mean())
+    half = float(stats.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else np.nan
+    return {"n": len(v), "median": float(med), "q1": float(q1), "q3": float(q3), "mean": mean,
+            "low": mean - half, "high": mean + half}
+
+
+def rank_test(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
+    """Two-sided Mann-Whitney U of a against b: U (of a), p-value, A12 = U / (n_a n_b)."""
+    result = stats.mannwhitneyu(a, b, alternative="two-sided")
+    return {"u": float(result.statistic), "p": float(result.pvalue),
+            "a12": float(result.statistic) / (len(a) * len(b))}
+
+
+def finals(folders: list[Path]) -> dict[str, np.ndarray]:
+    """Metric -> (runs,) final values of each run (reach fill for grids, nan otherwise)."""
+    from .report import _load, _reach_fill
+
+    out: dict[str, list[float]] = {k: [] for k in METRICS}
+    for folder in folders:
+        path, recipe, rows = _load(folder, "compare")
+        for key in METRICS:
+            out[key].append(_reach_fill(path, recipe) if key == "reach_fill" else float(rows[-1][key]))
+    return {k: np.array(v) for k, v in out.items()}
+
+
+def group_curve(folders: list[Path], key: str, statistic: str):
+    """(evaluations, centre, band low, band high) over a group's runs, on the evaluations every
+    run reached (runs are cut to the shortest); median and quartiles, or mean and its 95 %
+    t-interval."""
+    from .results import read_metrics
+
+    runs = [read_metrics(f) for f in folders]
+    length = min(len(r) for r in runs)
+    values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=float)
+    evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=float)
+    if statistic == "median":
+        low, centre, high = np.percentile(values, [25, 50, 75], axis=0)
+    else:
+        centre = values.mean(axis=0)
+        half = stats.t.ppf(0.975, len(runs) - 1) * values.std(axis=0, ddof=1) / np.sqrt(len(runs)) \
+            if len(runs) > 1 else np.zeros(length)
+        low, high = centre - half, centre + half
+    return evaluations, centre, low, high
+
+
+def _cell(summary: dict, fmt: str, scale: float) -> str:
+    if summary["n"] == 1:
+        return format(summary["median"] * scale, fmt)
+    med, q1, q3 = (format(summary[k] * scale, fmt) for k in ("median", "q1", "q3"))
+    mean, low, high = (format(summary[k] * scale, fmt) for k in ("mean", "low", "high"))
+    return f"{med} [{q1}, {q3}]; {mean} ({low} to {high})"
+
+
+def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: str = "median") -> tuple[str, list[Path]]:
+    """(Markdown: the final figures per group and the rank tests between groups, the figures)."""
+    from .report import _figure, _save
+
+    if statistic not in ("median", "mean"):
+        raise UserError(f"compare: --stat must be median or mean, got {statistic!r}")
+    out = Path(out)
+    for label, folders in groups.items():
+        for folder in folders:
+            RunDir(folder).read_status()  # a clear error for a folder that is not a run
+    values = {label: finals(folders) for label, folders in groups.items()}
+    lines = ["Final figures per group: median [inter-quartile range]; mean (95 % t-interval), "
+             "over the group's runs.", "",
+             "| group | runs | " + " | ".join(m[0] for m in METRICS.values()) + " |",
+             "|" + "|".join(["---", "---:"] + ["---:"] * len(METRICS)) + "|"]
+    for label, v in values.items():
+        cells = [_cell(interval(v[k]), fmt, scale) if np.isfinite(v[k]).all() else "n/a"
+                 for k, (_, scale, fmt) in METRICS.items()]
+        lines.append(f"| {label} | {len(groups[label])} | " + " | ".join(cells) + " |")
+    pairs = [(a, b) for a, b in combinations(values, 2) if len(groups[a]) > 1 and len(groups[b]) > 1]
+    if pairs:
+        lines += ["", "Two-sided Mann-Whitney U test between groups: U of the first group, p-value, "
+                  "A12 (the chance that a run of the first scores higher; 0.5: no difference).", "",
+                  "| groups | " + " | ".join(m[0] for m in METRICS.values()) + " |",
+                  "|" + "|".join(["---"] + ["---:"] * len(METRICS)) + "|"]
+        for a, b in pairs:
+            cells = []
+            for key in METRICS:
+                x, y = values[a][key], values[b][key]
+                if not (np.isfinite(x).all() and np.isfinite(y).all()):
+                    cells.append("n/a")
+                    continue
+                t = rank_test(x, y)
+                cells.append(f"U {t['u']:.1f}, p {t['p']:.3g}, A12 {t['a12']:.2f}")
+            lines.append(f"| {a} vs {b} | " + " | ".join(cells) + " |")
+    table = "\n".join(lines) + "\n"
+    (out / "comparison.md").write_text(table)
+    figures = []
+    band = "inter-quartile range" if statistic == "median" else "95 % interval of the mean"
+    for key in CURVES:
+        fig, axes = _figure(1, 1, (7, 4.5))
+        ax = axes[0, 0]
+        label, scale = METRICS[key][0], METRICS[key][1]
+        for name, folders in groups.items():
+            x, centre, low, high = group_curve(folders, key, statistic)
+            line, = ax.plot(x, centre * scale, label=f"{name} (n = {len(folders)})")
+            ax.fill_between(x, low * scale, high * scale, color=line.get_color(), alpha=0.2, lw=0)
+        ax.set(xlabel="evaluations", ylabel=label, title=f"{label}: {statistic} and {band}")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        figures.append(_save(fig, out / f"compare-{key.replace('_', '-')}.png"))
+    return table, figures
