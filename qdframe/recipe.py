@@ -20,7 +20,7 @@ import yaml
 
 from .errors import RecipeError, UserError
 from .plugins import Registry, load_registry
-from .schema import check, check_params
+from .schema import check, check_params, params_of
 
 # Top-level sections: name -> (annotation or a component kind, default, doc). REQUIRED marks
 # the ones a recipe must give. Component sections are mappings with a ``type`` key naming a
@@ -87,7 +87,8 @@ TOP: dict[str, tuple[Any, Any, str]] = {
 # on another executor, with another checkpoint period or a longer budget.
 UNHASHED = ("executor", "checkpoint", "budget", "outputs")
 # Keys added after runs were made: hashed only when set, so those runs keep their hashes (and
-# can still be resumed and reused by pipelines).
+# can still be resumed and reused by pipelines). A component's parameters added later are named
+# in its class attribute ``hashed_when_set``: hashed only when they differ from their default.
 HASHED_WHEN_SET = ("init_from",)
 
 
@@ -95,7 +96,26 @@ def recipe_hash(recipe: dict) -> str:
     """sha256 of the result-relevant part of a resolved recipe."""
     core = {k: v for k, v in recipe.items()
             if k not in UNHASHED and not (k in HASHED_WHEN_SET and v is None)}
+    registry = load_registry(tuple(recipe.get("plugins", [])))
+    for key, (ann, _default, _doc) in TOP.items():
+        if isinstance(ann, Component) and isinstance(core.get(key), dict):
+            core[key] = _hashed_params(registry, ann.kind, core[key])
+    if isinstance(core.get("variation"), list):
+        core["variation"] = [_hashed_params(registry, "variation", v) for v in core["variation"]]
     return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def _hashed_params(registry: Registry, kind: str, value: dict) -> dict:
+    """A resolved component mapping without the ``hashed_when_set`` parameters at their default."""
+    try:
+        cls = registry.get(kind, value.get("type"))
+    except RecipeError:
+        return value
+    late = getattr(cls, "hashed_when_set", ())
+    if not late:
+        return value
+    defaults = {p.name: p.default for p in params_of(cls)}
+    return {k: v for k, v in value.items() if not (k in late and k in defaults and v == defaults[k])}
 
 
 def plain(value: Any) -> Any:

@@ -1,10 +1,11 @@
-"""``qdframe replay RUN_DIR``: play one controller of a hexapod run, in the pybullet GUI where
-there is a display, otherwise as PNG frames and an animated GIF rendered headless."""
+"""``qdframe replay RUN_DIR``: play one controller of a hexapod run on the engine that made it (the
+run's task.engine), in the engine's window (pybullet's GUI, MuJoCo's viewer) where there is a
+display, otherwise as PNG frames and an animated GIF rendered offscreen (pybullet: TinyRenderer;
+MuJoCo: EGL or OSMesa, chosen by MUJOCO_GL, which replay sets to egl when it is unset)."""
 
 from __future__ import annotations
 
 import os
-import time
 from pathlib import Path
 
 import numpy as np
@@ -47,21 +48,28 @@ def replay(run_dir: str | Path, *, cell: int | None = None, index: int | None = 
                         f"{' and '.join(TASKS)} runs")
     archive = load_archive(run_dir)
     row = pick(archive, cell, index)
-    from .simulator import Simulator  # pybullet, imported once the request is known to be good
+    gui = bool(os.environ.get("DISPLAY")) if gui is None else gui
+    if not gui:
+        os.environ.setdefault("MUJOCO_GL", "egl")  # read when mujoco is first imported
+    from .simulator import make_simulator  # an engine, loaded once the request is known to be good
 
     cls = load_registry(tuple(recipe.get("plugins", []))).get("task", task_conf["type"])
     task = cls(**{k: v for k, v in task_conf.items() if k != "type"})
     task.setup()  # loads the repertoires the controllers were evolved with
     trajectory = task.trajectories(archive["genome"][row:row + 1])[0]
     task.close()
-    gui = bool(os.environ.get("DISPLAY")) if gui is None else gui
-    sim = Simulator(timestep=task.timestep, servo_tau=task.servo_tau, gui=gui)
+    sim = make_simulator(task.engine, spec=task.spec, timestep=task.timestep, servo_tau=task.servo_tau,
+                         self_collision=task.self_collision, gui=gui)
     try:
         if gui:
-            result = sim.run(trajectory, on_step=lambda k: time.sleep(task.timestep))
-            return {"row": row, "pose": result.pose.tolist(), "frames": [], "gif": None}
+            result = sim.play(trajectory)
+            return {"row": row, "pose": result.pose.tolist(), "frames": [], "gif": None,
+                    "engine": task.engine}
         folder = Path(out) if out else run.path / "replay" / f"member{row}"
-        result, frames = sim.render(trajectory, folder, every=every)
+        try:
+            result, frames = sim.render(trajectory, folder, every=every)
+        except RuntimeError as exc:
+            raise UserError(f"replay: {exc}") from None
     finally:
         sim.close()
     from PIL import Image
@@ -71,12 +79,12 @@ def replay(run_dir: str | Path, *, cell: int | None = None, index: int | None = 
     images[0].save(gif, save_all=True, append_images=images[1:],
                    duration=int(1000 * task.timestep * every), loop=0)
     return {"row": row, "pose": result.pose.tolist(), "frames": [str(f) for f in frames],
-            "gif": str(gif)}
+            "gif": str(gif), "engine": task.engine}
 
 
 class ReplayCommand:
     name = "replay"
-    help = "play a hexapod controller of a run (pybullet GUI, or PNG frames + GIF headless)"
+    help = "play a hexapod controller of a run on its engine (a window, or PNG frames + GIF headless)"
 
     def add_arguments(self, parser):
         parser.add_argument("run_dir")
@@ -93,7 +101,8 @@ class ReplayCommand:
         done = replay(args.run_dir, cell=args.cell, index=args.index, gui=args.gui,
                       out=args.out, every=args.every)
         x, y, yaw = done["pose"]
-        print(f"member {done['row']}: final pose x={x:.3f} m, y={y:.3f} m, yaw={yaw:.3f} rad")
+        print(f"member {done['row']} ({done['engine']}): final pose x={x:.3f} m, y={y:.3f} m, "
+              f"yaw={yaw:.3f} rad")
         if done["gif"]:
             print(f"{len(done['frames'])} frames, {done['gif']}")
         return 0

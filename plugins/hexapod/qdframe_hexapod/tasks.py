@@ -20,6 +20,7 @@ from qdframe.task import Evaluation, Task
 
 from . import baseline, fitness, gait, primitives
 from .robot import PEXOD, LeggedSpec
+from .simulator import Engine
 
 DEFAULT_TIMESTEP = 1 / 240
 # Reach of layer 2 and of the baseline in 5 cycles (docs/hexapod-physics.md): the 100 x 100 grid.
@@ -46,14 +47,18 @@ def load_repertoire(source) -> gait.Repertoire:
 
 
 class _PhysicsTask(Task):
-    """Shared part of the walking tasks: one Simulator per worker, trajectories -> Evaluation."""
+    """Shared part of the walking tasks: one simulator (of ``engine``, simulator.py) per worker,
+    trajectories -> Evaluation."""
 
     spec: ClassVar[LeggedSpec] = PEXOD
     walk_low: ClassVar[np.ndarray] = WALK_DESCRIPTOR_LOW
     walk_high: ClassVar[np.ndarray] = WALK_DESCRIPTOR_HIGH
+    # added after runs were made: left out of the recipe hash while "pybullet" (qdframe.recipe)
+    hashed_when_set: ClassVar[tuple[str, ...]] = ("engine",)
 
     def __init__(self, timestep: float, self_collision: bool, servo_tau: float,
-                 min_distance: float) -> None:
+                 min_distance: float, engine: str) -> None:
+        self.engine = engine
         self.timestep = timestep
         self.self_collision = self_collision
         self.servo_tau = servo_tau
@@ -66,11 +71,11 @@ class _PhysicsTask(Task):
 
     def setup(self) -> None:
         if self.simulator is None:
-            # imported here, not at the top: registering the plugin must not load pybullet
-            from .simulator import Simulator
+            # made here, not in __init__: registering the plugin must not load a physics engine
+            from .simulator import make_simulator
 
-            self.simulator = Simulator(spec=self.spec, timestep=self.timestep,
-                                       self_collision=self.self_collision, servo_tau=self.servo_tau)
+            self.simulator = make_simulator(self.engine, spec=self.spec, timestep=self.timestep,
+                                            self_collision=self.self_collision, servo_tau=self.servo_tau)
 
     def close(self) -> None:
         if self.simulator is not None:
@@ -162,8 +167,9 @@ class WalkTask(_PhysicsTask):
         self_collision: bool = False,
         servo_tau: float = 0.03,
         min_distance: float = fitness.MIN_DISTANCE,
+        engine: Engine = "pybullet",
     ) -> None:
-        super().__init__(timestep, self_collision, servo_tau, min_distance)
+        super().__init__(timestep, self_collision, servo_tau, min_distance, engine)
         n_legs = self.spec.n_legs
         gait.primitive_queries(np.zeros((1, 2 * n_legs)), swing_height, coupling)  # validates both
         if repertoires is not None and len(repertoires) != n_legs:
@@ -197,6 +203,7 @@ class HexapodWalkTask(WalkTask):
     repertoires: 6 leg repertoires (run folders or .npz paths; in Python also dicts of arrays or
     gait.Repertoire), leg order of robot.py; None uses the exact inverse map (an ideal repertoire).
     swing_height, coupling: the swing-height parameter x in [0, 0.4] and its coupling (gait.py).
+    engine: the physics engine, "pybullet" or "mujoco" (simulator.py).
     """
 
 
@@ -212,8 +219,9 @@ class SingleLayerTask(_PhysicsTask):
         self_collision: bool = False,
         servo_tau: float = 0.03,
         min_distance: float = fitness.MIN_DISTANCE,
+        engine: Engine = "pybullet",
     ) -> None:
-        super().__init__(timestep, self_collision, servo_tau, min_distance)
+        super().__init__(timestep, self_collision, servo_tau, min_distance, engine)
         primitives.steps_per(duration, timestep)
         self.duration = duration
         self.genome_dim = self.spec.n_joints

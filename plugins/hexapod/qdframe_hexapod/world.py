@@ -1,4 +1,4 @@
-"""The hexapod as a planning robot: qdframe.robot.Robot over one pybullet world (registered "hexapod").
+"""The hexapod as a planning robot: qdframe.robot.Robot over one simulated world (registered "hexapod").
 
 WalkingRobot works for any robot.LeggedSpec: a robot plugin subclasses it and sets ``spec``,
 ``swing_first`` and ``walk_task`` (the task type of its layer-2 runs), as HexapodRobot does.
@@ -10,8 +10,9 @@ parameter x in [0, 0.4]; each call restores the world, places and settles the ro
 
 Where the controllers come from: ``repertoires`` (the 6 layer-1 run folders or .npz files the
 walks were evolved with), or ``walks`` (the layer-2 run folder: its recipe.yaml names them in
-task.repertoires, and also gives task.timestep and task.coupling unless given here). A walk must be
-executed with the repertoires, timestep and coupling it was evolved with, or it goes elsewhere.
+task.repertoires, and also gives task.timestep, task.coupling and task.engine unless given here). A
+walk must be executed with the repertoires, timestep, coupling and physics engine it was evolved
+with, or it goes elsewhere.
 
 Collisions (Step.collisions) are *trips*: contact onsets (a (link, box) pair coming into contact,
 Simulator's rule) between a leg's links and a terrain obstacle while that leg is in its swing half
@@ -43,6 +44,7 @@ from qdframe.robot import BoxSpec, Robot, Step
 
 from . import gait, primitives
 from .robot import JOINTS_PER_LEG, PEXOD, LeggedSpec
+from .simulator import Engine
 
 DEFAULT_TIMESTEP = 1 / 240
 
@@ -62,7 +64,7 @@ def footprint_radius(spec: LeggedSpec = PEXOD) -> float:
 
 
 def walks_settings(run_dir: str | Path, task_type: str = "hexapod_walk", n_legs: int = PEXOD.n_legs) -> dict:
-    """task.repertoires, task.timestep, task.coupling of a layer-2 run folder's recipe.yaml."""
+    """task.repertoires, task.timestep, task.coupling, task.engine of a layer-2 run folder's recipe.yaml."""
     from qdframe.results import RunDir
 
     recipe = RunDir(run_dir).read_recipe()
@@ -74,17 +76,18 @@ def walks_settings(run_dir: str | Path, task_type: str = "hexapod_walk", n_legs:
         raise UserError(f"{run_dir}: recipe.yaml: task.repertoires: expected the {n_legs} layer-1 run "
                         f"folders, got {reps!r}")
     return {"repertoires": [str(r) for r in reps], "timestep": float(task.get("timestep", DEFAULT_TIMESTEP)),
-            "coupling": task.get("coupling", "swing_only")}
+            "coupling": task.get("coupling", "swing_only"), "engine": task.get("engine", "pybullet")}
 
 
 class WalkingRobot(Robot):
-    """A pybullet robot of ``spec`` executing layer-2 walking controllers (see the module docstring).
+    """A simulated robot of ``spec`` executing layer-2 walking controllers (see the module docstring).
 
     repertoires: the layer-1 run folders (or .npz) of the walks, one per leg in leg order; None with walks
     unset: the exact inverse map (gait's ideal repertoire). walks: a layer-2 run folder to read
-    repertoires / timestep / coupling from (explicit parameters win). timestep: s per physics step
-    (None: the walks' or 1/240). coupling: gait coupling of x. radius: m, None = footprint_radius() +
-    margin. spawn_clearance: m above the tallest terrain box the robot is dropped from.
+    repertoires / timestep / coupling / engine from (explicit parameters win). timestep: s per physics
+    step (None: the walks' or 1/240). coupling: gait coupling of x. engine: "pybullet" or "mujoco"
+    (None: the walks' or pybullet). radius: m, None = footprint_radius() + margin. spawn_clearance: m
+    above the tallest terrain box the robot is dropped from.
     """
 
     spec: ClassVar[LeggedSpec] = PEXOD
@@ -98,6 +101,7 @@ class WalkingRobot(Robot):
         walks: Optional[str] = None,
         timestep: Optional[float] = None,
         coupling: Optional[Literal["swing_only", "thesis"]] = None,
+        engine: Optional[Engine] = None,
         radius: Optional[float] = None,
         margin: float = 0.02,
         cycles: int = 5,
@@ -112,6 +116,7 @@ class WalkingRobot(Robot):
         self.timestep = float(timestep if timestep is not None else settings.get("timestep", DEFAULT_TIMESTEP))
         primitives.steps_per(0.5, self.timestep)
         self.coupling = coupling if coupling is not None else settings.get("coupling", "swing_only")
+        self.engine = engine if engine is not None else settings.get("engine", "pybullet")
         self.radius = float(radius) if radius is not None else footprint_radius(self.spec) + margin
         self.cycles = cycles
         self.spawn_clearance = spawn_clearance
@@ -123,7 +128,7 @@ class WalkingRobot(Robot):
         self.obstacle_ids: frozenset[int] = frozenset()
 
     def build(self, walls: Sequence[BoxSpec] = (), obstacles: Sequence[BoxSpec] = ()) -> None:
-        from .simulator import Box, Simulator
+        from .simulator import Box, make_simulator
         from .tasks import load_repertoire
 
         self.close()
@@ -132,9 +137,9 @@ class WalkingRobot(Robot):
         wall_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in walls]
         obstacle_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in obstacles]
         top = max((b.centre[2] + b.half_extents[2] for b in obstacle_boxes), default=0.0)
-        self.simulator = Simulator(spec=self.spec, timestep=self.timestep, walls=wall_boxes,
-                                   obstacles=obstacle_boxes,
-                                   spawn_clearance=self.spawn_clearance + top)
+        self.simulator = make_simulator(self.engine, spec=self.spec, timestep=self.timestep,
+                                        walls=wall_boxes, obstacles=obstacle_boxes,
+                                        spawn_clearance=self.spawn_clearance + top)
         self.wall_ids = self.simulator.wall_ids
         self.obstacle_ids = self.simulator.obstacle_ids
 
@@ -150,8 +155,7 @@ class WalkingRobot(Robot):
         sim = self.simulator
         traj = self.trajectory(genome, swing_height)
         obstacles = self.obstacle_ids
-        contacts = sim.client.getContactPoints
-        robot, side = sim.robot, self.side_normal
+        contacts, side = sim.box_contacts, self.side_normal
         half = primitives.steps_per(0.5, self.timestep)
         first = gait.swing_first_mask(self.swing_first, self.spec.n_legs)
         state = {"obst": set(), "trips": 0, "other": 0}
@@ -160,9 +164,9 @@ class WalkingRobot(Robot):
             if not obstacles:
                 return
             now = {}
-            for c in contacts(bodyA=robot):
-                if c[2] in obstacles:
-                    now.setdefault((c[3], c[2]), abs(c[7][2]) < side)
+            for link, box, normal_z in contacts():
+                if box in obstacles:
+                    now.setdefault((link, box), abs(normal_z) < side)
             if k > 0:  # contacts present at the first step belong to where the robot stands
                 swing_first = (k // half) % 2 == 0  # the legs of self.swing_first are swinging
                 for link, body in now.keys() - state["obst"]:
@@ -185,4 +189,4 @@ class WalkingRobot(Robot):
 
 
 class HexapodRobot(WalkingRobot):
-    """The pybullet hexapod executing its layer-2 (hexapod_walk) walking controllers, tripod gait."""
+    """The hexapod executing its layer-2 (hexapod_walk) walking controllers, tripod gait."""

@@ -46,7 +46,7 @@ class QuadrupedSingleLayerTask(SingleLayerTask):
 
 
 class QuadrupedRobot(WalkingRobot):
-    """The pybullet quadruped executing its layer-2 (quadruped_walk) controllers, for planners."""
+    """The quadruped executing its layer-2 (quadruped_walk) controllers, for planners."""
 
     spec = QUADRUPED
     swing_first = TROT_SWING_FIRST

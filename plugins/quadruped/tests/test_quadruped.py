@@ -16,7 +16,7 @@ from qdframe.pipeline import run_pipeline  # noqa: E402
 from qdframe.results import load_archive, read_metrics  # noqa: E402
 from qdframe_hexapod import gait  # noqa: E402
 from qdframe_hexapod.robot import urdf_text  # noqa: E402
-from qdframe_hexapod.simulator import Simulator  # noqa: E402
+from qdframe_hexapod.pybullet_sim import PybulletSimulator  # noqa: E402
 from qdframe_quadruped.robot import QUADRUPED, TROT_SWING_FIRST  # noqa: E402
 from qdframe_quadruped.tasks import QuadrupedPrimitiveTask, QuadrupedRobot, QuadrupedWalkTask  # noqa: E402
 
@@ -43,7 +43,7 @@ def test_urdf_has_four_three_joint_legs_and_stands_still():
     joints = [j.get("name") for j in root.iter("joint")]
     assert root.get("name") == "quadruped" and len(joints) == 12
     assert joints[:3] == ["leg0_yaw", "leg0_elevation", "leg0_extension"]
-    with Simulator(spec=QUADRUPED) as sim:
+    with PybulletSimulator(spec=QUADRUPED) as sim:
         assert sim.client.getNumJoints(sim.robot) == 12
         still = sim.run(np.zeros((600, 12)))  # 2.5 s at the zero pose
     assert still.valid and np.hypot(*still.pose[:2]) < 1e-3 and abs(still.pose[2]) < 1e-3
