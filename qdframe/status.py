@@ -6,7 +6,8 @@ yet say 'not started'), else in path order. Each gives the status, generations (
 done of the budget, size and coverage from the newest metrics row, and the pace (over the last
 PACE_ROWS rows of a run that is not complete, with the time left at that pace and how long ago
 it last wrote; over all rows of a finished one; a run past its budget re-checking its members
-says so, and a re-checked one counts its generations without the re-check's row). Read-only:
+says so, and a re-checked one counts its generations without the re-check's row), and the task
+parameters its task class names in ``status_params`` (a robot task's physics engine, say). Read-only:
 it can be pointed at a run another process is writing.
 """
 
@@ -51,14 +52,16 @@ def describe(folder: Path, now: float | None = None) -> str:
         rows = []
     if not rows:
         return f"{state}, nothing evaluated yet"
-    budget = (run.read_recipe() or {}).get("budget") or {}
+    recipe = run.read_recipe() or {}
+    budget = recipe.get("budget") or {}
     last = rows[-1]
     rechecked = run.recheck_report.exists() and len(rows) > 1  # its last row is the re-check's
     done, total, key = budget_progress(rows[-2] if rechecked else last, budget)
     unit = "generations" if key == "generation" else "evaluations"
     text = (f"{state}, {unit} {done:,}/{total:,}" + (f" ({done / total:.0%})" if total else "")
             + f", {int(last['evaluations']):,} evaluations, {int(last['size']):,} members"
-            + (" after the re-check" if rechecked else "") + f", coverage {last['coverage']:.1%}")
+            + (" after the re-check" if rechecked else "") + f", coverage {last['coverage']:.1%}"
+            + task_params(recipe))
     # the budget is spent and the final members are being re-evaluated (the recipe's recheck)
     rechecking = state == "running" and run.unchecked.with_suffix(".npz").exists() \
         and not run.recheck_report.exists()
@@ -77,6 +80,24 @@ def describe(folder: Path, now: float | None = None) -> str:
         age = (now if now is not None else time.time()) - metrics_file.stat().st_mtime
         text += f"; last written {format_duration(age)} ago"
     return text
+
+
+def task_params(recipe: dict) -> str:
+    """', NAME VALUE' for each parameter the run's task class lists in ``status_params`` (its
+    default when the saved recipe predates the parameter); '' if there are none."""
+    from .plugins import load_registry
+    from .schema import params_of
+
+    task = recipe.get("task")
+    if not isinstance(task, dict):
+        return ""
+    try:
+        cls = load_registry(tuple(recipe.get("plugins", []))).get("task", task.get("type"))
+    except Exception:  # noqa: BLE001 - a plugin no longer installed: nothing to add
+        return ""
+    defaults = {p.name: p.default for p in params_of(cls)}
+    return "".join(f", {name} {task.get(name, defaults.get(name))}"
+                   for name in getattr(cls, "status_params", ()))
 
 
 def planned_folders(root: Path) -> list[Path]:

@@ -16,8 +16,8 @@ from scipy.stats import spearmanr
 from qdframe_hexapod.gait import walk_trajectories
 from qdframe_hexapod.simulator import make_simulator
 
-TIMESTEPS = {"1000 Hz": 1 / 1000, "500 Hz": 1 / 500, "240 Hz": 1 / 240, "200 Hz": 1 / 200,
-             "120 Hz": 1 / 120, "100 Hz": 1 / 100}
+TIMESTEPS = {"1000 Hz": 1 / 1000, "500 Hz": 1 / 500, "400 Hz": 1 / 400, "300 Hz": 1 / 300,
+             "240 Hz": 1 / 240, "200 Hz": 1 / 200, "120 Hz": 1 / 120, "100 Hz": 1 / 100}
 CELL = (2.5 / 100, 1.6 / 100)  # m, the 100 x 100 grid over x in [-1.25, 1.25], y in [-0.8, 0.8]
 
 

@@ -151,18 +151,23 @@ class DllmReport:
             if fig:
                 page.image(fig, f"{name}: final position, fitness and arrival orientation (thesis figure 4.4)")
             run = RunDir(folder)
-            shape = tuple(run.read_recipe()["container"]["shape"])
+            recipe = run.read_recipe()
+            shape = tuple(recipe["container"]["shape"])
             rechecked = run.unchecked.with_suffix(".npz").exists()
             any_rechecked |= rechecked
             versions = [(f"{name}, as evolved", True), (f"{name}, re-checked", False)] if rechecked \
                 else [(name, False)]
+            evolved = recipe["task"]
+            checked = {**evolved, **((recipe.get("recheck") or {}).get("task") or {})}
             for label, unchecked in versions:
                 a = load_archive(folder, unchecked=unchecked)
-                rows.append([label, f"{len(a['fitness']):,}", f"{reach_fill(a['slot'], shape):.0%}",
+                task = evolved if unchecked else checked  # the physics its members were evaluated with
+                at = f"{task.get('engine', 'pybullet')}, {1 / task['timestep']:.0f} Hz"
+                rows.append([label, at, f"{len(a['fitness']):,}", f"{reach_fill(a['slot'], shape):.0%}",
                              f"{a['fitness'].mean():.3f}", f"{np.sum(a['fitness'] + np.pi):.0f}"])
-        rows += [["thesis, hierarchical", THESIS["layer2_size"], "", THESIS["layer2_fitness"], ""],
-                 ["thesis, single layer", THESIS["single_size"], "", THESIS["single_fitness"], ""]]
-        page.table(["repertoire", "controllers", "reach fill", "mean fitness (rad)",
+        rows += [["thesis, hierarchical", "", THESIS["layer2_size"], "", THESIS["layer2_fitness"], ""],
+                 ["thesis, single layer", "", THESIS["single_size"], "", THESIS["single_fitness"], ""]]
+        page.table(["repertoire", "physics", "controllers", "reach fill", "mean fitness (rad)",
                     "QD score (offset -pi)"], rows)
         notes = []
         if any_rechecked:

@@ -17,6 +17,11 @@ it to what Bullet's product rule gives a leg: floor foot_friction x 1.0, boxes f
 (Bullet's default 0.5 for the boxes). Self-collision: contype / conaffinity bits, one per leg, so
 links of different legs collide and a leg never meets itself or the body.
 
+Box contacts: MuJoCo reports a contact only while the geoms overlap, so a foot pushing along a
+box side flickers in and out of contact from step to step, where Bullet keeps the pair in its
+persistent contact manifold. A (link, box) pair therefore stays in contact until MuJoCo has not
+reported it for ``contact_release`` s; onsets are then counted as in pybullet_sim.
+
 Resets: mj_resetData (zeros the state and the solver's warm start: every run is history-free),
 then the start pose and joints are written into qpos.
 """
@@ -36,8 +41,13 @@ from .simulator import Box, RunResult, in_frame, planar_pose, tilt
 
 import mujoco  # noqa: E402  (after the package's own imports: its import is the slow part)
 
+# s: the timestep whose error against a 1 kHz run stays under one cell of the walks' 100 x 100
+# grid (benchmarks/fidelity.py); the MuJoCo recipes set it.
+FAITHFUL_TIMESTEP = 1 / 300
 SERVO_DAMPING = 1.0  # kv, N m s / rad (calibrated, see the module docstring)
 ARMATURE = 0.001  # kg m^2 per leg joint (calibrated)
+# s a (link, box) pair stays in contact after MuJoCo last reported it (see the module docstring)
+CONTACT_RELEASE = 0.02
 _FLOOR_RGBA, _OBSTACLE_RGBA, _WALL_RGBA = (0.8, 0.8, 0.8, 1), (0.6, 0.4, 0.3, 1), (0.5, 0.5, 0.55, 1)
 
 
@@ -90,8 +100,8 @@ class MujocoSimulator:
     """One MuJoCo world with one legged robot (``spec``) on a plane and optional static boxes.
 
     Parameters as pybullet_sim.PybulletSimulator's (timestep s, servo_tau s, settle_time s, ...),
-    plus servo_damping (kv, N m s / rad) and armature (kg m^2). gui: play() opens MuJoCo's viewer.
-    obstacle_ids / wall_ids are geom ids.
+    plus servo_damping (kv, N m s / rad), armature (kg m^2) and contact_release (s). gui: play()
+    opens MuJoCo's viewer. obstacle_ids / wall_ids are geom ids.
     """
 
     def __init__(
@@ -111,6 +121,7 @@ class MujocoSimulator:
         contact_check_every: int = 10,
         servo_damping: float = SERVO_DAMPING,
         armature: float = ARMATURE,
+        contact_release: float = CONTACT_RELEASE,
     ) -> None:
         self.spec = spec
         self.timestep = float(timestep)
@@ -118,6 +129,7 @@ class MujocoSimulator:
         self.launch_height = launch_height
         self.airborne_steps = max(1, round(airborne_time / timestep))
         self.contact_check_every = contact_check_every
+        self.release_steps = round(contact_release / timestep)
         self.spawn_height = spec.standing_height + spawn_clearance
         self.gui = gui
         self.model, obstacle_geoms, wall_geoms = build_model(
@@ -137,7 +149,7 @@ class MujocoSimulator:
         self._link = (m.geom_bodyid - 2).astype(int)
         self._box = np.full(m.ngeom, -1)
         self._box[obstacle_geoms + wall_geoms] = obstacle_geoms + wall_geoms
-        self._renderer = None
+        self._held: dict[tuple[int, int], tuple[int, float]] = {}  # (link, box) -> (step seen, normal z)
 
     def _reset(self, initial: np.ndarray, start_pose: Sequence[float]) -> None:
         m, d = self.model, self.data
@@ -149,19 +161,23 @@ class MujocoSimulator:
         for _ in range(self.settle_steps):
             mujoco.mj_step(m, d)
 
-    def _touching(self) -> set[tuple[int, int]]:
-        """(link, box) pairs in contact now."""
-        d = self.data
-        if d.ncon == 0:
-            return set()
-        geoms = d.contact.geom
-        box = self._box[geoms]
-        on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)
-        if not on_box.any():
-            return set()
-        pairs = np.where(box[:, 1:] >= 0, np.c_[self._link[geoms[:, 0]], box[:, 1]],
-                         np.c_[self._link[geoms[:, 1]], box[:, 0]])[on_box]
-        return set(map(tuple, pairs.tolist()))
+    def _update_contacts(self, k: int) -> None:
+        """Record step k's (link, box) contacts in ``_held``; drop pairs apart for longer than the
+        release time."""
+        d, held = self.data, self._held
+        if d.ncon:
+            geoms = d.contact.geom
+            box = self._box[geoms]
+            on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)
+            if on_box.any():
+                second = box[:, 1] >= 0  # the box is geom 2, the robot link geom 1
+                link = np.where(second, self._link[geoms[:, 0]], self._link[geoms[:, 1]])[on_box]
+                which = np.where(second, box[:, 1], box[:, 0])[on_box]
+                normal_z = d.contact.frame[on_box, 2]
+                for pair in zip(link.tolist(), which.tolist(), normal_z.tolist()):
+                    held[pair[:2]] = (k, pair[2])
+        for pair in [p for p, (seen, _) in held.items() if k - seen > self.release_steps]:
+            del held[pair]
 
     def run(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
             on_step=None) -> RunResult:
@@ -170,6 +186,7 @@ class MujocoSimulator:
         if traj.ndim != 2 or traj.shape[1] != self.spec.n_joints:
             raise ValueError(f"trajectory must be (steps, {self.spec.n_joints}), got {traj.shape}")
         self._reset(traj[0], start_pose)
+        self._held: dict[tuple[int, int], tuple[int, float]] = {}
         m, d = self.model, self.data
         step, qpos, ctrl = mujoco.mj_step, d.qpos, d.ctrl
         x, y, z0, qw, qx, qy, qz = qpos[:7].tolist()
@@ -193,7 +210,8 @@ class MujocoSimulator:
                 if d.ncon:
                     last_contact = k
                 if boxes:
-                    now = self._touching()
+                    self._update_contacts(k)
+                    now = set(self._held)
                     for _, box in now - touching:
                         if box in obstacles:
                             collisions += 1
@@ -216,17 +234,9 @@ class MujocoSimulator:
         )
 
     def box_contacts(self) -> list[tuple[int, int, float]]:
-        """The robot's contacts with boxes now: (link, box geom id, z of the contact normal)."""
-        d = self.data
-        out = []
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = int(c.geom[0]), int(c.geom[1])
-            if self._box[g2] >= 0 and self._box[g1] < 0:
-                out.append((int(self._link[g1]), g2, float(c.frame[2])))
-            elif self._box[g1] >= 0 and self._box[g2] < 0:
-                out.append((int(self._link[g2]), g1, float(c.frame[2])))
-        return out
+        """The robot's contacts with boxes now (held for the release time): (link, box geom id, z of
+        the latest contact normal)."""
+        return [(link, box, normal_z) for (link, box), (_, normal_z) in self._held.items()]
 
     def play(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0)) -> RunResult:
         """Run in MuJoCo's viewer (passive: our loop steps, the viewer shows) in real time."""

@@ -55,6 +55,7 @@ class _PhysicsTask(Task):
     walk_high: ClassVar[np.ndarray] = WALK_DESCRIPTOR_HIGH
     # added after runs were made: left out of the recipe hash while "pybullet" (qdframe.recipe)
     hashed_when_set: ClassVar[tuple[str, ...]] = ("engine",)
+    status_params: ClassVar[tuple[str, ...]] = ("engine",)  # named by qdframe status
 
     def __init__(self, timestep: float, self_collision: bool, servo_tau: float,
                  min_distance: float, engine: str) -> None:

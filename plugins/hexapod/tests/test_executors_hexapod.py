@@ -9,8 +9,11 @@ from qdframe.task import TaskSpec
 pytest.importorskip("distributed")
 
 
-def test_hexapod_walk_identical_on_every_executor():
-    spec = TaskSpec("hexapod_walk", {"timestep": 1 / 120})
+@pytest.mark.parametrize("engine", ["pybullet", "mujoco"])
+def test_hexapod_walk_identical_on_every_executor(engine):
+    """Serial, a 2-worker process pool and Dask give bit-identical results, and a genome's result
+    does not depend on the genome evaluated before it in the same worker."""
+    spec = TaskSpec("hexapod_walk", {"timestep": 1 / 120, "engine": engine})
     genomes = np.random.default_rng(5).random((6, 12))
     seeds = np.zeros(6, dtype=np.uint64)
     results = []
@@ -24,3 +27,9 @@ def test_hexapod_walk_identical_on_every_executor():
         assert np.array_equal(ev.descriptors, results[0].descriptors)
         assert np.array_equal(ev.fitness, results[0].fitness)
         assert np.array_equal(ev.extras["yaw"], results[0].extras["yaw"])
+    alone = spec.build()
+    try:
+        last = alone.evaluate(genomes[-1:])  # a fresh world: nothing evaluated before it
+    finally:
+        alone.close()
+    assert np.array_equal(last.descriptors[0], results[0].descriptors[-1])

@@ -7,7 +7,7 @@ import sys
 import numpy as np
 import pytest
 
-from hexapod_cases import FORWARD, TURN_LEFT
+from hexapod_cases import BACKWARD, FORWARD, TURN_LEFT
 from qdframe.plugins import load_registry
 from qdframe.task import TaskSpec
 from qdframe_hexapod import primitives as P
@@ -107,6 +107,44 @@ def test_single_layer_task():
     assert ev.descriptors.shape == (2, 2) and ev.valid.shape == (2,)
     assert ev.valid[0] and np.hypot(*ev.descriptors[0]) < 0.1
     assert np.isfinite(ev.fitness).all() and (ev.fitness <= 0).all()
+
+
+@pytest.mark.parametrize("engine", ["mujoco"])
+def test_walk_and_baseline_tasks_on_another_engine(engine):
+    """The tasks give the same kind of results on MuJoCo: straight walks forward and back, a left
+    turn, the same extras; the baseline shuffle stays in place."""
+    walk = HexapodWalkTask(engine=engine)
+    base = HexapodSingleLayerTask(engine=engine)
+    try:
+        ev = walk.evaluate(np.stack([FORWARD, TURN_LEFT, BACKWARD]))
+        shuffle = np.zeros((1, 18))
+        shuffle[0, 0::3] = 0.5
+        still = base.evaluate(shuffle)
+    finally:
+        walk.close()
+        base.close()
+    assert ev.valid.all() and ev.descriptors[0, 0] > 0.5 and ev.descriptors[2, 0] < -0.5
+    assert ev.extras["yaw"][1] > 1.5 and ev.fitness[0] > -0.15
+    assert set(ev.extras) == {"yaw", "orientation_error", "max_tilt", "flipped", "launched"}
+    assert still.valid[0] and np.hypot(*still.descriptors[0]) < 0.1
+
+
+def test_engine_is_a_validated_choice_and_hash_neutral_at_its_default(tmp_path):
+    from qdframe.errors import RecipeError
+    from qdframe.recipe import load_recipe, recipe_hash
+
+    path = tmp_path / "walk.yaml"
+    path.write_text("task: {type: hexapod_walk}\ncontainer: {type: grid, shape: [10, 10]}\n"
+                    "selector: {type: uniform}\nbatch_size: 4\nbudget: {generations: 1}\n")
+    with pytest.raises(RecipeError, match=r"task.engine: expected one of 'pybullet', 'mujoco', got 'ode'"):
+        load_recipe(path, ["task.engine=ode"])
+    default = load_recipe(path)
+    assert default["task"]["engine"] == "pybullet"  # the saved recipe says which engine
+    plain = recipe_hash(default)
+    assert recipe_hash(load_recipe(path, ["task.engine=pybullet"])) == plain
+    assert recipe_hash(load_recipe(path, ["task.engine=mujoco"])) != plain
+    without = {**default, "task": {k: v for k, v in default["task"].items() if k != "engine"}}
+    assert recipe_hash(without) == plain  # runs made before the key existed keep their hash
 
 
 def test_walk_task_pickles_and_reproduces(walk_task):

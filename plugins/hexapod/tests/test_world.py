@@ -1,4 +1,4 @@
-"""HexapodRobot (world.py): the robot contract over the pybullet world."""
+"""HexapodRobot (world.py): the robot contract over the simulated world, on each engine."""
 
 import math
 
@@ -8,6 +8,7 @@ from hexapod_cases import BACKWARD, FORWARD
 
 from qdframe.plugins import load_registry
 from qdframe.robot import Robot, Step
+from qdframe_hexapod.simulator import ENGINES
 from qdframe_hexapod.world import HexapodRobot, footprint_radius
 
 TIMESTEP = 1 / 120
@@ -34,8 +35,9 @@ def test_registered_as_robot_hexapod():
     assert HexapodRobot().radius == pytest.approx(footprint_radius() + 0.02)
 
 
-def test_rotated_start_rotates_the_walk_and_is_deterministic():
-    robot = HexapodRobot(timestep=TIMESTEP)
+@pytest.mark.parametrize("engine", ENGINES)
+def test_rotated_start_rotates_the_walk_and_is_deterministic(engine):
+    robot = HexapodRobot(timestep=TIMESTEP, engine=engine)
     robot.build([], [])
     base = robot.execute(FORWARD, (0.0, 0.0, 0.0), 0.0)
     assert isinstance(base, Step) and base.valid and base.collisions == 0 and base.wall_contacts == 0
@@ -51,8 +53,9 @@ def test_rotated_start_rotates_the_walk_and_is_deterministic():
     robot.close()
 
 
-def test_low_boxes_trip_a_low_swing_more_than_a_high_one():
-    robot = HexapodRobot(timestep=TIMESTEP)
+@pytest.mark.parametrize("engine", ENGINES)
+def test_low_boxes_trip_a_low_swing_more_than_a_high_one(engine):
+    robot = HexapodRobot(timestep=TIMESTEP, engine=engine)
     robot.build([], _patch((0.05, 0.07)))
     trips = {x: sum(robot.execute(g, (0.0, 0.0, 0.0), x).collisions for g in (FORWARD, BACKWARD))
              for x in (0.0, 0.4)}
@@ -61,8 +64,9 @@ def test_low_boxes_trip_a_low_swing_more_than_a_high_one():
     robot.close()
 
 
-def test_walls_count_as_wall_contacts_not_collisions():
-    robot = HexapodRobot(timestep=TIMESTEP)
+@pytest.mark.parametrize("engine", ENGINES)
+def test_walls_count_as_wall_contacts_not_collisions(engine):
+    robot = HexapodRobot(timestep=TIMESTEP, engine=engine)
     wall = ((0.55, 0.0, 0.25), (0.05, 1.0, 0.25))  # across the forward walk
     robot.build([wall], [])
     step = robot.execute(FORWARD, (0.0, 0.0, 0.0), 0.0)
@@ -84,7 +88,11 @@ def test_walks_settings_come_from_the_layer2_run_folder(tmp_path):
     robot = HexapodRobot(walks=str(run))
     assert robot.repertoire_sources == legs and robot.timestep == 1 / 120 and robot.coupling == "thesis"
     robot = HexapodRobot(walks=str(run), timestep=1 / 240, coupling="swing_only")  # explicit values win
-    assert robot.timestep == 1 / 240 and robot.coupling == "swing_only"
+    assert robot.timestep == 1 / 240 and robot.coupling == "swing_only" and robot.engine == "pybullet"
+    (run / "recipe.yaml").write_text(yaml.safe_dump(
+        {"task": {"type": "hexapod_walk", "repertoires": legs, "engine": "mujoco"}}))
+    assert HexapodRobot(walks=str(run)).engine == "mujoco"  # walks run on the engine they were evolved on
+    assert HexapodRobot(walks=str(run), engine="pybullet").engine == "pybullet"
     (run / "recipe.yaml").write_text(yaml.safe_dump({"task": {"type": "hexapod_primitive", "leg": 0}}))
     with pytest.raises(UserError, match="not a hexapod_walk run"):
         HexapodRobot(walks=str(run))
