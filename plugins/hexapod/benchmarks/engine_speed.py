@@ -5,6 +5,7 @@ on 2 workers (process executor, jobs of 2) for pybullet at 240 Hz and MuJoCo at 
 the ratio to pybullet, then for MuJoCo: the share of a walk spent outside mj_step (the same number
 of raw mj_step calls timed alone), and a walk stepped by mujoco.rollout (C-side stepping, one call
 per walk, no early stop or contact counting; and one call for all walks) against the Python loop.
+Every rate is the best of REPEATS timings (the machine is shared: the best is the least disturbed).
 Usage: python engine_speed.py [n_walks]
 """
 
@@ -20,15 +21,24 @@ from qdframe_hexapod.gait import walk_trajectories
 from qdframe_hexapod.mujoco_sim import FAITHFUL_TIMESTEP, MujocoSimulator
 
 CASES = [("pybullet", 1 / 240), ("mujoco", FAITHFUL_TIMESTEP), ("mujoco", 1 / 240)]
+REPEATS = 3
+
+
+def best(timed) -> float:
+    """The shortest of REPEATS calls of timed(), s."""
+    times = []
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        timed()
+        times.append(time.perf_counter() - t0)
+    return min(times)
 
 
 def rate(executor, spec: TaskSpec, genomes: np.ndarray) -> float:
     with executor:
         executor.start(spec)
         executor.evaluate(genomes[:4], np.zeros(4, dtype=np.uint64))  # warm up every worker
-        t0 = time.perf_counter()
-        executor.evaluate(genomes, np.zeros(len(genomes), dtype=np.uint64))
-        return len(genomes) / (time.perf_counter() - t0)
+        return len(genomes) / best(lambda: executor.evaluate(genomes, np.zeros(len(genomes), dtype=np.uint64)))
 
 
 def mujoco_breakdown(genomes: np.ndarray, dt: float) -> None:
@@ -38,13 +48,14 @@ def mujoco_breakdown(genomes: np.ndarray, dt: float) -> None:
     trajs = walk_trajectories(genomes, dt)
     sim = MujocoSimulator(timestep=dt)
     m, d = sim.model, sim.data
-    t0 = time.perf_counter()
     steps = sum(sim.run(tr).steps + sim.settle_steps for tr in trajs)
-    loop = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        mujoco.mj_step(m, d)
-    raw = time.perf_counter() - t0
+    loop = best(lambda: [sim.run(tr) for tr in trajs])
+
+    def raw_steps():
+        for _ in range(steps):
+            mujoco.mj_step(m, d)
+
+    raw = best(raw_steps)
     print(f"mujoco {1 / dt:.0f} Hz: Simulator.run {len(trajs) / loop:.1f} walks/s; raw mj_step "
           f"{steps / raw:,.0f} steps/s; outside mj_step: {1 - raw / loop:.1%} of a walk")
     # the same walks (settle + trajectory) as open-loop controls stepped in C
@@ -57,13 +68,9 @@ def mujoco_breakdown(genomes: np.ndarray, dt: float) -> None:
     initial = np.tile(state, (len(trajs), 1))
     for tr, init in zip(trajs, initial):  # joints at the controller's t = 0 pose
         init[1 + 7:1 + 7 + tr.shape[1]] = tr[0]
-    t0 = time.perf_counter()
-    for i in range(len(trajs)):
-        mujoco.rollout.rollout(m, d, initial[i:i + 1], controls[i:i + 1])
-    one = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    mujoco.rollout.rollout(m, d, initial, controls)
-    batch = time.perf_counter() - t0
+    one = best(lambda: [mujoco.rollout.rollout(m, d, initial[i:i + 1], controls[i:i + 1])
+                        for i in range(len(trajs))])
+    batch = best(lambda: mujoco.rollout.rollout(m, d, initial, controls))
     print(f"mujoco {1 / dt:.0f} Hz: rollout, one call per walk {len(trajs) / one:.1f} walks/s; one call "
           f"for all {len(trajs)} walks {len(trajs) / batch:.1f} walks/s (Python loop: {len(trajs) / loop:.1f})")
     sim.close()

@@ -42,6 +42,8 @@ def run_all(genomes: np.ndarray, timestep: float, engine: str = "pybullet"):
 def main() -> None:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 32
     engine = sys.argv[2] if len(sys.argv) > 2 else "pybullet"
+    if engine not in ("pybullet", "mujoco"):
+        sys.exit(f"engine: 'pybullet' or 'mujoco', got {engine!r}")
     genomes = controllers(n)
     ref, ref_valid, ref_time = run_all(genomes, TIMESTEPS["1000 Hz"], engine)
     dist_ref = np.hypot(ref[:, 0], ref[:, 1])
