@@ -5,8 +5,9 @@ them and sets the class attributes ``spec`` (the robot), ``swing_first`` (the le
 with a swing) and ``walk_low`` / ``walk_high`` (the reach of 5 cycles, the walks' descriptor box).
 The hexapod's are HexapodPrimitiveTask, HexapodWalkTask and HexapodSingleLayerTask.
 
-All are deterministic (seeds are ignored). Walk and baseline evaluations are invalid when the robot
-flips over or leaves the ground; their fitness is then -pi and their descriptor the pose at the stop.
+All are deterministic (seeds are ignored). Walk and baseline evaluations run on the physics engine
+named by ``engine`` ("pybullet" or "mujoco", simulator.py) and are invalid when the robot flips over
+or leaves the ground; their fitness is then -pi and their descriptor the pose at the stop.
 """
 
 from __future__ import annotations
@@ -235,4 +236,5 @@ class SingleLayerTask(_PhysicsTask):
 
 class HexapodSingleLayerTask(SingleLayerTask):
     """Baseline: genome (18,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py) -> the same descriptor,
-    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to +-pi/8."""
+    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to +-pi/8.
+    engine: the physics engine, "pybullet" or "mujoco" (simulator.py)."""

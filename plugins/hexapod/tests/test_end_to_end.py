@@ -118,3 +118,32 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert "<table>" in (report_dir / "report.html").read_text()
     for image in __import__("re").findall(r"\]\((figures/[^)]+)\)", md):
         assert (report_dir / image).exists()
+
+
+def test_a_mujoco_run_says_its_engine_and_replays_on_it(tmp_path, monkeypatch):
+    """A tiny layer-2 run on MuJoCo: `qdframe status` names the engine, and replay plays the member
+    on MuJoCo (headless: frames and a GIF; the replayed pose is the archived descriptor, bit for bit)."""
+    import os
+
+    from qdframe.cli import main
+    from qdframe.status import status_lines
+    from qdframe_hexapod.replay import replay
+
+    monkeypatch.setenv("MUJOCO_GL", os.environ.get("MUJOCO_GL", "egl"))
+    (tmp_path / "walk.yaml").write_text(
+        "task: {type: hexapod_walk, engine: mujoco, timestep: 0.0033333333333333335}\n"
+        "container: {type: grid, shape: [100, 100], bounds: [[-1.25, 1.25], [-0.8, 0.8]]}\n"
+        "selector: {type: uniform}\nvariation: [{type: polynomial, eta: 15, rate: 0.03}]\n"
+        "batch_size: 4\ninit_size: 8\nbudget: {generations: 1}\noutputs: {progress: false}\n")
+    assert main(["run", str(tmp_path / "walk.yaml"), "--out", str(tmp_path / "run")]) == 0
+    line = status_lines(tmp_path / "run")[0]
+    assert line.startswith(f"{tmp_path / 'run'}: complete, generations 2/2") and ", engine mujoco," in line
+    archive = load_archive(tmp_path / "run")
+    try:
+        done = replay(tmp_path / "run", index=0, gui=False, out=tmp_path / "frames", every=100)
+    except Exception as exc:  # no EGL / OSMesa here: the one-line reason
+        assert "cannot render offscreen" in str(exc)
+        pytest.skip(str(exc))
+    assert done["engine"] == "mujoco" and Path(done["gif"]).read_bytes()[:6] == b"GIF89a"
+    assert len(done["frames"]) == 15  # 1,500 steps, every 100th from step 0
+    assert done["pose"][:2] == archive["descriptor"][0].tolist()
