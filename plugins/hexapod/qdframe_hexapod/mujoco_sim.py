@@ -100,8 +100,9 @@ class MujocoSimulator:
     """One MuJoCo world with one legged robot (``spec``) on a plane and optional static boxes.
 
     Parameters as pybullet_sim.PybulletSimulator's (timestep s, servo_tau s, settle_time s, ...),
-    plus servo_damping (kv, N m s / rad), armature (kg m^2) and contact_release (s). gui: play()
-    opens MuJoCo's viewer. obstacle_ids / wall_ids are geom ids.
+    plus servo_damping (kv, N m s / rad), armature (kg m^2) and contact_release (s). gui is taken
+    for the contract and not needed: play() opens MuJoCo's viewer when called. obstacle_ids /
+    wall_ids are geom ids.
     """
 
     def __init__(
@@ -131,7 +132,6 @@ class MujocoSimulator:
         self.contact_check_every = contact_check_every
         self.release_steps = round(contact_release / timestep)
         self.spawn_height = spec.standing_height + spawn_clearance
-        self.gui = gui
         self.model, obstacle_geoms, wall_geoms = build_model(
             spec, timestep=self.timestep, servo_tau=servo_tau, servo_damping=servo_damping,
             armature=armature, self_collision=self_collision, obstacles=obstacles, walls=walls)
@@ -186,7 +186,7 @@ class MujocoSimulator:
         if traj.ndim != 2 or traj.shape[1] != self.spec.n_joints:
             raise ValueError(f"trajectory must be (steps, {self.spec.n_joints}), got {traj.shape}")
         self._reset(traj[0], start_pose)
-        self._held: dict[tuple[int, int], tuple[int, float]] = {}
+        self._held = {}
         m, d = self.model, self.data
         step, qpos, ctrl = mujoco.mj_step, d.qpos, d.ctrl
         x, y, z0, qw, qx, qy, qz = qpos[:7].tolist()
@@ -288,8 +288,8 @@ class MujocoSimulator:
 
 
 def offscreen_renderer(model: "mujoco.MjModel", width: int, height: int) -> "mujoco.Renderer":
-    """A mujoco.Renderer; MUJOCO_GL (egl, osmesa) must be set before mujoco is first imported, so
-    without it the OpenGL backends are not tried here: the error says what to set."""
+    """A mujoco.Renderer, or a RuntimeError saying in one line why offscreen rendering is impossible
+    here (the backend is MUJOCO_GL, egl or osmesa, read when mujoco is first imported)."""
     try:
         return mujoco.Renderer(model, height=height, width=width)
     except Exception as exc:  # noqa: BLE001 - every backend failure is reported the same way

@@ -106,11 +106,13 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
                       **plans}, report_dir, False)
     md = (report_dir / "report.md").read_text()
     assert f"| leg 5 | {len(load_archive(out / 'layer1' / 'leg5')['fitness']):,} |" in md
-    for label, a in (("as evolved", evolved), ("re-checked", walk)):
+    # the physics column: the engine and timestep each version's members were evaluated with
+    for label, a, physics in (("as evolved", evolved, "pybullet, 120 Hz"), ("re-checked", walk, "pybullet, 240 Hz")):
         fill = reach_fill(a["slot"], (100, 100))
-        assert f"| hierarchical, {label} | {len(a['fitness']):,} | {fill:.0%} |" in md
+        assert f"| hierarchical, {label} | {physics} | {len(a['fitness']):,} | {fill:.0%} |" in md
     assert "5,347" in md
-    assert f"| hierarchical, refined | {len(load_archive(out / 'refined')['fitness']):,} |" in md
+    refined = len(load_archive(out / "refined")["fitness"])
+    assert f"| hierarchical, refined | pybullet, 240 Hz | {refined:,} |" in md
     assert "As evolved: " in md and "Refined: evolved on at 240 Hz" in md and "Reach fill: " in md
     assert "path / A* optimum 1.10" in md and "energy 7.6 (0.76 per step)" in md
     assert "| wall, mcts (uniform expansion, 10,000 iterations) |" in md
