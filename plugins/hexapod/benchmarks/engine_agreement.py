@@ -100,7 +100,8 @@ def main() -> None:
     rng = np.random.default_rng(7)
     report("layer 2, random", evaluate(HexapodWalkTask, rng.random((n, 12))))
     report("baseline, random", evaluate(HexapodSingleLayerTask, rng.uniform(-1, 1, (n, 18))))
-    contact_onsets(np.vstack([straight[[1, 4]], rng.random((8, 12))]))
+    turn_left = [0.8, 0.8, 0.8, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.8, 0.8, 0.8]
+    contact_onsets(np.vstack([straight[[1, 4]], [turn_left], np.random.default_rng(3).random((7, 12))]))
 
 
 if __name__ == "__main__":
