@@ -104,7 +104,8 @@ TOP: dict[str, tuple[Any, Any, str]] = {
 # on another executor, with another checkpoint period or a longer budget.
 UNHASHED = ("executor", "checkpoint", "budget", "outputs")
 # Keys added after runs were made: hashed only when set, so those runs keep their hashes (and
-# can still be resumed and reused by pipelines).
+# can still be resumed and reused by pipelines). A component's parameters added later are named
+# in its class attribute ``hashed_when_set``: hashed only when they differ from their default.
 HASHED_WHEN_SET = ("init_from", "emitters", "scheduler", "soft_archive")
 
 
@@ -112,7 +113,26 @@ def recipe_hash(recipe: dict) -> str:
     """sha256 of the result-relevant part of a resolved recipe."""
     core = {k: v for k, v in recipe.items()
             if k not in UNHASHED and not (k in HASHED_WHEN_SET and v is None)}
+    registry = load_registry(tuple(recipe.get("plugins", [])))
+    for key, (ann, _default, _doc) in TOP.items():
+        if isinstance(ann, Component) and isinstance(core.get(key), dict):
+            core[key] = _hashed_params(registry, ann.kind, core[key])
+    if isinstance(core.get("variation"), list):
+        core["variation"] = [_hashed_params(registry, "variation", v) for v in core["variation"]]
     return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()
+
+
+def _hashed_params(registry: Registry, kind: str, value: dict) -> dict:
+    """A resolved component mapping without the ``hashed_when_set`` parameters at their default."""
+    try:
+        cls = registry.get(kind, value.get("type"))
+    except RecipeError:
+        return value
+    late = getattr(cls, "hashed_when_set", ())
+    if not late:
+        return value
+    defaults = {p.name: p.default for p in params_of(cls)}
+    return {k: v for k, v in value.items() if not (k in late and k in defaults and v == defaults[k])}
 
 
 def plain(value: Any) -> Any:
@@ -345,10 +365,7 @@ def component(registry: Registry, kind: str, value: Any, where: str) -> dict:
     name = value["type"]
     cls = registry.get(kind, name, where=f"{where}.type")
     params = check_params(cls, {k: v for k, v in value.items() if k != "type"}, where)
-    # parameters added after runs were saved are left out at their default (those runs' hashes)
-    defaults = {p.name: p.default for p in params_of(cls)}
-    late = getattr(cls, "late_params", ())
-    return {"type": name, **{k: v for k, v in params.items() if k not in late or v != defaults[k]}}
+    return {"type": name, **params}
 
 
 def emitter_entry(registry: Registry, value: Any, where: str) -> dict:

@@ -312,9 +312,16 @@ def test_selection_emitter_entry_is_todays_selector_and_variation(tmp_path):
     assert all(np.array_equal(ea[k], eb[k]) for k in ea)
 
 
-def test_defaults_of_new_container_options_stay_out_of_the_recipe():
+def test_defaults_of_new_container_options_stay_out_of_the_recipe_hash():
+    from qdframe.recipe import recipe_hash
+
     r = load_recipe(REPO / "recipes" / "map-elites-sphere.yaml")
-    assert "learning_rate" not in r["container"] and r["emitters"] is None
+    assert r["container"]["learning_rate"] == 1.0 and r["emitters"] is None
+    saved_before = {**r, "container": {k: v for k, v in r["container"].items()
+                                       if k not in ("learning_rate", "threshold_min")}}
+    assert recipe_hash(r) == recipe_hash(saved_before)  # a run saved before they existed
+    soft = {**r, "container": {**r["container"], "learning_rate": 0.5, "threshold_min": 0.0}}
+    assert recipe_hash(soft) != recipe_hash(r)
     r = load_recipe(REPO / "recipes" / "cma-mae-sphere.yaml")
     assert r["soft_archive"]["learning_rate"] == 0.01 and r["scheduler"] == {"type": "fixed"}
 

@@ -72,7 +72,8 @@ def test_missing_file(tmp_path):
 def test_defaults_filled_and_overrides_applied(tmp_path):
     r = load_recipe(recipe(tmp_path, BASE), ["container.shape=[7,8]", "seed=5",
                                               "executor.type=process"])
-    assert r["container"] == {"type": "grid", "shape": [7, 8], "bounds": None, "out_of_bounds": "clip"}
+    assert r["container"] == {"type": "grid", "shape": [7, 8], "bounds": None, "out_of_bounds": "clip",
+                              "learning_rate": 1.0, "threshold_min": None}
     assert r["seed"] == 5 and r["init_size"] == 10 and r["name"] == "bad"
     assert r["executor"]["type"] == "process" and "workers" in r["executor"]
     with pytest.raises(RecipeError, match="--set"):

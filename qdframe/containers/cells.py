@@ -21,7 +21,7 @@ class CellContainer(Container):
     """
 
     n_cells: int
-    late_params = ("learning_rate", "threshold_min")  # left out of resolved recipes at default
+    hashed_when_set = ("learning_rate", "threshold_min")  # added after runs were saved (recipe.py)
 
     def _init_store(self, genome_dim: int, learning_rate: float = 1.0,
                     threshold_min: float | None = None) -> None:

@@ -5,8 +5,9 @@ them and sets the class attributes ``spec`` (the robot), ``swing_first`` (the le
 with a swing) and ``walk_low`` / ``walk_high`` (the reach of 5 cycles, the walks' descriptor box).
 The hexapod's are HexapodPrimitiveTask, HexapodWalkTask and HexapodSingleLayerTask.
 
-All are deterministic (seeds are ignored). Walk and baseline evaluations are invalid when the robot
-flips over or leaves the ground; their fitness is then -pi and their descriptor the pose at the stop.
+All are deterministic (seeds are ignored). Walk and baseline evaluations run on the physics engine
+named by ``engine`` ("pybullet" or "mujoco", simulator.py) and are invalid when the robot flips over
+or leaves the ground; their fitness is then -pi and their descriptor the pose at the stop.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from qdframe.task import Evaluation, Task
 
 from . import baseline, fitness, gait, primitives
 from .robot import PEXOD, LeggedSpec
+from .simulator import Engine
 
 DEFAULT_TIMESTEP = 1 / 240
 # Reach of layer 2 and of the baseline in 5 cycles (docs/hexapod-physics.md): the 100 x 100 grid.
@@ -62,14 +64,19 @@ def load_repertoire(source, where: str = "repertoire") -> gait.Repertoire:
 
 
 class _PhysicsTask(Task):
-    """Shared part of the walking tasks: one Simulator per worker, trajectories -> Evaluation."""
+    """Shared part of the walking tasks: one simulator (of ``engine``, simulator.py) per worker,
+    trajectories -> Evaluation."""
 
     spec: ClassVar[LeggedSpec] = PEXOD
     walk_low: ClassVar[np.ndarray] = WALK_DESCRIPTOR_LOW
     walk_high: ClassVar[np.ndarray] = WALK_DESCRIPTOR_HIGH
+    # added after runs were made: left out of the recipe hash while "pybullet" (qdframe.recipe)
+    hashed_when_set: ClassVar[tuple[str, ...]] = ("engine",)
+    status_params: ClassVar[tuple[str, ...]] = ("engine",)  # named by qdframe status
 
     def __init__(self, timestep: float, self_collision: bool, servo_tau: float,
-                 min_distance: float) -> None:
+                 min_distance: float, engine: str) -> None:
+        self.engine = engine
         self.timestep = timestep
         self.self_collision = self_collision
         self.servo_tau = servo_tau
@@ -84,11 +91,11 @@ class _PhysicsTask(Task):
 
     def setup(self) -> None:
         if self.simulator is None:
-            # imported here, not at the top: registering the plugin must not load pybullet
-            from .simulator import Simulator
+            # made here, not in __init__: registering the plugin must not load a physics engine
+            from .simulator import make_simulator
 
-            self.simulator = Simulator(spec=self.spec, timestep=self.timestep,
-                                       self_collision=self.self_collision, servo_tau=self.servo_tau)
+            self.simulator = make_simulator(self.engine, spec=self.spec, timestep=self.timestep,
+                                            self_collision=self.self_collision, servo_tau=self.servo_tau)
 
     def close(self) -> None:
         if self.simulator is not None:
@@ -181,8 +188,9 @@ class WalkTask(_PhysicsTask):
         self_collision: bool = False,
         servo_tau: float = 0.03,
         min_distance: float = fitness.MIN_DISTANCE,
+        engine: Engine = "pybullet",
     ) -> None:
-        super().__init__(timestep, self_collision, servo_tau, min_distance)
+        super().__init__(timestep, self_collision, servo_tau, min_distance, engine)
         n_legs = self.spec.n_legs
         gait.primitive_queries(np.zeros((1, 2 * n_legs)), swing_height, coupling)  # validates both
         if repertoires is not None and len(repertoires) != n_legs:
@@ -213,6 +221,7 @@ class HexapodWalkTask(WalkTask):
     repertoires: 6 leg repertoires (run folders or .npz paths; in Python also dicts of arrays or
     gait.Repertoire), leg order of robot.py; None uses the exact inverse map (an ideal repertoire).
     swing_height, coupling: the swing-height parameter x in [0, 0.4] and its coupling (gait.py).
+    engine: the physics engine, "pybullet" or "mujoco" (simulator.py).
     """
 
 
@@ -228,8 +237,9 @@ class SingleLayerTask(_PhysicsTask):
         self_collision: bool = False,
         servo_tau: float = 0.03,
         min_distance: float = fitness.MIN_DISTANCE,
+        engine: Engine = "pybullet",
     ) -> None:
-        super().__init__(timestep, self_collision, servo_tau, min_distance)
+        super().__init__(timestep, self_collision, servo_tau, min_distance, engine)
         primitives.steps_per(duration, timestep)
         self.duration = duration
         self.genome_dim = self.spec.n_joints
@@ -242,4 +252,5 @@ class SingleLayerTask(_PhysicsTask):
 
 class HexapodSingleLayerTask(SingleLayerTask):
     """Baseline: genome (18,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py) -> the same descriptor,
-    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to +-pi/8."""
+    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to +-pi/8.
+    engine: the physics engine, "pybullet" or "mujoco" (simulator.py)."""

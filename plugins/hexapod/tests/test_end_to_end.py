@@ -106,11 +106,14 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
                       **plans}, report_dir, False)
     md = (report_dir / "report.md").read_text()
     assert f"| leg 5 | {len(load_archive(out / 'layer1' / 'leg5')['fitness']):,} |" in md
-    for label, a in (("as evolved", evolved), ("re-checked", walk)):
+    # the physics column: the engine and timestep each version's members were evaluated with
+    for label, a, physics in (("as evolved", evolved, "pybullet, 120 Hz"), ("re-checked", walk, "pybullet, 240 Hz")):
         fill = reach_fill(a["slot"], (100, 100))
         qd = np.sum(a["fitness"] + np.pi)  # the QD score with offset -pi, from the archive itself
-        assert f"| hierarchical, {label} | {len(a['fitness']):,} | {fill:.0%} | {a['fitness'].mean():.3f} | {qd:.0f} |" in md
-    assert f"| hierarchical, refined | {len(load_archive(out / 'refined')['fitness']):,} |" in md
+        assert (f"| hierarchical, {label} | {physics} | {len(a['fitness']):,} | {fill:.0%} | "
+                f"{a['fitness'].mean():.3f} | {qd:.0f} |") in md
+    refined = len(load_archive(out / "refined")["fitness"])
+    assert f"| hierarchical, refined | pybullet, 240 Hz | {refined:,} |" in md
     assert "As evolved: " in md and "Refined: evolved on at 240 Hz" in md and "Reach fill: " in md
     assert "path / A* optimum 1.10" in md and "energy 7.6 (0.76 per step)" in md
     assert "| wall, mcts (uniform expansion, 10,000 iterations) |" in md
@@ -118,3 +121,32 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert "<table>" in (report_dir / "report.html").read_text()
     for image in __import__("re").findall(r"\]\((figures/[^)]+)\)", md):
         assert (report_dir / image).exists()
+
+
+def test_a_mujoco_run_says_its_engine_and_replays_on_it(tmp_path, monkeypatch):
+    """A tiny layer-2 run on MuJoCo: `qdframe status` names the engine, and replay plays the member
+    on MuJoCo (headless: frames and a GIF; the replayed pose is the archived descriptor, bit for bit)."""
+    import os
+
+    from qdframe.cli import main
+    from qdframe.status import status_lines
+    from qdframe_hexapod.replay import replay
+
+    monkeypatch.setenv("MUJOCO_GL", os.environ.get("MUJOCO_GL", "egl"))
+    (tmp_path / "walk.yaml").write_text(
+        "task: {type: hexapod_walk, engine: mujoco, timestep: 0.0033333333333333335}\n"
+        "container: {type: grid, shape: [100, 100], bounds: [[-1.25, 1.25], [-0.8, 0.8]]}\n"
+        "selector: {type: uniform}\nvariation: [{type: polynomial, eta: 15, rate: 0.03}]\n"
+        "batch_size: 4\ninit_size: 8\nbudget: {generations: 1}\noutputs: {progress: false}\n")
+    assert main(["run", str(tmp_path / "walk.yaml"), "--out", str(tmp_path / "run")]) == 0
+    line = status_lines(tmp_path / "run")[0]
+    assert line.startswith(f"{tmp_path / 'run'}: complete, generations 1/1") and ", engine mujoco," in line
+    archive = load_archive(tmp_path / "run")
+    try:
+        done = replay(tmp_path / "run", index=0, gui=False, out=tmp_path / "frames", every=100)
+    except Exception as exc:  # no EGL / OSMesa here: the one-line reason
+        assert "cannot render offscreen" in str(exc)
+        pytest.skip(str(exc))
+    assert done["engine"] == "mujoco" and Path(done["gif"]).read_bytes()[:6] == b"GIF89a"
+    assert len(done["frames"]) == 15  # 1,500 steps, every 100th from step 0
+    assert done["pose"][:2] == archive["descriptor"][0].tolist()
