@@ -287,7 +287,10 @@ class _Lines:
         done, total, unit = budget_progress(row, self.budget)
         made = done - (self.first_generation if unit == "generation" else self.first_evaluations)
         left = (total - done) * (now - self.start) / made if made > 0 else float("nan")
-        print(f"{self.name}: {unit} {done:,}/{total:,} ({done / total:.0%}), {row['evaluations']:,} "
+        if done >= total:
+            left = 0.0
+        share = done / total if total else 1.0  # a budget of 0 generations: the initial batch only
+        print(f"{self.name}: {unit} {done:,}/{total:,} ({share:.0%}), {row['evaluations']:,} "
               f"evaluations, {row['size']:,} members, coverage {row['coverage']:.1%}, "
               f"{row['evals_per_s']:,.1f} evals/s, {format_duration(left)} left", file=sys.stderr, flush=True)
         self.written += 1

@@ -301,3 +301,12 @@ def test_init_from_errors_name_the_problem_and_write_nothing(tmp_path):
     assert not (tmp_path / "out").exists()
     with pytest.raises(RecipeError, match=r"init_from: \$\{inputs.init\} names no entry of 'inputs'"):
         load_recipe(write(tmp_path, base + "init_from: ${inputs.init}\n", "c.yaml"))
+
+
+def test_a_budget_of_no_generations_runs_the_initial_batch_and_says_so(tmp_path):
+    recipe = slow(tmp_path, gens=0)
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(recipe), "--out", str(tmp_path / "a"),
+                        "--set", "outputs.progress_every=0"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "r: generation 0/0 (100%), 20 evaluations, " in r.stderr and r.stderr.count("0 s left") == 2
+    assert [row["generation"] for row in read_metrics(tmp_path / "a")] == [0]

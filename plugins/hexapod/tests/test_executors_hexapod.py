@@ -33,3 +33,20 @@ def test_hexapod_walk_identical_on_every_executor(engine):
     finally:
         alone.close()
     assert np.array_equal(last.descriptors[0], results[0].descriptors[-1])
+
+
+def test_workers_print_no_pybullet_banner(tmp_path):
+    """pybullet prints its build time from C when imported; no worker may put it in the
+    progress output (the simulator imports it with standard error closed)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    recipe = Path(__file__).resolve().parents[3] / "recipes" / "hexapod-single-layer-quick.yaml"
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(recipe), "--set", "budget.generations=0",
+                        "--set", "init_size=4", "--set", "executor={type: process, workers: 2}",
+                        "--set", "outputs.progress_every=0", "--out", str(tmp_path / "run")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "generation 0/0" in r.stderr  # the progress lines are there
+    assert "pybullet build time" not in r.stderr + r.stdout
