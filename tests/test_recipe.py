@@ -1,6 +1,7 @@
 from pathlib import Path
 
 import pytest
+import yaml
 
 from qdframe.errors import RecipeError
 from qdframe.recipe import load_recipe, recipe_hash
@@ -103,15 +104,18 @@ def test_schema_check_and_describe():
     assert describe(list[int]) == "a list of integers"
 
 
-@pytest.mark.parametrize("path", sorted((REPO / "recipes").glob("*.yaml")), ids=lambda p: p.name)
+# the recipes and pipelines in recipes/ (the plan files there are checked by tests/test_docs.py
+# against a repertoire it builds)
+SHIPPED = sorted(p for p in (REPO / "recipes").glob("*.yaml") if "arena" not in yaml.safe_load(p.read_text()))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_every_shipped_recipe_validates(path):
     from qdframe.build import build
     from qdframe.pipeline import is_pipeline, validate_pipeline
     from qdframe.recipe import read_yaml
 
     raw = read_yaml(path)
-    if "arena" in raw:
-        pytest.skip("a planning plan (validated by the planning plugin's tests)")
     if is_pipeline(raw):
         assert all(line.endswith(": ok") for line in validate_pipeline(path))
     else:
