@@ -238,7 +238,7 @@ def final_state(run):
     return checkpoint.load(run.final)
 
 
-def same_run(a, b):
+def assert_same_run(a, b):
     (ma, xa), (mb, xb) = final_state(a), final_state(b)
     assert xa.keys() == xb.keys()
     for k in xa:
@@ -267,7 +267,7 @@ def test_interrupted_and_resumed_equals_uninterrupted(tmp_path, kind, monkeypatc
         start_run(recipe, tmp_path / "cut", progress=False)
     monkeypatch.setattr(Runner, "metrics_row", original)
     resumed = resume_run(tmp_path / "cut", progress=False)
-    same_run(whole, resumed)
+    assert_same_run(whole, resumed)
 
 
 @pytest.mark.parametrize("kind", ["cma_me", "cma_mae", "bandit"])
@@ -275,7 +275,7 @@ def test_process_executor_gives_the_serial_result(tmp_path, kind):
     a = start_run(load_recipe(small(tmp_path, kind)), tmp_path / "a", progress=False)
     b = start_run(load_recipe(small(tmp_path, kind, "process"), ["executor.workers=2"]), tmp_path / "b",
                   progress=False)
-    same_run(a, b)
+    assert_same_run(a, b)
 
 
 def test_per_emitter_metrics_add_up(tmp_path):
