@@ -63,7 +63,8 @@ def test_nslc_and_curiosity_run_and_improve(tmp_path):
     for name in ("nslc-arm", "curiosity-arm"):
         rows = read_metrics(run(tmp_path, name, "budget.generations=10"))
         assert rows[-1]["size"] > rows[0]["size"]
-        assert rows[-1]["qd_score"] != rows[0]["qd_score"]
+        qd = np.array([r["qd_score"] for r in rows])  # offset: the arm's lowest fitness, -pi^2
+        assert np.all(np.diff(qd) >= -1e-9) and qd[-1] > qd[0]  # elites only ever add to it
 
 
 def test_curiosity_scores_are_stored_and_nonzero(tmp_path):

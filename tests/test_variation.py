@@ -50,3 +50,30 @@ def test_gaussian_relative_sigma():
     x = np.full((5000, 2), 5.0)
     y = GaussianMutation(sigma=0.01, relative=True)(x, rng, np.zeros(2), np.full(2, 10.0))
     assert (y - x).std() == pytest.approx(0.1, rel=0.05)
+
+
+def test_gaussian_steps_follow_their_normal_law():
+    """Away from the bounds, offspring - parent is N(0, (sigma * range)^2) per gene (KS test)."""
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(4)
+    low, high = np.zeros(4), np.full(4, 2.0)
+    x = np.full((5000, 4), 1.0)
+    steps = (GaussianMutation(sigma=0.05)(x, rng, low, high) - x).ravel()
+    assert kstest(steps, "norm", args=(0.0, 0.05 * 2.0)).pvalue > 1e-3
+
+
+def test_iso_line_moves_along_the_line_to_the_mate():
+    """With no isotropic part, an offspring is x + t (y - x), its mate y, t ~ N(0, line_sigma^2)."""
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(5)
+    low, high = np.full(3, -10.0), np.full(3, 10.0)
+    parents = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, -1.0]])  # each is the other's only mate
+    ts = []
+    for _ in range(2000):
+        child = IsoLine(iso_sigma=0.0, line_sigma=0.3)(parents, rng, low, high)
+        d = parents[1] - parents[0]
+        ts.append(np.dot(child[0] - parents[0], d) / np.dot(d, d))
+        np.testing.assert_allclose(np.cross(child[0] - parents[0], d), 0.0, atol=1e-12)  # on the line
+    assert kstest(ts, "norm", args=(0.0, 0.3)).pvalue > 1e-3
