@@ -51,3 +51,38 @@ def test_pareto_selector_favours_the_front():
     idx = Pareto().select(3000, s, 3, np.random.default_rng(0))
     counts = np.bincount(idx, minlength=3)
     assert counts[0] > counts[2] > counts[1]
+
+
+def test_pareto_selection_probabilities_match_the_tournament_they_describe():
+    """Two different scores, six members: the chance of each being picked, computed by brute
+    force over all pairs of a binary tournament on brute-force Pareto ranks (lower rank wins,
+    a tie is a coin toss), against 60,000 picks."""
+    from scipy.stats import chisquare
+
+    nov = np.array([0.9, 0.1, 0.5, 0.7, 0.3, 0.2])
+    lc = np.array([0.1, 0.9, 0.5, 0.2, 0.8, 0.1])
+    m = len(nov)
+    dominated_by = lambda i, j: nov[j] >= nov[i] and lc[j] >= lc[i] and (nov[j] > nov[i] or lc[j] > lc[i])  # noqa: E731
+    ranks, left, r = np.full(m, -1), set(range(m)), 0
+    while left:
+        front = {i for i in left if not any(dominated_by(i, j) for j in left)}
+        for i in front:
+            ranks[i] = r
+        left -= front
+        r += 1
+    assert ranks.tolist() == [0, 0, 0, 0, 0, 1]  # member 5 is dominated by 0, 2, 3 and 4
+    p = np.zeros(m)
+    for a in range(m):
+        for b in range(m):
+            if ranks[a] < ranks[b]:
+                p[a] += 1
+            elif ranks[b] < ranks[a]:
+                p[b] += 1
+            else:
+                p[a] += 0.5
+                p[b] += 0.5
+    p /= m * m
+    n = 60_000
+    picks = Pareto().select(n, {"novelty": nov, "local_competition": lc}, m, np.random.default_rng(3))
+    counts = np.bincount(picks, minlength=m)
+    assert chisquare(counts, p * n).pvalue > 1e-3
