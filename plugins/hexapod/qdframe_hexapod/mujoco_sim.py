@@ -37,7 +37,7 @@ from typing import Sequence
 import numpy as np
 
 from .robot import JOINTS_PER_LEG, PEXOD, LeggedSpec, urdf_text
-from .simulator import Box, RunResult, in_frame, planar_pose, tilt
+from .simulator import Box, RunResult, RunRules, in_frame, planar_pose, tilt
 
 import mujoco  # noqa: E402  (after the package's own imports: its import is the slow part)
 
@@ -96,7 +96,7 @@ def build_model(spec: LeggedSpec = PEXOD, *, timestep: float = 1 / 240, servo_ta
     return model, [g.id for g in box_geoms[0]], [g.id for g in box_geoms[1]]
 
 
-class MujocoSimulator:
+class MujocoSimulator(RunRules):
     """One MuJoCo world with one legged robot (``spec``) on a plane and optional static boxes.
 
     Parameters as pybullet_sim.PybulletSimulator's (timestep s, servo_tau s, settle_time s, ...),
@@ -124,14 +124,9 @@ class MujocoSimulator:
         armature: float = ARMATURE,
         contact_release: float = CONTACT_RELEASE,
     ) -> None:
-        self.spec = spec
-        self.timestep = float(timestep)
-        self.settle_steps = round(settle_time / timestep)
-        self.launch_height = launch_height
-        self.airborne_steps = max(1, round(airborne_time / timestep))
-        self.contact_check_every = contact_check_every
+        self._set_run_rules(spec, timestep, settle_time, spawn_clearance, launch_height, airborne_time,
+                            contact_check_every)
         self.release_steps = round(contact_release / timestep)
-        self.spawn_height = spec.standing_height + spawn_clearance
         self.model, obstacle_geoms, wall_geoms = build_model(
             spec, timestep=self.timestep, servo_tau=servo_tau, servo_damping=servo_damping,
             armature=armature, self_collision=self_collision, obstacles=obstacles, walls=walls)

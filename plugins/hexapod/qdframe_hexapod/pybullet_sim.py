@@ -19,7 +19,7 @@ from typing import Sequence
 import numpy as np
 
 from .robot import PEXOD, LeggedSpec, urdf_path
-from .simulator import Box, RunResult, in_frame, planar_pose, tilt
+from .simulator import Box, RunResult, RunRules, in_frame, planar_pose, tilt
 
 
 def _import_pybullet_quietly():
@@ -53,7 +53,7 @@ class _Client:
         return functools.partial(getattr(pybullet, name), physicsClientId=self.id)
 
 
-class PybulletSimulator:
+class PybulletSimulator(RunRules):
     """One pybullet world with one legged robot (``spec``, the hexapod by default) on a plane and
     optional static boxes (obstacles, walls).
 
@@ -80,13 +80,8 @@ class PybulletSimulator:
         airborne_time: float = 0.25,
         contact_check_every: int = 10,
     ) -> None:
-        self.spec = spec
-        self.timestep = float(timestep)
-        self.settle_steps = round(settle_time / timestep)
-        self.launch_height = launch_height
-        self.airborne_steps = max(1, round(airborne_time / timestep))
-        self.contact_check_every = contact_check_every
-        self.spawn_height = spec.standing_height + spawn_clearance
+        self._set_run_rules(spec, timestep, settle_time, spawn_clearance, launch_height, airborne_time,
+                            contact_check_every)
         self._p = _Client(gui)
         p = self._p
         p.resetSimulation()

@@ -100,6 +100,20 @@ class Simulator(Protocol):
     def close(self) -> None: ...
 
 
+class RunRules:
+    """What every engine's simulator keeps of the run rules above, in steps of its timestep."""
+
+    def _set_run_rules(self, spec: LeggedSpec, timestep: float, settle_time: float, spawn_clearance: float,
+                       launch_height: float, airborne_time: float, contact_check_every: int) -> None:
+        self.spec = spec
+        self.timestep = float(timestep)
+        self.settle_steps = round(settle_time / timestep)
+        self.launch_height = launch_height
+        self.airborne_steps = max(1, round(airborne_time / timestep))
+        self.contact_check_every = contact_check_every
+        self.spawn_height = spec.standing_height + spawn_clearance
+
+
 def make_simulator(engine: str = "pybullet", **params) -> Simulator:
     """A simulator of ``engine`` (one of ENGINES); params are the engine class's keyword arguments:
     spec, timestep (s per step), servo_tau (s), settle_time (s), self_collision, obstacles, walls
