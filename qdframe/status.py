@@ -3,8 +3,8 @@
 A line per run folder at DIR or up to two levels below it (a pipeline's stages and their
 foreach runs): in stage order for a pipeline's output (its pipeline.json; stages not reached
 yet say 'not started'), else in path order. Each gives the status, generations (or evaluations)
-done of the budget, size and coverage from the newest metrics row, and the pace (over the last
-PACE_ROWS rows of a run that is not complete, with the time left at that pace and how long ago
+done of the budget, size and coverage from the newest metrics row, and the pace (the median
+over the last PACE_ROWS rows of a run that is not complete, with the time left at that pace and how long ago
 it last wrote; over all rows of a finished one; a run past its budget re-checking its members
 says so, and a re-checked one counts its generations without the re-check's row), and the task
 parameters its task class names in ``status_params`` (a robot task's physics engine, say). Read-only:
@@ -17,6 +17,8 @@ import json
 import socket
 import time
 from pathlib import Path
+
+import numpy as np
 
 from .errors import UserError
 from .pipeline import PLAN_FILE
@@ -75,14 +77,12 @@ def describe(folder: Path, now: float | None = None) -> str:
     rechecking = status.get("status") == "running" and run.unchecked.with_suffix(".npz").exists() \
         and not run.recheck_report.exists()
     finished = status.get("status") == "complete"
-    recent = rows[-PACE_ROWS:] if not finished else rows  # a finished run: its whole pace
-    seconds = recent[-1]["elapsed_s"] - recent[0]["elapsed_s"]
-    if len(recent) > 1 and seconds > 0:
-        evals = recent[-1]["evaluations"] - recent[0]["evaluations"]
-        text += f", {evals / seconds:,.1f} evals/s"
-        steps = recent[-1][key] - recent[0][key]
-        if not finished and not rechecking and total and steps > 0:
-            text += f", about {format_duration((total - done) * seconds / steps)} left at this pace"
+    pace = run_pace(rows, key, whole=finished)
+    if pace is not None:
+        evals_per_s, seconds_per_step = pace
+        text += f", {evals_per_s:,.1f} evals/s"
+        if not finished and not rechecking and total and seconds_per_step > 0:
+            text += f", about {format_duration((total - done) * seconds_per_step)} left at this pace"
     if rechecking:
         text += f", re-checking its {int(last['size']):,} members (recheck.task)"
     metrics_file = next((p for p in (run.metrics("csv"), run.metrics("jsonl")) if p.exists()), None)
@@ -90,6 +90,27 @@ def describe(folder: Path, now: float | None = None) -> str:
         age = (now if now is not None else time.time()) - metrics_file.stat().st_mtime
         text += f"; last written {format_duration(age)} ago"
     return text
+
+
+def run_pace(rows: list[dict], key: str, whole: bool) -> tuple[float, float] | None:
+    """(evaluations per s, s per budget step) from a run's metrics rows; None without two rows
+    apart in time. whole: the whole run's average (a finished run). Otherwise the medians over
+    the last PACE_ROWS row-to-row intervals, so that one stall (a suspended process, a slow
+    checkpoint) does not set the pace of a running one."""
+    recent = rows if whole else rows[-PACE_ROWS:]
+    t, evals, steps = (np.array([r[c] for r in recent], dtype=float) for c in ("elapsed_s", "evaluations", key))
+    if whole:
+        seconds, n_steps = t[-1] - t[0], steps[-1] - steps[0]
+        if len(t) < 2 or seconds <= 0:
+            return None
+        return (evals[-1] - evals[0]) / seconds, seconds / n_steps if n_steps > 0 else 0.0
+    dt, de, ds = np.diff(t), np.diff(evals), np.diff(steps)
+    moving = dt > 0
+    if not moving.any():
+        return None
+    advancing = moving & (ds > 0)
+    per_step = float(np.median(dt[advancing] / ds[advancing])) if advancing.any() else 0.0
+    return float(np.median(de[moving] / dt[moving])), per_step
 
 
 def task_params(recipe: dict) -> str:

@@ -33,6 +33,19 @@ def test_validate_ok_and_set(tmp_path):
     assert r.returncode == 2 and "container.shape[1]: expected an integer" in r.stderr
 
 
+def test_status_pace_is_not_set_by_one_stall():
+    """A running run's pace is the median interval of its last rows: 90 evaluations a second-long
+    generation, with one 300 s stall (a suspended process) among 20 intervals."""
+    from qdframe.status import run_pace
+
+    elapsed = np.cumsum([0.0] + [1.0] * 10 + [300.0] + [1.0] * 9)
+    rows = [{"generation": g, "evaluations": 100 + 90 * g, "elapsed_s": t} for g, t in enumerate(elapsed)]
+    evals_per_s, seconds_per_generation = run_pace(rows, "generation", whole=False)
+    assert evals_per_s == pytest.approx(90.0) and seconds_per_generation == pytest.approx(1.0)
+    evals_per_s, seconds_per_generation = run_pace(rows, "generation", whole=True)  # a finished run: its mean
+    assert evals_per_s == pytest.approx(90 * 20 / 319) and seconds_per_generation == pytest.approx(319 / 20)
+
+
 def test_run_then_report(tmp_path):
     r = qdframe("run", REPO / "recipes" / "quick-sphere.yaml", "--set", "budget.generations=3",
                 "--out", tmp_path / "run", "--quiet")
