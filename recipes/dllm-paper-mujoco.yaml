@@ -6,9 +6,10 @@
 # Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-paper-mujoco.yaml
 name: dllm-paper-mujoco
 description: >
-  The thesis's budgets on MuJoCo at full fidelity: layer 2 and the baseline take about 1 to 1.5 hours
-  each on 2 cores (see docs/hexapod-physics.md for the measured figures), layer 1 about 6 minutes,
-  planning tens of minutes; it resumes where it stopped when run again.
+  The thesis's budgets on MuJoCo at full fidelity: layer 2 and the baseline take about 50 minutes
+  each on 2 idle cores (layer 2 measured 66 minutes with other work on the cores; see
+  docs/hexapod-physics.md), layer 1 about 6 minutes, planning tens of minutes; it resumes where it
+  stopped when run again.
 stages:
   - name: layer1
     recipe: hexapod-layer1.yaml
