@@ -174,14 +174,20 @@ class MujocoSimulator(RunRules):
         for pair in [p for p, (seen, _) in held.items() if k - seen > self.release_steps]:
             del held[pair]
 
+    def joint_angles(self) -> np.ndarray:
+        """(n_joints,) the joints' angles now, rad."""
+        return self.data.qpos[7:].copy()
+
     def run(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
-            on_step=None) -> RunResult:
-        """Run joint targets (steps, n_joints) rad from world pose (x, y, yaw); on_step(k) after step k."""
+            on_step=None, reset: bool = True) -> RunResult:
+        """Run joint targets (steps, n_joints) rad from world pose (x, y, yaw); on_step(k) after step k.
+        reset False: go on from the world's state as the last run left it (start_pose unused)."""
         traj = np.asarray(trajectory, dtype=float)
         if traj.ndim != 2 or traj.shape[1] != self.spec.n_joints:
             raise ValueError(f"trajectory must be (steps, {self.spec.n_joints}), got {traj.shape}")
-        self._reset(traj[0], start_pose)
-        self._held = {}
+        if reset:
+            self._reset(traj[0], start_pose)
+            self._held = {}
         m, d = self.model, self.data
         step, qpos, ctrl = mujoco.mj_step, d.qpos, d.ctrl
         x, y, z0, qw, qx, qy, qz = qpos[:7].tolist()
@@ -190,7 +196,7 @@ class MujocoSimulator(RunRules):
         boxes, obstacles = self.obstacle_ids | self.wall_ids, self.obstacle_ids
         check_every = self.contact_check_every
         min_up, max_z, collisions, wall_contacts = 1.0, z0, 0, 0
-        touching: set = set()
+        touching: set = set(self._held)  # empty after a reset; the held contacts when going on
         last_contact = 0
         flipped = launched = False
         k = 0

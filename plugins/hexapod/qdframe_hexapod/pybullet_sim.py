@@ -142,13 +142,19 @@ class PybulletSimulator(RunRules):
         for _ in range(self.settle_steps):
             self._step()
 
+    def joint_angles(self) -> np.ndarray:
+        """(n_joints,) the joints' angles now, rad."""
+        return np.array([s[0] for s in self._p.getJointStates(self.robot, self.joints)])
+
     def run(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
-            on_step=None) -> RunResult:
-        """Run joint targets (steps, n_joints) rad from world pose (x, y, yaw); on_step(k) after step k."""
+            on_step=None, reset: bool = True) -> RunResult:
+        """Run joint targets (steps, n_joints) rad from world pose (x, y, yaw); on_step(k) after step k.
+        reset False: go on from the world's state as the last run left it (start_pose unused)."""
         traj = np.asarray(trajectory, dtype=float)
         if traj.ndim != 2 or traj.shape[1] != self.spec.n_joints:
             raise ValueError(f"trajectory must be (steps, {self.spec.n_joints}), got {traj.shape}")
-        self._reset(traj[0], start_pose)
+        if reset:
+            self._reset(traj[0], start_pose)
         step, base_pose, get_contacts, motors = self._step, self._base_pose, self._contacts, self._motors
         pos, quat = base_pose()
         start = planar_pose(pos[0], pos[1], quat[3], *quat[:3])
@@ -157,7 +163,7 @@ class PybulletSimulator(RunRules):
         boxes, obstacles = self.obstacle_ids | self.wall_ids, self.obstacle_ids
         check_every = self.contact_check_every
         min_up, max_z, collisions, wall_contacts = 1.0, pos[2], 0, 0
-        touching: set = set()
+        touching: set = set() if reset else {(c[3], c[2]) for c in get_contacts() if c[2] in boxes}
         last_contact = 0
         flipped = launched = False
         targets = traj.tolist()

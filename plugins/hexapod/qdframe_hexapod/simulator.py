@@ -6,7 +6,8 @@ optional static boxes: obstacles and walls) once and reset it cheaply before eve
 
 A run: reset the world, place the robot at a world pose (x, y, yaw), set the joints to the
 trajectory's first row (the controller's t = 0 pose), hold it for ``settle_time`` s, then command
-trajectory[k] during step k. The start frame is the settled body pose at that moment (x forward
+trajectory[k] during step k. A run with ``reset=False`` skips the reset, placing and settling and
+goes on from the state the previous run left (reset-free walking). The start frame is the settled body pose at that moment (x forward
 along its heading); the final pose (x, y, yaw) is returned in it and in the world.
 
 Safety flags (either makes the run invalid, never a walk; both stop it early):
@@ -83,8 +84,13 @@ class Simulator(Protocol):
     wall_ids: frozenset[int]
 
     def run(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
-            on_step: Optional[Callable[[int], None]] = None) -> RunResult:
-        """Run joint targets (steps, n_joints) rad from world pose (x, y, yaw); on_step(k) after step k."""
+            on_step: Optional[Callable[[int], None]] = None, reset: bool = True) -> RunResult:
+        """Run joint targets (steps, n_joints) rad from world pose (x, y, yaw); on_step(k) after step k.
+        reset False: no reset, placing or settling; the run goes on from the state the last run left
+        (reset-free walking), its start frame the body pose at that moment."""
+
+    def joint_angles(self) -> np.ndarray:
+        """(n_joints,) the joints' angles now, rad."""
 
     def box_contacts(self) -> list[tuple[int, int, float]]:
         """The robot's contacts with boxes now (during on_step): (link, box id, z of the contact normal)."""

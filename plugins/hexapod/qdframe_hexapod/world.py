@@ -8,6 +8,13 @@ walking controller (a layer-2 genome, 12 genes) at a time from a world pose with
 parameter x in [0, 0.4]; each call restores the world, places and settles the robot at the pose
 (Simulator.run), runs the 5-cycle tripod gait and reports the world pose after it.
 
+Reset-free (``reset_free: true``): a controller asked for from the pose the last one reported (as
+model-predictive control asks) runs straight on from the robot's actual state - joint angles, base
+pose and velocities as the last controller left them, no re-placing, no settling - after a
+``transition`` of s in which the joint targets move linearly from the joints' angles to the new
+controller's first targets. The robot is placed and settled as above only for its first controller,
+after a fall (an invalid step), or when asked for from another pose (a plan's ``from_start``).
+
 Where the controllers come from: ``repertoires`` (the 6 layer-1 run folders or .npz files the
 walks were evolved with), or ``walks`` (the layer-2 run folder: its recipe.yaml names them in
 task.repertoires, and also gives task.timestep, task.coupling and task.engine unless given here). A
@@ -87,7 +94,9 @@ class WalkingRobot(Robot):
     repertoires / timestep / coupling / engine from (explicit parameters win). timestep: s per physics
     step (None: the walks' or 1/240). coupling: gait coupling of x. engine: "pybullet" or "mujoco"
     (None: the walks' or pybullet). radius: m, None = footprint_radius() + margin. spawn_clearance: m
-    above the tallest terrain box the robot is dropped from.
+    above the tallest terrain box the robot is dropped from. reset_free: controllers run back to back
+    from the robot's actual state (module docstring); transition: s of joint-target interpolation
+    before each controller that goes on from the last.
     """
 
     spec: ClassVar[LeggedSpec] = PEXOD
@@ -108,6 +117,8 @@ class WalkingRobot(Robot):
         cycles: int = 5,
         spawn_clearance: float = 0.01,
         side_normal: float = 0.7,
+        reset_free: bool = False,
+        transition: float = 0.2,
     ) -> None:
         n_legs = self.spec.n_legs
         settings = walks_settings(walks, self.walk_task, n_legs) if walks is not None else {}
@@ -122,7 +133,12 @@ class WalkingRobot(Robot):
         self.cycles = cycles
         self.spawn_clearance = spawn_clearance
         self.side_normal = side_normal
+        if transition < 0:
+            raise UserError(f"transition: must be >= 0 s, got {transition}")
+        self.reset_free = reset_free
+        self.transition_steps = round(transition / self.timestep)
         self.last_other_contacts = 0
+        self._last_pose: np.ndarray | None = None  # the world pose the last valid controller ended at
         self.repertoires: list[gait.Repertoire] | None = None
         self.simulator = None
         self.wall_ids: frozenset[int] = frozenset()
@@ -143,6 +159,7 @@ class WalkingRobot(Robot):
                                         spawn_clearance=self.spawn_clearance + top)
         self.wall_ids = self.simulator.wall_ids
         self.obstacle_ids = self.simulator.obstacle_ids
+        self._last_pose = None
 
     def trajectory(self, genome: np.ndarray, swing_height: float) -> np.ndarray:
         return gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * self.spec.n_legs),
@@ -157,6 +174,13 @@ class WalkingRobot(Robot):
             self.build()
         sim = self.simulator
         traj = self.trajectory(genome, swing_height)
+        goes_on = self.reset_free and self._last_pose is not None and np.array_equal(
+            np.asarray(pose, dtype=float), self._last_pose)
+        lead = self.transition_steps if goes_on else 0  # steps before the controller's own
+        if lead:
+            q = sim.joint_angles()
+            ramp = q + (traj[0] - q) * (np.arange(1, lead + 1) / lead)[:, None]
+            traj = np.vstack([ramp, traj])
         obstacles = self.obstacle_ids
         contacts, side = sim.box_contacts, self.side_normal
         half = primitives.steps_per(0.5, self.timestep)
@@ -171,17 +195,18 @@ class WalkingRobot(Robot):
                 if box in obstacles:
                     now.setdefault((link, box), abs(normal_z) < side)
             if k > 0:  # contacts present at the first step belong to where the robot stands
-                swing_first = (k // half) % 2 == 0  # the legs of self.swing_first are swinging
+                swing_first = ((k - lead) // half) % 2 == 0  # the legs of self.swing_first are swinging
                 for link, body in now.keys() - state["obst"]:
-                    swinging = link >= 0 and first[link // JOINTS_PER_LEG] == swing_first
+                    swinging = k >= lead and link >= 0 and first[link // JOINTS_PER_LEG] == swing_first
                     if swinging and now[(link, body)]:
                         state["trips"] += 1
                     else:
                         state["other"] += 1
             state["obst"] = set(now)
 
-        result = sim.run(traj, start_pose=tuple(float(v) for v in pose), on_step=on_step)
+        result = sim.run(traj, start_pose=tuple(float(v) for v in pose), on_step=on_step, reset=not goes_on)
         self.last_other_contacts = state["other"]
+        self._last_pose = np.asarray(result.world_pose, dtype=float) if result.valid else None
         return Step(pose=np.asarray(result.world_pose, dtype=float), collisions=int(state["trips"]),
                     wall_contacts=int(result.wall_contacts), valid=bool(result.valid),
                     energy=1.0 - float(swing_height))

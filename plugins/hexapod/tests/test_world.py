@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hexapod_cases import BACKWARD, FORWARD
+from hexapod_cases import BACKWARD, FORWARD, TURN_LEFT
 
 from qdframe.plugins import load_registry
 from qdframe.robot import Robot, Step
@@ -96,3 +96,40 @@ def test_walks_settings_come_from_the_layer2_run_folder(tmp_path):
     (run / "recipe.yaml").write_text(yaml.safe_dump({"task": {"type": "hexapod_primitive", "leg": 0}}))
     with pytest.raises(UserError, match="not a hexapod_walk run"):
         HexapodRobot(walks=str(run))
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_reset_free_controllers_run_on_from_the_robots_state(engine):
+    """Reset-free: the second controller goes on from where the first left the robot. Oracle: one
+    simulator run of the first trajectory, then (no reset) the ramp from the joints' angles to the
+    second's first targets, written here, and the second trajectory."""
+    from qdframe_hexapod.simulator import make_simulator
+
+    robot = HexapodRobot(timestep=TIMESTEP, engine=engine, reset_free=True, transition=0.1)
+    robot.build([], [])
+    first = robot.execute(FORWARD, (0.0, 0.0, 0.0), 0.0)
+    second = robot.execute(TURN_LEFT, first.pose, 0.2)
+    sim = make_simulator(engine, timestep=TIMESTEP)
+    sim.run(robot.trajectory(FORWARD, 0.0), start_pose=(0.0, 0.0, 0.0))
+    q, nxt = sim.joint_angles(), robot.trajectory(TURN_LEFT, 0.2)
+    lead = round(0.1 / TIMESTEP)
+    ramp = np.array([q + (nxt[0] - q) * ((i + 1) / lead) for i in range(lead)])  # pybullet is chaotic: same rounding
+    expected = sim.run(np.vstack([ramp, nxt]), reset=False)
+    sim.close()
+    np.testing.assert_array_equal(second.pose, expected.world_pose)
+    # it is not the re-placed robot's walk from the same pose: the robot was not settled anew
+    replaced = HexapodRobot(timestep=TIMESTEP, engine=engine)
+    replaced.build([], [])
+    assert np.abs(replaced.execute(TURN_LEFT, first.pose, 0.2).pose - second.pose).max() > 1e-3
+    # asked for from another pose (a plan's from_start), it is placed and settled there
+    fresh = robot.execute(FORWARD, (0.0, 0.0, 0.0), 0.0)
+    np.testing.assert_array_equal(fresh.pose, first.pose)
+    robot.close()
+    replaced.close()
+
+
+def test_reset_free_refuses_a_negative_transition():
+    from qdframe.errors import UserError
+
+    with pytest.raises(UserError, match="transition: must be >= 0"):
+        HexapodRobot(reset_free=True, transition=-0.1)
