@@ -5,15 +5,18 @@ WalkingRobot works for any robot.LeggedSpec: a robot plugin subclasses it and se
 
 A planner builds the world once (walls and terrain obstacles as static boxes) and asks for one
 walking controller (a layer-2 genome, 12 genes) at a time from a world pose with a swing-height
-parameter x in [0, 0.4]; each call restores the world, places and settles the robot at the pose
-(Simulator.run), runs the 5-cycle tripod gait and reports the world pose after it.
+parameter x in [0, 0.4], and the robot runs the 5-cycle tripod gait and reports the world pose
+after it.
 
-Reset-free (``reset_free: true``): a controller asked for from the pose the last one reported (as
-model-predictive control asks) runs straight on from the robot's actual state - joint angles, base
-pose and velocities as the last controller left them, no re-placing, no settling - after a
-``transition`` of s in which the joint targets move linearly from the joints' angles to the new
-controller's first targets. The robot is placed and settled as above only for its first controller,
-after a fall (an invalid step), or when asked for from another pose (a plan's ``from_start``).
+Reset-free (``reset_free: true``, the default): a controller asked for from the pose the last one
+reported (as model-predictive control asks) runs straight on from the robot's actual state - joint
+angles, base pose and velocities as the last controller left them, no re-placing, no settling. The
+joint targets jump to the new controller's first targets, which the servos reach in their own time
+constant; ``transition`` > 0 s moves them there linearly first (measured: a longer transition only
+adds motion the repertoire does not predict, docs/planning.md). The robot is placed and settled at
+the pose (the world restored, Simulator.run's reset) for its first controller, after a fall (an
+invalid step) and when asked for from another pose (a plan's ``from_start``); with ``reset_free:
+false`` before every controller, as the repertoire's walks were evaluated.
 
 Where the controllers come from: ``repertoires`` (the 6 layer-1 run folders or .npz files the
 walks were evolved with), or ``walks`` (the layer-2 run folder: its recipe.yaml names them in
@@ -117,8 +120,8 @@ class WalkingRobot(Robot):
         cycles: int = 5,
         spawn_clearance: float = 0.01,
         side_normal: float = 0.7,
-        reset_free: bool = False,
-        transition: float = 0.2,
+        reset_free: bool = True,
+        transition: float = 0.0,
     ) -> None:
         n_legs = self.spec.n_legs
         settings = walks_settings(walks, self.walk_task, n_legs) if walks is not None else {}

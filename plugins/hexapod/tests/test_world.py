@@ -118,7 +118,7 @@ def test_reset_free_controllers_run_on_from_the_robots_state(engine):
     sim.close()
     np.testing.assert_array_equal(second.pose, expected.world_pose)
     # it is not the re-placed robot's walk from the same pose: the robot was not settled anew
-    replaced = HexapodRobot(timestep=TIMESTEP, engine=engine)
+    replaced = HexapodRobot(timestep=TIMESTEP, engine=engine, reset_free=False)
     replaced.build([], [])
     assert np.abs(replaced.execute(TURN_LEFT, first.pose, 0.2).pose - second.pose).max() > 1e-3
     # asked for from another pose (a plan's from_start), it is placed and settled there

@@ -9,7 +9,10 @@ repertoire of the hexapod's reach (strides up to 1.5 m). Every variant gets the 
 Prints per scale and rollout depth: reached / seeds, controllers (median of the reached),
 path length over the A* optimum, and the share of rollouts from the start pose that earn the
 goal reward (the only signal MCTS alone has), then the A*-guided planner as the reference.
+With ``--repertoire RUN`` the actions are a layer-2 run's controllers (descriptor and yaw extra)
+instead of the arcs, executed by the same kinematic robot.
 Usage: python mcts_alone.py [--seeds 5] [--scales 0.4 0.6 0.8 1.0] [--depths 20 50] [--iterations 10000]
+       [--repertoire RUN]
 """
 
 from __future__ import annotations
@@ -74,11 +77,21 @@ def main() -> None:
     ap.add_argument("--scales", type=float, nargs="+", default=[0.4, 0.6, 0.8, 1.0])
     ap.add_argument("--depths", type=int, nargs="+", default=[20, 50])
     ap.add_argument("--iterations", type=int, default=10000)
-    ap.add_argument("--actions", type=int, default=2000)
+    ap.add_argument("--actions", type=int, default=2000, help="arcs in the synthetic repertoire")
+    ap.add_argument("--repertoire", help="a layer-2 run folder: its controllers instead of arcs")
     args = ap.parse_args()
-    actions = arc_repertoire(args.actions, seed=0)
-    print(f"MCTS alone on the wall arena: {args.actions} arcs (hexapod reach), {args.iterations} iterations, "
-          f"cap {MAX_STEPS} controllers, {args.seeds} seeds, goal radius {GOAL_RADIUS} m, robot radius {RADIUS} m")
+    if args.repertoire:
+        from qdframe.results import load_archive
+
+        archive = load_archive(args.repertoire)
+        actions = np.column_stack([archive["descriptor"], archive["yaw"]])
+        source = f"{len(actions)} controllers of {args.repertoire}"
+    else:
+        actions, source = arc_repertoire(args.actions, seed=0), f"{args.actions} arcs (hexapod reach)"
+    stride = np.hypot(actions[:, 0], actions[:, 1])
+    print(f"MCTS alone on the wall arena: {source}, stride median {np.median(stride):.2f} m, 90th percentile "
+          f"{np.quantile(stride, 0.9):.2f} m; {args.iterations} iterations, cap {MAX_STEPS} controllers, "
+          f"{args.seeds} seeds, goal radius {GOAL_RADIUS} m, robot radius {RADIUS} m")
     print("planner | scale (arena m) | reached | controllers | path / A* | rollouts hitting the goal from the start | s")
     print("---|---|---|---|---|---|---")
     for scale in args.scales:
