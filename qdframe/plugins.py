@@ -1,7 +1,7 @@
 """Plugin discovery and the component registry.
 
 Every component a recipe can name (containers, scores, selectors, variation operators, tasks,
-executors, command-line commands) is registered by a plugin through the pluggy hook
+executors, robots, planners and adaptations for plan files, pipeline stages, command-line commands) is registered by a plugin through the pluggy hook
 ``qdframe_register(registry)``. Plugins are found through the package entry-point group
 ``qdframe.plugins``; the built-in components register through that same group. A recipe may
 also list extra plugin modules under ``plugins:``.
@@ -30,7 +30,7 @@ from .errors import RecipeError
 
 ENTRY_POINT_GROUP = "qdframe.plugins"
 KINDS = ("container", "score", "selector", "variation", "emitter", "scheduler", "task", "executor",
-         "robot", "stage", "command")
+         "robot", "planner", "adaptation", "stage", "command")
 
 hookspec = pluggy.HookspecMarker("qdframe")
 hookimpl = pluggy.HookimplMarker("qdframe")

@@ -13,7 +13,8 @@ from .schema import describe, params_of
 KIND_SECTIONS = {"task": "task", "container": "container, population", "score": "scores",
                  "selector": "selector", "variation": "variation", "emitter": "emitters",
                  "scheduler": "scheduler", "executor": "executor",
-                 "robot": "robot, in planning plans", "stage": "stage, in pipelines"}
+                 "robot": "robot, in planning plans", "planner": "planner, in planning plans",
+                 "adaptation": "adaptation, in planning plans", "stage": "stage, in pipelines"}
 
 
 def _default(value) -> str:
