@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from qdframe_planning import AStarGuide, MCTSConfig, MCTSPlanner, load_arena
-from qdframe_planning.plan import load_repertoire
+from qdframe_planning.repertoire import load_repertoire
 
 
 def main() -> None:

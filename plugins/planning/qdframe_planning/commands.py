@@ -1,4 +1,4 @@
-"""The ``qdframe plan`` command and the ``plan`` pipeline stage (both run plan.run_plan)."""
+"""The ``qdframe plan`` command and the ``plan`` pipeline stage (both run runner.run_plan)."""
 
 from __future__ import annotations
 
@@ -37,7 +37,8 @@ class PlanCommand:
         from qdframe.recipe import read_yaml
 
         from .arena import load_arena
-        from .plan import load_plan, make_robot
+        from .plan import load_plan
+        from .runner import make_robot
 
         if _is_arena(read_yaml(Path(path))):
             if overrides:
@@ -52,7 +53,8 @@ class PlanCommand:
                 f"robot {plan.robot['type']}, repertoire {plan.repertoire})")
 
     def run(self, args) -> int:
-        from .plan import load_plan, run_plan
+        from .plan import load_plan
+        from .runner import run_plan
 
         if args.check:
             print(self.check_file(args.plan, args.overrides))
@@ -101,7 +103,8 @@ class PlanStage:
         return [Path(self.plan), resolve_arena_path(data.get("arena", ""), Path(self.plan).parent)]
 
     def run(self, inputs: dict, out: Path, progress: bool) -> None:
-        from .plan import apply_overrides, load_plan, plan_from_dict, run_plan
+        from .plan import apply_overrides, load_plan, plan_from_dict
+        from .runner import run_plan
 
         unknown = sorted(name for name in inputs if name != "repertoire")
         if unknown:

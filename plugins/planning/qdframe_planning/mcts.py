@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -35,9 +36,14 @@ from .guide import AStarGuide
 
 @dataclass(frozen=True)
 class MCTSConfig:
-    """iterations: tree iterations per plan; exploration: C (reward units); alpha: widening exponent;
-    discount: per move; rollout_depth: moves per rollout; candidates: actions sampled per guided expansion;
-    expansion: "astar" | "uniform"; leaf: "rollout" | "astar" (both "astar" need a guide in plan)."""
+    """MCTS + UCT with simple progressive widening, A*-guided or uniform expansion (the thesis's planner).
+
+    iterations: tree iterations per plan; exploration: C (reward units; ``C`` is accepted for it in plan
+    files); alpha: widening exponent; discount: per move; rollout_depth: moves per rollout; candidates:
+    actions sampled per guided expansion; expansion: "astar" | "uniform"; leaf: "rollout" | "astar"
+    (both "astar" need a guide in plan). The planner component ``mcts`` (planners.py): build() gives
+    the MCTSPlanner of a run.
+    """
 
     iterations: int = 1000
     exploration: float = 200.0
@@ -47,8 +53,10 @@ class MCTSConfig:
     r_goal: float = 1000.0
     r_collision: float = -1.0
     candidates: int = 100
-    expansion: str = "astar"
-    leaf: str = "rollout"
+    expansion: Literal["astar", "uniform"] = "astar"
+    leaf: Literal["rollout", "astar"] = "rollout"
+
+    aliases = {"C": "exploration"}  # the thesis's name of the exploration constant (not a field)
 
     def __post_init__(self):
         if self.iterations < 1 or self.rollout_depth < 0 or self.candidates < 1:
@@ -61,6 +69,10 @@ class MCTSConfig:
     @property
     def needs_guide(self) -> bool:
         return self.expansion == "astar" or self.leaf == "astar"
+
+    def build(self, actions, walls, bounds, robot_radius: float) -> "MCTSPlanner":
+        """The planner of one run: actions (n, 3), walls (w, 4), bounds (4,), robot_radius (m)."""
+        return MCTSPlanner(actions, walls, bounds, robot_radius, self)
 
 
 @dataclass(frozen=True)

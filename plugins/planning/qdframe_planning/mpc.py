@@ -1,5 +1,7 @@
 """Model-predictive control: plan, execute the first controller, read the real pose, re-plan.
 
+The planner is any run planner of planners.py (mcts.MCTSPlanner, or a plugin's).
+
 The robot is an abstract callable execute(action_index, swing_x) -> (new_pose (3,), collisions)
 or (new_pose, collisions, energy): a physics plugin's robot (the hexapod) or
 synthetic.KinematicExecutor; without an energy (or with None) a controller costs 1 - x, the
@@ -23,8 +25,8 @@ from .astar import astar
 from .bo import energy_per_step
 from .grid import OccupancyGrid
 from .guide import AStarGuide
-from .mcts import MCTSPlanner
-from .swing import SwingPolicy, make_swing_policy
+from .planners import RunPlanner
+from .adaptations import SwingPolicy, make_swing_policy
 
 Executor = Callable[[int, float], tuple]  # (pose (3,), collisions[, energy])
 
@@ -71,7 +73,7 @@ class Episode:
         return float(sum(s.energy for s in self.steps))
 
 
-def run_mpc(planner: MCTSPlanner, grid: OccupancyGrid, start, goal, goal_radius: float, execute: Executor,
+def run_mpc(planner: RunPlanner, grid: OccupancyGrid, start, goal, goal_radius: float, execute: Executor,
             *, swing: str | SwingPolicy = "bo", max_steps: int = 50, seed=0) -> Episode:
     """Drive from start (x, y, yaw) to goal (x, y) with planner on grid; seed: int or numpy Generator."""
     start = np.asarray(start, dtype=float).reshape(3)
@@ -120,7 +122,7 @@ def run_mpc(planner: MCTSPlanner, grid: OccupancyGrid, start, goal, goal_radius:
     return episode
 
 
-def run_goals(planner: MCTSPlanner, grid: OccupancyGrid, start, goals, goal_radius: float, execute: Executor,
+def run_goals(planner: RunPlanner, grid: OccupancyGrid, start, goals, goal_radius: float, execute: Executor,
               *, swing: str | SwingPolicy = "bo", max_steps: int = 50, seed=0) -> list[Episode]:
     """One Episode per goal (g, 2), in order; each starts at the pose where the previous one ended."""
     policy = make_swing_policy(swing) if isinstance(swing, str) else swing

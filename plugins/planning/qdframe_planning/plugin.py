@@ -5,8 +5,14 @@ from qdframe.plugins import hookimpl
 
 @hookimpl
 def qdframe_register(registry):
-    """Command ``plan`` and pipeline stage ``plan`` (plan.py: MCTS + A* MPC with a robot)."""
+    """Command ``plan`` and pipeline stage ``plan`` (runner.py: MPC with a robot), planner ``mcts``
+    (planners.py), adaptations ``gp_ucb``, ``fixed``, ``min_swing``, ``max_swing`` (adaptations.py)."""
+    from .adaptations import ADAPTATIONS
     from .commands import PlanCommand, PlanStage
+    from .mcts import MCTSConfig
 
     registry.add("command", "plan", PlanCommand())
     registry.add("stage", "plan", PlanStage)
+    registry.add("planner", "mcts", MCTSConfig)
+    for name, cls in ADAPTATIONS.items():
+        registry.add("adaptation", name, cls)

@@ -6,7 +6,7 @@ import pytest
 from qdframe_planning.arena import arena_from_dict
 from qdframe_planning.mcts import MCTSConfig, MCTSPlanner
 from qdframe_planning.mpc import run_goals, run_mpc
-from qdframe_planning.swing import FixedSwing, make_swing_policy
+from qdframe_planning.adaptations import FixedSwing, make_swing_policy
 from qdframe_planning.synthetic import KinematicExecutor, arc_repertoire
 
 ACTIONS = arc_repertoire(1500, seed=0)

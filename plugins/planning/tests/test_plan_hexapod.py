@@ -101,11 +101,11 @@ def test_plan_errors_name_file_and_key(tmp_path, repertoire):
     from qdframe_planning.plan import load_plan
 
     plan = _plan_file(tmp_path, repertoire, mcts={"iteratons": 10})
-    with pytest.raises(UserError, match=r"plan.yaml: mcts.iteratons: unknown key; did you mean 'iterations'"):
+    with pytest.raises(UserError, match=r"plan.yaml: mcts: unknown key 'iteratons'; did you mean 'iterations'"):
         load_plan(plan)
     with pytest.raises(UserError, match=r"plan.yaml: swing.policy: must be one of"):
         load_plan(_plan_file(tmp_path, repertoire), ["swing=lowest"])
-    with pytest.raises(UserError, match=r"plan.yaml: swing.value: missing"):
+    with pytest.raises(UserError, match=r"plan.yaml: swing: missing required key 'value'"):
         load_plan(_plan_file(tmp_path, repertoire), ["swing={policy: fixed}"])
     with pytest.raises(UserError, match=r"plan.yaml: robot"):
         load_plan(_plan_file(tmp_path, repertoire), ["robot.type=hexapod_wrld"])
@@ -249,12 +249,12 @@ def test_plan_refuses_a_run_folder_and_its_own_finished_output(tmp_path, reperto
     before = sorted(p.name for p in repertoire.iterdir())
     assert cli_main(["plan", str(plan), "--out", str(repertoire), "--quiet"]) == 2
     assert "holds a qdframe run" in capsys.readouterr().err and sorted(p.name for p in repertoire.iterdir()) == before
-    import qdframe_planning.plan as plan_module
+    import qdframe_planning.runner as runner_module
 
     def broken(*args, **kwargs):
         raise RuntimeError("the planner broke")
 
-    monkeypatch.setattr(plan_module, "run_mpc", broken)  # a plan that fails leaves no folder
+    monkeypatch.setattr(runner_module, "run_mpc", broken)  # a plan that fails leaves no folder
     with pytest.raises(RuntimeError, match="the planner broke"):
         cli_main(["plan", str(plan), "--out", str(tmp_path / "fails"), "--quiet"])
     assert not (tmp_path / "fails").exists()

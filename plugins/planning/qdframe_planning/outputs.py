@@ -1,0 +1,146 @@
+"""A plan run's output documents and figures.
+
+- ``VARIANT/trajectory.json`` (``trajectory_doc``): the variant's planner and adaptation
+  ({"type", **parameters}), max_steps, seed, seconds; per goal: start, status, message, the A* path
+  (k, 2) m and per controller: action (index in the repertoire), its container slot, swing x, pose
+  after it (3,), predicted pose (3,), collisions, wall contacts, valid, energy, planning and
+  execution seconds; and the variant's summary rows.
+- ``summary.json`` / ``summary.md`` (``summary_markdown``): per variant and goal a row: variant,
+  planner and adaptation type (and the planner's ``iterations`` and ``expansion`` when it has
+  them), goal, status, controllers, executed path length, the A* optimum, the straight line,
+  collisions, wall contacts, invalid controllers, energy, mean x, planning s per step, final
+  distance (m); then totals per variant.
+- figures (``write_figures``): ``VARIANT/trajectories.png`` (thesis figures 4.6, 4.7, 4.9a),
+  ``VARIANT/bo-NNN.png`` (the GP before controller NNN, figure 4.9b; adaptations with a GP model
+  only) and ``progress.png`` (distance to the goal and total energy per controller, 4.8b, c).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .mpc import Episode
+
+ROW_PLANNER_PARAMS = ("iterations", "expansion")  # planner parameters copied into the summary rows
+
+
+def path_length(points: np.ndarray) -> float:
+    """Length (m) of the polyline through points (k, >= 2)."""
+    p = np.asarray(points, dtype=float)[:, :2]
+    return float(np.sum(np.hypot(*np.diff(p, axis=0).T))) if len(p) > 1 else 0.0
+
+
+def astar_optimum(episode: Episode) -> float | None:
+    """Length of the A* grid path with its end cells replaced by the real start and goal (m)."""
+    if episode.astar_path is None:
+        return None
+    pts = np.vstack([episode.start[:2], episode.astar_path[1:-1], episode.goal])
+    return path_length(pts)
+
+
+def trajectory_doc(variant, episodes: list[Episode], per_goal: list[list[dict]], seconds: float,
+                   slots: np.ndarray) -> dict:
+    """The trajectory.json document of a variant (plan.Variant); per_goal: the robot's records of
+    each controller (wall_contacts, valid, execute_seconds), one list per episode."""
+    goals, summary = [], []
+    planner_fields = {k: variant.planner[k] for k in ROW_PLANNER_PARAMS if k in variant.planner}
+    for ep, recs in zip(episodes, per_goal):
+        steps = [{"action": s.action, "slot": int(slots[s.action]), "swing_x": s.swing_x, "pose": s.pose.tolist(),
+                  "predicted_pose": s.predicted_pose.tolist(), "collisions": s.collisions,
+                  "energy": s.energy, "plan_seconds": s.plan_seconds, **r}
+                 for s, r in zip(ep.steps, recs)]
+        row = {"variant": variant.name, "planner": variant.planner["type"], **planner_fields,
+               "adaptation": variant.adaptation["type"],
+               "goal": ep.goal.tolist(), "status": ep.status, "steps": len(ep.steps),
+               "path_length": path_length(ep.poses), "astar_length": astar_optimum(ep),
+               "straight_line": float(np.hypot(*(ep.goal - ep.start[:2]))),
+               "collisions": ep.collisions, "wall_contacts": int(sum(r["wall_contacts"] for r in recs)),
+               "invalid": int(sum(not r["valid"] for r in recs)), "energy": ep.energy,
+               "mean_x": float(ep.swing.mean()) if ep.steps else None,
+               "plan_seconds_mean": float(np.mean([s.plan_seconds for s in ep.steps])) if ep.steps else None,
+               "final_distance": float(np.hypot(*(ep.poses[-1, :2] - ep.goal)))}
+        summary.append(row)
+        goals.append({"goal": ep.goal.tolist(), "start": ep.start.tolist(), "status": ep.status,
+                      "message": ep.message,
+                      "astar_path": None if ep.astar_path is None else ep.astar_path.tolist(), "steps": steps})
+    return {"variant": variant.name, "planner": variant.planner, "adaptation": variant.adaptation,
+            "max_steps": variant.max_steps, "seed": variant.seed, "seconds": seconds,
+            "goals": goals, "summary": summary}
+
+
+def summary_markdown(summary: dict) -> str:
+    """summary.md: the rows of summary (the summary.json document) and totals per variant."""
+    lines = [f"# {summary['name']}", "",
+             f"plan `{summary['plan']}`, arena `{summary['arena']}`, repertoire `{summary['repertoire']}` "
+             f"({summary['actions']} controllers), robot `{summary['robot']['type']}` (radius "
+             f"{summary['robot_radius']:.3f} m)", "",
+             "| variant | planner | adaptation | goal | status | controllers | path m | A* m | straight m "
+             "| collisions | wall contacts | energy | mean x | plan s / step |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def f(v, fmt="{:.2f}"):
+        return "-" if v is None else fmt.format(v)
+
+    for r in summary["rows"]:
+        lines.append(f"| {r['variant']} | {r['planner']} | {r['adaptation']} | ({r['goal'][0]:g}, {r['goal'][1]:g}) "
+                     f"| {r['status']} | {r['steps']} | {f(r['path_length'])} | {f(r['astar_length'])} "
+                     f"| {f(r['straight_line'])} | {r['collisions']} | {r['wall_contacts']} | {f(r['energy'])} "
+                     f"| {f(r['mean_x'])} | {f(r['plan_seconds_mean'], '{:.3f}')} |")
+    by = {}
+    for r in summary["rows"]:
+        by.setdefault(r["variant"], []).append(r)
+    lines += ["", "| variant | reached | controllers | collisions | wall contacts | energy |", "|---|---|---|---|---|---|"]
+    for name, rs in by.items():
+        lines.append(f"| {name} | {sum(r['status'] == 'reached' for r in rs)}/{len(rs)} | {sum(r['steps'] for r in rs)} | "
+                     f"{sum(r['collisions'] for r in rs)} | {sum(r['wall_contacts'] for r in rs)} | "
+                     f"{sum(r['energy'] for r in rs):.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_figures(plan, episodes_by_variant: dict, recorders: dict, out: Path) -> None:
+    """The figures of a run of plan (plan.Plan) into out; recorders: runner.RecordingPolicy per variant."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .adaptations import FixedSwing
+    from .plot import display_title, plot_bo, plot_episodes, plot_progress
+
+    for name, episodes in episodes_by_variant.items():
+        adaptation = recorders[name].inner
+        swing_colours = not isinstance(adaptation, FixedSwing)
+        ax = plot_episodes(plan.arena, episodes, swing_colours=swing_colours, goal_radius=plan.goal_radius)
+        reached = sum(ep.status == "reached" for ep in episodes)
+        ax.set_title(f"{display_title(plan.name, name)} ({reached}/{len(episodes)} goals reached)")
+        ax.figure.savefig(out / name / "trajectories.png", dpi=120, bbox_inches="tight")
+        plt.close(ax.figure)
+        snaps = recorders[name].snapshots
+        for i in plan.bo_figures:
+            if i <= len(snaps):
+                ax = plot_bo(snaps[i - 1])
+                ax.set_title(f"{display_title(plan.name, name)}: the GP before controller {i}")
+                ax.figure.savefig(out / name / f"bo-{i:03d}.png", dpi=120, bbox_inches="tight")
+                plt.close(ax.figure)
+    fig = plot_progress(episodes_by_variant)
+    fig.suptitle(display_title(plan.name, "main"))
+    fig.savefig(out / "progress.png", dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plain(value: Any) -> Any:
+    """value with numpy arrays and scalars, tuples and paths made JSON / YAML plain."""
+    if isinstance(value, dict):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, (np.floating, np.integer)):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    return value
