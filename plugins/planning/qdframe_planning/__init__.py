@@ -2,6 +2,7 @@
 
 Public API (one concept per module):
 - arena: load_arena(path), arena_from_dict(data, source), Arena, TerrainRegion, ArenaError
+- gridmap: GridMap (walls from an ASCII or Moving AI grid map), parse_rows, read_movingai
 - grid: OccupancyGrid (walls inflated by the robot radius, default 10 x 10 cells)
 - astar: astar(blocked, start, goal, cell_size) -> Path | None, cost_to_go(blocked, goal, cell_size)
 - guide: AStarGuide(grid, goal): next A* waypoint and path-length estimate from any position
@@ -26,6 +27,7 @@ from .arena import Arena, ArenaError, TerrainRegion, arena_from_dict, load_arena
 from .astar import Path, astar, cost_to_go
 from .bo import GaussianProcess, SwingHeightBO, energy_per_step, objective
 from .grid import OccupancyGrid
+from .gridmap import GridMap
 from .guide import AStarGuide
 from .mcts import MCTSConfig, MCTSPlanner, Plan
 from .mpc import Episode, Executor, Step, run_goals, run_mpc
@@ -33,7 +35,7 @@ from .planners import Decision, Planner, RunPlanner
 from .synthetic import KinematicExecutor, arc_repertoire
 
 __all__ = [
-    "Arena", "ArenaError", "TerrainRegion", "arena_from_dict", "load_arena",
+    "Arena", "ArenaError", "TerrainRegion", "arena_from_dict", "load_arena", "GridMap",
     "Path", "astar", "cost_to_go",
     "GaussianProcess", "SwingHeightBO", "energy_per_step", "objective",
     "OccupancyGrid", "AStarGuide", "MCTSConfig", "MCTSPlanner", "Plan",

@@ -1,4 +1,4 @@
-"""Arenas described in YAML: size, walls, uneven-terrain regions, start pose, goals.
+"""Arenas described in YAML: size, walls (boxes or a grid map), uneven-terrain regions, start pose, goals.
 
 All lengths are metres, yaw is radians (counter-clockwise from +x). Example::
 
@@ -16,6 +16,24 @@ All lengths are metres, yaw is radians (counter-clockwise from +x). Example::
 Walls may overlap each other (to build L or T shapes); terrain regions may not overlap each other or a
 wall. Starts and goals must lie inside the arena and outside every wall. Any problem raises ArenaError
 naming the file and the key.
+
+Walls may also come from a grid map (gridmap.py), instead of or beside ``walls``::
+
+    map:                      # '.', 'G', 'S' passable, any other character a wall; row 0 is the top
+      rows: |                 # or a list of strings; or file: some.map (Moving AI octile format,
+        ..........            #   relative to the arena file)
+        ...####...
+        ..........
+      cell: 0.5               # metres per map cell
+      height: 0.5             # wall height (default 0.5)
+
+or in short ``map: [rows...]`` (or a block string) with ``cell: 0.5`` beside it. ``size`` is then
+optional (columns * cell by rows * cell; if given it must match); ``origin`` places the map as it
+places a sized arena. Blocked cells become walls (merged into rectangles, after the ``walls``
+boxes in ``Arena.walls``); a start or goal in one is refused naming the cell (row, col) and its
+character. ``Arena.map_cells`` is the map's (cols, rows), the default grid of a plan, and
+``Arena.map_occupancy()`` the occupancy grid at the map's resolution (its blocked cells, with
+robot radius 0).
 """
 
 from __future__ import annotations
@@ -32,6 +50,7 @@ from qdframe.errors import UserError
 
 from .geometry import boxes_overlap, points_in_boxes
 from .grid import OccupancyGrid
+from .gridmap import GridMap, MapError, parse_rows, read_movingai
 
 DEFAULT_WALL_HEIGHT = 0.5
 DEFAULT_GOAL_RADIUS = 0.25
@@ -89,6 +108,19 @@ class Arena:
     start: np.ndarray
     goals: np.ndarray
     goal_radius: float
+    grid_map: GridMap | None = None
+
+    @property
+    def map_cells(self) -> tuple[int, int] | None:
+        """(cols, rows) of the arena's grid map, or None without one."""
+        return None if self.grid_map is None else self.grid_map.shape[::-1]
+
+    def map_occupancy(self, robot_radius: float = 0.0) -> OccupancyGrid:
+        """The occupancy grid whose cells are the map's (robot_radius 0: exactly its blocked cells,
+        in grid order, row 0 at the lowest y); ArenaError for an arena without a map."""
+        if self.grid_map is None:
+            raise ArenaError(f"{self.source}: the arena has no map")
+        return self.occupancy(self.map_cells, robot_radius)
 
     @property
     def bounds(self) -> tuple[float, float, float, float]:
@@ -127,21 +159,81 @@ def load_arena(path: str | Path) -> Arena:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise ArenaError(f"{path}: not valid YAML: {exc}") from None
-    return arena_from_dict(data, source=str(path))
+    return arena_from_dict(data, source=str(path), base_dir=path.parent)
 
 
-_TOP_KEYS = {"size", "origin", "walls", "terrain", "start", "goals", "goal_radius"}
+def map_file(path: str | Path) -> Path | None:
+    """The Moving AI map file an arena file names (``map: {file: ...}``), resolved; None if none
+    (or the arena file cannot be read: load_arena reports that)."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError):
+        return None
+    m = data.get("map") if isinstance(data, dict) else None
+    return path.parent / m["file"] if isinstance(m, dict) and isinstance(m.get("file"), str) else None
+
+
+_TOP_KEYS = {"size", "origin", "walls", "map", "cell", "terrain", "start", "goals", "goal_radius"}
 _WALL_KEYS = {"min", "max", "height"}
+_MAP_KEYS = {"rows", "file", "cell", "height"}
 _TERRAIN_KEYS = {"min", "max", "spacing", "size", "height", "fill", "seed"}
 
 
-def arena_from_dict(data: Any, source: str = "<arena>") -> Arena:
-    """Validate a parsed arena description (see the module docstring); source names it in errors."""
+def _grid_map(v: "Validator", data: dict, base_dir: Path | None) -> tuple[GridMap | None, float]:
+    """The arena's map (or None) and its wall height, from the keys map and cell."""
+    raw = data.get("map")
+    if raw is None:
+        if "cell" in data:
+            v.fail("cell", "only an arena with a map has cells")
+        return None, DEFAULT_WALL_HEIGHT
+    if isinstance(raw, dict):
+        if "cell" in data:
+            v.fail("cell", "give cell inside map: {..., cell: ...}, not beside it")
+        v.keys("map", raw, _MAP_KEYS, required={"cell"})
+        if ("rows" in raw) == ("file" in raw):
+            v.fail("map", "give rows (the map's text) or file (a Moving AI .map file), one of them")
+        cell = v.positive("map.cell", raw["cell"])
+        wall_height = v.positive("map.height", raw.get("height", DEFAULT_WALL_HEIGHT))
+        key, text = ("map.rows", raw["rows"]) if "rows" in raw else ("map.file", raw["file"])
+    else:
+        if "cell" not in data:
+            v.fail("cell", "missing: an inline map needs cell (metres per map cell)")
+        cell, wall_height = v.positive("cell", data["cell"]), DEFAULT_WALL_HEIGHT
+        key, text = "map", raw
+    file = None
+    try:
+        if key == "map.file":
+            if not isinstance(text, str):
+                v.fail(key, f"must be a path to a Moving AI .map file, got {text!r}")
+            file = Path(text) if base_dir is None or Path(text).is_absolute() else base_dir / text
+            rows = read_movingai(file)
+        else:
+            rows = parse_rows(text)
+    except MapError as exc:
+        v.fail(key, str(exc))
+    return GridMap(rows, cell, file), wall_height
+
+
+def arena_from_dict(data: Any, source: str = "<arena>", base_dir: Path | None = None) -> Arena:
+    """Validate a parsed arena description (see the module docstring); source names it in errors,
+    base_dir is where a map file's relative path starts (the working directory when None)."""
     v = Validator(source)
     if not isinstance(data, dict):
         v.fail("", f"the arena must be a mapping of keys, got {type(data).__name__}")
-    v.keys("", data, _TOP_KEYS, required={"size", "start", "goals"})
-    width, height = v.vector("size", data["size"], 2)
+    v.keys("", data, _TOP_KEYS, required={"start", "goals"} | (set() if "map" in data else {"size"}))
+    grid_map, map_wall_height = _grid_map(v, data, base_dir)
+    if grid_map is not None:
+        rows, cols = grid_map.shape
+        mw, mh = cols * grid_map.cell, rows * grid_map.cell
+        if "size" in data:
+            w, h = v.vector("size", data["size"], 2)
+            if not (np.isclose(w, mw, rtol=1e-9, atol=0) and np.isclose(h, mh, rtol=1e-9, atol=0)):
+                v.fail("size", f"[{w:g}, {h:g}] does not match the map: {cols} columns x {rows} rows of "
+                               f"{grid_map.cell:g} m make {mw:g} x {mh:g} m")
+        width, height = mw, mh
+    else:
+        width, height = v.vector("size", data["size"], 2)
     if width <= 0 or height <= 0:
         v.fail("size", f"width and height must be positive, got [{width}, {height}]")
     origin = data.get("origin", "corner")
@@ -156,7 +248,18 @@ def arena_from_dict(data: Any, source: str = "<arena>") -> Arena:
         v.keys(key, w, _WALL_KEYS, required={"min", "max"})
         walls.append(v.box(key, w))
         wall_heights.append(v.positive(f"{key}.height", w.get("height", DEFAULT_WALL_HEIGHT)))
+    n_boxes = len(walls)
+    if grid_map is not None:
+        map_walls = grid_map.wall_boxes(bounds)
+        walls += map_walls.tolist()
+        wall_heights += [map_wall_height] * len(map_walls)
     walls_arr = np.array(walls, dtype=float).reshape(-1, 4)
+
+    def wall_name(j: int) -> str:
+        if j < n_boxes:
+            return f"walls[{j}]"
+        r0, c0, r1, c1 = grid_map.rectangles()[j - n_boxes]
+        return f"the map's wall cells rows {r0}-{r1 - 1}, cols {c0}-{c1 - 1}"
 
     regions = []
     for i, t in enumerate(v.sequence("terrain", data.get("terrain", []) or [])):
@@ -187,22 +290,29 @@ def arena_from_dict(data: Any, source: str = "<arena>") -> Arena:
             over = boxes_overlap(tboxes, walls_arr)
             if over.any():
                 i, j = np.argwhere(over)[0]
-                v.fail(f"terrain[{i}]", f"overlaps walls[{j}]; shrink the region to leave the wall out")
+                v.fail(f"terrain[{i}]", f"overlaps {wall_name(j)}; shrink the region to leave the wall out")
+
+    def free_point(key: str, xy) -> None:
+        v.free_point(key, xy, walls_arr[:n_boxes])
+        hit = grid_map.blocked_cell_at(xy, bounds) if grid_map is not None else None
+        if hit is not None:
+            v.fail(key, f"({xy[0]:g}, {xy[1]:g}) is in map cell (row {hit[0]}, col {hit[1]}), which is a wall "
+                        f"({hit[2]!r})")
 
     start = v.vector("start", data["start"], 3)
-    v.free_point("start", start[:2], walls_arr)
+    free_point("start", start[:2])
     goals_raw = v.sequence("goals", data["goals"])
     if not goals_raw:
         v.fail("goals", "needs at least one goal [x, y]")
     goals = np.array([v.vector(f"goals[{i}]", g, 2) for i, g in enumerate(goals_raw)], dtype=float)
     for i, g in enumerate(goals):
-        v.free_point(f"goals[{i}]", g, walls_arr)
+        free_point(f"goals[{i}]", g)
     goal_radius = v.positive("goal_radius", data.get("goal_radius", DEFAULT_GOAL_RADIUS))
 
     return Arena(
         source=source, width=width, height=height, origin=origin, walls=walls_arr,
         wall_heights=np.array(wall_heights, dtype=float), terrain=tuple(regions),
-        start=np.array(start, dtype=float), goals=goals, goal_radius=goal_radius,
+        start=np.array(start, dtype=float), goals=goals, goal_radius=goal_radius, grid_map=grid_map,
     )
 
 

@@ -44,8 +44,9 @@ class PlanCommand:
             if overrides:
                 raise UserError(f"{path}: an arena file takes no --set")
             arena = load_arena(path)
+            cells = f"map {arena.map_cells[0]} x {arena.map_cells[1]} cells, " if arena.map_cells else ""
             return (f"{path}: ok (arena {arena.bounds[2] - arena.bounds[0]:g} x "
-                    f"{arena.bounds[3] - arena.bounds[1]:g} m, {len(arena.walls)} wall(s), "
+                    f"{arena.bounds[3] - arena.bounds[1]:g} m, {cells}{len(arena.walls)} wall(s), "
                     f"{len(arena.goals)} goal(s))")
         plan = load_plan(path, overrides)
         make_robot(plan).close()
@@ -71,7 +72,8 @@ class PlanCommand:
 
 def _is_arena(raw: dict) -> bool:
     """An arena file: its required keys, and nothing a plan has."""
-    return {"size", "start", "goals"} <= set(raw) and not set(raw) & {"arena", "repertoire", "robot"}
+    return ({"start", "goals"} <= set(raw) and bool(set(raw) & {"size", "map"})
+            and not set(raw) & {"arena", "repertoire", "robot"})
 
 
 class PlanStage:
@@ -80,7 +82,7 @@ class PlanStage:
 
     plan: a plan file, relative to the pipeline file's folder, or the plan itself as a mapping
     (its paths relative to that folder too). The pipeline reuses a finished stage when its params,
-    inputs and ``digest_files`` (the plan file and its arena file) are unchanged.
+    inputs and ``digest_files`` (the plan file, its arena file and that one's map file) are unchanged.
     base_dir: given by the pipeline (the pipeline file's folder); the working directory otherwise.
     """
 
@@ -93,14 +95,19 @@ class PlanStage:
         self.overrides = list(set or [])
 
     def digest_files(self) -> list[Path]:
-        """Files whose contents decide the result: the plan file (if any) and its arena file."""
+        """Files whose contents decide the result: the plan file (if any), its arena file and the
+        arena's map file (if any)."""
+        from .arena import map_file
         from .plan import apply_overrides, read_plan_dict, resolve_arena_path
 
         if isinstance(self.plan, dict):
             data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")
-            return [resolve_arena_path(data.get("arena", ""), self.base_dir)]
-        data = read_plan_dict(self.plan, self.overrides)
-        return [Path(self.plan), resolve_arena_path(data.get("arena", ""), Path(self.plan).parent)]
+            files = [resolve_arena_path(data.get("arena", ""), self.base_dir)]
+        else:
+            data = read_plan_dict(self.plan, self.overrides)
+            files = [Path(self.plan), resolve_arena_path(data.get("arena", ""), Path(self.plan).parent)]
+        extra = map_file(files[-1])
+        return files + ([extra] if extra is not None and extra.exists() else [])  # a missing one: load_arena says so
 
     def run(self, inputs: dict, out: Path, progress: bool) -> None:
         from .plan import apply_overrides, load_plan, plan_from_dict

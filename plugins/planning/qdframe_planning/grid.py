@@ -4,6 +4,11 @@ Cells are indexed (row, col) = (iy, ix); row 0 is the lowest y. A cell is blocke
 it, or when its centre is closer than robot_radius to a wall. The first rule keeps every A* path (which
 moves between centres of free cells, diagonals only between four free cells) from crossing a wall; the
 second keeps the robot's clearance at the centres. The arena border blocks nothing by itself.
+
+Overlap means the open interiors intersect by more than OVERLAP_TOLERANCE (1e-9) of a cell side in
+both x and y: a wall that only touches a cell's edge, up to rounding (2.1 computed as 0.7 * 3 =
+2.0999999999999996 on 0.3 m cells), does not block the neighbour. So a grid with a map's own cells
+blocks exactly the map's wall cells (robot radius 0).
 """
 
 from __future__ import annotations
@@ -13,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .geometry import boxes_overlap, point_box_distance
+
+OVERLAP_TOLERANCE = 1e-9  # of a cell side
 
 
 @dataclass(frozen=True)
@@ -35,7 +42,8 @@ class OccupancyGrid:
         cell_boxes = np.stack([gx[:-1, :-1], gy[:-1, :-1], gx[1:, 1:], gy[1:, 1:]], axis=-1).reshape(-1, 4)
         walls = np.asarray(walls, dtype=float).reshape(-1, 4)
         centres = (cell_boxes[:, :2] + cell_boxes[:, 2:]) / 2
-        blocked = boxes_overlap(cell_boxes, walls).any(axis=1)
+        tol = OVERLAP_TOLERANCE * max(xs[1] - xs[0], ys[1] - ys[0])
+        blocked = boxes_overlap(cell_boxes, walls + np.array([tol, tol, -tol, -tol])).any(axis=1)
         blocked |= (point_box_distance(centres, walls) < robot_radius).any(axis=1)
         return cls(blocked.reshape(ny, nx), (xmin, ymin, xmax, ymax))
 

@@ -18,7 +18,8 @@ A plan file (all keys but arena, repertoire and robot optional)::
     goal_radius: null                    # null: the arena's
     max_steps: 50                        # controllers per goal (the step cap)
     seed: 0
-    grid: [10, 10]                       # occupancy cells (nx, ny) for A*
+    grid: [10, 10]                       # occupancy cells (nx, ny) for A*; default the map's cells
+                                         # for an arena given as a map, else 10 x 10
     border_walls: true                   # the arena border as walls in the robot's world
     min_distance: 0.0                    # drop repertoire actions moving less than this (m)
     bo_figures: [1, 6, 11]               # controllers whose GP model and acquisition are drawn
@@ -273,7 +274,7 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
 
     goal_radius = data.get("goal_radius")
     goal_radius = arena.goal_radius if goal_radius is None else v.number("goal_radius", goal_radius, low=1e-9)
-    grid = data.get("grid", [10, 10])
+    grid = data.get("grid", list(arena.map_cells) if arena.map_cells else [10, 10])
     if not isinstance(grid, list) or len(grid) != 2:
         v.fail("grid", f"must be [nx, ny], got {grid!r}")
     grid = tuple(v.number("grid", g, integer=True, low=1) for g in grid)
