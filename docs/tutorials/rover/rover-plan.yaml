@@ -3,6 +3,6 @@ plugins: [rover_plugin]
 arena: arena.yaml
 repertoire: runs/rover
 robot: {type: rover, walks: "${repertoire}"}
-swing: {policy: fixed, value: 0.0}
-mcts: {iterations: 300}
+planner: {type: mcts, iterations: 300}
+adaptation: {type: fixed, value: 0.0}   # the rover has no swing height to adapt
 max_steps: 30
