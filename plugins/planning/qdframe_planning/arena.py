@@ -201,18 +201,16 @@ def _grid_map(v: "Validator", data: dict, base_dir: Path | None) -> tuple[GridMa
             v.fail("cell", "missing: an inline map needs cell (metres per map cell)")
         cell, wall_height = v.positive("cell", data["cell"]), DEFAULT_WALL_HEIGHT
         key, text = "map", raw
-    file = None
     try:
         if key == "map.file":
             if not isinstance(text, str):
                 v.fail(key, f"must be a path to a Moving AI .map file, got {text!r}")
-            file = Path(text) if base_dir is None or Path(text).is_absolute() else base_dir / text
-            rows = read_movingai(file)
+            rows = read_movingai(Path(text) if base_dir is None else base_dir / text)
         else:
             rows = parse_rows(text)
     except MapError as exc:
         v.fail(key, str(exc))
-    return GridMap(rows, cell, file), wall_height
+    return GridMap(rows, cell), wall_height
 
 
 def arena_from_dict(data: Any, source: str = "<arena>", base_dir: Path | None = None) -> Arena:
@@ -221,7 +219,7 @@ def arena_from_dict(data: Any, source: str = "<arena>", base_dir: Path | None = 
     v = Validator(source)
     if not isinstance(data, dict):
         v.fail("", f"the arena must be a mapping of keys, got {type(data).__name__}")
-    v.keys("", data, _TOP_KEYS, required={"start", "goals"} | (set() if "map" in data else {"size"}))
+    v.keys("", data, _TOP_KEYS, required={"start", "goals"} | (set() if data.get("map") is not None else {"size"}))
     grid_map, map_wall_height = _grid_map(v, data, base_dir)
     if grid_map is not None:
         rows, cols = grid_map.shape

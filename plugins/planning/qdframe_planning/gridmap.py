@@ -29,11 +29,10 @@ class MapError(ValueError):
 
 @dataclass(frozen=True)
 class GridMap:
-    """rows: the map's text, row 0 on top; cell: metres per cell; file: the .map file, if any."""
+    """rows: the map's text, row 0 on top; cell: metres per cell."""
 
     rows: tuple[str, ...]
     cell: float
-    file: Path | None = None
 
     @property
     def shape(self) -> tuple[int, int]:
