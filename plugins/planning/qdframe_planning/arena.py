@@ -19,15 +19,17 @@ naming the file and the key.
 
 Walls may also come from a grid map (gridmap.py), instead of or beside ``walls``::
 
-    map:                      # '.', 'G', 'S' passable, any other character a wall; row 0 is the top
-      rows: |                 # or a list of strings; or file: some.map (Moving AI octile format,
-        ..........            #   relative to the arena file)
-        ...####...
-        ..........
+    map:
       cell: 0.5               # metres per map cell
       height: 0.5             # wall height (default 0.5)
+      rows: |
+        ..........
+        ...####...
+        ..........
 
-or in short ``map: [rows...]`` (or a block string) with ``cell: 0.5`` beside it. ``size`` is then
+'.', 'G' and 'S' are passable, any other character is a wall; row 0 is the top of the arena.
+rows may also be a list of strings; ``file: some.map`` (a Moving AI octile file, relative to the
+arena file) replaces rows. Or in short ``map: [rows...]`` (or a block string) with ``cell: 0.5`` beside it. ``size`` is then
 optional (columns * cell by rows * cell; if given it must match); ``origin`` places the map as it
 places a sized arena. Blocked cells become walls (merged into rectangles, after the ``walls``
 boxes in ``Arena.walls``); a start or goal in one is refused naming the cell (row, col) and its
