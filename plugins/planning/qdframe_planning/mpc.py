@@ -21,12 +21,12 @@ from typing import Callable
 
 import numpy as np
 
+from .adaptations import SwingPolicy, make_swing_policy
 from .astar import astar
 from .bo import energy_per_step
 from .grid import OccupancyGrid
 from .guide import AStarGuide
 from .planners import RunPlanner
-from .adaptations import SwingPolicy, make_swing_policy
 
 Executor = Callable[[int, float], tuple]  # (pose (3,), collisions[, energy])
 
