@@ -127,3 +127,17 @@ def test_an_outside_adaptation_runs_from_plan_parameters(tmp_path, rover_run, on
         expected.append(min(max(x - 0.15 if h else x + 0.15, 0.0), 0.4))
     np.testing.assert_allclose(xs, expected)
     assert xs.min() < 0.4  # it did raise the swing
+
+
+def test_the_outside_planner_gets_round_the_walls_of_a_map_arena(tmp_path, rover_run, on_path):
+    """rooms.yaml (a grid map): the rover, planning on the map's 16 x 12 cells, reaches the goal
+    behind the map's wall without touching it or the pillar."""
+    arena = HERE.parent / "arenas" / "rooms.yaml"
+    out = tmp_path / "out"
+    assert cli_main(["plan", str(plan_file(tmp_path, rover_run, arena=str(arena), max_steps=60)), "--out",
+                     str(out), "--quiet"]) == 0
+    (row,) = json.loads((out / "summary.json").read_text())["rows"]
+    assert row["status"] == "reached" and row["wall_contacts"] == 0, row
+    traj = json.loads((out / "main" / "trajectory.json").read_text())
+    path = np.array(traj["goals"][0]["astar_path"])
+    assert path[:, 1].max() > 2.0  # the grid path goes over the wall's top end (y = 2 m)
