@@ -1,0 +1,196 @@
+"""Mutation score of the core's concept modules and the plugins' algorithms (mutmut).
+
+    .venv/bin/python benchmarks/mutation.py                 # every module (long: tens of minutes)
+    .venv/bin/python benchmarks/mutation.py scores grid     # some modules, by the names below
+    .venv/bin/python benchmarks/mutation.py --list          # the modules and their test files
+
+Each module is mutated alone in a scratch copy of the repository (``--work``, a temporary folder
+by default), and each mutant is run against that module's fast targeted test files only (below),
+never the whole suite; mutmut further runs only the tests that call the mutated function. Needs
+the mutation extra (``pip install -e ".[mutation]"``). Prints killed / total and the score per
+module, then every surviving mutant (file:line and the change). Mutants listed in
+``benchmarks/mutation_equivalent.yaml`` (keyed by file, function and change, with the reason they
+cannot change behaviour) are left out of the score and shown apart. Not part of CI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+EQUIVALENT = Path(__file__).with_name("mutation_equivalent.yaml")
+PLANNING, HEXAPOD = "plugins/planning", "plugins/hexapod"
+CONTAINER_TESTS = ["tests/test_containers.py", "tests/test_properties.py"]
+
+# name -> (source file, package root it is imported from, targeted test files)
+MODULES: dict[str, tuple[str, str, list[str]]] = {
+    "grid": ("qdframe/containers/grid.py", ".", CONTAINER_TESTS),
+    "cvt": ("qdframe/containers/cvt.py", ".", CONTAINER_TESTS),
+    "archive": ("qdframe/containers/archive.py", ".", CONTAINER_TESTS + ["tests/test_scores.py"]),
+    "cells": ("qdframe/containers/cells.py", ".", CONTAINER_TESTS),
+    "base": ("qdframe/containers/base.py", ".", CONTAINER_TESTS),
+    "population": ("qdframe/containers/population.py", ".", CONTAINER_TESTS),
+    "scores": ("qdframe/scores.py", ".", ["tests/test_scores.py"]),
+    "selectors": ("qdframe/selectors.py", ".", ["tests/test_selectors.py"]),
+    "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py", "tests/test_properties.py"]),
+    "algorithm": ("qdframe/algorithm.py", ".", ["tests/test_algorithm.py", "tests/test_properties.py"]),
+    "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_run.py"]),
+    "recipe": ("qdframe/recipe.py", ".", ["tests/test_recipe.py"]),
+    "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py"]),
+    "astar": (f"{PLANNING}/qdframe_planning/astar.py", PLANNING, [f"{PLANNING}/tests/test_astar.py"]),
+    "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py"]),
+    "bo": (f"{PLANNING}/qdframe_planning/bo.py", PLANNING, [f"{PLANNING}/tests/test_bo.py"]),
+    "fitness": (f"{HEXAPOD}/qdframe_hexapod/fitness.py", HEXAPOD,
+                [f"{HEXAPOD}/tests/test_fitness.py", "tests/test_properties.py"]),
+    "gait": (f"{HEXAPOD}/qdframe_hexapod/gait.py", HEXAPOD, [f"{HEXAPOD}/tests/test_gait.py"]),
+    "primitives": (f"{HEXAPOD}/qdframe_hexapod/primitives.py", HEXAPOD, [f"{HEXAPOD}/tests/test_primitives.py"]),
+}
+COPY = ["qdframe", "tests/conftest.py", "tests/support", "recipes", f"{HEXAPOD}/tests/hexapod_cases.py"]  # + tests
+
+
+def scratch_copy(name: str, work: Path) -> tuple[Path, str]:
+    """A copy of what the module's tests need, the module's package at the top (mutmut imports
+    mutated code from the project's root, so a plugin's package moves up from plugins/X/)."""
+    source, root, tests = MODULES[name]
+    dest = work / name
+    if dest.exists():
+        shutil.rmtree(dest)
+    dest.mkdir(parents=True)
+    for rel in COPY + tests:
+        src = REPO / rel
+        (dest / rel).parent.mkdir(parents=True, exist_ok=True)
+        if src.is_dir():
+            shutil.copytree(src, dest / rel, ignore=shutil.ignore_patterns("__pycache__"))
+        elif src.exists():
+            shutil.copy2(src, dest / rel)
+    package = Path(source).relative_to(root).parts[0]
+    if root != ".":
+        shutil.copytree(REPO / root / package, dest / package, ignore=shutil.ignore_patterns("__pycache__"))
+    mutated = str(Path(source).relative_to(root))
+    lines = ["[mutmut]", f"source_paths={package}/", f"only_mutate={mutated}",
+             "also_copy=", "    recipes", *[f"    {d}" for d in sorted({str(Path(t).parent) for t in tests} - {"tests"})],
+             "pytest_add_cli_args_test_selection=", *[f"    {t}" for t in tests],
+             "pytest_add_cli_args=", "    -p", "    no:cacheprovider", "    -q", ""]
+    (dest / "setup.cfg").write_text("\n".join(lines))
+    return dest, mutated
+
+
+def function_lines(path: Path) -> dict[str, int]:
+    """'Class.method' / 'function' -> line of its ``def``."""
+    out: dict[str, int] = {}
+
+    def visit(node, prefix):
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                out[prefix + child.name] = child.lineno
+            elif isinstance(child, ast.ClassDef):
+                visit(child, prefix + child.name + ".")
+    visit(ast.parse(path.read_text()), "")
+    return out
+
+
+def describe(mutmut: list[str], cwd: Path, mutant: str, mutated: str, defs: dict[str, int]) -> dict:
+    """File, line, function and the removed / added lines of one mutant (from ``mutmut show``)."""
+    local = mutant.split(".")[-1]
+    m = re.match(r"x[ǁ_](.*?)__mutmut_\d+$", local)
+    function = m.group(1).replace("ǁ", ".").strip(".") if m else local
+    diff = subprocess.run(mutmut + ["show", mutant], cwd=cwd, capture_output=True, text=True).stdout
+    removed, added, line, offset = [], [], None, None
+    for text in diff.splitlines():
+        if text.startswith("@@"):
+            offset = int(re.match(r"@@ -(\d+)", text).group(1)) - 1
+        elif offset is None or text.startswith(("---", "+++")):
+            continue
+        elif text.startswith("-"):
+            removed.append(text[1:].strip())
+            line = line or defs.get(function, 1) + offset
+            offset += 1
+        elif text.startswith("+"):
+            added.append(text[1:].strip())
+        else:
+            offset += 1
+    return {"file": mutated, "line": line, "function": function,
+            "change": " / ".join(removed) + "  ->  " + " / ".join(added)}
+
+
+def key(d: dict) -> str:
+    return f"{d['file']} | {d['function']} | {d['change']}"
+
+
+def run_module(name: str, work: Path, children: int, mutmut: list[str]) -> dict:
+    dest, mutated = scratch_copy(name, work)
+    source, root, _ = MODULES[name]
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    log = dest / "mutmut.log"
+    with open(log, "w") as f:
+        subprocess.run(["nice", "-n", "5"] + mutmut + ["run", "--max-children", str(children)],
+                       cwd=dest, stdout=f, stderr=subprocess.STDOUT, env=env)
+    out = subprocess.run(mutmut + ["results", "--all", "true"], cwd=dest, capture_output=True, text=True).stdout
+    status = dict(re.findall(r"^\s*(\S+): (.+)$", out, re.M))
+    defs = function_lines(REPO / source)
+    return {"status": status, "describe": lambda m: describe(mutmut, dest, m, source, defs)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("modules", nargs="*", help=f"among: {', '.join(MODULES)} (all by default)")
+    p.add_argument("--work", type=Path, help="scratch folder (kept; a temporary one by default)")
+    p.add_argument("--children", type=int, default=1, help="parallel mutants (default 1: shared cores)")
+    p.add_argument("--list", action="store_true")
+    args = p.parse_args(argv)
+    if args.list:
+        for name, (source, _, tests) in MODULES.items():
+            print(f"{name:11} {source:45} {' '.join(tests)}")
+        return 0
+    unknown = [m for m in args.modules if m not in MODULES]
+    if unknown:
+        p.error(f"unknown module(s) {unknown}; choose among {', '.join(MODULES)}")
+    mutmut = [str(Path(sys.executable).with_name("mutmut"))]
+    equivalent = yaml.safe_load(EQUIVALENT.read_text()) or {} if EQUIVALENT.exists() else {}
+    work = args.work or Path(tempfile.mkdtemp(prefix="qdframe-mutation-"))
+    rows, survivors, excluded = [], [], []
+    for name in args.modules or list(MODULES):
+        result = run_module(name, work, args.children, mutmut)
+        status = result["status"]
+        killed = sum(s == "killed" for s in status.values())
+        bad = {m: s for m, s in status.items() if s not in ("killed",)}
+        equiv, live = 0, []
+        for mutant, s in sorted(bad.items()):
+            d = result["describe"](mutant)
+            d["status"] = s
+            if key(d) in equivalent and s == "survived":
+                equiv += 1
+                excluded.append((d, equivalent[key(d)]))
+            else:
+                live.append(d)
+        # timeouts count as killed (the mutant hangs the tests), as mutmut and cosmic-ray both do
+        killed += sum(d["status"] == "timeout" for d in live)
+        live = [d for d in live if d["status"] != "timeout"]
+        total = len(status) - equiv
+        rows.append((name, killed, total, equiv, killed / total if total else float("nan")))
+        survivors += live
+    print(f"\n| module | killed / total | score | equivalent (excluded) |\n|---|---:|---:|---:|")
+    for name, killed, total, equiv, score in rows:
+        print(f"| {name} | {killed} / {total} | {100 * score:.1f} % | {equiv} |")
+    print(f"\nSurviving mutants ({len(survivors)}):")
+    for d in sorted(survivors, key=lambda d: (d["file"], d["line"] or 0)):
+        print(f"  {d['file']}:{d['line']} [{d['status']}] {d['function']}: {d['change']}")
+    print(f"\nEquivalent mutants, excluded ({len(excluded)}; reasons from {EQUIVALENT.name}):")
+    for d, reason in excluded:
+        print(f"  {d['file']}:{d['line']} {d['function']}: {d['change']}\n      {reason}")
+    print(f"\nScratch copies in {work}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
