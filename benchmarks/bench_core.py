@@ -80,11 +80,11 @@ EMITTERS, EMITTER_BATCH = 15, 36
 BOUND = 5.12
 OPERATORS = {
     # name: (qdframe operator factory, pyribs emitter factory)
-    "gaussian": (lambda: GaussianMutation(sigma=0.5, relative=False),
+    "gaussian": (lambda: GaussianMutation(sigma=0.5, relative=False, bounds="clip"),  # pyribs clips
                  lambda archive, init, seed: GaussianEmitter(
                      archive, sigma=0.5, initial_solutions=init, bounds=[(-BOUND, BOUND)] * DIM,
                      batch_size=EMITTER_BATCH, seed=seed)),
-    "iso_line": (lambda: IsoLine(iso_sigma=0.1, line_sigma=0.2),
+    "iso_line": (lambda: IsoLine(iso_sigma=0.1, line_sigma=0.2, bounds="clip"),
                  lambda archive, init, seed: IsoLineEmitter(
                      archive, iso_sigma=0.1, line_sigma=0.2, initial_solutions=init,
                      bounds=[(-BOUND, BOUND)] * DIM, batch_size=EMITTER_BATCH, seed=seed)),
@@ -188,8 +188,8 @@ def run_qdframe_full_path(shape, operator, generations, seed, folder, every=10):
     from qdframe.recipe import resolve
     from qdframe.run import start_run
 
-    variation = ({"type": "gaussian", "sigma": 0.5, "relative": False} if operator == "gaussian"
-                 else {"type": "iso_line", "iso_sigma": 0.1, "line_sigma": 0.2})
+    variation = ({"type": "gaussian", "sigma": 0.5, "relative": False, "bounds": "clip"} if operator == "gaussian"
+                 else {"type": "iso_line", "iso_sigma": 0.1, "line_sigma": 0.2, "bounds": "clip"})
     raw = {"name": "bench", "seed": seed, "task": {"type": "sphere", "dim": DIM},
            "container": {"type": "grid", "shape": list(shape)}, "selector": {"type": "uniform"},
            "variation": [variation], "batch_size": BATCH, "budget": {"generations": generations},

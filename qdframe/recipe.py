@@ -105,7 +105,9 @@ TOP: dict[str, tuple[Any, Any, str]] = {
 UNHASHED = ("executor", "checkpoint", "budget", "outputs")
 # Keys added after runs were made: hashed only when set, so those runs keep their hashes (and
 # can still be resumed and reused by pipelines). A component's parameters added later are named
-# in its class attribute ``hashed_when_set``: hashed only when they differ from their default.
+# in its class attribute ``hashed_when_set``: hashed only when they differ from their default;
+# those in ``hashed_unless`` (name -> value) only when they differ from the value the earlier
+# runs had, for a parameter whose new default changed the results.
 HASHED_WHEN_SET = ("init_from", "emitters", "scheduler", "soft_archive")
 
 
@@ -128,11 +130,12 @@ def _hashed_params(registry: Registry, kind: str, value: dict) -> dict:
         cls = registry.get(kind, value.get("type"))
     except RecipeError:
         return value
-    late = getattr(cls, "hashed_when_set", ())
-    if not late:
+    late, legacy = getattr(cls, "hashed_when_set", ()), getattr(cls, "hashed_unless", {})
+    if not late and not legacy:
         return value
     defaults = {p.name: p.default for p in params_of(cls)}
-    return {k: v for k, v in value.items() if not (k in late and k in defaults and v == defaults[k])}
+    return {k: v for k, v in value.items() if not (k in late and k in defaults and v == defaults[k])
+            and not (k in legacy and v == legacy[k])}
 
 
 def plain(value: Any) -> Any:

@@ -1,19 +1,41 @@
 """Variation operators: parents (n, genome_dim) -> offspring (n, genome_dim), within bounds.
 
 Operators are applied in the order the recipe lists them. Binary operators (SBX, iso+line)
-mate parent i with another parent of the same batch chosen at random. Every operator clips
-its result into [low, high].
+mate parent i with another parent of the same batch chosen at random. Offspring stay in
+[low, high] without piling up on a bound: polynomial mutation and SBX use Deb's bounded forms
+(their steps are drawn within the bounds), Gaussian and iso+line reflect a step that leaves the
+bounds back into them (``bounds: reflect``). ``bounds: clip`` moves it onto the bound instead,
+pyribs's convention (its GaussianEmitter and IsoLineEmitter clip), kept for like-for-like
+comparisons: with it a share of the offspring sits exactly on a bound.
 """
 
 from __future__ import annotations
+
+from typing import Literal
 
 import numpy as np
 
 
 class Variation:
+    # a parameter added after runs were made, hashed only when it differs from the value those
+    # runs had (recipe.py), so a recipe that asks for the old behaviour keeps their hash
+    hashed_unless: dict = {}
+
     def __call__(self, genomes: np.ndarray, rng: np.random.Generator, low: np.ndarray,
                  high: np.ndarray) -> np.ndarray:
         raise NotImplementedError
+
+
+def into_bounds(x: np.ndarray, low: np.ndarray, high: np.ndarray, mode: str) -> np.ndarray:
+    """x folded into [low, high]: mirrored at each bound as often as needed (``reflect``: a step
+    of s past a bound lands s inside it), or moved onto the nearer bound (``clip``)."""
+    if mode == "reflect":
+        low, high = np.broadcast_to(low, x.shape), np.broadcast_to(high, x.shape)
+        span = high - low
+        period = np.where(span > 0, 2 * span, 1.0)
+        t = np.mod(x - low, period)
+        x = low + np.where(t > span, period - t, t)
+    return np.clip(x, low, high)  # after reflection: only rounding
 
 
 def _mates(n: int, rng: np.random.Generator) -> np.ndarray:
@@ -48,17 +70,21 @@ class PolynomialMutation(Variation):
         val_hi = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * xy2
         delta = np.where(lo_side, np.power(val_lo, p) - 1.0, 1.0 - np.power(np.abs(val_hi), p))
         x = np.where(mutate, x + delta * span, x)
-        return np.clip(x, low, high)
+        return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding
 
 
 class GaussianMutation(Variation):
     """Add N(0, sigma^2) to each gene with probability ``rate``; sigma is a share of each gene's
-    range when ``relative``."""
+    range when ``relative``. A step past a bound is reflected back inside (``bounds: reflect``) or
+    moved onto the bound (``clip``, pyribs's convention)."""
 
-    def __init__(self, *, sigma: float = 0.1, rate: float = 1.0, relative: bool = True):
+    hashed_unless = {"bounds": "clip"}
+
+    def __init__(self, *, sigma: float = 0.1, rate: float = 1.0, relative: bool = True,
+                 bounds: Literal["reflect", "clip"] = "reflect"):
         if sigma < 0 or not 0 <= rate <= 1:
             raise ValueError(f"gaussian: need sigma >= 0 and 0 <= rate <= 1, got {sigma}, {rate}")
-        self.sigma, self.rate, self.relative = float(sigma), float(rate), bool(relative)
+        self.sigma, self.rate, self.relative, self.bounds = float(sigma), float(rate), bool(relative), bounds
 
     def __call__(self, genomes, rng, low, high):
         scale = self.sigma * (high - low) if self.relative else self.sigma
@@ -67,40 +93,59 @@ class GaussianMutation(Variation):
         if self.rate < 1.0:
             x[rng.random(genomes.shape) >= self.rate] = 0.0
         x += genomes
-        return np.clip(x, low, high, out=x)
+        return into_bounds(x, low, high, self.bounds)
 
 
 class IsoLine(Variation):
     """Vassiliades & Mouret's iso+line: x + iso_sigma N(0, I) + line_sigma N(0, 1) (y - x),
-    y a random mate (sigmas absolute, as in pyribs's IsoLineEmitter)."""
+    y a random mate (sigmas absolute, as in pyribs's IsoLineEmitter). ``bounds`` as for gaussian
+    (pyribs clips)."""
 
-    def __init__(self, *, iso_sigma: float = 0.01, line_sigma: float = 0.2):
-        self.iso_sigma, self.line_sigma = float(iso_sigma), float(line_sigma)
+    hashed_unless = {"bounds": "clip"}
+
+    def __init__(self, *, iso_sigma: float = 0.01, line_sigma: float = 0.2,
+                 bounds: Literal["reflect", "clip"] = "reflect"):
+        self.iso_sigma, self.line_sigma, self.bounds = float(iso_sigma), float(line_sigma), bounds
 
     def __call__(self, genomes, rng, low, high):
         n = genomes.shape[0]
         y = genomes[_mates(n, rng)]
         iso = rng.normal(0.0, self.iso_sigma, genomes.shape)
         line = rng.normal(0.0, self.line_sigma, (n, 1))
-        return np.clip(genomes + iso + line * (y - genomes), low, high)
+        return into_bounds(genomes + iso + line * (y - genomes), low, high, self.bounds)
 
 
 class SBX(Variation):
     """Simulated binary crossover (Deb & Agrawal): with probability ``rate`` a parent is crossed
-    with a random mate, gene by gene with probability 0.5, spread ``eta``; one child per parent.
-    ``rate: 0`` disables it."""
+    with a random mate, gene by gene with probability 0.5, spread ``eta``; one child per parent,
+    on its parent's side of the pair's midpoint. ``rate: 0`` disables it. ``bounds: deb``: Deb's
+    bounded SBX (NSGA-II's code): the spread factor's law is cut at the bound on the child's side
+    and renormalised, so children never leave the bounds; ``clip``: the unbounded law, clipped."""
 
-    def __init__(self, *, eta: float = 15.0, rate: float = 0.9):
+    hashed_unless = {"bounds": "clip"}
+
+    def __init__(self, *, eta: float = 15.0, rate: float = 0.9, bounds: Literal["deb", "clip"] = "deb"):
         if eta < 0 or not 0 <= rate <= 1:
             raise ValueError(f"sbx: need eta >= 0 and 0 <= rate <= 1, got {eta}, {rate}")
-        self.eta, self.rate = float(eta), float(rate)
+        self.eta, self.rate, self.bounds = float(eta), float(rate), bounds
 
     def __call__(self, genomes, rng, low, high):
         n = genomes.shape[0]
         x, y = genomes, genomes[_mates(n, rng)]
         u = rng.random(x.shape)
-        beta = np.where(u <= 0.5, (2 * u) ** (1 / (self.eta + 1)),
-                        (1 / (2 * (1 - u))) ** (1 / (self.eta + 1)))
+        e = self.eta + 1
+        if self.bounds == "deb":
+            # the largest spread keeping the child in bounds: beta_max = 1 + 2 room / |x - y|
+            gap = np.abs(x - y)
+            room = np.where(x < y, x - low, high - x)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                beta_max = 1 + 2 * np.maximum(room, 0) / gap
+            alpha = 2 - np.where(gap > 0, beta_max, np.inf) ** -e  # twice the law's mass below beta_max
+        else:
+            alpha = np.full(x.shape, 2.0)
+        au = alpha * u
+        with np.errstate(divide="ignore"):
+            beta = np.where(au <= 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))
         child = 0.5 * ((1 + beta) * x + (1 - beta) * y)
         gene = rng.random(x.shape) < 0.5
         cross = (rng.random((n, 1)) < self.rate) & gene

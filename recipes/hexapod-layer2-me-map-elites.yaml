@@ -9,7 +9,7 @@ init_size: 100
 container: {type: grid, shape: [100, 100], bounds: [[-1.25, 1.25], [-0.8, 0.8]]}
 emitters:
   - {type: selection, selector: {type: uniform}, variation: [{type: polynomial, eta: 15, rate: 0.03}]}
-  - {type: selection, selector: {type: uniform}, variation: [{type: iso_line, iso_sigma: 0.01, line_sigma: 0.2}]}
+  - {type: selection, selector: {type: uniform}, variation: [{type: iso_line, iso_sigma: 0.01, line_sigma: 0.2, bounds: clip}]}
   - {type: cma_me, ranker: 2imp, sigma0: 0.05}
   - {type: cma_me, ranker: 2rd, sigma0: 0.05}
   - {type: cma_me, ranker: 2obj, sigma0: 0.05}

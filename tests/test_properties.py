@@ -14,7 +14,7 @@ from hypothesis.extra.numpy import arrays
 from qdframe.containers.cvt import CVTGrid
 from qdframe.containers.grid import Grid
 from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, Individuals
-from qdframe.variation import SBX, PolynomialMutation
+from qdframe.variation import SBX, GaussianMutation, IsoLine, PolynomialMutation
 
 finite = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 
@@ -168,6 +168,77 @@ def test_polynomial_offspring_stay_in_bounds(eta, seed):
     parents = rng.uniform(low, high, (200, 3))
     child = PolynomialMutation(eta=eta, rate=0.5)(parents, rng, low, high)
     assert np.all(child >= low) and np.all(child <= high)
+
+
+OPERATORS = {
+    "polynomial": lambda scale: PolynomialMutation(eta=5.0 / scale, rate=1.0),
+    "gaussian": lambda scale: GaussianMutation(sigma=scale, rate=1.0),
+    "iso_line": lambda scale: IsoLine(iso_sigma=scale, line_sigma=3 * scale),
+    "sbx": lambda scale: SBX(eta=1.0 / scale, rate=1.0),
+}
+
+
+@given(st.sampled_from(sorted(OPERATORS)), st.floats(0.01, 3.0), st.integers(0, 2 ** 31 - 1),
+       st.lists(st.tuples(finite, st.floats(1e-3, 1e3)), min_size=1, max_size=4))
+def test_offspring_stay_in_bounds_without_piling_up_on_them(name, scale, seed, bounds):
+    """Parents strictly inside, many of them close to a bound, steps of up to 3 ranges: every
+    child is in bounds and (continuous operators, each gene changed) almost none lies exactly on
+    a bound, as clipping would put them (test_clip_piles_offspring_up_on_the_bound)."""
+    rng = np.random.default_rng(seed)
+    low = np.array([lo for lo, _ in bounds])
+    high = low + np.array([w for _, w in bounds])
+    near = rng.random((300, len(bounds))) < 0.5
+    share = np.where(near, rng.uniform(1e-6, 0.02, (300, len(bounds))), rng.uniform(0.02, 0.98, (300, len(bounds))))
+    share = np.where(rng.random(share.shape) < 0.5, share, 1 - share)
+    parents = low + share * (high - low)
+    assume(np.all((parents > low) & (parents < high)))
+    child = OPERATORS[name](scale)(parents, rng, low, high)
+    assert np.all((child >= low) & (child <= high))
+    assert np.mean((child == low) | (child == high)) < 0.01
+
+
+def test_clip_piles_offspring_up_on_the_bound():
+    """bounds: clip (pyribs's convention) moves every step past a bound onto it: from 0.01 with
+    sigma 0.5 that is P(N(0.01, 0.5) < 0) = Phi(-0.02) of the children, on the bound 0."""
+    from scipy.stats import norm
+
+    rng = np.random.default_rng(4)
+    parents = np.full((20_000, 1), 0.01)
+    child = GaussianMutation(sigma=0.5, relative=False, bounds="clip")(parents, rng, np.zeros(1), np.full(1, 10.0))
+    assert np.mean(child == 0.0) == pytest.approx(norm.cdf(-0.02), abs=0.012)
+
+
+@pytest.mark.parametrize("x0, sigma", [(0.05, 0.2), (0.5, 0.7), (0.97, 0.05)])
+def test_reflected_gaussian_matches_the_folded_normal(x0, sigma):
+    """Reflecting at 0 and 1 folds N(x0, sigma^2) with period 2: y <= t for x in [2k - t, 2k + t],
+    so P(Y <= t) = sum_k Phi((2k + t - x0) / sigma) - Phi((2k - t - x0) / sigma)."""
+    from scipy.stats import kstest, norm
+
+    rng = np.random.default_rng(5)
+    child = GaussianMutation(sigma=sigma, relative=True)(np.full((30_000, 1), x0), rng, np.zeros(1), np.ones(1))[:, 0]
+    k = np.arange(-6, 7)[:, None]
+    cdf = lambda t: (norm.cdf((2 * k + t - x0) / sigma) - norm.cdf((2 * k - t - x0) / sigma)).sum(axis=0)  # noqa: E731
+    assert kstest(child, lambda t: cdf(np.atleast_1d(t))).pvalue > 1e-3
+
+
+@pytest.mark.parametrize("eta, x, y", [(2.0, 0.1, 0.3), (15.0, 0.02, 0.05), (0.5, 0.3, 0.31)])
+def test_bounded_sbx_spread_is_cut_at_the_bound(eta, x, y):
+    """Deb's bounded SBX, the child of x next to the bound 0 (mate y > x): its spread
+    beta = (mid - child) / half the distance follows the unbounded law (P(beta <= b) = b^(eta+1)/2
+    below 1, 1 - b^-(eta+1)/2 above) cut at beta_max = 1 + 2 x / (y - x), where the child
+    reaches 0, and renormalised by its mass there."""
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(6)
+    genes, e = 20_000, eta + 1
+    parents = np.vstack([np.full(genes, x), np.full(genes, y)])
+    child = SBX(eta=eta, rate=1.0)(parents, rng, np.zeros(genes), np.full(genes, 10.0))[0]
+    crossed = child != x
+    assert 0.45 < crossed.mean() < 0.55 and child.min() > 0
+    beta = ((x + y) / 2 - child[crossed]) / ((y - x) / 2)
+    beta_max = 1 + 2 * x / (y - x)
+    unbounded = lambda b: np.where(b <= 1, 0.5 * b ** e, 1 - 0.5 * b ** -e)  # noqa: E731
+    assert kstest(beta, lambda b: unbounded(np.minimum(b, beta_max)) / unbounded(beta_max)).pvalue > 1e-3
 
 
 @pytest.mark.parametrize("eta", [2.0, 15.0])

@@ -91,8 +91,12 @@ def test_hash_ignores_executor_and_budget_but_not_seed(tmp_path):
 def test_saved_runs_keep_their_hash():
     """The hash of a shipped recipe, pinned: a change to it (a new key or parameter default in
     the hash) makes every saved run refuse to resume and every pipeline stage rerun. New keys
-    go in HASHED_WHEN_SET; change the pin only for a change of results, and say so."""
-    assert recipe_hash(load_recipe(REPO / "recipes" / "quick-sphere.yaml")) == \
+    go in HASHED_WHEN_SET; change the pin only for a change of results, and say so. Changed
+    once: Gaussian mutation's default bounds became reflect (was clip); with bounds: clip the
+    recipe keeps the hash its runs were saved with."""
+    path = REPO / "recipes" / "quick-sphere.yaml"
+    assert recipe_hash(load_recipe(path)) == "1bbccfae5243ece11d4dd80fb11b9261b4fcdd4824fe5563b8773a27cf5160cb"
+    assert recipe_hash(load_recipe(path, ["variation.0.bounds=clip"])) == \
         "2ab48935cf2db76e7adf8167ce96461232909ee72668d92b20a96884abcff9dc"
 
 

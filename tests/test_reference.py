@@ -5,7 +5,7 @@ conventions), a 20x20 grid or a 200-cell CVT (pyribs is given qdframe's centroid
 algorithm is compared, not the k-means), 100 uniform random initial genomes then 30 generations
 of 100 offspring (3,100 evaluations), uniform parent selection, and the same operator: Gaussian
 sigma 0.5 (pyribs GaussianEmitter) or iso+line 0.1 / 0.2 (pyribs IsoLineEmitter), clipped to
-the genome bounds. pyribs runs 4 emitters x 25 through its Scheduler.
+the genome bounds (``bounds="clip"``, pyribs's convention; qdframe's default reflects). pyribs runs 4 emitters x 25 through its Scheduler.
 
 The two libraries draw different random numbers, so runs are compared in distribution: final
 coverage and QD score (offset 0, fitness in [0, 100]) over SEEDS seeds per side.
@@ -73,10 +73,10 @@ def rb_archive(kind: str, seed: int):
 
 def qd_operator(name: str):
     if name == "gaussian":
-        return GaussianMutation(sigma=0.5, relative=False)
+        return GaussianMutation(sigma=0.5, relative=False, bounds="clip")  # pyribs clips
     if name == "gaussian_relative_bug":  # sigma 0.5 read as a share of the range: 5.12
-        return GaussianMutation(sigma=0.5, relative=True)
-    return IsoLine(iso_sigma=0.1, line_sigma=0.2)
+        return GaussianMutation(sigma=0.5, relative=True, bounds="clip")
+    return IsoLine(iso_sigma=0.1, line_sigma=0.2, bounds="clip")
 
 
 def run_qdframe(task: str, kind: str, operator: str, seed: int, selector=None) -> tuple[float, float]:
