@@ -80,3 +80,55 @@ def test_curiosity_resets_for_a_new_occupant():
     assert Curiosity().compute(None, g, [g]).tolist() == [1.0]
     g.add(members([[0.1]], fit=[5.0], ids=[2]))
     assert Curiosity().compute(None, g, [g]).tolist() == [0.0]
+
+
+def brute_knn(points, ids, others, other_ids, k):
+    """For each point: the distances and indices (into others) of its k nearest others, never
+    the same individual (same id), by sorting all of them."""
+    out = []
+    for p, i in zip(points, ids):
+        d = [(float(np.linalg.norm(p - q)), j) for j, (q, oid) in enumerate(zip(others, other_ids)) if oid != i]
+        out.append(sorted(d)[:k])
+    return out
+
+
+@pytest.mark.parametrize("against", ["all", "members", None])
+def test_novelty_and_local_competition_against_brute_force(against):
+    """Random 2-D points, fitness with ties, a population holding some of the same individuals:
+    novelty = mean distance to the k nearest other individuals, local competition = share of
+    them strictly beaten; ``against`` defaults to all, and k to 15. With all, the containers are
+    pooled as they are: an individual held by both (its id twice) is two neighbours of the others,
+    and neither copy is a neighbour of itself."""
+    rng = np.random.default_rng(11)
+    own = members(rng.random((25, 2)), fit=rng.integers(0, 4, 25), ids=np.arange(25))
+    extra = members(np.vstack([own.descriptor[:5], rng.random((10, 2))]),
+                    fit=np.r_[own.fitness[:5], rng.integers(0, 4, 10)], ids=np.r_[np.arange(5), np.arange(100, 110)])
+    kw = {} if against is None else {"against": against}
+    use_all = against != "members"
+    if use_all:
+        d = np.vstack([own.descriptor, extra.descriptor])
+        f, ids = np.r_[own.fitness, extra.fitness], np.r_[own.id, extra.id]
+    else:
+        d, f, ids = own.descriptor, own.fitness, own.id
+    near = brute_knn(own.descriptor, own.id, d, ids, 15)
+    nov = score(Novelty, own, [extra], **kw)
+    lc = score(LocalCompetition, own, [extra], **kw)
+    assert nov == pytest.approx([np.mean([dist for dist, _ in n]) for n in near])
+    assert lc == pytest.approx([np.mean([own.fitness[i] > f[j] for _, j in n]) for i, n in enumerate(near)])
+
+
+def test_local_competition_with_few_or_no_neighbours():
+    """Fewer than k others: the share of those there are; no other individual: 0."""
+    m = members([[0.0], [1.0], [2.0]], fit=[2.0, 1.0, 1.0])
+    assert score(LocalCompetition, m, k=5) == pytest.approx([1.0, 0.0, 0.0])
+    assert score(LocalCompetition, members([[0.0]], fit=[3.0]), k=3).tolist() == [0.0]
+    assert score(Novelty, members([[0.0], [4.0]]), k=3) == pytest.approx([4.0, 4.0])
+
+
+def test_curiosity_defaults_reward_1_and_penalty_half():
+    g = Grid(shape=[10], bounds=[(0, 1)], genome_dim=1)
+    g.add(members([[0.05], [0.55]], ids=[1, 2]))
+    cur = Curiosity()
+    cur.credit(g, np.array([1, 1, 2, 2, 2, 99]), np.array([True, True, False, True, False, True]))
+    by_id = dict(zip(g.members().id.tolist(), cur.compute(None, g, [g]).tolist()))
+    assert by_id == {1: 2.0, 2: 0.0}  # 99 is not in the container: no credit
