@@ -127,14 +127,16 @@ def key(d: dict) -> str:
     return f"{d['file']} | {d['function']} | {d['change']}"
 
 
-def run_module(name: str, work: Path, children: int, mutmut: list[str]) -> dict:
-    dest, mutated = scratch_copy(name, work)
+def run_module(name: str, work: Path, children: int, mutmut: list[str], report_only: bool) -> dict:
     source, root, _ = MODULES[name]
-    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
-    log = dest / "mutmut.log"
-    with open(log, "w") as f:
-        subprocess.run(["nice", "-n", "5"] + mutmut + ["run", "--max-children", str(children)],
-                       cwd=dest, stdout=f, stderr=subprocess.STDOUT, env=env)
+    if report_only:
+        dest = work / name
+    else:
+        dest, _ = scratch_copy(name, work)
+        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+        with open(dest / "mutmut.log", "w") as f:
+            subprocess.run(["nice", "-n", "5"] + mutmut + ["run", "--max-children", str(children)],
+                           cwd=dest, stdout=f, stderr=subprocess.STDOUT, env=env)
     out = subprocess.run(mutmut + ["results", "--all", "true"], cwd=dest, capture_output=True, text=True).stdout
     status = dict(re.findall(r"^\s*(\S+): (.+)$", out, re.M))
     defs = function_lines(REPO / source)
@@ -147,6 +149,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--work", type=Path, help="scratch folder (kept; a temporary one by default)")
     p.add_argument("--children", type=int, default=1, help="parallel mutants (default 1: shared cores)")
     p.add_argument("--list", action="store_true")
+    p.add_argument("--report", action="store_true", help="only read the results already in --work")
     args = p.parse_args(argv)
     if args.list:
         for name, (source, _, tests) in MODULES.items():
@@ -160,7 +163,9 @@ def main(argv: list[str] | None = None) -> int:
     work = args.work or Path(tempfile.mkdtemp(prefix="qdframe-mutation-"))
     rows, survivors, excluded = [], [], []
     for name in args.modules or list(MODULES):
-        result = run_module(name, work, args.children, mutmut)
+        if args.report and not (work / name / "mutants").exists():
+            continue
+        result = run_module(name, work, args.children, mutmut, args.report)
         status = result["status"]
         killed = sum(s == "killed" for s in status.values())
         bad = {m: s for m, s in status.items() if s not in ("killed",)}
@@ -179,6 +184,7 @@ def main(argv: list[str] | None = None) -> int:
         total = len(status) - equiv
         rows.append((name, killed, total, equiv, killed / total if total else float("nan")))
         survivors += live
+        print(f"{name}: {killed} / {total} killed, {equiv} equivalent excluded", flush=True)
     print(f"\n| module | killed / total | score | equivalent (excluded) |\n|---|---:|---:|---:|")
     for name, killed, total, equiv, score in rows:
         print(f"| {name} | {killed} / {total} | {100 * score:.1f} % | {equiv} |")
