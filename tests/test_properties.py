@@ -3,6 +3,8 @@ written here: exact rational cell arithmetic, a one-by-one insertion loop over a
 nearest centroids, Deb's analytic distributions, and circle geometry. The number of examples is
 bounded by the profile (tests/conftest.py: "ci" unless HYPOTHESIS_PROFILE says otherwise)."""
 
+import copy
+import functools
 from fractions import Fraction
 
 import numpy as np
@@ -301,3 +303,121 @@ def test_a_loop_restored_into_a_fresh_object_asks_the_same(seed, generations):
     fresh.load_state(meta, {k: v.copy() for k, v in arrays.items()})
     np.testing.assert_array_equal(fresh.ask(), algo.ask())
     np.testing.assert_array_equal(fresh.seeds, algo.seeds)
+
+
+def archive_oracle(mode, threshold, k, before, batches):
+    """Archive insertion as documented, one newcomer at a time: entries are (descriptor, fitness)
+    pairs; novelty mode adds a newcomer whose mean distance to its k nearest entries (the
+    archive and the batch's earlier additions; infinite when there are none) exceeds the
+    threshold; replace mode adds it when its nearest entry is farther than the threshold, else
+    it replaces that entry when strictly fitter. Within a batch, distances are to the entries
+    as they were before the batch plus the batch's new entries (a replacement changes an
+    entry's content, not where the rest of the batch sees it). Returns the statuses per batch and the
+    final entries."""
+    where = [np.asarray(d, float) for d, _ in before]  # where each entry is seen
+    content = [(np.asarray(d, float), f) for d, f in before]
+    out = []
+    for batch in batches:
+        seen = list(where)
+        statuses = []
+        for d, f in batch:
+            d = np.asarray(d, float)
+            dist = np.array([np.linalg.norm(d - e) for e in seen])
+            if mode == "novelty":
+                novelty = np.sort(dist)[:k].mean() if dist.size else np.inf
+                if novelty > threshold:
+                    seen.append(d), content.append((d, f)), statuses.append(NEW)
+                else:
+                    statuses.append(NOT_ADDED)
+                continue
+            if not dist.size or dist.min() > threshold:
+                seen.append(d), content.append((d, f)), statuses.append(NEW)
+                continue
+            j = int(np.argmin(dist))
+            if f > content[j][1]:
+                content[j] = (d, f)
+                statuses.append(IMPROVED)
+            else:
+                statuses.append(NOT_ADDED)
+        where = [d for d, _ in content]  # after the batch, an entry is where its content is
+        out.append(statuses)
+    return out, content
+
+
+@given(st.sampled_from(["novelty", "replace"]), st.floats(0.05, 0.4), st.integers(1, 4),
+       st.integers(0, 2 ** 31 - 1), st.integers(0, 12), st.lists(st.integers(1, 15), min_size=1, max_size=3))
+def test_archive_insertion_is_the_documented_sequence(mode, threshold, k, seed, n_before, sizes):
+    from qdframe.containers.archive import Archive
+
+    rng = np.random.default_rng(seed)
+    make = lambda n: [(rng.random(2), float(rng.integers(0, 4))) for _ in range(n)]  # noqa: E731
+    batches = [[b] for b in make(n_before)] + [make(n) for n in sizes]  # a filled archive first
+    statuses, content = archive_oracle(mode, threshold, k, [], batches)
+    archive = Archive(threshold=threshold, k=k, mode=mode, genome_dim=1,
+                      descriptor_low=[0.0, 0.0], descriptor_high=[1.0, 1.0])
+    start = 0
+    for batch, expected in zip(batches, statuses):
+        got = archive.add(batch_of([d for d, _ in batch], [f for _, f in batch], start))
+        start += len(batch)
+        assert got.status.tolist() == expected, (batch, expected)
+    members = archive.members()
+    got = sorted(zip(map(tuple, members.descriptor.tolist()), members.fitness.tolist()))
+    assert got == sorted((tuple(d.tolist()), f) for d, f in content)
+
+
+@given(st.sampled_from(["generational", "plus"]), st.integers(1, 8), st.integers(1, 4), st.integers(0, 2 ** 31 - 1),
+       st.lists(st.integers(1, 12), min_size=1, max_size=3))
+def test_population_replacement_against_its_definition(replacement, size, k, seed, sizes):
+    """generational: the first ``size`` valid offspring become the population; plus: of the
+    population and the valid offspring, the ``size`` with the largest mean distance to their k
+    nearest others in that pool survive (earlier first on a tie). NaN descriptors never enter."""
+    from qdframe.containers.population import Population
+
+    rng = np.random.default_rng(seed)
+    pop = Population(size=size, replacement=replacement, k=k, genome_dim=1, descriptor_dim=2)
+    current, start = [], 0
+    for n in sizes:
+        d = rng.integers(0, 5, (n, 2)).astype(float) / 4  # duplicates happen
+        d[rng.random(n) < 0.15] = np.nan
+        valid = [i for i in range(n) if np.all(np.isfinite(d[i]))]
+        if replacement == "generational":
+            kept_new, current = valid[:size], [tuple(d[i]) for i in valid[:size]]
+        else:
+            pool = current + [tuple(d[i]) for i in valid]
+            novelty = []
+            for a, p in enumerate(pool):
+                dist = sorted(np.linalg.norm(np.subtract(p, q)) for b, q in enumerate(pool) if b != a)[:k]
+                novelty.append(np.mean(dist) if dist else 0.0)
+            order = sorted(range(len(pool)), key=lambda a: (-novelty[a], a))[:size]
+            kept = sorted(order)
+            kept_new = [valid[a - len(current)] for a in kept if a >= len(current)]
+            current = [pool[a] for a in kept]
+        result = pop.add(batch_of(d, np.zeros(n), start))
+        start += n
+        assert np.flatnonzero(result.status == NEW).tolist() == kept_new
+        assert [tuple(x) for x in pop.members().descriptor.tolist()] == current
+
+
+@functools.lru_cache(maxsize=None)
+def empty_cvt(seed: int) -> CVTGrid:
+    return CVTGrid(cells=12, bounds=[(0.0, 1.0)] * 2, samples=300, kmeans_iterations=3, seed=seed, genome_dim=1)
+
+
+@given(st.integers(0, 2 ** 31 - 1), st.lists(st.integers(1, 25), min_size=1, max_size=3))
+def test_cvt_insertion_is_sequential_into_the_nearest_centroid(seed, sizes):
+    """Each batch into a CVT: statuses and final elites of the one-by-one loop over the cells
+    given by brute-force nearest centroids (the cell-index test checks those are the CVT's)."""
+    rng = np.random.default_rng(seed)
+    cvt = copy.deepcopy(empty_cvt(seed % 3))  # k-means is the slow part: three tessellations
+    cells, start = {}, 0
+    for n in sizes:
+        d = rng.random((n, 2))
+        f = rng.integers(-2, 3, n).astype(float)
+        nearest = np.linalg.norm(d[:, None] - cvt.centroids[None], axis=2).argmin(axis=1)
+        statuses, cells = sequential_oracle(nearest.tolist(), f.tolist(), cells)
+        assert cvt.add(batch_of(d, f, start)).status.tolist() == statuses
+        start += n
+    members = cvt.members()
+    got = dict(zip(np.linalg.norm(members.descriptor[:, None] - cvt.centroids[None], axis=2).argmin(axis=1).tolist(),
+                   members.fitness.tolist()))
+    assert got == cells
