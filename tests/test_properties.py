@@ -120,10 +120,14 @@ def test_grid_insertion_is_sequential(grid, data):
     assert got == final
 
 
+@functools.lru_cache(maxsize=None)
+def tessellation(dim: int, seed: int) -> CVTGrid:
+    return CVTGrid(cells=20, bounds=[(0.0, 1.0)] * dim, samples=400, kmeans_iterations=3, seed=seed, genome_dim=1)
+
+
 @given(st.integers(2, 3), st.integers(0, 2 ** 31 - 1), st.data())
 def test_cvt_cells_are_the_nearest_centroids(dim, seed, data):
-    cvt = CVTGrid(cells=20, bounds=[(0.0, 1.0)] * dim, samples=400, kmeans_iterations=3, seed=seed,
-                  genome_dim=1)
+    cvt = tessellation(dim, seed % 4)  # k-means is the slow part: a few tessellations, many queries
     d = np.array(data.draw(st.lists(st.lists(st.floats(0, 1), min_size=dim, max_size=dim),
                                     min_size=1, max_size=20)))
     distances = np.linalg.norm(d[:, None, :] - cvt.centroids[None, :, :], axis=2)
