@@ -54,3 +54,74 @@ def test_baseline_yaw_bounded():
     assert np.isclose(np.abs(traj[..., 0::3]).max(), P.YAW_SCALE)  # random genomes hit the bound
     # unclipped joints follow the periodic functions over full cycles
     np.testing.assert_allclose(traj[:, :240, 1::3], traj[:, 240:480, 1::3], atol=1e-12)
+
+
+def servo_angles(a1, a2, phi, t):
+    """The thesis's servo signals as joint angles [yaw, elevation, extension] (primitives.py)."""
+    import math
+
+    s1 = math.pi / 8 * (a1 * (math.cos(2 * math.pi * t) - 1) + phi)
+    s2 = math.pi / 4 * a2 * math.sin(2 * math.pi * t)
+    return [-s1, s2, -s2]
+
+
+@pytest.mark.parametrize("coupling, height", [("thesis", 0.25), ("swing_only", 0.4), ("swing_only", 0.0)])
+def test_walk_against_an_explicit_loop(coupling, height):
+    """Four legs, legs 0 and 3 swinging first, two cycles, a different small repertoire per leg:
+    each step's joint targets from brute-force nearest primitives and the servo formulas."""
+    rng = np.random.default_rng(7)
+    legs, dt, cycles, first = 4, 0.125, 2, (0, 3)
+    reps = []
+    for _ in range(legs):
+        d = rng.random((25, 3))
+        reps.append(Repertoire(P.genotypes_from_descriptors(d), d))
+    genomes = rng.random((2, 2 * legs))
+    got = walk_trajectories(genomes, dt, repertoires=reps, swing_height=height, coupling=coupling,
+                            cycles=cycles, swing_first=first)
+    half = 4  # 0.5 s / 0.125 s
+    assert got.shape == (2, cycles * 2 * half, 3 * legs)
+    stance_h = height if coupling == "thesis" else 0.0
+    for n, g in enumerate(genomes):
+        for leg in range(legs):
+            p_s, p_e = g[leg], g[legs + leg]
+            picks = []
+            for q in ([p_s, p_e, 1 - height], [p_e, p_s, stance_h]):  # swing, stance
+                i = int(np.argmin(np.linalg.norm(reps[leg].descriptors - q, axis=1)))
+                picks.append(reps[leg].genotypes[i])
+            order = picks if leg in first else picks[::-1]
+            for step in range(cycles * 2 * half):
+                k = step % (2 * half)
+                a1, a2, phi = order[k // half]
+                expected = servo_angles(a1, a2, phi, (k % half) * dt)
+                assert got[n, step, 3 * leg:3 * leg + 3].tolist() == pytest.approx(expected, abs=1e-12)
+
+
+def test_without_repertoires_the_exact_inverse_is_used():
+    """No repertoire: the primitive whose descriptor is exactly the query, (a1, a2, phi) =
+    (p_e - p_s, 1 - 2 h, 1 - 2 p_s) for the swing (p_s, p_e, 1)."""
+    g = np.array([[0.2, 0.9]])  # one leg
+    traj = walk_trajectories(g, 0.25, cycles=1, swing_first=(0,))
+    assert traj[0, 1].tolist() == pytest.approx(servo_angles(0.7, -1.0, 0.6, 0.25), abs=1e-12)
+    assert traj[0, 3].tolist() == pytest.approx(servo_angles(-0.7, 1.0, -0.8, 0.25), abs=1e-12)  # stance
+
+
+def test_gait_arguments_are_checked():
+    g = np.random.default_rng(0).random((1, 12))
+    assert primitive_queries(g, 0.4)[0].shape == (1, 6, 3)  # the maximum is allowed
+    with pytest.raises(ValueError, match=r"^swing_height must be in \[0, 0.4\], got -0.1$"):
+        primitive_queries(g, -0.1)
+    with pytest.raises(ValueError, match="^coupling must be 'swing_only' or 'thesis', got 'both'$"):
+        primitive_queries(g, 0.1, "both")
+    with pytest.raises(ValueError, match="^a walking genome has 2 genes per leg, got 11$"):
+        primitive_queries(g[:, :11])
+    d = np.random.default_rng(1).random((5, 3))
+    with pytest.raises(ValueError, match="^need 6 repertoires, got 2$"):
+        walk_trajectories(g, 0.01, repertoires=[Repertoire(P.genotypes_from_descriptors(d), d)] * 2)
+    for bad in ((0, 6), (-1,)):
+        with pytest.raises(ValueError, match=r"names legs outside 0\.\.5$"):
+            walk_trajectories(g, 0.01, swing_first=bad)
+    with pytest.raises(ValueError, match="at least one"):
+        Repertoire(np.zeros((0, 3)), np.zeros((0, 3)))
+    with pytest.raises(ValueError, match="as many genotypes as descriptors"):
+        Repertoire(np.zeros((2, 3)), np.zeros((3, 3)))
+    assert walk_trajectories(g, 0.01).shape == (1, 500, 18)  # 5 cycles by default
