@@ -217,3 +217,32 @@ def _replace_reference(members_d, members_f, d, f, threshold, include_batch):
         else:
             status.append(NOT_ADDED)
     return status, members_d, members_f
+
+
+def test_grid_defaults_clip_and_its_errors_name_the_grid():
+    """Documented: out of bounds defaults to clip (into the edge cells); the errors say "grid:"
+    and what is wrong."""
+    from qdframe.containers.grid import Grid
+
+    g = Grid(shape=[4, 2], bounds=[(0, 1), (0, 1)], genome_dim=1)
+    assert g.cell_index(np.array([[-5.0, 0.2], [7.0, 0.9]])).tolist() == [0, 7]
+    with pytest.raises(ValueError, match=r"^grid: every entry of shape must be >= 1, got \[3, 0\]$"):
+        Grid(shape=[3, 0], bounds=[(0, 1), (0, 1)])
+    with pytest.raises(ValueError, match=r"^grid: shape has 2 entries but bounds has 1 dimensions \(shape and"):
+        Grid(shape=[3, 2], bounds=[(0, 1)])
+    with pytest.raises(ValueError, match=r"^grid: shape has 1 entries but the task's descriptors have 2 dimensions"):
+        Grid(shape=[3], descriptor_low=[0, 0], descriptor_high=[1, 1])
+    with pytest.raises(ValueError, match=r"^grid: bounds are required \(the task gives no descriptor range\)$"):
+        Grid(shape=[3])
+    assert Grid(shape=[3], descriptor_low=[2.0], descriptor_high=[5.0]).cell_index(np.array([[4.5]])).tolist() == [2]
+
+
+@pytest.mark.parametrize("mode", ["clip", "reject"])
+def test_grid_a_nan_descriptor_has_no_cell_and_spoils_no_other(mode):
+    from qdframe.containers.grid import Grid
+
+    g = Grid(shape=[4, 4], bounds=[(0, 1), (0, 1)], out_of_bounds=mode, genome_dim=1)
+    d = np.array([[np.nan, 0.5], [0.6, 0.1], [0.1, np.inf], [0.9, 0.9]])
+    assert g.cell_index(d).tolist() == [-1, 2 * 4 + 0, -1, 3 * 4 + 3]  # row-major: x cell * 4 + y cell
+    coords, inside = g.cell_coords(d)
+    assert inside.tolist() == [False, True, False, True]
