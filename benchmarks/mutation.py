@@ -30,7 +30,22 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 EQUIVALENT = Path(__file__).with_name("mutation_equivalent.yaml")
 PLANNING, HEXAPOD = "plugins/planning", "plugins/hexapod"
-CONTAINER_TESTS = ["tests/test_containers.py", "tests/test_properties.py"]
+
+
+def props(*names: str) -> list[str]:
+    """Some tests of tests/test_properties.py (its others would only slow the module's run)."""
+    return [f"tests/test_properties.py::test_{n}" for n in names]
+
+
+GRID_PROPS = props("grid_cells_follow_the_documented_rule",
+                   "every_cell_centre_maps_to_its_own_cell_and_bounds_to_the_edges", "grid_insertion_is_sequential")
+CONTAINER_TESTS = ["tests/test_containers.py"] + GRID_PROPS + props(
+    "cvt_cells_are_the_nearest_centroids", "cvt_insertion_is_sequential_into_the_nearest_centroid",
+    "archive_insertion_is_the_documented_sequence", "population_replacement_against_its_definition")
+VARIATION_PROPS = props("polynomial_mutation_matches_debs_distribution", "polynomial_offspring_stay_in_bounds",
+                        "offspring_stay_in_bounds_without_piling_up_on_them", "clip_piles_offspring_up_on_the_bound",
+                        "reflected_gaussian_matches_the_folded_normal", "bounded_sbx_spread_is_cut_at_the_bound",
+                        "sbx_spread_factor_follows_its_eta")
 
 # name -> (source file, package root it is imported from, targeted test files)
 MODULES: dict[str, tuple[str, str, list[str]]] = {
@@ -42,16 +57,17 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "population": ("qdframe/containers/population.py", ".", CONTAINER_TESTS),
     "scores": ("qdframe/scores.py", ".", ["tests/test_scores.py"]),
     "selectors": ("qdframe/selectors.py", ".", ["tests/test_selectors.py"]),
-    "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py", "tests/test_properties.py"]),
-    "algorithm": ("qdframe/algorithm.py", ".", ["tests/test_algorithm.py", "tests/test_properties.py"]),
-    "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_run.py"]),
+    "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py"] + VARIATION_PROPS),
+    "algorithm": ("qdframe/algorithm.py", ".",
+                  ["tests/test_algorithm.py"] + props("a_loop_restored_into_a_fresh_object_asks_the_same")),
+    "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_checkpoint.py"]),
     "recipe": ("qdframe/recipe.py", ".", ["tests/test_recipe.py"]),
     "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py"]),
     "astar": (f"{PLANNING}/qdframe_planning/astar.py", PLANNING, [f"{PLANNING}/tests/test_astar.py"]),
     "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py"]),
     "bo": (f"{PLANNING}/qdframe_planning/bo.py", PLANNING, [f"{PLANNING}/tests/test_bo.py"]),
     "fitness": (f"{HEXAPOD}/qdframe_hexapod/fitness.py", HEXAPOD,
-                [f"{HEXAPOD}/tests/test_fitness.py", "tests/test_properties.py"]),
+                [f"{HEXAPOD}/tests/test_fitness.py"] + props("arrival_orientation_fitness_is_the_arc_tangent_error")),
     "gait": (f"{HEXAPOD}/qdframe_hexapod/gait.py", HEXAPOD, [f"{HEXAPOD}/tests/test_gait.py"]),
     "primitives": (f"{HEXAPOD}/qdframe_hexapod/primitives.py", HEXAPOD, [f"{HEXAPOD}/tests/test_primitives.py"]),
 }
@@ -66,7 +82,7 @@ def scratch_copy(name: str, work: Path) -> tuple[Path, str]:
     if dest.exists():
         shutil.rmtree(dest)
     dest.mkdir(parents=True)
-    for rel in COPY + tests:
+    for rel in COPY + [t.split("::")[0] for t in tests]:
         src = REPO / rel
         (dest / rel).parent.mkdir(parents=True, exist_ok=True)
         if src.is_dir():
@@ -78,9 +94,10 @@ def scratch_copy(name: str, work: Path) -> tuple[Path, str]:
         shutil.copytree(REPO / root / package, dest / package, ignore=shutil.ignore_patterns("__pycache__"))
     mutated = str(Path(source).relative_to(root))
     lines = ["[mutmut]", f"source_paths={package}/", f"only_mutate={mutated}",
-             "also_copy=", "    recipes", *[f"    {d}" for d in sorted({str(Path(t).parent) for t in tests} - {"tests"})],
+             "also_copy=", "    recipes", *[f"    {d}" for d in sorted({str(Path(t.split("::")[0]).parent) for t in tests} - {"tests"})],
              "pytest_add_cli_args_test_selection=", *[f"    {t}" for t in tests],
-             "pytest_add_cli_args=", "    -p", "    no:cacheprovider", "    -q", ""]
+             "pytest_add_cli_args=", "    -p", "    no:cacheprovider", "    -q",
+             "timeout_multiplier=5.0", ""]  # 15 by default: minutes for a mutant that loops forever
     (dest / "setup.cfg").write_text("\n".join(lines))
     return dest, mutated
 
