@@ -1,1 +1,35 @@
-{}
+# Equivalent mutants: changes that cannot alter behaviour, left out of benchmarks/mutation.py's score.
+# Key: 'file | function | old line(s)  ->  new line(s)', as mutation.py prints a survivor; value: why.
+? qdframe/selectors.py | Pareto.select | a, b = rng.integers(0, m, size=n), rng.integers(0, m, size=n)  ->  a, b = rng.integers(0, m, size=n), rng.integers(m, size=n)
+: 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
+? qdframe/selectors.py | Pareto.select | a, b = rng.integers(0, m, size=n), rng.integers(0, m, size=n)  ->  a, b = rng.integers(m, size=n), rng.integers(0, m, size=n)
+: 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
+? qdframe/selectors.py | Pareto.select | better_a = (ranks[a] < ranks[b]) | ((ranks[a] == ranks[b]) & coin)  ->  better_a = (ranks[a] <= ranks[b]) | ((ranks[a] == ranks[b]) & coin)
+: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the law of the picks
+qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(None) < 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared
+  coin for the whole batch) does not change the law of the picks
+qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) < 1.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared
+  coin for the whole batch) does not change the law of the picks
+qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) <= 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared
+  coin for the whole batch) does not change the law of the picks
+qdframe/selectors.py | ScoreProportionate.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn
+  from the stream'
+? qdframe/selectors.py | ScoreProportionate.select | w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any() else 0.0)  ->  w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any()
+  else 1.0)
+: 'the value is used only when no score is finite: every weight is then that constant, and the shift by the minimum makes them all 0 (uniform) whatever it is'
+? qdframe/selectors.py | Tournament.select | draws = rng.integers(0, m, size=(n, self.size))  ->  draws = rng.integers(m, size=(n, self.size))
+: 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
+qdframe/selectors.py | Uniform.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the
+  stream'
+qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, +1, dtype=np.int64): 'the fill value is never read: the loop gives every index a rank before it returns'
+qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -1, ): np.full infers int64 from the fill value -1
+qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -1, dtype=None): np.full infers int64 from the fill value -1
+qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -2, dtype=np.int64): 'the fill value is never read: the loop gives every index a rank before it returns'
+? qdframe/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, )
+: remaining and chosen hold distinct indices, so assume_unique changes only the speed
+? qdframe/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, assume_unique=False)
+: remaining and chosen hold distinct indices, so assume_unique changes only the speed
+? qdframe/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, assume_unique=None)
+: remaining and chosen hold distinct indices, so assume_unique changes only the speed
+? qdframe/selectors.py | pareto_ranks | run_start = np.r_[True, np.any(o[order][1:] != o[order][:-1], axis=1)]  ->  run_start = np.r_[False, np.any(o[order][1:] != o[order][:-1], axis=1)]
+: 'first[0] is 0 either way: np.where gives arange[0] = 0 or the fallback 0'

@@ -163,3 +163,20 @@ def test_random_selector_picks_no_parents():
     assert Random().random_genomes and not Uniform().random_genomes
     with pytest.raises(RuntimeError, match="^the random selector draws genomes, not parents$"):
         Random().select(3, {}, 5, np.random.default_rng(0))
+
+
+def test_from_population_passes_its_size_on():
+    """FromPopulation(size=3) is a best-of-3 tournament: P(i) = ((i + 1)^3 - i^3) / 1000 over 10."""
+    from scipy.stats import chisquare
+
+    picks = FromPopulation(size=3).select(20_000, {"novelty": np.arange(10.0)}, 10, np.random.default_rng(3))
+    p = np.array([((i + 1) ** 3 - i ** 3) / 1000 for i in range(10)])
+    assert chisquare(np.bincount(picks, minlength=10), p * 20_000).pvalue > 1e-3
+
+
+def test_pareto_nan_is_below_negative_scores():
+    """(NaN, 0) against (-1, 0): NaN counts as -inf, so member 0 dominates and wins 3/4 of the
+    tournaments (read as 0, NaN would dominate instead)."""
+    scores = {"novelty": np.array([-1.0, np.nan]), "local_competition": np.array([0.0, 0.0])}
+    picks = Pareto().select(20_000, scores, 2, np.random.default_rng(7))
+    assert np.mean(picks == 0) == pytest.approx(0.75, abs=0.015)
