@@ -122,6 +122,7 @@ def test_local_competition_with_few_or_no_neighbours():
     m = members([[0.0], [1.0], [2.0]], fit=[2.0, 1.0, 1.0])
     assert score(LocalCompetition, m, k=5) == pytest.approx([1.0, 0.0, 0.0])
     assert score(LocalCompetition, members([[0.0]], fit=[3.0]), k=3).tolist() == [0.0]
+    assert score(LocalCompetition, members([[0.0], [1.0]], fit=[2.0, 1.0]), k=3).tolist() == [1.0, 0.0]
     assert score(Novelty, members([[0.0], [4.0]]), k=3) == pytest.approx([4.0, 4.0])
 
 
