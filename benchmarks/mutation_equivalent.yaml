@@ -1,5 +1,12 @@
 # Equivalent mutants: changes that cannot alter behaviour, left out of benchmarks/mutation.py's score.
 # Key: 'file | function | old line(s)  ->  new line(s)', as mutation.py prints a survivor; value: why.
+? qdframe/containers/grid.py | Grid.cell_centres | return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(self.shape))  ->  return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-2,
+  len(self.shape))
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? qdframe/containers/grid.py | Grid.cell_coords | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, )
+: 'integer descriptors give the same cells: the comparisons and (d - low) / (high - low) promote them to float (low and high are float arrays)'
+? qdframe/containers/grid.py | Grid.cell_coords | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, dtype=None)
+: 'integer descriptors give the same cells: the comparisons and (d - low) / (high - low) promote them to float (low and high are float arrays)'
 ? qdframe/selectors.py | Pareto.select | a, b = rng.integers(0, m, size=n), rng.integers(0, m, size=n)  ->  a, b = rng.integers(0, m, size=n), rng.integers(m, size=n)
 : 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
 ? qdframe/selectors.py | Pareto.select | a, b = rng.integers(0, m, size=n), rng.integers(0, m, size=n)  ->  a, b = rng.integers(m, size=n), rng.integers(0, m, size=n)

@@ -246,3 +246,17 @@ def test_grid_a_nan_descriptor_has_no_cell_and_spoils_no_other(mode):
     assert g.cell_index(d).tolist() == [-1, 2 * 4 + 0, -1, 3 * 4 + 3]  # row-major: x cell * 4 + y cell
     coords, inside = g.cell_coords(d)
     assert inside.tolist() == [False, True, False, True]
+
+
+def test_grid_passes_the_soft_archive_parameters_on(batch):
+    """learning_rate < 1 needs threshold_min: given, the grid is CMA-MAE's soft archive (a
+    newcomer must beat the cell's threshold, threshold_min at first); missing, "grid:" says so."""
+    make_batch = batch
+    from qdframe.containers.grid import Grid
+
+    with pytest.raises(ValueError, match="^grid: learning_rate < 1 needs a finite threshold_min"):
+        Grid(shape=[2], bounds=[(0, 1)], learning_rate=0.5)
+    with pytest.raises(ValueError, match=r"^grid: learning_rate must be in \(0, 1\], got 2$"):
+        Grid(shape=[2], bounds=[(0, 1)], learning_rate=2)
+    g = Grid(shape=[2], bounds=[(0, 1)], learning_rate=0.5, threshold_min=1.0, genome_dim=2)
+    assert g.add(make_batch([[0.2], [0.8]], [0.5, 1.5])).status.tolist() == [NOT_ADDED, NEW]
