@@ -52,3 +52,12 @@ def test_vectorised_shapes():
     f = arc_fitness(x, y, yaw)
     assert f.shape == (500,)
     assert (f <= 0).all() and (f >= -math.pi).all()
+
+
+def test_min_distance_default_is_a_tenth_of_a_metre():
+    """0.15 m to the side is past the default 0.1 m: scored against the half circle's tangent
+    (beta = pi); 0.05 m is within it: against the start orientation."""
+    assert arc_fitness(0.0, 0.15, math.pi) == pytest.approx(0.0)
+    assert arc_fitness(0.0, 0.05, math.pi) == pytest.approx(-math.pi)
+    assert desired_orientation(np.array([0.0, 0.0]), np.array([0.15, 0.05])).tolist() == pytest.approx([math.pi, 0.0])
+    assert orientation_error(0.3, 0.3, 0.0).tolist() == pytest.approx(-math.pi / 2)  # beta = 2 atan2(1, 1)
