@@ -195,16 +195,18 @@ def main(argv: list[str] | None = None) -> int:
                 excluded.append((d, equivalent[key(d)]))
             else:
                 live.append(d)
-        # timeouts count as killed (the mutant hangs the tests), as mutmut and cosmic-ray both do
-        killed += sum(d["status"] == "timeout" for d in live)
+        # timeouts count as killed (the mutant hangs the tests), as mutmut and cosmic-ray both do;
+        # shown apart, since on a busy machine a slow mutant can time out without hanging
+        timeouts = sum(d["status"] == "timeout" for d in live)
+        killed += timeouts
         live = [d for d in live if d["status"] != "timeout"]
         total = len(status) - equiv
-        rows.append((name, killed, total, equiv, killed / total if total else float("nan")))
+        rows.append((name, killed, total, equiv, timeouts, killed / total if total else float("nan")))
         survivors += live
         print(f"{name}: {killed} / {total} killed, {equiv} equivalent excluded", flush=True)
-    print(f"\n| module | killed / total | score | equivalent (excluded) |\n|---|---:|---:|---:|")
-    for name, killed, total, equiv, score in rows:
-        print(f"| {name} | {killed} / {total} | {100 * score:.1f} % | {equiv} |")
+    print(f"\n| module | killed / total | score | of which timeouts | equivalent (excluded) |\n|---|---:|---:|---:|---:|")
+    for name, killed, total, equiv, timeouts, score in rows:
+        print(f"| {name} | {killed} / {total} | {100 * score:.1f} % | {timeouts} | {equiv} |")
     print(f"\nSurviving mutants ({len(survivors)}):")
     for d in sorted(survivors, key=lambda d: (d["file"], d["line"] or 0)):
         print(f"  {d['file']}:{d['line']} [{d['status']}] {d['function']}: {d['change']}")
