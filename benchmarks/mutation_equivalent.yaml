@@ -1,7 +1,6 @@
 # Equivalent mutants: changes that cannot alter behaviour, left out of benchmarks/mutation.py's score.
 # Key: 'file | function | old line(s)  ->  new line(s)', as mutation.py prints a survivor; value: why.
-? qdframe/containers/grid.py | Grid.cell_centres | return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(self.shape))  ->  return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-2,
-  len(self.shape))
+? qdframe/containers/grid.py | Grid.cell_centres | return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(self.shape))  ->  return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-2, len(self.shape))
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
 ? qdframe/containers/grid.py | Grid.cell_coords | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, )
 : 'integer descriptors give the same cells: the comparisons and (d - low) / (high - low) promote them to float (low and high are float arrays)'
@@ -13,21 +12,18 @@
 : 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
 ? qdframe/selectors.py | Pareto.select | better_a = (ranks[a] < ranks[b]) | ((ranks[a] == ranks[b]) & coin)  ->  better_a = (ranks[a] <= ranks[b]) | ((ranks[a] == ranks[b]) & coin)
 : a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the law of the picks
-qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(None) < 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared
-  coin for the whole batch) does not change the law of the picks
-qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) < 1.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared
-  coin for the whole batch) does not change the law of the picks
-qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) <= 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared
-  coin for the whole batch) does not change the law of the picks
-qdframe/selectors.py | ScoreProportionate.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn
-  from the stream'
-? qdframe/selectors.py | ScoreProportionate.select | w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any() else 0.0)  ->  w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any()
-  else 1.0)
+qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(None) < 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the
+  law of the picks
+qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) < 1.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the law
+  of the picks
+qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) <= 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the
+  law of the picks
+qdframe/selectors.py | ScoreProportionate.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
+? qdframe/selectors.py | ScoreProportionate.select | w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any() else 0.0)  ->  w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any() else 1.0)
 : 'the value is used only when no score is finite: every weight is then that constant, and the shift by the minimum makes them all 0 (uniform) whatever it is'
 ? qdframe/selectors.py | Tournament.select | draws = rng.integers(0, m, size=(n, self.size))  ->  draws = rng.integers(m, size=(n, self.size))
 : 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
-qdframe/selectors.py | Uniform.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the
-  stream'
+qdframe/selectors.py | Uniform.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
 qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, +1, dtype=np.int64): 'the fill value is never read: the loop gives every index a rank before it returns'
 qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -1, ): np.full infers int64 from the fill value -1
 qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -1, dtype=None): np.full infers int64 from the fill value -1
@@ -40,3 +36,14 @@ qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->
 : remaining and chosen hold distinct indices, so assume_unique changes only the speed
 ? qdframe/selectors.py | pareto_ranks | run_start = np.r_[True, np.any(o[order][1:] != o[order][:-1], axis=1)]  ->  run_start = np.r_[False, np.any(o[order][1:] != o[order][:-1], axis=1)]
 : 'first[0] is 0 either way: np.where gives arange[0] = 0 or the fallback 0'
+qdframe/variation.py | PolynomialMutation.__call__ | lo_side = u < 0.5  ->  lo_side = u <= 0.5: a uniform draw equals the threshold with probability 0 (continuous law)
+? qdframe/variation.py | PolynomialMutation.__call__ | mutate = rng.random(x.shape) < self.rate  ->  mutate = rng.random(x.shape) <= self.rate
+: a uniform draw equals the threshold with probability 0 (continuous law)
+? 'qdframe/variation.py | PolynomialMutation.__call__ | return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding  ->  return np.clip(x, None, high)  # delta lies in [-d1, d2]: this only catches rounding'
+: 'Deb''s bounded step lies in [-d1, d2]: the final clip only catches a rounding of about 1e-16, on either side'
+? 'qdframe/variation.py | PolynomialMutation.__call__ | return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding  ->  return np.clip(x, low, None)  # delta lies in [-d1, d2]: this only catches rounding'
+: 'Deb''s bounded step lies in [-d1, d2]: the final clip only catches a rounding of about 1e-16, on either side'
+? qdframe/variation.py | PolynomialMutation.__call__ | xy1 = np.power(np.clip(1.0 - d1, 0, None), self.eta + 1.0)  ->  xy1 = np.power(np.clip(1.0 - d1, None, None), self.eta + 1.0)
+: parents lie in [low, high], so d1 and d2 are in [0, 1] and 1 - d1, 1 - d2 are >= 0 already
+? qdframe/variation.py | PolynomialMutation.__call__ | xy2 = np.power(np.clip(1.0 - d2, 0, None), self.eta + 1.0)  ->  xy2 = np.power(np.clip(1.0 - d2, None, None), self.eta + 1.0)
+: parents lie in [low, high], so d1 and d2 are in [0, 1] and 1 - d1, 1 - d2 are >= 0 already

@@ -425,3 +425,27 @@ def test_cvt_insertion_is_sequential_into_the_nearest_centroid(seed, sizes):
     got = dict(zip(np.linalg.norm(members.descriptor[:, None] - cvt.centroids[None], axis=2).argmin(axis=1).tolist(),
                    members.fitness.tolist()))
     assert got == cells
+
+
+def test_polynomial_mutation_scales_with_the_range():
+    """Bounds [-1, 3] (not starting at 0): the step divided by the range follows Deb's CDF at
+    normalised distances 0.25 and 0.75; defaults eta 20 (rate 1 here)."""
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(8)
+    low, high = np.full(1, -1.0), np.full(1, 3.0)
+    child = PolynomialMutation(rate=1.0)(np.zeros((30_000, 1)), rng, low, high)[:, 0]
+    assert child.min() > -1 and child.max() < 3
+    cdf = lambda t: polynomial_delta_cdf(np.atleast_1d(t).astype(float), 20.0, 0.25, 0.75)  # noqa: E731
+    assert kstest(child / 4.0, cdf).pvalue > 1e-3
+
+
+def test_sbx_default_eta_is_15():
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(9)
+    genes = 20_000
+    parents = np.vstack([np.full(genes, 0.49), np.full(genes, 0.51)])
+    child = SBX(rate=1.0)(parents, rng, np.full(genes, -10.0), np.full(genes, 10.0)).ravel()
+    beta = np.abs(child[(child != 0.49) & (child != 0.51)] - 0.5) / 0.01
+    assert kstest(beta, lambda b: np.where(b <= 1, 0.5 * b ** 16, 1 - 0.5 * b ** -16.0)).pvalue > 1e-3
