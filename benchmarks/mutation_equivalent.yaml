@@ -1,5 +1,19 @@
 # Equivalent mutants: changes that cannot alter behaviour, left out of benchmarks/mutation.py's score.
 # Key: 'file | function | old line(s)  ->  new line(s)', as mutation.py prints a survivor; value: why.
+? 'qdframe/checkpoint.py | load | with np.load(io.BytesIO(data), allow_pickle=False) as z:  ->  with np.load(io.BytesIO(data), ) as z:'
+: allow_pickle is False by default in numpy >= 1.16.3
+? 'qdframe/checkpoint.py | load | with np.load(io.BytesIO(data), allow_pickle=False) as z:  ->  with np.load(io.BytesIO(data), allow_pickle=None) as z:'
+: 'None is falsy: numpy refuses pickles as with False'
+? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, ))
+: 'only the JSON''s layout (indent, key order): every variant parses to the same document'
+? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=False))
+: 'only the JSON''s layout (indent, key order): every variant parses to the same document'
+? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=2, sort_keys=True))
+: 'only the JSON''s layout (indent, key order): every variant parses to the same document'
+? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=None, sort_keys=True))
+: 'only the JSON''s layout (indent, key order): every variant parses to the same document'
+? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, sort_keys=True))
+: 'only the JSON''s layout (indent, key order): every variant parses to the same document'
 ? qdframe/containers/grid.py | Grid.cell_centres | return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(self.shape))  ->  return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-2, len(self.shape))
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
 ? qdframe/containers/grid.py | Grid.cell_coords | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, )

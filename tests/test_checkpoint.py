@@ -71,3 +71,16 @@ def test_every_damaged_or_foreign_pair_is_refused(tmp_path):
     npath.write_bytes(junk)
     jpath.write_text(json.dumps({**json.loads(good_json), "npz_sha256": hashlib.sha256(junk).hexdigest()}))
     refused(rf"^{npath}: unreadable \(")
+
+
+def test_a_pickled_array_is_refused_even_with_a_valid_checksum(tmp_path):
+    """No pickle: an object array (stored pickled by numpy) is not read, whatever its checksum."""
+    stem, _ = saved(tmp_path)
+    buf = io.BytesIO()
+    np.savez(buf, x=np.array([{"a": 1}], dtype=object))
+    data = buf.getvalue()
+    (tmp_path / "c.npz").write_bytes(data)
+    doc = json.loads((tmp_path / "c.json").read_text())
+    (tmp_path / "c.json").write_text(json.dumps({**doc, "npz_sha256": hashlib.sha256(data).hexdigest()}))
+    with pytest.raises(CheckpointError, match=r"c.npz: unreadable \(.*pickle"):
+        checkpoint.load(stem)
