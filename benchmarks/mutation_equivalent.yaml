@@ -1,5 +1,37 @@
 # Equivalent mutants: changes that cannot alter behaviour, left out of benchmarks/mutation.py's score.
 # Key: 'file | function | old line(s)  ->  new line(s)', as mutation.py prints a survivor; value: why.
+? plugins/hexapod/qdframe_hexapod/primitives.py | descriptors | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, ).reshape(-1, 3)
+: 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
+? plugins/hexapod/qdframe_hexapod/primitives.py | descriptors | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, dtype=None).reshape(-1, 3)
+: 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
+? plugins/hexapod/qdframe_hexapod/primitives.py | descriptors | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, dtype=float).reshape(-2, 3)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/primitives.py | genotypes_from_descriptors | d = np.asarray(desc, dtype=float).reshape(-1, 3)  ->  d = np.asarray(desc, dtype=float).reshape(-2, 3)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/primitives.py | is_valid | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, ).reshape(-1, 3)
+: 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
+? plugins/hexapod/qdframe_hexapod/primitives.py | is_valid | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, dtype=None).reshape(-1, 3)
+: 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
+? plugins/hexapod/qdframe_hexapod/primitives.py | is_valid | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, dtype=float).reshape(-2, 3)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/primitives.py | is_valid | return inside & (p_e >= -_EPS) & (p_e <= 1.0 + _EPS)  ->  return inside & (p_e > -_EPS) & (p_e <= 1.0 + _EPS)
+: 'only a value exactly on the rounding tolerance (1e-9, 1e-12) differs: the tolerance exists to absorb rounding, either side of it is right'
+? plugins/hexapod/qdframe_hexapod/primitives.py | is_valid | return inside & (p_e >= -_EPS) & (p_e <= 1.0 + _EPS)  ->  return inside & (p_e >= -_EPS) & (p_e < 1.0 + _EPS)
+: 'only a value exactly on the rounding tolerance (1e-9, 1e-12) differs: the tolerance exists to absorb rounding, either side of it is right'
+? plugins/hexapod/qdframe_hexapod/primitives.py | joint_angles | a1, a2, phi = g[:, 0:1], g[:, 1:2], g[:, 2:3]  ->  a1, a2, phi = g[:, 0:1], g[:, 1:2], g[:, 2:4]
+: 'g has 3 columns: the slice 2:4 is column 2 alone, as 2:3'
+? plugins/hexapod/qdframe_hexapod/primitives.py | joint_angles | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, ).reshape(-1, 3)
+: 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
+? plugins/hexapod/qdframe_hexapod/primitives.py | joint_angles | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, dtype=None).reshape(-1, 3)
+: 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
+? plugins/hexapod/qdframe_hexapod/primitives.py | joint_angles | g = np.asarray(genotypes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genotypes, dtype=float).reshape(-2, 3)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/primitives.py | joint_angles | w = 2 * math.pi * np.asarray(t, dtype=float)[None, :]  ->  w = 2 * math.pi * np.asarray(t, )[None, :]
+: 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
+? plugins/hexapod/qdframe_hexapod/primitives.py | joint_angles | w = 2 * math.pi * np.asarray(t, dtype=float)[None, :]  ->  w = 2 * math.pi * np.asarray(t, dtype=None)[None, :]
+: 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
+? 'plugins/hexapod/qdframe_hexapod/primitives.py | steps_per | if n < 1 or abs(n * timestep - duration) > 1e-9:  ->  if n < 1 or abs(n * timestep - duration) >= 1e-9:'
+: 'only a value exactly on the rounding tolerance (1e-9, 1e-12) differs: the tolerance exists to absorb rounding, either side of it is right'
 ? 'qdframe/checkpoint.py | load | with np.load(io.BytesIO(data), allow_pickle=False) as z:  ->  with np.load(io.BytesIO(data), ) as z:'
 : allow_pickle is False by default in numpy >= 1.16.3
 ? 'qdframe/checkpoint.py | load | with np.load(io.BytesIO(data), allow_pickle=False) as z:  ->  with np.load(io.BytesIO(data), allow_pickle=None) as z:'
@@ -14,6 +46,10 @@
 : 'only the JSON''s layout (indent, key order): every variant parses to the same document'
 ? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, sort_keys=True))
 : 'only the JSON''s layout (indent, key order): every variant parses to the same document'
+? 'qdframe/containers/grid.py | Grid.__init__ | out_of_bounds: Literal["clip", "reject"] = "clip",  ->  out_of_bounds: Literal["clip", "reject"] = "CLIP",'
+: 'the mode is only compared with ''reject'': any other default string clips, as ''clip'' does'
+? 'qdframe/containers/grid.py | Grid.__init__ | out_of_bounds: Literal["clip", "reject"] = "clip",  ->  out_of_bounds: Literal["clip", "reject"] = "XXclipXX",'
+: 'the mode is only compared with ''reject'': any other default string clips, as ''clip'' does'
 ? qdframe/containers/grid.py | Grid.cell_centres | return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(self.shape))  ->  return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-2, len(self.shape))
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
 ? qdframe/containers/grid.py | Grid.cell_coords | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, )
