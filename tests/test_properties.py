@@ -3,6 +3,8 @@ written here: exact rational cell arithmetic, a one-by-one insertion loop over a
 nearest centroids, Deb's analytic distributions, and circle geometry. The number of examples is
 bounded by the profile (tests/conftest.py: "ci" unless HYPOTHESIS_PROFILE says otherwise)."""
 
+import copy
+import functools
 from fractions import Fraction
 
 import numpy as np
@@ -14,7 +16,7 @@ from hypothesis.extra.numpy import arrays
 from qdframe.containers.cvt import CVTGrid
 from qdframe.containers.grid import Grid
 from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, Individuals
-from qdframe.variation import SBX, PolynomialMutation
+from qdframe.variation import SBX, GaussianMutation, IsoLine, PolynomialMutation
 
 finite = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 
@@ -118,10 +120,14 @@ def test_grid_insertion_is_sequential(grid, data):
     assert got == final
 
 
+@functools.lru_cache(maxsize=None)
+def tessellation(dim: int, seed: int) -> CVTGrid:
+    return CVTGrid(cells=20, bounds=[(0.0, 1.0)] * dim, samples=400, kmeans_iterations=3, seed=seed, genome_dim=1)
+
+
 @given(st.integers(2, 3), st.integers(0, 2 ** 31 - 1), st.data())
 def test_cvt_cells_are_the_nearest_centroids(dim, seed, data):
-    cvt = CVTGrid(cells=20, bounds=[(0.0, 1.0)] * dim, samples=400, kmeans_iterations=3, seed=seed,
-                  genome_dim=1)
+    cvt = tessellation(dim, seed % 4)  # k-means is the slow part: a few tessellations, many queries
     d = np.array(data.draw(st.lists(st.lists(st.floats(0, 1), min_size=dim, max_size=dim),
                                     min_size=1, max_size=20)))
     distances = np.linalg.norm(d[:, None, :] - cvt.centroids[None, :, :], axis=2)
@@ -168,6 +174,77 @@ def test_polynomial_offspring_stay_in_bounds(eta, seed):
     parents = rng.uniform(low, high, (200, 3))
     child = PolynomialMutation(eta=eta, rate=0.5)(parents, rng, low, high)
     assert np.all(child >= low) and np.all(child <= high)
+
+
+OPERATORS = {
+    "polynomial": lambda scale: PolynomialMutation(eta=5.0 / scale, rate=1.0),
+    "gaussian": lambda scale: GaussianMutation(sigma=scale, rate=1.0),
+    "iso_line": lambda scale: IsoLine(iso_sigma=scale, line_sigma=3 * scale),
+    "sbx": lambda scale: SBX(eta=1.0 / scale, rate=1.0),
+}
+
+
+@given(st.sampled_from(sorted(OPERATORS)), st.floats(0.01, 3.0), st.integers(0, 2 ** 31 - 1),
+       st.lists(st.tuples(finite, st.floats(1e-3, 1e3)), min_size=1, max_size=4))
+def test_offspring_stay_in_bounds_without_piling_up_on_them(name, scale, seed, bounds):
+    """Parents strictly inside, many of them close to a bound, steps of up to 3 ranges: every
+    child is in bounds and (continuous operators, each gene changed) almost none lies exactly on
+    a bound, as clipping would put them (test_clip_piles_offspring_up_on_the_bound)."""
+    rng = np.random.default_rng(seed)
+    low = np.array([lo for lo, _ in bounds])
+    high = low + np.array([w for _, w in bounds])
+    near = rng.random((300, len(bounds))) < 0.5
+    share = np.where(near, rng.uniform(1e-6, 0.02, (300, len(bounds))), rng.uniform(0.02, 0.98, (300, len(bounds))))
+    share = np.where(rng.random(share.shape) < 0.5, share, 1 - share)
+    parents = low + share * (high - low)
+    assume(np.all((parents > low) & (parents < high)))
+    child = OPERATORS[name](scale)(parents, rng, low, high)
+    assert np.all((child >= low) & (child <= high))
+    assert np.mean((child == low) | (child == high)) < 0.01
+
+
+def test_clip_piles_offspring_up_on_the_bound():
+    """bounds: clip (pyribs's convention) moves every step past a bound onto it: from 0.01 with
+    sigma 0.5 that is P(N(0.01, 0.5) < 0) = Phi(-0.02) of the children, on the bound 0."""
+    from scipy.stats import norm
+
+    rng = np.random.default_rng(4)
+    parents = np.full((20_000, 1), 0.01)
+    child = GaussianMutation(sigma=0.5, relative=False, bounds="clip")(parents, rng, np.zeros(1), np.full(1, 10.0))
+    assert np.mean(child == 0.0) == pytest.approx(norm.cdf(-0.02), abs=0.012)
+
+
+@pytest.mark.parametrize("x0, sigma", [(0.05, 0.2), (0.5, 0.7), (0.97, 0.05)])
+def test_reflected_gaussian_matches_the_folded_normal(x0, sigma):
+    """Reflecting at 0 and 1 folds N(x0, sigma^2) with period 2: y <= t for x in [2k - t, 2k + t],
+    so P(Y <= t) = sum_k Phi((2k + t - x0) / sigma) - Phi((2k - t - x0) / sigma)."""
+    from scipy.stats import kstest, norm
+
+    rng = np.random.default_rng(5)
+    child = GaussianMutation(sigma=sigma, relative=True)(np.full((30_000, 1), x0), rng, np.zeros(1), np.ones(1))[:, 0]
+    k = np.arange(-6, 7)[:, None]
+    cdf = lambda t: (norm.cdf((2 * k + t - x0) / sigma) - norm.cdf((2 * k - t - x0) / sigma)).sum(axis=0)  # noqa: E731
+    assert kstest(child, lambda t: cdf(np.atleast_1d(t))).pvalue > 1e-3
+
+
+@pytest.mark.parametrize("eta, x, y", [(2.0, 0.1, 0.3), (15.0, 0.02, 0.05), (0.5, 0.3, 0.31)])
+def test_bounded_sbx_spread_is_cut_at_the_bound(eta, x, y):
+    """Deb's bounded SBX, the child of x next to the bound 0 (mate y > x): its spread
+    beta = (mid - child) / half the distance follows the unbounded law (P(beta <= b) = b^(eta+1)/2
+    below 1, 1 - b^-(eta+1)/2 above) cut at beta_max = 1 + 2 x / (y - x), where the child
+    reaches 0, and renormalised by its mass there."""
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(6)
+    genes, e = 20_000, eta + 1
+    parents = np.vstack([np.full(genes, x), np.full(genes, y)])
+    child = SBX(eta=eta, rate=1.0)(parents, rng, np.zeros(genes), np.full(genes, 10.0))[0]
+    crossed = child != x
+    assert 0.45 < crossed.mean() < 0.55 and child.min() > 0
+    beta = ((x + y) / 2 - child[crossed]) / ((y - x) / 2)
+    beta_max = 1 + 2 * x / (y - x)
+    unbounded = lambda b: np.where(b <= 1, 0.5 * b ** e, 1 - 0.5 * b ** -e)  # noqa: E731
+    assert kstest(beta, lambda b: unbounded(np.minimum(b, beta_max)) / unbounded(beta_max)).pvalue > 1e-3
 
 
 @pytest.mark.parametrize("eta", [2.0, 15.0])
@@ -230,3 +307,145 @@ def test_a_loop_restored_into_a_fresh_object_asks_the_same(seed, generations):
     fresh.load_state(meta, {k: v.copy() for k, v in arrays.items()})
     np.testing.assert_array_equal(fresh.ask(), algo.ask())
     np.testing.assert_array_equal(fresh.seeds, algo.seeds)
+
+
+def archive_oracle(mode, threshold, k, before, batches):
+    """Archive insertion as documented, one newcomer at a time: entries are (descriptor, fitness)
+    pairs; novelty mode adds a newcomer whose mean distance to its k nearest entries (the
+    archive and the batch's earlier additions; infinite when there are none) exceeds the
+    threshold; replace mode adds it when its nearest entry is farther than the threshold, else
+    it replaces that entry when strictly fitter. Within a batch, distances are to the entries
+    as they were before the batch plus the batch's new entries (a replacement changes an
+    entry's content, not where the rest of the batch sees it). Returns the statuses per batch and the
+    final entries."""
+    where = [np.asarray(d, float) for d, _ in before]  # where each entry is seen
+    content = [(np.asarray(d, float), f) for d, f in before]
+    out = []
+    for batch in batches:
+        seen = list(where)
+        statuses = []
+        for d, f in batch:
+            d = np.asarray(d, float)
+            dist = np.array([np.linalg.norm(d - e) for e in seen])
+            if mode == "novelty":
+                novelty = np.sort(dist)[:k].mean() if dist.size else np.inf
+                if novelty > threshold:
+                    seen.append(d), content.append((d, f)), statuses.append(NEW)
+                else:
+                    statuses.append(NOT_ADDED)
+                continue
+            if not dist.size or dist.min() > threshold:
+                seen.append(d), content.append((d, f)), statuses.append(NEW)
+                continue
+            j = int(np.argmin(dist))
+            if f > content[j][1]:
+                content[j] = (d, f)
+                statuses.append(IMPROVED)
+            else:
+                statuses.append(NOT_ADDED)
+        where = [d for d, _ in content]  # after the batch, an entry is where its content is
+        out.append(statuses)
+    return out, content
+
+
+@given(st.sampled_from(["novelty", "replace"]), st.floats(0.05, 0.4), st.integers(1, 4),
+       st.integers(0, 2 ** 31 - 1), st.integers(0, 12), st.lists(st.integers(1, 15), min_size=1, max_size=3))
+def test_archive_insertion_is_the_documented_sequence(mode, threshold, k, seed, n_before, sizes):
+    from qdframe.containers.archive import Archive
+
+    rng = np.random.default_rng(seed)
+    make = lambda n: [(rng.random(2), float(rng.integers(0, 4))) for _ in range(n)]  # noqa: E731
+    batches = [[b] for b in make(n_before)] + [make(n) for n in sizes]  # a filled archive first
+    statuses, content = archive_oracle(mode, threshold, k, [], batches)
+    archive = Archive(threshold=threshold, k=k, mode=mode, genome_dim=1,
+                      descriptor_low=[0.0, 0.0], descriptor_high=[1.0, 1.0])
+    start = 0
+    for batch, expected in zip(batches, statuses):
+        got = archive.add(batch_of([d for d, _ in batch], [f for _, f in batch], start))
+        start += len(batch)
+        assert got.status.tolist() == expected, (batch, expected)
+    members = archive.members()
+    got = sorted(zip(map(tuple, members.descriptor.tolist()), members.fitness.tolist()))
+    assert got == sorted((tuple(d.tolist()), f) for d, f in content)
+
+
+@given(st.sampled_from(["generational", "plus"]), st.integers(1, 8), st.integers(1, 4), st.integers(0, 2 ** 31 - 1),
+       st.lists(st.integers(1, 12), min_size=1, max_size=3))
+def test_population_replacement_against_its_definition(replacement, size, k, seed, sizes):
+    """generational: the first ``size`` valid offspring become the population; plus: of the
+    population and the valid offspring, the ``size`` with the largest mean distance to their k
+    nearest others in that pool survive (earlier first on a tie). NaN descriptors never enter."""
+    from qdframe.containers.population import Population
+
+    rng = np.random.default_rng(seed)
+    pop = Population(size=size, replacement=replacement, k=k, genome_dim=1, descriptor_dim=2)
+    current, start = [], 0
+    for n in sizes:
+        d = rng.integers(0, 5, (n, 2)).astype(float) / 4  # duplicates happen
+        d[rng.random(n) < 0.15] = np.nan
+        valid = [i for i in range(n) if np.all(np.isfinite(d[i]))]
+        if replacement == "generational":
+            kept_new, current = valid[:size], [tuple(d[i]) for i in valid[:size]]
+        else:
+            pool = current + [tuple(d[i]) for i in valid]
+            novelty = []
+            for a, p in enumerate(pool):
+                dist = sorted(np.linalg.norm(np.subtract(p, q)) for b, q in enumerate(pool) if b != a)[:k]
+                novelty.append(np.mean(dist) if dist else 0.0)
+            order = sorted(range(len(pool)), key=lambda a: (-novelty[a], a))[:size]
+            kept = sorted(order)
+            kept_new = [valid[a - len(current)] for a in kept if a >= len(current)]
+            current = [pool[a] for a in kept]
+        result = pop.add(batch_of(d, np.zeros(n), start))
+        start += n
+        assert np.flatnonzero(result.status == NEW).tolist() == kept_new
+        assert [tuple(x) for x in pop.members().descriptor.tolist()] == current
+
+
+@functools.lru_cache(maxsize=None)
+def empty_cvt(seed: int) -> CVTGrid:
+    return CVTGrid(cells=12, bounds=[(0.0, 1.0)] * 2, samples=300, kmeans_iterations=3, seed=seed, genome_dim=1)
+
+
+@given(st.integers(0, 2 ** 31 - 1), st.lists(st.integers(1, 25), min_size=1, max_size=3))
+def test_cvt_insertion_is_sequential_into_the_nearest_centroid(seed, sizes):
+    """Each batch into a CVT: statuses and final elites of the one-by-one loop over the cells
+    given by brute-force nearest centroids (the cell-index test checks those are the CVT's)."""
+    rng = np.random.default_rng(seed)
+    cvt = copy.deepcopy(empty_cvt(seed % 3))  # k-means is the slow part: three tessellations
+    cells, start = {}, 0
+    for n in sizes:
+        d = rng.random((n, 2))
+        f = rng.integers(-2, 3, n).astype(float)
+        nearest = np.linalg.norm(d[:, None] - cvt.centroids[None], axis=2).argmin(axis=1)
+        statuses, cells = sequential_oracle(nearest.tolist(), f.tolist(), cells)
+        assert cvt.add(batch_of(d, f, start)).status.tolist() == statuses
+        start += n
+    members = cvt.members()
+    got = dict(zip(np.linalg.norm(members.descriptor[:, None] - cvt.centroids[None], axis=2).argmin(axis=1).tolist(),
+                   members.fitness.tolist()))
+    assert got == cells
+
+
+def test_polynomial_mutation_scales_with_the_range():
+    """Bounds [-1, 3] (not starting at 0): the step divided by the range follows Deb's CDF at
+    normalised distances 0.25 and 0.75; defaults eta 20 (rate 1 here)."""
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(8)
+    low, high = np.full(1, -1.0), np.full(1, 3.0)
+    child = PolynomialMutation(rate=1.0)(np.zeros((30_000, 1)), rng, low, high)[:, 0]
+    assert child.min() > -1 and child.max() < 3
+    cdf = lambda t: polynomial_delta_cdf(np.atleast_1d(t).astype(float), 20.0, 0.25, 0.75)  # noqa: E731
+    assert kstest(child / 4.0, cdf).pvalue > 1e-3
+
+
+def test_sbx_default_eta_is_15():
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(9)
+    genes = 20_000
+    parents = np.vstack([np.full(genes, 0.49), np.full(genes, 0.51)])
+    child = SBX(rate=1.0)(parents, rng, np.full(genes, -10.0), np.full(genes, 10.0)).ravel()
+    beta = np.abs(child[(child != 0.49) & (child != 0.51)] - 0.5) / 0.01
+    assert kstest(beta, lambda b: np.where(b <= 1, 0.5 * b ** 16, 1 - 0.5 * b ** -16.0)).pvalue > 1e-3
