@@ -1,13 +1,13 @@
 """Registers qdframe's built-in components through the same plugin hook as any third party."""
 
-from . import containers, emitters, executors, scores, selectors, variation
+from . import containers, emitters, executors, scores, selectors, stages, variation
 from .plugins import hookimpl
 
 
 @hookimpl
 def qdframe_register(registry):
     """Built-in containers, scores, selectors, variation operators, emitters, schedulers,
-    executors and commands."""
+    executors, the compare stage and commands."""
     from . import commands
 
     for name, cls in {"grid": containers.Grid, "cvt": containers.CVTGrid,
@@ -32,5 +32,6 @@ def qdframe_register(registry):
     for name, cls in {"serial": executors.SerialExecutor, "process": executors.ProcessExecutor,
                       "dask": executors.DaskExecutor}.items():
         registry.add("executor", name, cls)
+    registry.add("stage", "compare", stages.Compare)
     for command in commands.BUILTIN:
         registry.add("command", command.name, command)

@@ -4,8 +4,9 @@ their spread, final figures with intervals, and a rank test between groups.
 ``parse_groups(args)``: each argument is ``LABEL=DIR[,DIR...]`` (a group of run folders), a run
 folder (a group of one), or a folder holding run folders (a pipeline's ``foreach`` stage: a group
 of its runs, labelled by the folder's name). ``compare_groups(groups, out)`` writes
-out/comparison.md and one figure per metric: the median over a group's runs with the
-inter-quartile band (or the mean with its 95 % t-interval), against evaluations.
+out/comparison.md, out/comparison.json (``summarise``: the same numbers, unrounded) and one
+figure per metric: the median over a group's runs with the inter-quartile band (or the mean
+with its 95 % t-interval), against evaluations.
 
 Final figures per group: median and inter-quartile range, mean and 95 % t-interval. Between each
 pair of groups with at least two runs each: the two-sided Mann-Whitney U test (scipy; exact for
@@ -16,6 +17,7 @@ ties counted half; 0.5 is no effect).
 
 from __future__ import annotations
 
+import json
 from itertools import combinations
 from pathlib import Path
 
@@ -114,7 +116,44 @@ def group_curve(folders: list[Path], key: str, statistic: str):
     return evaluations, centre, low, high
 
 
-def _cell(summary: dict, fmt: str, scale: float) -> str:
+def summarise(groups: dict[str, list[Path]]) -> dict:
+    """The final figures of groups of runs, as plain data (JSON-ready):
+
+    {"metrics": [key, ...], "groups": {label: {"runs": [folder, ...], "values": {key: [per run]},
+    "summary": {key: interval(...) or None}}}, "tests": [{"a": label, "b": label, key: rank_test
+    or None, ...}]}; a summary or test is None where a value is not finite (reach fill of a
+    container that is not a grid). Tests: each pair of groups with at least two runs each."""
+    for folders in groups.values():
+        for folder in folders:
+            RunDir(folder).read_status()  # a clear error for a folder that is not a run
+    values = {label: finals(folders) for label, folders in groups.items()}
+    finite = lambda v: bool(np.isfinite(v).all())  # noqa: E731
+    out = {"metrics": list(METRICS), "groups": {}, "tests": []}
+    for label, v in values.items():
+        out["groups"][label] = {"runs": [str(f) for f in groups[label]],
+                                "values": {k: v[k].tolist() for k in METRICS},
+                                "summary": {k: interval(v[k]) if finite(v[k]) else None for k in METRICS}}
+    for a, b in combinations(values, 2):
+        if len(groups[a]) > 1 and len(groups[b]) > 1:
+            out["tests"].append({"a": a, "b": b, **{
+                k: rank_test(values[a][k], values[b][k]) if finite(values[a][k]) and finite(values[b][k])
+                else None for k in METRICS}})
+    return out
+
+
+def _plain(value):
+    """value with its non-finite floats as None (strict JSON)."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return None if isinstance(value, float) and not np.isfinite(value) else value
+
+
+def cell(summary: dict | None, fmt: str, scale: float = 1.0) -> str:
+    """A table cell: median [q1, q3]; mean (95 % t-interval) - the value alone for one run."""
+    if summary is None:
+        return "n/a"
     if summary["n"] == 1:
         return format(summary["median"] * scale, fmt)
     med, q1, q3 = (format(summary[k] * scale, fmt) for k in ("median", "q1", "q3"))
@@ -122,41 +161,35 @@ def _cell(summary: dict, fmt: str, scale: float) -> str:
     return f"{med} [{q1}, {q3}]; {mean} ({low} to {high})"
 
 
+def rank_cell(test: dict | None) -> str:
+    """A table cell of a rank test: U, p, A12."""
+    return "n/a" if test is None else f"U {test['u']:.1f}, p {test['p']:.3g}, A12 {test['a12']:.2f}"
+
+
 def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: str = "median") -> tuple[str, list[Path]]:
-    """(Markdown: the final figures per group and the rank tests between groups, the figures)."""
+    """(Markdown: the final figures per group and the rank tests between groups, the figures);
+    also out/comparison.md and out/comparison.json (``summarise``)."""
     from .report import _figure, _save
 
     if statistic not in ("median", "mean"):
         raise UserError(f"compare: --stat must be median or mean, got {statistic!r}")
     out = Path(out)
-    for label, folders in groups.items():
-        for folder in folders:
-            RunDir(folder).read_status()  # a clear error for a folder that is not a run
-    values = {label: finals(folders) for label, folders in groups.items()}
+    summary = summarise(groups)
     lines = ["Final figures per group: median [inter-quartile range]; mean (95 % t-interval), "
              "over the group's runs.", "",
              "| group | runs | " + " | ".join(m[0] for m in METRICS.values()) + " |",
              "|" + "|".join(["---", "---:"] + ["---:"] * len(METRICS)) + "|"]
-    for label, v in values.items():
-        cells = [_cell(interval(v[k]), fmt, scale) if np.isfinite(v[k]).all() else "n/a"
-                 for k, (_, scale, fmt) in METRICS.items()]
+    for label, g in summary["groups"].items():
+        cells = [cell(g["summary"][k], fmt, scale) for k, (_, scale, fmt) in METRICS.items()]
         lines.append(f"| {label} | {len(groups[label])} | " + " | ".join(cells) + " |")
-    pairs = [(a, b) for a, b in combinations(values, 2) if len(groups[a]) > 1 and len(groups[b]) > 1]
-    if pairs:
+    if summary["tests"]:
         lines += ["", "Two-sided Mann-Whitney U test between groups: U of the first group, p-value, "
                   "A12 (the chance that a run of the first scores higher; 0.5: no difference).", "",
                   "| groups | " + " | ".join(m[0] for m in METRICS.values()) + " |",
                   "|" + "|".join(["---"] + ["---:"] * len(METRICS)) + "|"]
-        for a, b in pairs:
-            cells = []
-            for key in METRICS:
-                x, y = values[a][key], values[b][key]
-                if not (np.isfinite(x).all() and np.isfinite(y).all()):
-                    cells.append("n/a")
-                    continue
-                t = rank_test(x, y)
-                cells.append(f"U {t['u']:.1f}, p {t['p']:.3g}, A12 {t['a12']:.2f}")
-            lines.append(f"| {a} vs {b} | " + " | ".join(cells) + " |")
+        for t in summary["tests"]:
+            lines.append(f"| {t['a']} vs {t['b']} | " + " | ".join(rank_cell(t[k]) for k in METRICS) + " |")
+    (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))
     table = "\n".join(lines) + "\n"
     (out / "comparison.md").write_text(table)
     figures = []

@@ -15,7 +15,8 @@ may name, with ``digest_files() -> list[Path]``, files whose contents decide its
 file, an arena): they count too, by their contents and their paths relative to the pipeline
 file. A plugin stage listing ``base_dir`` in its ``context_params`` is given the pipeline
 file's folder, to resolve the relative paths in its params against (as recipe stages'
-``recipe:`` paths are). Every stage folder's run.json records the ``stage_hash`` that
+``recipe:`` paths are). A plugin stage class with ``check_inputs(names, where)`` has its
+input names checked before any stage runs (RecipeError). Every stage folder's run.json records the ``stage_hash`` that
 makes this decision.
 """
 
@@ -173,6 +174,7 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
     An existing out is continued only if it is this pipeline's (same name); ``overwrite``
     replaces any other qdframe output there."""
     name, stages = load_pipeline(path)
+    check_stage_inputs(path, stages)
     description = read_yaml(Path(path)).get("description")
     out = Path(out)
     with OutputFolder(out, "pipeline", overwrite=overwrite, reuse=_pipeline_name(out) == name,
@@ -248,6 +250,19 @@ def _relative_name(file: Path, pipeline_file: Path) -> str:
     return Path(os.path.relpath(file.resolve(), pipeline_file.resolve().parent)).as_posix()
 
 
+def check_stage_inputs(path, stages: list[Stage]) -> None:
+    """Each plugin stage's input names checked by its class's ``check_inputs``, if it has one."""
+    from .plugins import load_registry
+
+    registry = None
+    for stage in stages:
+        if stage.recipe is None:
+            registry = registry or load_registry()
+            cls = registry.get("stage", stage.component, where=f"{path}: {stage.name}.stage")
+            if hasattr(cls, "check_inputs"):
+                cls.check_inputs(list(stage.inputs), f"{path}: {stage.name}.inputs")
+
+
 def stage_context(cls: type, pipeline_file: Path) -> dict:
     """The context params a plugin stage class asks for: ``base_dir``, the pipeline file's folder."""
     wanted = getattr(cls, "context_params", ())
@@ -267,6 +282,7 @@ def validate_pipeline(path: str | Path, overrides: list[str] = ()) -> list[str]:
     from .build import build
 
     _, stages = load_pipeline(path)
+    check_stage_inputs(path, stages)
     placeholders = {s.name: [f"<{s.name}/{f.name}>" for f in s.folders(Path("."))] for s in stages}
     lines = []
     for stage in stages:
