@@ -24,3 +24,13 @@ stages:
     recipe: hexapod-single-layer.yaml
     foreach: {seed: [0, 1, 2, 3, 4]}
     set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null]
+  # Appended after the runs above (a new stage leaves the earlier stages' hashes, and so their
+  # runs, as they are): the two arms compared over their seeds (median and inter-quartile curves,
+  # the final figures with intervals, Mann-Whitney U; runs/dllm-study-mujoco/compare/comparison.md),
+  # and the reproduction report with the group table beside the thesis's numbers.
+  - name: compare
+    stage: compare
+    inputs: {hierarchical: layer2, single_layer: single_layer}
+  - name: report
+    stage: dllm_report
+    inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer}

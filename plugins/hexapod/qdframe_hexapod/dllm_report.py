@@ -5,6 +5,12 @@ Inputs (earlier stages' folders): ``layer1`` (the 6 leg runs), ``layer2``, ``sin
 ``refined`` (layer 2 evolved on at 240 Hz), and
 the planning plan-stage folders ``goals``, ``wall``, ``uneven``, ``changing`` (their
 summary.json and figures, read as files). Any input may be missing; its rows then say so.
+
+``layer2``, ``single_layer`` and ``refined`` may each be a foreach stage's runs (seeds). When
+one of them has several, the layer-2 section compares them as groups (``qdframe.groups``):
+controllers, reach fill, mean fitness and QD score as median [inter-quartile range] and mean
+(95 % t-interval) over the seeds, the Mann-Whitney U test between the arms beside the thesis's
+numbers, and the group curves against evaluations; with single runs it lists each run.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from qdframe.groups import cell, compare_groups, rank_cell
 from qdframe.report import compare, report
 from qdframe.metrics import reach_fill
 from qdframe.results import RunDir, load_archive
@@ -93,6 +100,18 @@ def _copy(src: Path, out: Path, name: str) -> str | None:
     return f"figures/{name}"
 
 
+def _runs(value) -> list[Path]:
+    """An input's run folders: none, one, or a foreach stage's."""
+    if value is None:
+        return []
+    return [Path(value)] if isinstance(value, (str, Path)) else [Path(v) for v in value]
+
+
+def _members_task(recipe: dict) -> dict:
+    """The task settings the final members were evaluated with (the re-check's, if any)."""
+    return {**recipe["task"], **((recipe.get("recheck") or {}).get("task") or {})}
+
+
 def _plan_rows(folder: Path | None) -> list[dict]:
     if folder is None or not (Path(folder) / "summary.json").exists():
         return []
@@ -135,9 +154,14 @@ class DllmReport:
         if fig:
             page.image(fig, "Layer 1, leg 0: archive size and coverage over generations (thesis figure 4.2)")
 
-    def _layer2(self, page: Page, layer2: Path | None, single: Path | None, out: Path,
-                refined: Path | None = None) -> None:
+    def _layer2(self, page: Page, layer2, single, out: Path, refined=None) -> None:
         page.heading("Layer 2: walking controllers, hierarchical and single-layer (MAP-Elites)")
+        arms = {name: _runs(p) for name, p in (("hierarchical", layer2), ("hierarchical, refined", refined),
+                                               ("single layer", single))}
+        if any(len(folders) > 1 for folders in arms.values()):
+            self._layer2_groups(page, {k: v for k, v in arms.items() if v}, out)
+            return
+        layer2, refined, single = (f[0] if f else None for f in arms.values())
         runs = [(n, slug, p) for n, slug, p in (("hierarchical", "hierarchical", layer2),
                                                 ("hierarchical, refined", "refined", refined),
                                                 ("single layer", "single_layer", single)) if p]
@@ -191,6 +215,59 @@ class DllmReport:
             page.text("Versatility of the layer-1 repertoires (share of height-0/1 primitives layer 2 "
                       "uses): " + ", ".join(f"leg {leg['leg']} {leg['versatility']:.0%}" for leg in v["legs"])
                       + f"; mean {v['mean']:.0%} (thesis {THESIS['versatility']}).")
+
+    def _layer2_groups(self, page: Page, groups: dict[str, list[Path]], out: Path) -> None:
+        """The layer-2 section over seeds: group table, rank tests, group curves, versatility."""
+        folder = out / "layer2" / "compare"
+        folder.mkdir(parents=True, exist_ok=True)
+        _, figures = compare_groups(groups, folder)
+        summary = json.loads((folder / "comparison.json").read_text())
+        columns = (("size", ",.0f", 1.0), ("reach_fill", ".1f", 100.0), ("mean_fitness", ".3f", 1.0),
+                   ("qd_score", ",.0f", 1.0))
+        rows = []
+        for name, folders in groups.items():
+            task = _members_task(RunDir(folders[0]).read_recipe())
+            at = f"{task.get('engine', 'pybullet')}, {1 / task['timestep']:.0f} Hz"
+            g = summary["groups"][name]["summary"]
+            rows.append([name, at, str(len(folders))] + [cell(g[k], fmt, scale) for k, fmt, scale in columns])
+        rows += [["thesis, hierarchical", "", "1", THESIS["layer2_size"], "", THESIS["layer2_fitness"], ""],
+                 ["thesis, single layer", "", "1", THESIS["single_size"], "", THESIS["single_fitness"], ""]]
+        page.table(["repertoire", "physics", "seeds", "controllers", "reach fill (%)", "mean fitness (rad)",
+                    "QD score (offset -pi)"], rows)
+        page.text("Each cell: median [inter-quartile range]; mean (95 % t-interval) over the seeds (one "
+                  "value for a single run). Reach fill: the share of the grid cells inside the convex hull "
+                  "of the filled ones that are filled; unlike the count it does not depend on how far the "
+                  "grid's bounds reach past where the robot can walk (the thesis does not state its bounds).")
+        if summary["tests"]:
+            page.table(["arms (first vs second)", "controllers", "reach fill", "mean fitness", "QD score"],
+                       [[f"{t['a']} vs {t['b']}"] + [rank_cell(t[k]) for k, _, _ in columns]
+                        for t in summary["tests"]])
+            page.text("Two-sided Mann-Whitney U test over the seeds: U of the first arm, p-value and A12 "
+                      "(the chance that a seed of the first arm scores higher than one of the second; 0.5: no "
+                      f"difference). The thesis (one run per arm): hierarchical {THESIS['layer2_size']} "
+                      f"controllers against {THESIS['single_size']}, mean fitness {THESIS['layer2_fitness']} "
+                      f"against {THESIS['single_fitness']}: fewer controllers, better ones.")
+        names = {"size": "controllers (thesis figure 4.5a)", "coverage": "coverage of the grid",
+                 "qd-score": "QD score", "mean-fitness": "mean fitness (thesis figure 4.5b)"}
+        for f in figures:
+            name = names.get(f.stem.removeprefix("compare-"), f.stem)
+            page.image(_copy(f, out, f"groups-{f.name}"), f"{name} against walks: median and "
+                       "inter-quartile band over the seeds")
+        for name, folders in groups.items():
+            sizes = np.array(summary["groups"][name]["values"]["size"])
+            median_run = folders[int(np.argsort(sizes, kind="stable")[(len(sizes) - 1) // 2])]
+            slug = name.replace(", ", "-").replace(" ", "_")
+            report(median_run, out / "layer2" / slug)
+            fig = _copy(out / "layer2" / slug / "archive.png", out, f"archive-{slug}.png")
+            if fig:
+                page.image(fig, f"{name}, {median_run.name} (the middle seed by controllers): final "
+                           "position, fitness and arrival orientation (thesis figure 4.4)")
+        if groups.get("hierarchical"):
+            means = [versatility(f)["mean"] for f in groups["hierarchical"]]
+            page.text("Versatility of the layer-1 repertoires (share of height-0/1 primitives layer 2 uses), "
+                      "mean over the legs, per seed: " + ", ".join(
+                          f"{f.name} {m:.0%}" for f, m in zip(groups["hierarchical"], means))
+                      + f"; median {np.median(means):.0%} (thesis {THESIS['versatility']}).")
 
     def _planning(self, page: Page, get: dict, out: Path) -> None:
         page.heading("Layer 3: planning (MCTS + A*, model predictive control) and swing-height adaptation")

@@ -1,0 +1,104 @@
+"""The study pipeline's appended stages (compare, dllm_report) at a tiny budget: two seeds per
+arm on MuJoCo. The report's group rows and rank test against oracles written here: the final
+archives and metric files, numpy percentiles, scipy's Mann-Whitney U and a reach fill from
+scipy's ConvexHull facets."""
+
+import csv
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from scipy.spatial import ConvexHull
+from scipy.stats import mannwhitneyu
+
+from qdframe.pipeline import run_pipeline
+from qdframe.results import load_archive
+
+RECIPES = Path(__file__).resolve().parents[3] / "recipes"
+TINY = {"layer1": ["population.size=100", "batch_size=100", "budget.generations=5"],
+        "layer2": ["init_size=16", "batch_size=8", "budget.generations=2", "executor={type: serial}"],
+        "single_layer": ["init_size=16", "batch_size=8", "budget.generations=2", "executor={type: serial}"]}
+
+
+def hull_fill(slots: np.ndarray, shape: tuple) -> float:
+    filled = np.column_stack(np.unravel_index(slots, shape)).astype(float)
+    hull = ConvexHull(filled)
+    i, j = np.meshgrid(np.arange(shape[0]), np.arange(shape[1]), indexing="ij")
+    lattice = np.column_stack([i.ravel(), j.ravel()]).astype(float)
+    inside = np.all(lattice @ hull.equations[:, :-1].T + hull.equations[:, -1] <= 1e-9, axis=1)
+    return len(filled) / inside.sum()
+
+
+def spread(values, fmt: str, scale: float = 1.0) -> str:
+    """The cell's leading part, median [q1, q3], from numpy."""
+    q1, med, q3 = (format(v * scale, fmt) for v in np.percentile(values, [25, 50, 75]))
+    return f"{med} [{q1}, {q3}]; "
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    """recipes/dllm-study-mujoco.yaml itself, at tiny budgets and two seeds per arm."""
+    root = tmp_path_factory.mktemp("study")
+    raw = yaml.safe_load((RECIPES / "dllm-study-mujoco.yaml").read_text())
+    names = [s["name"] for s in raw["stages"]]
+    assert names == ["layer1", "layer2", "single_layer", "compare", "report"]
+    for stage in raw["stages"]:
+        if "recipe" in stage:
+            stage["recipe"] = str(RECIPES / stage["recipe"])
+            stage["set"] = stage.get("set", []) + TINY[stage["name"]]
+            if stage["name"] != "layer1":
+                stage["foreach"] = {"seed": [0, 1]}
+    (root / "study.yaml").write_text(yaml.safe_dump(raw))
+    return run_pipeline(root / "study.yaml", root / "out", progress=False, log=lambda s: None)
+
+
+def test_the_report_shows_the_arms_as_groups_beside_the_thesis(study):
+    md = (study / "report" / "report.md").read_text()
+    values = {}
+    for arm, name in (("layer2", "hierarchical"), ("single_layer", "single layer")):
+        archives = [load_archive(study / arm / f"seed{s}") for s in (0, 1)]
+        sizes = np.array([len(a["fitness"]) for a in archives])
+        fill = np.array([hull_fill(a["slot"], (100, 100)) for a in archives])
+        fitness = np.array([a["fitness"].mean() for a in archives])
+        qd = np.array([np.sum(a["fitness"] + np.pi) for a in archives])
+        for s, size in zip((0, 1), sizes):  # the archives are the runs' last metric rows
+            with open(study / arm / f"seed{s}" / "metrics.csv", newline="") as f:
+                assert int(float(list(csv.DictReader(f))[-1]["size"])) == size
+        row = (f"| {name} | mujoco, 300 Hz | 2 | {spread(sizes, ',.0f')}{sizes.mean():,.0f} (")
+        assert row in md
+        line = next(line for line in md.splitlines() if line.startswith(f"| {name} |"))
+        assert spread(fill, ".1f", 100) in line and spread(fitness, ".3f") in line and spread(qd, ",.0f") in line
+        values[arm] = {"size": sizes, "reach_fill": fill, "mean_fitness": fitness, "qd_score": qd}
+    cells = []
+    for key in ("size", "reach_fill", "mean_fitness", "qd_score"):
+        u, p = mannwhitneyu(values["layer2"][key], values["single_layer"][key], alternative="two-sided")
+        cells.append(f"U {u:.1f}, p {p:.3g}, A12 {u / 4:.2f}")
+    assert "| hierarchical vs single layer | " + " | ".join(cells) + " |" in md
+    assert "| thesis, hierarchical |  | 1 | 5,347 |  | -0.13 |  |" in md
+    assert "| thesis, single layer |  | 1 | 5,762 |  | -0.26 |  |" in md
+    assert "median [inter-quartile range]; mean (95 % t-interval) over the seeds" in md
+    images = re.findall(r"\]\((figures/[^)]+)\)", md)
+    assert {"figures/groups-compare-size.png", "figures/groups-compare-mean-fitness.png"} <= set(images)
+    for image in images:
+        assert (study / "report" / image).exists()
+    assert "Versatility" in md and "per seed: " in md
+
+
+def test_the_compare_stage_of_the_study_holds_the_same_groups(study):
+    table = (study / "compare" / "comparison.md").read_text()
+    assert "| hierarchical | 2 | " in table and "| single_layer | 2 | " in table
+    assert "| hierarchical vs single_layer | U " in table
+
+
+def test_single_runs_keep_the_per_run_report(study, tmp_path):
+    """One seed per arm: the layer-2 section lists each run, as before groups."""
+    from qdframe_hexapod.dllm_report import DllmReport
+
+    DllmReport().run({"layer2": [str(study / "layer2" / "seed0")], "single_layer": str(study / "single_layer" / "seed1")},
+                     tmp_path, False)
+    md = (tmp_path / "report.md").read_text()
+    a = load_archive(study / "layer2" / "seed0")
+    assert f"| hierarchical | mujoco, 300 Hz | {len(a['fitness']):,} | " in md
+    assert "Mann-Whitney" not in md and "| seeds |" not in md
