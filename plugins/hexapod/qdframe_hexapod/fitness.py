@@ -10,6 +10,13 @@ theta = wrap(lambda - beta) to (-pi, pi]; fitness = -|theta| in [-pi, 0].
 Runs ending within ``min_distance`` (default 0.1 m) of the start have no meaningful tangent
 (beta would be noise): for them beta is taken as 0, i.e. fitness = -|lambda| rewards ending with the
 starting orientation, which is what a planner assumes of a controller that barely moves.
+
+``orientation`` names how the error is read, among the readings the thesis's "fitness = -|beta -
+lambda|" allows (an ablation; "direction" is the default and what every shipped run used):
+    direction   -|wrap(lambda - beta)|, in [-pi, 0]: the tangent as the direction of travel;
+    unwrapped   -|lambda - beta|, both in (-pi, pi], no wrap, in [-2 pi, 0]: the formula literally;
+    axis        -min(e, pi - e), e = |wrap(lambda - beta)|, in [-pi/2, 0]: the tangent as a line
+                (a robot facing backwards along its arc is as good as one facing forwards).
 """
 
 from __future__ import annotations
@@ -17,6 +24,8 @@ from __future__ import annotations
 import numpy as np
 
 MIN_DISTANCE = 0.1
+ORIENTATIONS = ("direction", "unwrapped", "axis")
+LOWEST = {"direction": -np.pi, "unwrapped": -2 * np.pi, "axis": -np.pi / 2}  # the worst fitness of each
 
 
 def wrap_angle(a) -> np.ndarray:
@@ -39,3 +48,16 @@ def orientation_error(x, y, yaw, min_distance: float = MIN_DISTANCE) -> np.ndarr
 def arc_fitness(x, y, yaw, min_distance: float = MIN_DISTANCE) -> np.ndarray:
     """fitness (n,) = -|theta| in [-pi, 0] for final poses x, y (m), yaw (rad) in the start frame."""
     return -np.abs(orientation_error(x, y, yaw, min_distance))
+
+
+def orientation_fitness(x, y, yaw, orientation: str = "direction", min_distance: float = MIN_DISTANCE) -> np.ndarray:
+    """fitness (n,) of final poses x, y (m), yaw (rad, in (-pi, pi]) under one reading of the
+    error (``orientation``, see the module docstring); "direction" is ``arc_fitness``."""
+    if orientation == "direction":
+        return arc_fitness(x, y, yaw, min_distance)
+    if orientation == "unwrapped":
+        return -np.abs(wrap_angle(yaw) - desired_orientation(x, y, min_distance))
+    if orientation == "axis":
+        e = np.abs(orientation_error(x, y, yaw, min_distance))
+        return -np.minimum(e, np.pi - e)
+    raise ValueError(f"orientation must be one of {', '.join(ORIENTATIONS)}, got {orientation!r}")

@@ -24,6 +24,8 @@ from . import baseline, fitness, gait, primitives
 from .robot import PEXOD, LeggedSpec
 from .simulator import Engine
 
+Orientation = Literal["direction", "unwrapped", "axis"]  # fitness.ORIENTATIONS
+
 DEFAULT_TIMESTEP = 1 / 240
 # Reach of layer 2 and of the baseline in 5 cycles (docs/hexapod-physics.md): the 100 x 100 grid.
 WALK_DESCRIPTOR_LOW = np.array([-1.25, -0.8])
@@ -70,21 +72,25 @@ class _PhysicsTask(Task):
     spec: ClassVar[LeggedSpec] = PEXOD
     walk_low: ClassVar[np.ndarray] = WALK_DESCRIPTOR_LOW
     walk_high: ClassVar[np.ndarray] = WALK_DESCRIPTOR_HIGH
-    # added after runs were made: left out of the recipe hash while "pybullet" (qdframe.recipe)
-    hashed_when_set: ClassVar[tuple[str, ...]] = ("engine",)
+    # added after runs were made: left out of the recipe hash at their defaults (qdframe.recipe)
+    hashed_when_set: ClassVar[tuple[str, ...]] = ("engine", "orientation")
     status_params: ClassVar[tuple[str, ...]] = ("engine",)  # named by qdframe status
 
     def __init__(self, timestep: float, self_collision: bool, servo_tau: float,
-                 min_distance: float, engine: str) -> None:
+                 min_distance: float, engine: str, orientation: str = "direction") -> None:
+        if orientation not in fitness.ORIENTATIONS:
+            raise ValueError(f"orientation must be one of {', '.join(fitness.ORIENTATIONS)}, got {orientation!r}")
         self.engine = engine
+        self.orientation = orientation
         self.timestep = timestep
         self.self_collision = self_collision
         self.servo_tau = servo_tau
         self.min_distance = min_distance
         self.descriptor_dim = 2
         self.descriptor_names = ("final x in the start frame (m)", "final y (m)")
-        self.fitness_name = "-|arrival-orientation error| (rad)"
-        self.fitness_low = -math.pi  # also what an invalid walk scores
+        self.fitness_name = "-|arrival-orientation error| (rad)" + (
+            "" if orientation == "direction" else f", read as {orientation!r}")
+        self.fitness_low = float(fitness.LOWEST[orientation])  # also what an invalid walk scores
         self.descriptor_low = np.array(self.walk_low, dtype=float)
         self.descriptor_high = np.array(self.walk_high, dtype=float)
         self.simulator = None
@@ -122,8 +128,10 @@ class _PhysicsTask(Task):
         pose = np.array([r.pose for r in results]).reshape(-1, 3)
         valid = np.array([r.valid for r in results], dtype=bool)
         theta = fitness.orientation_error(pose[:, 0], pose[:, 1], pose[:, 2], self.min_distance)
+        score = fitness.orientation_fitness(pose[:, 0], pose[:, 1], pose[:, 2], self.orientation,
+                                            self.min_distance)
         return Evaluation(
-            fitness=np.where(valid, -np.abs(theta), -math.pi),
+            fitness=np.where(valid, score, self.fitness_low),
             descriptors=pose[:, :2],
             valid=valid,
             extras={
@@ -189,8 +197,9 @@ class WalkTask(_PhysicsTask):
         servo_tau: float = 0.03,
         min_distance: float = fitness.MIN_DISTANCE,
         engine: Engine = "pybullet",
+        orientation: Orientation = "direction",
     ) -> None:
-        super().__init__(timestep, self_collision, servo_tau, min_distance, engine)
+        super().__init__(timestep, self_collision, servo_tau, min_distance, engine, orientation)
         n_legs = self.spec.n_legs
         gait.primitive_queries(np.zeros((1, 2 * n_legs)), swing_height, coupling)  # validates both
         if repertoires is not None and len(repertoires) != n_legs:
@@ -222,12 +231,16 @@ class HexapodWalkTask(WalkTask):
     gait.Repertoire), leg order of robot.py; None uses the exact inverse map (an ideal repertoire).
     swing_height, coupling: the swing-height parameter x in [0, 0.4] and its coupling (gait.py).
     engine: the physics engine, "pybullet" or "mujoco" (simulator.py).
+    orientation: how the arrival-orientation error is read (fitness.py; "direction" by default).
     """
 
 
 class SingleLayerTask(_PhysicsTask):
     """Baseline of ``spec`` (L legs): genome (3 L,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py)
-    -> the walks' descriptor and fitness; full 1 Hz cycles for ``duration`` s."""
+    -> the walks' descriptor and fitness; full 1 Hz cycles for ``duration`` s, the commanded yaw
+    clipped to +-``yaw_limit`` rad (default pi/8, layer 1's range; 3 pi/8 or more: unclipped)."""
+
+    hashed_when_set: ClassVar[tuple[str, ...]] = ("engine", "orientation", "yaw_limit")
 
     def __init__(
         self,
@@ -238,19 +251,26 @@ class SingleLayerTask(_PhysicsTask):
         servo_tau: float = 0.03,
         min_distance: float = fitness.MIN_DISTANCE,
         engine: Engine = "pybullet",
+        orientation: Orientation = "direction",
+        yaw_limit: float = primitives.YAW_SCALE,
     ) -> None:
-        super().__init__(timestep, self_collision, servo_tau, min_distance, engine)
+        super().__init__(timestep, self_collision, servo_tau, min_distance, engine, orientation)
         primitives.steps_per(duration, timestep)
+        if not yaw_limit > 0:
+            raise ValueError(f"yaw_limit must be > 0 rad, got {yaw_limit}")
+        self.yaw_limit = float(yaw_limit)
         self.duration = duration
         self.genome_dim = self.spec.n_joints
         self.genome_low = -np.ones(self.genome_dim)
         self.genome_high = np.ones(self.genome_dim)
 
     def trajectories(self, genomes: np.ndarray) -> np.ndarray:
-        return baseline.baseline_trajectories(genomes, self.timestep, self.duration)
+        return baseline.baseline_trajectories(genomes, self.timestep, self.duration, self.yaw_limit)
 
 
 class HexapodSingleLayerTask(SingleLayerTask):
     """Baseline: genome (18,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py) -> the same descriptor,
-    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to +-pi/8.
-    engine: the physics engine, "pybullet" or "mujoco" (simulator.py)."""
+    fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to
+    +-yaw_limit (pi/8 by default; 3 pi/8, the range a1 and phi reach, leaves it unclipped).
+    engine: the physics engine, "pybullet" or "mujoco" (simulator.py). orientation: how the
+    arrival-orientation error is read (fitness.py; "direction" by default)."""
