@@ -12,7 +12,6 @@ or leaves the ground; their fitness is then -pi and their descriptor the pose at
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import ClassVar, Literal, Optional, Sequence
 
