@@ -10,7 +10,7 @@ collection's (same size, the run's seed), their paired difference, the share of 
 the population, the archive's size and its coverage. Coverage: share of the cells of a 10^3 (or
 20^3) grid over [0, 1]^3 holding a point (qdframe_hexapod.layer1_study).
 
-Usage: python plugins/hexapod/benchmarks/layer1_mutation.py [--generations 500] [--seeds 0 1 2]
+Usage: python plugins/hexapod/benchmarks/layer1_mutation.py [--generations 200] [--seeds 0 1 2]
        [--workers 1] [--only NAME ...] [--out DIR]
 (--out keeps the runs, DIR/SETTING/seedK, and reuses the finished ones; DIR/layer1_mutation.json
 holds every number.) At the thesis's budget (2,000 generations) a run takes 2-4 minutes.
@@ -113,7 +113,7 @@ def table(results: list[dict], generations: int) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--generations", type=int, default=500, help="per run (the thesis: 2000)")
+    ap.add_argument("--generations", type=int, default=200, help="per run (the thesis: 2000)")
     ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--only", nargs="+", metavar="NAME", help="settings whose names contain one of these")
