@@ -117,9 +117,10 @@ def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
     return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def dask_address():
-    """One LocalCluster for the Dask fault tests, configured as DaskExecutor configures its own."""
+    """A LocalCluster per Dask fault test (the workers one test kills are not another's), configured
+    as DaskExecutor configures its own."""
     dask = pytest.importorskip("dask")
     from distributed import LocalCluster
 
@@ -301,3 +302,21 @@ def test_worker_killed_between_batches_is_replaced(tmp_path):
         ev, status = ex.evaluate(*batch(20))
         assert (status == Status.OK).all() and ex.counters.worker_deaths == 1
         assert victim not in ex.pids and victim not in set(ev.extras["pid"].tolist())
+
+
+def test_dask_local_cluster_that_lost_its_workers_gets_new_ones(tmp_path):
+    """Jobs never wait for ever on the executor's own cluster: with every worker gone (its
+    nannies closed), a new set is started and the batch completes with the reference's results."""
+    genomes, seeds = batch(6)
+    with DaskExecutor(workers=2, chunk_size=1) as ex:
+        ex.start(spec(tmp_path))
+        ex.no_worker_grace = 1.0
+        ex._cluster.scale(0)  # every worker and nanny gone
+        deadline = time.monotonic() + 30
+        while ex._client.nthreads() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not ex._client.nthreads()
+        with pytest.warns(UserWarning, match="no worker for"):
+            ev, status = ex.evaluate(genomes, seeds)
+    assert (status == Status.OK).all()
+    assert same_bits(ev.fitness, reference(genomes, seeds).fitness)

@@ -6,7 +6,9 @@ up there; a worker that joins later or replaces a dead one sets up when it recei
 and hands that job back unrun, so setup time never counts against a job's deadline. The executor
 gives each idle worker thread one job pinned to it, so a deadline starts about when its job starts
 running and no job waits behind (and dies with) another; a job past its deadline has its worker
-process killed, and its nanny starts a new one.
+process killed, and its nanny starts a new one. Jobs never wait for ever on a cluster without
+workers: the executor's own LocalCluster gets a fresh set after ``no_worker_grace`` s (30), and a
+cluster of the user's is given up with a RuntimeError after NO_WORKER_LIMIT s (300).
 """
 
 from __future__ import annotations
@@ -24,6 +26,8 @@ import numpy as np
 
 from ..task import Evaluation, Task, TaskSpec
 from .base import Batch, Executor, Failure, run_job
+
+NO_WORKER_LIMIT = 300.0  # s with jobs waiting and no worker before a user's cluster is given up
 
 # Scheduler setting the fault tolerance relies on: no dask-side re-runs of a job whose worker
 # died (the executor retries individually instead; dask's default re-runs it 3 more times).
@@ -128,6 +132,8 @@ class DaskExecutor(Executor):
             raise ValueError(f"workers must be >= 1, got {workers}")
         self.address = address
         self.workers = workers
+        self._requested = workers  # the LocalCluster's size, restored when its workers are gone
+        self.no_worker_grace = 30.0  # s with jobs waiting and no worker before that
         self._cluster = None
         self._client = None
         self._token: str | None = None
@@ -168,8 +174,14 @@ class DaskExecutor(Executor):
         from distributed.scheduler import KilledWorker
 
         inflight: dict = {}  # future -> (job, worker address, deadline in monotonic s or None)
+        idle_since = None  # when jobs last waited with none running (no worker to take them)
         while batch.pending or inflight:
             self._submit(batch, inflight)
+            if not inflight:
+                idle_since = self._no_workers(idle_since)
+                time.sleep(0.2)  # look again soon for workers that joined or came back
+                continue
+            idle_since = None
             deadlines = [d for _, _, d in inflight.values() if d is not None]
             timeout = max(0.0, min(deadlines) - time.monotonic()) if deadlines else None
             if batch.pending:  # look again soon for workers that joined or came back
@@ -196,6 +208,26 @@ class DaskExecutor(Executor):
                 else:
                     batch.settle(job, outcome)
             self._expire(batch, inflight)
+
+    def _no_workers(self, since: float | None) -> float:
+        """Jobs are waiting and no worker takes them (since: monotonic s, None the first time).
+        The executor's own LocalCluster gets a fresh set of workers after ``no_worker_grace`` s
+        (its nannies restart a dead worker within seconds, but were seen not to under heavy
+        load); a cluster of the user's raises after NO_WORKER_LIMIT s rather than wait for ever."""
+        now = time.monotonic()
+        if since is None:
+            return now
+        self._workers_at = -math.inf  # look up the workers again
+        if self._cluster is not None and now - since > self.no_worker_grace:
+            warnings.warn(f"the local dask cluster had no worker for {now - since:.0f} s; starting "
+                          f"{self._requested} new ones")
+            self._cluster.scale(0)
+            self._cluster.scale(self._requested)
+            return now
+        if self._cluster is None and now - since > NO_WORKER_LIMIT:
+            raise RuntimeError(f"no dask worker at {self.address} took a job for {NO_WORKER_LIMIT:.0f} s: "
+                               "the cluster has no workers left")
+        return since
 
     def _submit(self, batch: Batch, inflight: dict) -> None:
         """Give each idle worker thread one pending job, pinned to that worker, so no job waits
