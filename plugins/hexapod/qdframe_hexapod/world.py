@@ -209,8 +209,9 @@ class WalkingRobot(Robot):
 
         result = sim.run(traj, start_pose=tuple(float(v) for v in pose), on_step=on_step, reset=not goes_on)
         self.last_other_contacts = state["other"]
-        self._last_pose = np.asarray(result.world_pose, dtype=float) if result.valid else None
-        return Step(pose=np.asarray(result.world_pose, dtype=float), collisions=int(state["trips"]),
+        pose_after = np.asarray(result.world_pose, dtype=float)
+        self._last_pose = pose_after if result.valid else None
+        return Step(pose=pose_after, collisions=int(state["trips"]),
                     wall_contacts=int(result.wall_contacts), valid=bool(result.valid),
                     energy=1.0 - float(swing_height))
 

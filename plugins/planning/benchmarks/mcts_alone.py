@@ -25,6 +25,7 @@ import numpy as np
 from qdframe_planning.arena import arena_from_dict
 from qdframe_planning.mcts import MCTSConfig, MCTSPlanner
 from qdframe_planning.mpc import run_mpc
+from qdframe_planning.outputs import astar_optimum, path_length
 from qdframe_planning.synthetic import KinematicExecutor, arc_repertoire
 
 RADIUS = 0.2  # m, the robot
@@ -58,15 +59,10 @@ def episode(actions, arena, config: MCTSConfig, seed: int):
                    max_steps=MAX_STEPS, seed=seed)
 
 
-def astar_length(ep) -> float:
-    pts = np.vstack([ep.start[:2], ep.astar_path[1:-1], ep.goal])
-    return float(np.sum(np.hypot(*np.diff(pts, axis=0).T)))
-
-
 def report(label: str, episodes: list) -> str:
     reached = [ep for ep in episodes if ep.status == "reached"]
     steps = f"{np.median([len(ep.steps) for ep in reached]):.0f}" if reached else "-"
-    ratio = (f"{np.median([np.sum(np.hypot(*np.diff(ep.poses[:, :2], axis=0).T)) / astar_length(ep) for ep in reached]):.2f}"
+    ratio = (f"{np.median([path_length(ep.poses) / astar_optimum(ep) for ep in reached]):.2f}"
              if reached else "-")
     return f"{label} | {len(reached)}/{len(episodes)} | {steps} | {ratio}"
 
