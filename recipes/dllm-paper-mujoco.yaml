@@ -6,8 +6,8 @@
 # Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-paper-mujoco.yaml
 name: dllm-paper-mujoco
 description: >
-  The thesis's budgets on MuJoCo at full fidelity: layer 2 and the baseline take about 50 minutes
-  each on 2 idle cores (layer 2 measured 66 minutes with other work on the cores; see
+  The thesis's budgets on MuJoCo at full fidelity: layer 2 and the baseline take about 52 minutes
+  each on 2 idle cores (layer 2 measured 52 min 06 s; 66 minutes with other work on the cores; see
   docs/hexapod-physics.md), layer 1 about 6 minutes, planning tens of minutes; it resumes where it
   stopped when run again.
 stages:
@@ -23,10 +23,13 @@ stages:
   - {name: wall, stage: plan, params: {plan: planning-wall.yaml}, inputs: {repertoire: layer2}}
   - {name: uneven, stage: plan, params: {plan: planning-uneven.yaml}, inputs: {repertoire: layer2}}
   - {name: changing, stage: plan, params: {plan: planning-changing.yaml}, inputs: {repertoire: layer2}}
+  - {name: damage_goal, stage: plan, params: {plan: planning-damage.yaml}, inputs: {repertoire: layer2}}
+  - {name: damage_goals, stage: plan, params: {plan: planning-damage-goals.yaml}, inputs: {repertoire: layer2}}
   - name: single_layer
     recipe: hexapod-single-layer.yaml
     set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null]
   - name: report
     stage: dllm_report
     inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,
-             uneven: uneven, changing: changing}
+             uneven: uneven, changing: changing,
+             damage_goal: damage_goal, damage_goals: damage_goals}
