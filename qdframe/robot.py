@@ -44,7 +44,7 @@ class Step:
     pose: (3,) world (x, y, yaw) after it, m, m, rad; collisions: contacts with obstacles
     during it (count); wall_contacts: contacts with walls (count); valid: False when the robot
     flipped or left the ground; energy: what the controller cost, in the robot's own units
-    (None: the robot does not say).
+    (None: the robot does not say); seconds: the simulated time it took, s (None: not said).
     """
 
     pose: np.ndarray
@@ -52,6 +52,7 @@ class Step:
     wall_contacts: int
     valid: bool
     energy: float | None = None
+    seconds: float | None = None
 
 
 class Robot:

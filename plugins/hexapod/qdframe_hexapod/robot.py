@@ -60,11 +60,21 @@ class LeggedSpec:
     servo_torque: float = 2.5
     servo_max_velocity: float = 8.0
     foot_friction: float = 0.6  # combined with the ground (1.0) by product; see docs/hexapod-physics.md
+    # damage (planning's damage recovery): legs cut off at the hip, whose links keep their joints and
+    # servos but touch nothing and weigh REMOVED_MASS_FRACTION of their mass; per-leg tibia length
+    # factors (empty: all 1), < 1 a shortened leg
+    removed_legs: tuple[int, ...] = ()
+    tibia_scales: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.hips or len(self.splays) != len(self.hips):
             raise ValueError(f"a LeggedSpec needs one splay per hip and at least one leg, got "
                              f"{len(self.hips)} hips and {len(self.splays)} splays")
+        if any(not 0 <= leg < len(self.hips) for leg in self.removed_legs):
+            raise ValueError(f"removed_legs must be leg indices in [0, {len(self.hips)}), got {self.removed_legs}")
+        if self.tibia_scales and (len(self.tibia_scales) != len(self.hips)
+                                  or not all(0 < f <= 1 for f in self.tibia_scales)):
+            raise ValueError(f"tibia_scales needs one factor in (0, 1] per leg, got {self.tibia_scales}")
 
     @property
     def n_legs(self) -> int:
@@ -79,12 +89,18 @@ class LeggedSpec:
 
     @property
     def total_mass(self) -> float:
-        return self.body_mass + self.n_legs * (self.coxa_mass + self.femur_mass + self.tibia_mass)
+        """kg, removed legs at REMOVED_MASS_FRACTION of their mass."""
+        kept = self.n_legs - len(set(self.removed_legs)) * (1 - REMOVED_MASS_FRACTION)
+        return self.body_mass + kept * (self.coxa_mass + self.femur_mass + self.tibia_mass)
 
     @property
     def standing_height(self) -> float:
         """Body-centre height when standing at the zero pose on flat ground."""
         return self.tibia_length + self.foot_radius
+
+    def tibia(self, leg: int) -> float:
+        """Tibia length of a leg, m (tibia_length times its tibia_scales factor)."""
+        return self.tibia_length * (self.tibia_scales[leg] if self.tibia_scales else 1.0)
 
     def leg_direction(self, leg: int) -> float:
         """Rest direction of a leg in the body frame (angle from +x), rad."""
@@ -93,6 +109,7 @@ class LeggedSpec:
 
 
 PEXOD = LeggedSpec()
+REMOVED_MASS_FRACTION = 0.01  # of a removed leg's link masses (a massless link would make the servo loop stiff)
 
 
 def _inertia_cylinder(mass: float, radius: float, length: float) -> tuple[float, float]:
@@ -110,8 +127,10 @@ def _inertia_xml(ixx: float, iyy: float, izz: float) -> str:
             f'izz="{_num(izz)}"/>')
 
 
-def _link(name: str, mass: float, axis: str, length: float, radius: float, foot: float = 0.0) -> str:
-    """A cylinder link along local +x (axis 'x') or -z (axis 'z'), optionally with a sphere foot."""
+def _link(name: str, mass: float, axis: str, length: float, radius: float, foot: float = 0.0,
+          collides: bool = True) -> str:
+    """A cylinder link along local +x (axis 'x') or -z (axis 'z'), optionally with a sphere foot;
+    without collision shapes unless collides."""
     ia, it = _inertia_cylinder(mass, radius, length)
     if axis == "x":
         centre, rpy, inertia = f"{length / 2} 0 0", "0 1.5707963267948966 0", (ia, it, it)
@@ -120,13 +139,13 @@ def _link(name: str, mass: float, axis: str, length: float, radius: float, foot:
     geometry = f'<geometry><cylinder radius="{radius}" length="{length}"/></geometry>'
     shapes = (
         f'<visual><origin xyz="{centre}" rpy="{rpy}"/>{geometry}</visual>'
-        f'<collision><origin xyz="{centre}" rpy="{rpy}"/>{geometry}</collision>'
+        + (f'<collision><origin xyz="{centre}" rpy="{rpy}"/>{geometry}</collision>' if collides else "")
     )
     if foot:
         sphere = f'<geometry><sphere radius="{foot}"/></geometry>'
         shapes += (
             f'<visual><origin xyz="0 0 {-length}"/>{sphere}</visual>'
-            f'<collision><origin xyz="0 0 {-length}"/>{sphere}</collision>'
+            + (f'<collision><origin xyz="0 0 {-length}"/>{sphere}</collision>' if collides else "")
         )
     return (
         f'<link name="{name}"><inertial><origin xyz="{centre}"/><mass value="{mass}"/>'
@@ -162,16 +181,18 @@ def urdf_text(spec: LeggedSpec = PEXOD) -> str:
     for leg, (hx, hy) in enumerate(spec.hips):
         yaw_axis = "0 0 -1" if spec.is_left(leg) else "0 0 1"  # positive yaw = foot forward
         coxa, femur, tibia = f"leg{leg}_coxa", f"leg{leg}_femur", f"leg{leg}_tibia"
+        kept = leg not in spec.removed_legs
+        m = 1.0 if kept else REMOVED_MASS_FRACTION
         parts += [
             _joint(f"leg{leg}_yaw", "body", coxa, f"{hx} {hy} 0", f"0 0 {spec.leg_direction(leg)}",
                    yaw_axis, spec.yaw_limit, spec),
-            _link(coxa, spec.coxa_mass, "x", spec.coxa_length, r),
+            _link(coxa, m * spec.coxa_mass, "x", spec.coxa_length, r, collides=kept),
             _joint(f"leg{leg}_elevation", coxa, femur, f"{spec.coxa_length} 0 0", "0 0 0",
                    "0 1 0", spec.elevation_limit, spec),
-            _link(femur, spec.femur_mass, "x", spec.femur_length, r),
+            _link(femur, m * spec.femur_mass, "x", spec.femur_length, r, collides=kept),
             _joint(f"leg{leg}_extension", femur, tibia, f"{spec.femur_length} 0 0", "0 0 0",
                    "0 1 0", spec.extension_limit, spec),
-            _link(tibia, spec.tibia_mass, "z", spec.tibia_length, r, foot=spec.foot_radius),
+            _link(tibia, m * spec.tibia_mass, "z", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),
         ]
     parts.append("</robot>")
     return "\n".join(parts)  # pybullet's parser failed on some one-line versions of this file

@@ -36,6 +36,15 @@ wall_contacts (all onsets with wall boxes).
 Spawn height: with terrain the robot is dropped from ``spawn_clearance`` above the tallest terrain
 box (walls excluded), so its feet never start inside a box (pybullet would push them out violently).
 
+Damage (``damage``, for damage recovery): a list of {leg, kind} with kind
+- ``removed``: the leg is cut off at the hip: its links touch nothing and keep 1 % of their mass
+  (robot.REMOVED_MASS_FRACTION); its servos still run;
+- ``stuck``: its three joints hold ``angles`` (yaw, elevation, extension rad; default 0, 0, 0: the
+  standing pose, foot down) whatever the controller asks;
+- ``shortened``: its tibia is ``factor`` (default 0.5) of its length.
+The controllers are the intact robot's: the damage is what the planner and its adaptation have to
+find out from what the robot does.
+
 radius: the footprint radius the planner inflates walls by, derived from the dimensions
 (``footprint_radius``): the farthest foot edge from the body centre over the legs' yaw range
 (+-pi/8, primitives.YAW_SCALE) at the zero pose, plus ``margin``; 0.289 m + 0.02 m for PEXOD.
@@ -44,6 +53,7 @@ Registered as robot "hexapod".
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 from typing import ClassVar, Literal, Optional, Sequence
@@ -57,6 +67,47 @@ from .robot import JOINTS_PER_LEG, PEXOD, LeggedSpec
 from .simulator import Engine
 
 DEFAULT_TIMESTEP = 1 / 240
+DAMAGE_KINDS = {"removed": set(), "stuck": {"angles"}, "shortened": {"factor"}}  # kind -> its optional keys
+
+
+def damaged_spec(spec: LeggedSpec, damage: Sequence[dict]) -> tuple[LeggedSpec, dict[int, np.ndarray]]:
+    """spec with damage's removed and shortened legs, and the stuck legs' joint angles {leg: (3,) rad}.
+    damage: [{leg, kind, ...}] as in the module docstring; a UserError naming damage[i] otherwise."""
+    removed, scales, stuck = [], [1.0] * spec.n_legs, {}
+    for i, d in enumerate(damage):
+        where = f"damage[{i}]"
+        if not isinstance(d, dict) or "leg" not in d or "kind" not in d:
+            raise UserError(f"{where}: expected a mapping with leg and kind, got {d!r}")
+        leg, kind = d["leg"], d["kind"]
+        if kind not in DAMAGE_KINDS:
+            raise UserError(f"{where}.kind: must be one of {', '.join(DAMAGE_KINDS)}, got {kind!r}")
+        extra = set(d) - {"leg", "kind"} - DAMAGE_KINDS[kind]
+        if extra:
+            raise UserError(f"{where}: unknown key {sorted(extra)[0]!r} for kind {kind} "
+                            f"(keys: leg, kind{''.join(', ' + k for k in sorted(DAMAGE_KINDS[kind]))})")
+        if isinstance(leg, bool) or not isinstance(leg, int) or not 0 <= leg < spec.n_legs:
+            raise UserError(f"{where}.leg: must be a leg index in [0, {spec.n_legs}), got {leg!r}")
+        if leg in removed or leg in stuck or scales[leg] != 1.0:
+            raise UserError(f"{where}.leg: leg {leg} is damaged twice")
+        if kind == "removed":
+            removed.append(leg)
+        elif kind == "shortened":
+            factor = d.get("factor", 0.5)
+            if isinstance(factor, bool) or not isinstance(factor, (int, float)) or not 0 < factor < 1:
+                raise UserError(f"{where}.factor: must be a number in (0, 1), got {factor!r}")
+            scales[leg] = float(factor)
+        else:
+            angles = d.get("angles", [0.0, 0.0, 0.0])
+            limits = (spec.yaw_limit, spec.elevation_limit, spec.extension_limit)
+            if (not isinstance(angles, (list, tuple)) or len(angles) != JOINTS_PER_LEG
+                    or not all(isinstance(a, (int, float)) and not isinstance(a, bool) and abs(a) <= lim
+                               for a, lim in zip(angles, limits))):
+                raise UserError(f"{where}.angles: must be [yaw, elevation, extension] rad within the joint "
+                                f"limits {[round(x, 3) for x in limits]}, got {angles!r}")
+            stuck[leg] = np.asarray(angles, dtype=float)
+    spec = dataclasses.replace(spec, removed_legs=tuple(sorted(removed)),
+                               tibia_scales=tuple(scales) if any(f != 1.0 for f in scales) else ())
+    return spec, stuck
 
 
 def footprint_radius(spec: LeggedSpec = PEXOD) -> float:
@@ -99,7 +150,7 @@ class WalkingRobot(Robot):
     (None: the walks' or pybullet). radius: m, None = footprint_radius() + margin. spawn_clearance: m
     above the tallest terrain box the robot is dropped from. reset_free: controllers run back to back
     from the robot's actual state (module docstring); transition: s of joint-target interpolation
-    before each controller that goes on from the last.
+    before each controller that goes on from the last. damage: [{leg, kind, ...}] (module docstring).
     """
 
     spec: ClassVar[LeggedSpec] = PEXOD
@@ -122,7 +173,10 @@ class WalkingRobot(Robot):
         side_normal: float = 0.7,
         reset_free: bool = True,
         transition: float = 0.0,
+        damage: Optional[list[dict]] = None,
     ) -> None:
+        self.damage = list(damage or [])
+        self.spec, self.stuck = damaged_spec(type(self).spec, self.damage)
         n_legs = self.spec.n_legs
         settings = walks_settings(walks, self.walk_task, n_legs) if walks is not None else {}
         self.repertoire_sources = repertoires if repertoires is not None else settings.get("repertoires")
@@ -165,14 +219,18 @@ class WalkingRobot(Robot):
         self._last_pose = None
 
     def trajectory(self, genome: np.ndarray, swing_height: float) -> np.ndarray:
-        return gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * self.spec.n_legs),
+        """(steps, n_joints) joint targets, rad, of a walking controller; stuck legs hold their angles."""
+        traj = gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * self.spec.n_legs),
                                       self.timestep, repertoires=self.repertoires,
                                       swing_height=float(swing_height), coupling=self.coupling,
                                       cycles=self.cycles, swing_first=self.swing_first)[0]
+        for leg, angles in self.stuck.items():
+            traj[:, JOINTS_PER_LEG * leg: JOINTS_PER_LEG * (leg + 1)] = angles
+        return traj
 
     def execute(self, genome: np.ndarray, pose: Sequence[float], swing_height: float = 0.0) -> Step:
         """Run a walking controller at swing parameter ``swing_height`` (x: swing height 1 - x);
-        its energy is 1 - x, the thesis's model."""
+        its energy is 1 - x, the thesis's model; seconds: its simulated time, transition included."""
         if self.simulator is None:
             self.build()
         sim = self.simulator
@@ -213,7 +271,7 @@ class WalkingRobot(Robot):
         self._last_pose = pose_after if result.valid else None
         return Step(pose=pose_after, collisions=int(state["trips"]),
                     wall_contacts=int(result.wall_contacts), valid=bool(result.valid),
-                    energy=1.0 - float(swing_height))
+                    energy=1.0 - float(swing_height), seconds=len(traj) * self.timestep)
 
     def close(self) -> None:
         if self.simulator is not None:
