@@ -109,6 +109,11 @@ class MCTSPlanner:
         self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border_boxes(bounds)])
         self.boxes = inflate(self.raw_boxes, robot_radius)
         self._both = np.vstack([self.boxes, self.raw_boxes])  # one slab test for both kinds
+        self.set_actions(self.actions)
+
+    def set_actions(self, actions) -> None:
+        """Plan with these predicted displacements (n, 3) of the same n controllers from now on."""
+        self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)
         self.stride = float(np.quantile(np.hypot(self.actions[:, 0], self.actions[:, 1]), 0.9))
         # complex forms for the vectorised paths: a move rotates by multiplication with exp(i yaw)
         self._move = self.actions[:, 0] + 1j * self.actions[:, 1]  # (n,) displacement, robot frame

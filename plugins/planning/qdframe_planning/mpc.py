@@ -7,7 +7,8 @@ or (new_pose, collisions, energy): a physics plugin's robot (the hexapod) or
 synthetic.KinematicExecutor; without an energy (or with None) a controller costs 1 - x, the
 thesis's model. Every step builds a fresh tree
 from the pose the executor reports; a swing policy picks x for every executed controller and learns
-from the collisions. An episode ends "reached" within goal_radius of the goal, "step_cap" after
+from the collisions, and a planner with ``observe(action, pose_before, pose_after)`` (rte.py) learns
+from each controller's real move. An episode ends "reached" within goal_radius of the goal, "step_cap" after
 max_steps controllers, or "unreachable" when A* finds no grid path (checked before the first step
 and from every pose reached). run_goals visits an arena's goals in order, each from where the
 previous episode ended, with one swing policy throughout.
@@ -96,6 +97,7 @@ def run_mpc(planner: RunPlanner, grid: OccupancyGrid, start, goal, goal_radius: 
     episode = Episode("step_cap", f"goal not reached in {max_steps} controllers", start, goal,
                       centres[path.cells[:, 0], path.cells[:, 1]])
     guide = AStarGuide(grid, goal)
+    observe = getattr(planner, "observe", None)  # a planner that learns from what the robot did
     pose = start
     for _ in range(max_steps):
         if np.hypot(*(pose[:2] - goal)) <= goal_radius:
@@ -108,12 +110,15 @@ def run_mpc(planner: RunPlanner, grid: OccupancyGrid, start, goal, goal_radius: 
         plan = planner.plan(pose, goal, goal_radius, rng, guide)
         seconds = time.perf_counter() - t0
         x = policy.suggest()
+        pose_before = pose
         new_pose, collisions, *energy = execute(plan.action, x)
         pose = np.asarray(new_pose, dtype=float).reshape(3)
         energy = energy[0] if energy and energy[0] is not None else energy_per_step(x)
         if not np.isfinite(pose).all():
             raise ValueError(f"the executor returned a non-finite pose {pose.tolist()} for action {plan.action}")
         policy.observe(x, collisions)
+        if observe is not None:
+            observe(plan.action, pose_before, pose)
         episode.steps.append(Step(plan.action, x, pose, plan.predicted_pose, int(collisions),
                                   float(energy), seconds))
     if np.hypot(*(pose[:2] - goal)) <= goal_radius:

@@ -15,8 +15,11 @@ attribute ``aliases`` maps other accepted parameter names to its own (``mcts``: 
         (guide.AStarGuide: next A* waypoint and path length from any position)
         decision.action: int, the repertoire index to execute next
         decision.predicted_pose: (3,), where the repertoire says the robot lands
+    run_planner.observe(action, pose_before (3,), pose_after (3,))   optional: called by the MPC
+        loop after each executed controller with the world poses before and after it
 
-Registered by this plugin: ``mcts`` (mcts.MCTSConfig, building mcts.MCTSPlanner). A plugin adds its
+Registered by this plugin: ``mcts`` (mcts.MCTSConfig, building mcts.MCTSPlanner) and ``rte``
+(rte.RTEConfig: MCTS over the repertoire corrected from the robot's moves, for damage recovery). A plugin adds its
 own without touching this package (plugins/planning/tests/astar_follower.py, plain A* path following).
 """
 

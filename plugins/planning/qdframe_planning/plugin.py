@@ -5,14 +5,16 @@ from qdframe.plugins import hookimpl
 
 @hookimpl
 def qdframe_register(registry):
-    """Command ``plan`` and pipeline stage ``plan`` (runner.py: MPC with a robot), planner ``mcts``
-    (planners.py), adaptations ``gp_ucb``, ``fixed``, ``min_swing``, ``max_swing`` (adaptations.py)."""
+    """Command ``plan`` and pipeline stage ``plan`` (runner.py: MPC with a robot), planners ``mcts`` and
+    ``rte`` (planners.py), adaptations ``gp_ucb``, ``fixed``, ``min_swing``, ``max_swing`` (adaptations.py)."""
     from .adaptations import ADAPTATIONS
     from .commands import PlanCommand, PlanStage
     from .mcts import MCTSConfig
+    from .rte import RTEConfig
 
     registry.add("command", "plan", PlanCommand())
     registry.add("stage", "plan", PlanStage)
     registry.add("planner", "mcts", MCTSConfig)
+    registry.add("planner", "rte", RTEConfig)
     for name, cls in ADAPTATIONS.items():
         registry.add("adaptation", name, cls)
