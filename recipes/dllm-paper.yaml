@@ -27,10 +27,13 @@ stages:
   - {name: wall, stage: plan, params: {plan: planning-wall.yaml}, inputs: {repertoire: refined}}
   - {name: uneven, stage: plan, params: {plan: planning-uneven.yaml}, inputs: {repertoire: refined}}
   - {name: changing, stage: plan, params: {plan: planning-changing.yaml}, inputs: {repertoire: refined}}
+  - {name: damage_goal, stage: plan, params: {plan: planning-damage.yaml}, inputs: {repertoire: refined}}
+  - {name: damage_goals, stage: plan, params: {plan: planning-damage-goals.yaml}, inputs: {repertoire: refined}}
   # the baseline needs nothing above and takes hours: last, so planning on layer 2 is ready first
   - name: single_layer
     recipe: hexapod-single-layer.yaml
   - name: report
     stage: dllm_report
     inputs: {layer1: layer1, layer2: layer2, refined: refined, single_layer: single_layer, goals: goals,
-             wall: wall, uneven: uneven, changing: changing}
+             wall: wall, uneven: uneven, changing: changing,
+             damage_goal: damage_goal, damage_goals: damage_goals}

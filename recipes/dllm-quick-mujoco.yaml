@@ -20,7 +20,10 @@ stages:
   - {name: wall, stage: plan, params: {plan: planning-wall-quick.yaml}, inputs: {repertoire: layer2}}
   - {name: uneven, stage: plan, params: {plan: planning-uneven-quick.yaml}, inputs: {repertoire: layer2}}
   - {name: changing, stage: plan, params: {plan: planning-changing-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: damage_goal, stage: plan, params: {plan: planning-damage-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: damage_goals, stage: plan, params: {plan: planning-damage-goals-quick.yaml}, inputs: {repertoire: layer2}}
   - name: report
     stage: dllm_report
     inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,
-             uneven: uneven, changing: changing}
+             uneven: uneven, changing: changing,
+             damage_goal: damage_goal, damage_goals: damage_goals}

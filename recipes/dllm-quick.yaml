@@ -1,6 +1,7 @@
 # The DLLM pipeline, quick: layer 1 (one Novelty Search per leg) -> layer 2 (MAP-Elites walking
 # controllers) and the single-layer baseline -> planning with Bayesian swing-height adaptation
-# (eight goals, a wall, uneven and changing terrain) -> the reproduction report
+# (eight goals, a wall, uneven and changing terrain), damage recovery with a leg removed (MCTS
+# against RTE, three seeds each) -> the reproduction report
 # (runs/dllm-quick/report/report.md and report.html). About 3-4 minutes on 2 cores.
 # Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-quick.yaml
 name: dllm-quick
@@ -18,7 +19,10 @@ stages:
   - {name: wall, stage: plan, params: {plan: planning-wall-quick.yaml}, inputs: {repertoire: layer2}}
   - {name: uneven, stage: plan, params: {plan: planning-uneven-quick.yaml}, inputs: {repertoire: layer2}}
   - {name: changing, stage: plan, params: {plan: planning-changing-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: damage_goal, stage: plan, params: {plan: planning-damage-quick.yaml}, inputs: {repertoire: layer2}}
+  - {name: damage_goals, stage: plan, params: {plan: planning-damage-goals-quick.yaml}, inputs: {repertoire: layer2}}
   - name: report
     stage: dllm_report
     inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,
-             uneven: uneven, changing: changing}
+             uneven: uneven, changing: changing,
+             damage_goal: damage_goal, damage_goals: damage_goals}

@@ -3,8 +3,9 @@ figures and puts our numbers beside the thesis's, as report.md and report.html.
 
 Inputs (earlier stages' folders): ``layer1`` (the 6 leg runs), ``layer2``, ``single_layer``,
 ``refined`` (layer 2 evolved on at 240 Hz), and
-the planning plan-stage folders ``goals``, ``wall``, ``uneven``, ``changing`` (their
-summary.json and figures, read as files). Any input may be missing; its rows then say so.
+the planning plan-stage folders ``goals``, ``wall``, ``uneven``, ``changing`` and the damage
+recovery ones ``damage_goal``, ``damage_goals`` (their summary.json and figures, read as files).
+Any input may be missing; its rows then say so.
 
 ``layer2``, ``single_layer`` and ``refined`` may each be a foreach stage's runs (seeds). When
 one of them has several, the layer-2 section compares them as groups (``qdframe.groups``):
@@ -38,6 +39,7 @@ THESIS = {
     "wall_mcts": "reached (10,000 iterations), off the optimum, one wall contact",
     "swing": "adaptive about as fast as max height; energy about 0.78 per step",
 }
+DAMAGE_SCENARIOS = (("damage_goal", "one goal"), ("damage_goals", "eight goals"))
 
 
 class Page:
@@ -131,6 +133,7 @@ class DllmReport:
         self._layer1(page, get.get("layer1"), out)
         self._layer2(page, get.get("layer2"), get.get("single_layer"), out, get.get("refined"))
         self._planning(page, get, out)
+        self._damage(page, get, out)
         (out / "report.md").write_text(page.markdown())
         (out / "report.html").write_text(page.html())
 
@@ -307,3 +310,43 @@ class DllmReport:
                     rel = png.relative_to(folder)
                     name = f"{key}-{'-'.join(rel.parts)}"
                     page.image(_copy(png, out, name), f"{caption}: {rel.parent if rel.parent.name else key}")
+
+    def _damage(self, page: Page, get: dict, out: Path) -> None:
+        """Damage recovery: per scenario and variant group (over seeds), planning with and without
+        learning from the damaged robot's moves (the plan's summary.json ``groups``)."""
+        found = [(key, label, json.loads((Path(get[key]) / "summary.json").read_text()))
+                 for key, label in DAMAGE_SCENARIOS if get.get(key) and (Path(get[key]) / "summary.json").exists()]
+        if not found:
+            return
+        page.heading("Damage recovery: planning with a damaged leg (beyond the thesis)")
+        page.text("The robot executes the intact robot's walking controllers with the damage of the plan's "
+                  "robot. ``mcts`` plans with the repertoire's predictions as they are; ``rte`` (Reset-free "
+                  "Trial and Error) corrects them after every controller with M-BOA's GP, whose prior mean is "
+                  "the repertoire. Per run (a seed, all its goals): mean ± 95 % t-interval over the seeds. "
+                  "Trials are the controllers executed (each 5 s of simulated walking); Intelligent Trial and "
+                  "Error reports recovering a damaged hexapod in under two minutes.")
+        rows = []
+        for key, label, summary in found:
+            damage = summary.get("robot", {}).get("damage") or []
+            what = ", ".join(f"leg {d['leg']} {d['kind']}" for d in damage) or "none"
+            for group, g in (summary.get("groups") or {}).items():
+                rows.append([f"{label} ({what})", group, f"{g['reached']}/{g['goals']}", cell_ci(g["controllers"], 1),
+                             cell_ci(g["sim_seconds"], 0), cell_ci(g["path_length"], 2),
+                             cell_ci(g["prediction_error"], 3)])
+        page.table(["scenario (damage)", "planner", "goals reached", "trials per run", "simulated s per run",
+                    "path m per run", "prediction error m"], rows)
+        for key, label, _ in found:
+            png = Path(get[key]) / "prediction.png"
+            if png.exists():
+                page.image(_copy(png, out, f"{key}-prediction.png"), f"Damage, {label}: prediction error per trial")
+            for png in sorted(Path(get[key]).glob("*-seed0/trajectories.png")):
+                name = f"{key}-{png.parent.name}.png"
+                page.image(_copy(png, out, name), f"Damage, {label}: {png.parent.name}")
+
+
+def cell_ci(value, digits: int) -> str:
+    """(mean, half width) as 'mean ± half' ('-' for None; no ± for a nan width)."""
+    if value is None:
+        return "-"
+    mean, half = value
+    return f"{mean:.{digits}f}" + ("" if half != half else f" ± {half:.{digits}f}")

@@ -6,13 +6,16 @@
   after it (3,), predicted pose (3,), collisions, wall contacts, valid, energy, planning and
   execution seconds; and the variant's summary rows.
 - ``summary.json`` / ``summary.md`` (``summary_markdown``): per variant and goal a row: variant,
-  planner and adaptation type (and the planner's ``iterations`` and ``expansion`` when it has
-  them), goal, status, controllers, executed path length, the A* optimum, the straight line,
-  collisions, wall contacts, invalid controllers, energy, mean x, planning s per step, final
-  distance (m); then totals per variant.
+  its group and seed, planner and adaptation type (and the planner's ``iterations`` and
+  ``expansion`` when it has them), goal, status, controllers, executed path length, the A*
+  optimum, the straight line, collisions, wall contacts, invalid controllers, energy, mean x,
+  planning s per step, final distance (m), simulated seconds (None when the robot does not say),
+  the median prediction error (m, |achieved - predicted| position per controller); then totals
+  per variant and, for groups run over several seeds, ``group_table``'s means with 95 % intervals.
 - figures (``write_figures``): ``VARIANT/trajectories.png`` (thesis figures 4.6, 4.7, 4.9a),
   ``VARIANT/bo-NNN.png`` (the GP before controller NNN, figure 4.9b; adaptations with a GP model
-  only) and ``progress.png`` (distance to the goal and total energy per controller, 4.8b, c).
+  only), ``progress.png`` (distance to the goal and total energy per controller, 4.8b, c) and
+  ``prediction.png`` (the planner's prediction error per controller, per group over its seeds).
 """
 
 from __future__ import annotations
@@ -52,7 +55,10 @@ def trajectory_doc(variant, episodes: list[Episode], per_goal: list[list[dict]],
                   "predicted_pose": s.predicted_pose.tolist(), "collisions": s.collisions,
                   "energy": s.energy, "plan_seconds": s.plan_seconds, **r}
                  for s, r in zip(ep.steps, recs)]
-        row = {"variant": variant.name, "planner": variant.planner["type"], **planner_fields,
+        sim = [r.get("sim_seconds") for r in recs]
+        errors = [float(np.hypot(*(st.pose[:2] - st.predicted_pose[:2]))) for st in ep.steps]
+        row = {"variant": variant.name, "group": variant.group, "seed": variant.seed,
+               "planner": variant.planner["type"], **planner_fields,
                "adaptation": variant.adaptation["type"],
                "goal": ep.goal.tolist(), "status": ep.status, "steps": len(ep.steps),
                "path_length": path_length(ep.poses), "astar_length": astar_optimum(ep),
@@ -61,7 +67,9 @@ def trajectory_doc(variant, episodes: list[Episode], per_goal: list[list[dict]],
                "invalid": int(sum(not r["valid"] for r in recs)), "energy": ep.energy,
                "mean_x": float(ep.swing.mean()) if ep.steps else None,
                "plan_seconds_mean": float(np.mean([s.plan_seconds for s in ep.steps])) if ep.steps else None,
-               "final_distance": float(np.hypot(*(ep.poses[-1, :2] - ep.goal)))}
+               "final_distance": float(np.hypot(*(ep.poses[-1, :2] - ep.goal))),
+               "sim_seconds": float(sum(sim)) if sim and None not in sim else None,
+               "prediction_error": float(np.median(errors)) if errors else None}
         summary.append(row)
         goals.append({"goal": ep.goal.tolist(), "start": ep.start.tolist(), "status": ep.status,
                       "message": ep.message,
@@ -97,7 +105,68 @@ def summary_markdown(summary: dict) -> str:
         lines.append(f"| {name} | {sum(r['status'] == 'reached' for r in rs)}/{len(rs)} | {sum(r['steps'] for r in rs)} | "
                      f"{sum(r['collisions'] for r in rs)} | {sum(r['wall_contacts'] for r in rs)} | "
                      f"{sum(r['energy'] for r in rs):.2f} |")
+    lines += group_table(summary["rows"])
     return "\n".join(lines) + "\n"
+
+
+def mean_interval(values) -> tuple[float, float]:
+    """(mean, half width of its 95 % Student-t interval; nan for fewer than 2 values)."""
+    from scipy import stats
+
+    v = np.asarray(values, dtype=float)
+    if len(v) < 2:
+        return float(v.mean()) if len(v) else float("nan"), float("nan")
+    return float(v.mean()), float(stats.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / np.sqrt(len(v)))
+
+
+def group_stats(rows: list[dict]) -> dict[str, dict]:
+    """Per group of several seeds: runs, goals reached and per run (a seed's run, all its goals):
+    the fraction of goals reached, controllers, simulated s, path length, median prediction error,
+    each as (mean, 95 % half width). Groups of one run are left out."""
+    runs: dict[str, dict[str, list]] = {}
+    for r in rows:
+        runs.setdefault(r.get("group", r["variant"]), {}).setdefault(r["variant"], []).append(r)
+    out = {}
+    for group, by_run in runs.items():
+        if len(by_run) < 2:
+            continue
+        per = list(by_run.values())
+
+        def each(f):
+            vals = [f(rs) for rs in per]
+            return None if any(v is None for v in vals) else mean_interval(vals)
+
+        out[group] = {
+            "runs": len(per), "goals": sum(len(rs) for rs in per),
+            "reached": sum(r["status"] == "reached" for rs in per for r in rs),
+            "reached_fraction": each(lambda rs: np.mean([r["status"] == "reached" for r in rs])),
+            "controllers": each(lambda rs: sum(r["steps"] for r in rs)),
+            "sim_seconds": each(lambda rs: None if any(r.get("sim_seconds") is None for r in rs)
+                                else sum(r["sim_seconds"] for r in rs)),
+            "path_length": each(lambda rs: sum(r["path_length"] for r in rs)),
+            "prediction_error": each(lambda rs: None if any(r.get("prediction_error") is None for r in rs)
+                                     else float(np.median([r["prediction_error"] for r in rs]))),
+        }
+    return out
+
+
+def group_table(rows: list[dict]) -> list[str]:
+    """Markdown lines of group_stats (nothing when no group has several seeds)."""
+    stats = group_stats(rows)
+    if not stats:
+        return []
+
+    def ci(v, fmt="{:.2f}"):
+        return "-" if v is None else (fmt.format(v[0]) + ("" if np.isnan(v[1]) else " ± " + fmt.format(v[1])))
+
+    lines = ["", "Over seeds (per run: all its goals; mean ± 95 % t-interval half width):", "",
+             "| group | runs | goals reached | reached per run | controllers | simulated s | path m "
+             "| prediction error m |", "|---|---|---|---|---|---|---|---|"]
+    for group, g in stats.items():
+        lines.append(f"| {group} | {g['runs']} | {g['reached']}/{g['goals']} | {ci(g['reached_fraction'])} "
+                     f"| {ci(g['controllers'], '{:.1f}')} | {ci(g['sim_seconds'], '{:.0f}')} "
+                     f"| {ci(g['path_length'])} | {ci(g['prediction_error'], '{:.3f}')} |")
+    return lines
 
 
 def write_figures(plan, episodes_by_variant: dict, recorders: dict, out: Path) -> None:
@@ -108,7 +177,7 @@ def write_figures(plan, episodes_by_variant: dict, recorders: dict, out: Path) -
     import matplotlib.pyplot as plt
 
     from .adaptations import FixedSwing
-    from .plot import display_title, plot_bo, plot_episodes, plot_progress
+    from .plot import display_title, plot_bo, plot_episodes, plot_prediction, plot_progress
 
     for name, episodes in episodes_by_variant.items():
         adaptation = recorders[name].inner
@@ -128,6 +197,9 @@ def write_figures(plan, episodes_by_variant: dict, recorders: dict, out: Path) -
     fig = plot_progress(episodes_by_variant)
     fig.suptitle(display_title(plan.name, "main"))
     fig.savefig(out / "progress.png", dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    fig = plot_prediction(episodes_by_variant, {v.name: v.group for v in plan.variants})
+    fig.savefig(out / "prediction.png", dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 

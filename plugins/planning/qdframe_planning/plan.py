@@ -17,7 +17,8 @@ A plan file (all keys but arena, repertoire and robot optional)::
     from_start: false                    # true: every goal from the arena's start (thesis figure 4.6)
     goal_radius: null                    # null: the arena's
     max_steps: 50                        # controllers per goal (the step cap)
-    seed: 0
+    seed: 0                              # or seeds: [0, 1, 2]: every variant once per seed, as
+                                         # variants NAME-seedK of the group NAME (summaries pool them)
     grid: [10, 10]                       # occupancy cells (nx, ny) for A*; default the map's cells
                                          # for an arena given as a map, else 10 x 10
     border_walls: true                   # the arena border as walls in the robot's world
@@ -25,7 +26,7 @@ A plan file (all keys but arena, repertoire and robot optional)::
     bo_figures: [1, 6, 11]               # controllers whose GP model and acquisition are drawn
     variants:                            # runs compared in one folder; each may override planner,
       - {name: mcts, planner: {iterations: 10000, expansion: uniform}}   # adaptation, max_steps,
-      - {name: mcts_astar}                                               # seed, goals
+      - {name: mcts_astar}                                               # seed or seeds, goals
 
 The older keys stay valid: ``mcts: {...}`` is ``planner: {type: mcts, ...}``, and ``swing: bo`` or
 ``swing: {policy: bo|min_swing|max_swing|fixed, value, penalty, ...}`` is ``adaptation`` of type
@@ -49,9 +50,9 @@ from qdframe.errors import UserError
 from .arena import Arena, Validator, load_arena
 
 PLAN_KEYS = {"name", "description", "plugins", "arena", "repertoire", "robot", "planner", "mcts", "adaptation",
-             "swing", "goals", "goal_radius", "max_steps", "seed", "grid", "border_walls", "from_start",
+             "swing", "goals", "goal_radius", "max_steps", "seed", "seeds", "grid", "border_walls", "from_start",
              "min_distance", "bo_figures", "variants"}
-VARIANT_KEYS = {"name", "planner", "mcts", "adaptation", "swing", "max_steps", "seed", "goals"}
+VARIANT_KEYS = {"name", "planner", "mcts", "adaptation", "swing", "max_steps", "seed", "seeds", "goals"}
 SWING_POLICIES = {"bo": "gp_ucb", "min_swing": "min_swing", "max_swing": "max_swing", "fixed": "fixed"}
 
 
@@ -61,7 +62,8 @@ class PlanError(UserError):
 
 @dataclass
 class Variant:
-    """One run of a plan: planner and adaptation as {"type": name, **parameters} (defaults filled in)."""
+    """One run of a plan: planner and adaptation as {"type": name, **parameters} (defaults filled in);
+    group: the variant's name in the plan file (its runs over ``seeds`` share it)."""
 
     name: str
     planner: dict
@@ -69,6 +71,10 @@ class Variant:
     max_steps: int
     seed: int
     goals: np.ndarray
+    group: str = ""
+
+    def __post_init__(self):
+        self.group = self.group or self.name
 
 
 @dataclass
@@ -104,6 +110,22 @@ class _Check(Validator):
         if low is not None and value < low:
             self.fail(key, f"must be >= {low}, got {value!r}")
         return int(value) if integer else float(value)
+
+    def seeds(self, prefix: str, mapping: dict, base: list[int]) -> list[int]:
+        """mapping's seed (one) or seeds (a list of distinct ones), else base."""
+        if "seed" in mapping and "seeds" in mapping:
+            self.fail(f"{prefix}seeds", "give seed or seeds, not both")
+        if "seed" in mapping:
+            return [self.number(f"{prefix}seed", mapping["seed"], integer=True, low=0)]
+        if "seeds" in mapping:
+            value = mapping["seeds"]
+            if not isinstance(value, list) or not value:
+                self.fail(f"{prefix}seeds", f"must be a non-empty list of seeds, got {value!r}")
+            out = [self.number(f"{prefix}seeds[{i}]", x, integer=True, low=0) for i, x in enumerate(value)]
+            if len(set(out)) != len(out):
+                self.fail(f"{prefix}seeds", f"has a seed twice: {value!r}")
+            return out
+        return base
 
     def goals(self, key: str, value: Any, arena: Arena) -> np.ndarray:
         if value == "arena":
@@ -301,7 +323,7 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
     base_planner = planner(data, "", None)
     base_adaptation = adaptation(data, "", None)
     base_steps = v.number("max_steps", data.get("max_steps", 50), integer=True, low=1)
-    base_seed = v.number("seed", data.get("seed", 0), integer=True, low=0)
+    base_seeds = v.seeds("", data, [0])
     base_goals = v.goals("goals", data.get("goals", "arena"), arena)
 
     raw_variants = data.get("variants") or [{"name": "main"}]
@@ -318,10 +340,16 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
             v.fail(f"{key}.name", f"variant {vname!r} defined twice")
         names.add(vname)
         steps = v.number(f"{key}.max_steps", rv["max_steps"], integer=True, low=1) if "max_steps" in rv else base_steps
-        seed = v.number(f"{key}.seed", rv["seed"], integer=True, low=0) if "seed" in rv else base_seed
+        seeds = v.seeds(f"{key}.", rv, base_seeds)
         goals = v.goals(f"{key}.goals", rv["goals"], arena) if "goals" in rv else base_goals
-        variants.append(Variant(vname, planner(rv, f"{key}.", base_planner), adaptation(rv, f"{key}.", base_adaptation),
-                                steps, seed, goals))
+        run_planner, run_adaptation = planner(rv, f"{key}.", base_planner), adaptation(rv, f"{key}.", base_adaptation)
+        several = "seeds" in rv or ("seeds" in data and "seed" not in rv)
+        for seed in seeds:
+            run_name = f"{vname}-seed{seed}" if several else vname
+            if run_name in names and run_name != vname:
+                v.fail(f"{key}.name", f"variant {run_name!r} (of seeds) is defined twice")
+            names.add(run_name)
+            variants.append(Variant(run_name, run_planner, run_adaptation, steps, seed, goals, group=vname))
     try:  # a repertoire that cannot be planned with is refused before anything runs
         load_repertoire(repertoire, min_distance)
     except UserError as exc:

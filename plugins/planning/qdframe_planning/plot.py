@@ -166,3 +166,29 @@ def plot_progress(episodes_by_variant: dict):
     b.legend()
     fig.tight_layout()
     return fig
+
+
+def plot_prediction(episodes_by_variant: dict, groups: dict):
+    """The planner's prediction error |achieved - predicted position| (m) per controller executed
+    (a variant's episodes concatenated), one line per group: the median over its variants (seeds)
+    at each controller, with their range shaded. groups: variant name -> group name."""
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    by_group: dict[str, list[np.ndarray]] = {}
+    for name, episodes in episodes_by_variant.items():
+        err = [np.hypot(*(s.pose[:2] - s.predicted_pose[:2])) for ep in episodes for s in ep.steps]
+        by_group.setdefault(groups.get(name, name), []).append(np.array(err))
+    for group, runs in by_group.items():
+        n = max(len(r) for r in runs)
+        table = np.full((len(runs), n), np.nan)
+        for i, r in enumerate(runs):
+            table[i, :len(r)] = r
+        k = np.arange(1, n + 1)
+        line, = ax.plot(k, np.nanmedian(table, axis=0), marker=".", label=f"{group} ({len(runs)} run{'s' * (len(runs) > 1)})")
+        if len(runs) > 1:
+            ax.fill_between(k, np.nanmin(table, axis=0), np.nanmax(table, axis=0), color=line.get_color(), alpha=0.2)
+    ax.set_xlabel("controllers executed")
+    ax.set_ylabel("prediction error (m)")
+    ax.set_title("where the planner expected the robot vs where it went")
+    ax.legend()
+    fig.tight_layout()
+    return fig

@@ -21,7 +21,7 @@ from qdframe.errors import UserError
 
 from .arena import Arena
 from .mpc import run_mpc
-from .outputs import plain, summary_markdown, trajectory_doc, write_figures
+from .outputs import group_stats, plain, summary_markdown, trajectory_doc, write_figures
 from .plan import Plan, PlanError
 from .repertoire import load_repertoire
 
@@ -138,6 +138,7 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
                 step = robot.execute(genomes[i], _state["pose"], **({adapted: x} if adapted else {}))
                 _state["pose"] = np.asarray(step.pose, dtype=float)
                 _records.append({"wall_contacts": int(step.wall_contacts), "valid": bool(step.valid),
+                                 "sim_seconds": getattr(step, "seconds", None),
                                  "execute_seconds": time.perf_counter() - t0})
                 if progress:
                     log(f"{plan.name}/{variant.name}: controller {len(_records)}: action {i}, x {x:.2f}, "
@@ -170,7 +171,8 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
         robot.close()
     summary = {"name": plan.name, "plan": plan.source, "arena": str(plan.arena_path),
                "repertoire": str(plan.repertoire), "actions": int(len(actions)), "robot": plan.robot,
-               "robot_radius": float(robot.radius), "build_seconds": build_seconds, "rows": rows}
+               "robot_radius": float(robot.radius), "build_seconds": build_seconds, "rows": rows,
+               "groups": group_stats(rows)}
     (out / "summary.json").write_text(json.dumps(plain(summary), indent=1))
     (out / "summary.md").write_text(summary_markdown(summary))
     write_figures(plan, episodes_by_variant, recorders, out)

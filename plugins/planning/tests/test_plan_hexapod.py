@@ -72,6 +72,7 @@ def _plan_file(tmp_path, repertoire, **extra) -> Path:
     plan = {"arena": "arena.yaml", "repertoire": str(repertoire),
             "robot": {"type": "hexapod", "timestep": TIMESTEP},
             "mcts": {"iterations": 300}, "swing": "max_swing", "max_steps": 6, "seed": 0, **extra}
+    plan = {k: v for k, v in plan.items() if v is not None}  # extra's None: leave the key out
     path = tmp_path / "plan.yaml"
     path.write_text(yaml.safe_dump(plan))
     return path
@@ -95,6 +96,58 @@ def test_quick_mpc_reaches_a_near_goal_in_the_simulator(tmp_path, repertoire, ca
         assert np.hypot(*(np.array(s["pose"][:2]) - s["predicted_pose"][:2])) < 0.25
     assert (out / "summary.md").read_text().count("| main |") == 2
     assert (out / "main" / "trajectories.png").stat().st_size > 0 and (out / "progress.png").exists()
+
+
+def test_a_damage_plan_over_seeds_pools_its_runs_and_the_report_shows_them(tmp_path, repertoire):
+    """A leg removed, mcts and rte over two seeds: variants NAME-seedK, each run's rows, the pooled
+    group figures (mean and t-interval, computed here from the rows) and the DLLM report's section."""
+    from scipy import stats
+
+    from qdframe_hexapod.dllm_report import DllmReport
+
+    plan = _plan_file(tmp_path, repertoire, seed=None, seeds=[0, 1], max_steps=3,
+                      robot={"type": "hexapod", "timestep": TIMESTEP, "damage": [{"leg": 1, "kind": "removed"}]},
+                      variants=[{"name": "mcts"}, {"name": "rte", "planner": {"type": "rte", "iterations": 100}}])
+    out = tmp_path / "out"
+    assert cli_main(["plan", str(plan), "--out", str(out), "--quiet"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["name"] == "plan"  # the file's stem, not a variant's
+    assert [r["variant"] for r in summary["rows"]] == ["mcts-seed0", "mcts-seed1", "rte-seed0", "rte-seed1"]
+    assert [(r["group"], r["seed"], r["planner"]) for r in summary["rows"]] == [
+        ("mcts", 0, "mcts"), ("mcts", 1, "mcts"), ("rte", 0, "rte"), ("rte", 1, "rte")]
+    for r in summary["rows"]:
+        steps = json.loads((out / r["variant"] / "trajectory.json").read_text())["goals"][0]["steps"]
+        assert r["sim_seconds"] == pytest.approx(sum(s["sim_seconds"] for s in steps))
+        assert r["sim_seconds"] == pytest.approx(5.0 * r["steps"])  # 5 tripod cycles of 1 s, no transition
+        errors = [np.hypot(*(np.array(s["pose"][:2]) - s["predicted_pose"][:2])) for s in steps]
+        assert r["prediction_error"] == pytest.approx(np.median(errors))
+    for group in ("mcts", "rte"):
+        rows = [r for r in summary["rows"] if r["group"] == group]
+        g = summary["groups"][group]
+        steps = [r["steps"] for r in rows]
+        half = stats.t.ppf(0.975, 1) * np.std(steps, ddof=1) / np.sqrt(2)
+        assert g["runs"] == 2 and g["controllers"] == pytest.approx([np.mean(steps), half])
+        assert g["reached"] == sum(r["status"] == "reached" for r in rows)
+    assert "Over seeds" in (out / "summary.md").read_text()
+    report = tmp_path / "report"
+    report.mkdir()
+    DllmReport().run({"damage_goal": str(out)}, report, False)
+    md = (report / "report.md").read_text()
+    g = summary["groups"]["rte"]
+    assert "## Damage recovery" in md
+    assert (f"| one goal (leg 1 removed) | rte | {g['reached']}/2 | {g['controllers'][0]:.1f} ± "
+            f"{g['controllers'][1]:.1f} |") in md
+
+
+def test_plan_seed_and_seeds_are_exclusive_and_seeds_distinct(tmp_path, repertoire):
+    from qdframe_planning.plan import PlanError, load_plan
+
+    with pytest.raises(PlanError, match="seeds: give seed or seeds, not both"):
+        load_plan(_plan_file(tmp_path, repertoire, seeds=[0, 1]))
+    with pytest.raises(PlanError, match=r"seeds: has a seed twice"):
+        load_plan(_plan_file(tmp_path, repertoire, seed=None, seeds=[1, 1]))
+    with pytest.raises(PlanError, match=r"variants\[0\]\.seeds: must be a non-empty list"):
+        load_plan(_plan_file(tmp_path, repertoire, variants=[{"name": "a", "seeds": []}]))
 
 
 def test_plan_errors_name_file_and_key(tmp_path, repertoire):
@@ -201,7 +254,7 @@ SHIPPED_PLANS = sorted(p for p in RECIPES.glob("planning-*.yaml") if "arena" in 
 
 def test_the_shipped_scenarios_are_there():
     names = {p.stem for p in SHIPPED_PLANS}
-    for scenario in ("goals", "wall", "uneven", "changing"):
+    for scenario in ("goals", "wall", "uneven", "changing", "damage", "damage-goals"):
         assert {f"planning-{scenario}", f"planning-{scenario}-quick"} <= names
 
 
