@@ -6,7 +6,7 @@ robot: {type: hexapod, walks: "${repertoire}", damage: [{leg: 1, kind: removed}]
 swing: max_swing
 goals: arena
 from_start: true
-max_steps: 8
+max_steps: 15
 seeds: [0, 1, 2]
 variants:
   - {name: mcts, planner: {type: mcts, iterations: 300, expansion: astar}}

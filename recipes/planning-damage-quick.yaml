@@ -4,7 +4,7 @@ arena: arenas/wall-short.yaml
 repertoire: runs/planning-repertoire/layer2   # or --set repertoire=RUN (a complete layer-2 run folder)
 robot: {type: hexapod, walks: "${repertoire}", damage: [{leg: 1, kind: removed}]}
 swing: max_swing
-max_steps: 25
+max_steps: 40
 seeds: [0, 1, 2]
 variants:
   - {name: mcts, planner: {type: mcts, iterations: 300, expansion: astar}}

@@ -53,7 +53,7 @@ SCANNED = {"README.md", "benchmarks/README.md"} | {
 
 # names of files a run or a user makes (outputs, placeholders), not files of the repository
 MADE = {"my.yaml", "me.yaml", "ns.yaml", "PLAN.yaml", "plan.yaml", "recipe.yaml", "report.md",
-        "summary.md", "progress.png"}
+        "summary.md", "progress.png", "prediction.png"}
 MADE_UNDER = ("RUN/", "VARIANT/", "runs/", "checkpoints/")
 
 
