@@ -94,13 +94,15 @@ def ite_trials(gp: RepertoireGP, trial, direction: float = 0.0, *, kappa: float 
     Each trial runs argmax(mean + kappa * std) of the performance (controllers not tried yet first
     among equals); trial(i) -> achieved (3,) (dx, dy, dyaw) from a re-placed robot. Stops (ITE's
     rule) when the best performance observed reaches ``stop`` times the best the GP predicts, or
-    after max_trials. Returns [(controller, performance m)] in trial order."""
+    after max_trials (read as best - (1 - stop) |best| when the best prediction is negative: no
+    controller is expected to walk that way). Returns [(controller, performance m)] in trial order."""
     u = np.array([math.cos(direction), math.sin(direction)])
     done: list[tuple[int, float]] = []
     while len(done) < max_trials:
         mean = gp.mean[:, :2] @ u
         std = np.sqrt((gp.std[:, :2] ** 2) @ (u ** 2))
-        if done and max(p for _, p in done) >= stop * mean.max():
+        best = mean.max()
+        if done and max(p for _, p in done) >= best - (1.0 - stop) * abs(best):
             break
         i = int(np.argmax(mean + kappa * std))
         achieved = np.asarray(trial(i), dtype=float)
