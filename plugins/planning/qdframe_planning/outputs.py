@@ -121,8 +121,9 @@ def mean_interval(values) -> tuple[float, float]:
 
 def group_stats(rows: list[dict]) -> dict[str, dict]:
     """Per group of several seeds: runs, goals reached and per run (a seed's run, all its goals):
-    the fraction of goals reached, controllers, simulated s, path length, median prediction error,
-    each as (mean, 95 % half width). Groups of one run are left out."""
+    the fraction of goals reached, controllers, simulated s, path length, path / A* optimum (summed
+    over the goals), energy per controller, median prediction error, each as (mean, 95 % half
+    width). Groups of one run are left out."""
     runs: dict[str, dict[str, list]] = {}
     for r in rows:
         runs.setdefault(r.get("group", r["variant"]), {}).setdefault(r["variant"], []).append(r)
@@ -144,6 +145,9 @@ def group_stats(rows: list[dict]) -> dict[str, dict]:
             "sim_seconds": each(lambda rs: None if any(r.get("sim_seconds") is None for r in rs)
                                 else sum(r["sim_seconds"] for r in rs)),
             "path_length": each(lambda rs: sum(r["path_length"] for r in rs)),
+            "path_ratio": each(lambda rs: None if any(r["astar_length"] is None for r in rs)
+                               else sum(r["path_length"] for r in rs) / sum(r["astar_length"] for r in rs)),
+            "energy_per_step": each(lambda rs: sum(r["energy"] for r in rs) / max(sum(r["steps"] for r in rs), 1)),
             "prediction_error": each(lambda rs: None if any(r.get("prediction_error") is None for r in rs)
                                      else float(np.median([r["prediction_error"] for r in rs]))),
         }
@@ -161,11 +165,12 @@ def group_table(rows: list[dict]) -> list[str]:
 
     lines = ["", "Over seeds (per run: all its goals; mean ± 95 % t-interval half width):", "",
              "| group | runs | goals reached | reached per run | controllers | simulated s | path m "
-             "| prediction error m |", "|---|---|---|---|---|---|---|---|"]
+             "| path / A* | energy per step | prediction error m |", "|---|---|---|---|---|---|---|---|---|---|"]
     for group, g in stats.items():
         lines.append(f"| {group} | {g['runs']} | {g['reached']}/{g['goals']} | {ci(g['reached_fraction'])} "
                      f"| {ci(g['controllers'], '{:.1f}')} | {ci(g['sim_seconds'], '{:.0f}')} "
-                     f"| {ci(g['path_length'])} | {ci(g['prediction_error'], '{:.3f}')} |")
+                     f"| {ci(g['path_length'])} | {ci(g['path_ratio'])} | {ci(g['energy_per_step'])} "
+                     f"| {ci(g['prediction_error'], '{:.3f}')} |")
     return lines
 
 

@@ -112,7 +112,9 @@ class _Check(Validator):
         return int(value) if integer else float(value)
 
     def seeds(self, prefix: str, mapping: dict, base: list[int]) -> list[int]:
-        """mapping's seed (one) or seeds (a list of distinct ones), else base."""
+        """mapping's seed (one) or seeds (a list of distinct ones), else base; a null one is not given
+        (so ``--set seed=null --set "seeds=[0, 1]"`` runs a plan file's variants over seeds)."""
+        mapping = {k: mapping[k] for k in ("seed", "seeds") if mapping.get(k) is not None}
         if "seed" in mapping and "seeds" in mapping:
             self.fail(f"{prefix}seeds", "give seed or seeds, not both")
         if "seed" in mapping:
@@ -343,7 +345,7 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
         seeds = v.seeds(f"{key}.", rv, base_seeds)
         goals = v.goals(f"{key}.goals", rv["goals"], arena) if "goals" in rv else base_goals
         run_planner, run_adaptation = planner(rv, f"{key}.", base_planner), adaptation(rv, f"{key}.", base_adaptation)
-        several = "seeds" in rv or ("seeds" in data and "seed" not in rv)
+        several = rv.get("seeds") is not None or (data.get("seeds") is not None and rv.get("seed") is None)
         for seed in seeds:
             run_name = f"{vname}-seed{seed}" if several else vname
             if run_name in names and run_name != vname:

@@ -128,6 +128,9 @@ def test_a_damage_plan_over_seeds_pools_its_runs_and_the_report_shows_them(tmp_p
         half = stats.t.ppf(0.975, 1) * np.std(steps, ddof=1) / np.sqrt(2)
         assert g["runs"] == 2 and g["controllers"] == pytest.approx([np.mean(steps), half])
         assert g["reached"] == sum(r["status"] == "reached" for r in rows)
+        ratios = [r["path_length"] / r["astar_length"] for r in rows]  # one goal per run
+        assert g["path_ratio"][0] == pytest.approx(np.mean(ratios))
+        assert g["energy_per_step"][0] == pytest.approx(np.mean([r["energy"] / r["steps"] for r in rows]))
     assert "Over seeds" in (out / "summary.md").read_text()
     report = tmp_path / "report"
     report.mkdir()
@@ -146,6 +149,8 @@ def test_plan_seed_and_seeds_are_exclusive_and_seeds_distinct(tmp_path, repertoi
         load_plan(_plan_file(tmp_path, repertoire, seeds=[0, 1]))
     with pytest.raises(PlanError, match=r"seeds: has a seed twice"):
         load_plan(_plan_file(tmp_path, repertoire, seed=None, seeds=[1, 1]))
+    plan = load_plan(_plan_file(tmp_path, repertoire, seeds=[3, 4]), ["seed=null"])  # as --set seed=null
+    assert [(v.name, v.seed, v.group) for v in plan.variants] == [("main-seed3", 3, "main"), ("main-seed4", 4, "main")]
     with pytest.raises(PlanError, match=r"variants\[0\]\.seeds: must be a non-empty list"):
         load_plan(_plan_file(tmp_path, repertoire, variants=[{"name": "a", "seeds": []}]))
 
