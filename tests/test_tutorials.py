@@ -55,22 +55,37 @@ def test_starting_from_an_earlier_run(tmp_path):
 
 
 def test_resume_after_a_kill(tmp_path):
+    """The resuming tutorial's command on a killed run. The run is started with a budget it cannot
+    reach before the kill (a million generations), so the kill always lands mid-run, however slow
+    or fast the machine; the budget is then set back to the tutorial's (the budget is not hashed,
+    as the tutorial says) and the run resumed from its checkpoint to the end."""
+    import yaml
+
     me = [b for b in blocks("composing-algorithms.md", "yaml") if "task:" in b][0]
     (tmp_path / "my.yaml").write_text(me + "checkpoint: {every: 2, min_seconds: 0}\nexecutor: {type: process, workers: 1}\n")
+    generations = yaml.safe_load(me)["budget"]["generations"]
+    run = tmp_path / "runs" / "my-run"
     proc = subprocess.Popen([sys.executable, "-m", "qdframe.cli", "run", "my.yaml", "--out",
-                             "runs/my-run", "--quiet"], cwd=tmp_path)
-    ckpt = tmp_path / "runs" / "my-run" / "checkpoints"
-    deadline = time.time() + 60
-    while time.time() < deadline and len(list(ckpt.glob("*.json"))) < 1:
+                             "runs/my-run", "--set", "budget.generations=1000000", "--quiet"], cwd=tmp_path)
+    deadline = time.time() + 120
+    while time.time() < deadline and not list((run / "checkpoints").glob("*.json")) and proc.poll() is None:
         time.sleep(0.05)
+    assert proc.poll() is None, "the run stopped by itself"
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    status = json.loads((tmp_path / "runs" / "my-run" / "run.json").read_text())
-    if status["status"] == "complete":
-        pytest.skip("the run finished before it could be killed")
+    status = json.loads((run / "run.json").read_text())
+    assert status["status"] == "running"
+    done = max(int(p.stem.split("-")[1]) for p in (run / "checkpoints").glob("checkpoint-*.json"))
+    assert 2 <= done < generations
+    recipe = yaml.safe_load((run / "recipe.yaml").read_text())
+    recipe["budget"]["generations"] = generations
+    (run / "recipe.yaml").write_text(yaml.safe_dump(recipe, sort_keys=False))
     assert blocks("resuming.md", "bash")[0].strip() == "qdframe resume runs/my-run"
     r = qdframe("resume", "runs/my-run", "--quiet", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
+    from qdframe.results import read_metrics
+
+    assert [row["generation"] for row in read_metrics(run)] == list(range(generations + 1))
     again = qdframe("resume", "runs/my-run", cwd=tmp_path)
     assert again.returncode == 2 and "already complete" in again.stderr
 
