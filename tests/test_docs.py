@@ -222,8 +222,14 @@ def test_readme_recipe_block_is_the_file():
 
 
 def test_named_install_extras_and_plugins_exist():
-    tomllib = pytest.importorskip("tomllib")  # Python 3.11
-    extras = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    try:
+        import tomllib  # Python 3.11
+    except ImportError:  # Python 3.10: the extras of the installed metadata (an editable install of this tree)
+        from importlib.metadata import metadata
+
+        extras = set(metadata("qdframe").get_all("Provides-Extra") or [])
+    else:
+        extras = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["optional-dependencies"]
     for doc in DOCS:
         for command in commands(doc):
             if "pip install" not in command:

@@ -156,7 +156,7 @@ def test_cmaes_state_round_trip_is_exact():
 # --- rankers against pyribs's ------------------------------------------------------------------
 @pytest.mark.parametrize("ranker", ["imp", "2imp", "obj", "2obj", "rd", "2rd"])
 def test_rankers_order_as_pyribs(ranker):
-    rankers = pytest.importorskip("ribs.emitters.rankers")
+    rankers = pytest.importorskip("ribs.emitters.rankers", reason="needs ribs (pyribs): the test or bench extra (pip install -e \".[test]\")")
     rng = np.random.default_rng(0)
     n = 30
     fit = rng.uniform(0, 1, n)

@@ -121,7 +121,7 @@ def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
 def dask_address():
     """A LocalCluster per Dask fault test (the workers one test kills are not another's), configured
     as DaskExecutor configures its own."""
-    dask = pytest.importorskip("dask")
+    dask = pytest.importorskip("dask", reason="needs dask.distributed: the dask or test extra (pip install -e \".[test]\")")
     from distributed import LocalCluster
 
     with dask.config.set(SCHEDULER_CONFIG):

@@ -270,7 +270,7 @@ def test_arrival_orientation_fitness_is_the_arc_tangent_error(curvature, share, 
     """A walk along a circle through the start, tangent to +x there (centre (0, 1/k)), ends with
     the circle's tangent heading: its fitness is 0; turned by offset more, it is -|offset|
     wrapped. The circle's end point and tangent come from its centre, not from the code's formula."""
-    qdframe_hexapod = pytest.importorskip("qdframe_hexapod.fitness")
+    qdframe_hexapod = pytest.importorskip("qdframe_hexapod.fitness", reason="needs the hexapod plugin (pip install -e plugins/hexapod)")
     radius = 1.0 / abs(curvature)
     angle = share * 1.9 * np.pi  # along the circle, less than a full turn
     centre = np.array([0.0, 1.0 / curvature])

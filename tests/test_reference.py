@@ -30,7 +30,7 @@ from functools import cache
 import numpy as np
 import pytest
 
-ribs = pytest.importorskip("ribs")
+ribs = pytest.importorskip("ribs", reason="needs ribs (pyribs): the test or bench extra (pip install -e \".[test]\")")
 from ribs.archives import CVTArchive, GridArchive  # noqa: E402
 from ribs.emitters import GaussianEmitter, IsoLineEmitter  # noqa: E402
 from ribs.schedulers import Scheduler  # noqa: E402

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ribs = pytest.importorskip("ribs")
+ribs = pytest.importorskip("ribs", reason="needs ribs (pyribs): the test or bench extra (pip install -e \".[test]\")")
 from ribs.archives import GridArchive  # noqa: E402
 from ribs.emitters import EvolutionStrategyEmitter  # noqa: E402
 from ribs.schedulers import Scheduler  # noqa: E402

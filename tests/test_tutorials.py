@@ -102,7 +102,7 @@ def free_port() -> int:
 
 
 def test_dask_examples(tmp_path):
-    pytest.importorskip("distributed")
+    pytest.importorskip("distributed", reason="needs dask.distributed: the dask or test extra (pip install -e \".[test]\")")
     local, remote = (b.strip() for b in blocks("dask.md", "yaml"))
     recipe = REPO / "recipes" / "map-elites-arm.yaml"
     executor = local.split(":", 1)[1].split("#")[0].strip()
@@ -160,7 +160,7 @@ def test_robot_plugin_tutorial_shows_the_real_files():
 
 
 def test_robot_plugin_tutorial_commands_name_real_recipes():
-    pytest.importorskip("qdframe_quadruped")
+    pytest.importorskip("qdframe_quadruped", reason="needs the quadruped plugin (pip install -e plugins/quadruped)")
     commands = blocks("robot-plugin.md", "bash")[0].strip().splitlines()
     assert commands[0] == "pip install -e plugins/quadruped"
     for path in re.findall(r"plugins/quadruped/\S+\.yaml", " ".join(commands)):
@@ -203,7 +203,7 @@ def test_the_rover_a_robot_without_legs_evolves_and_plans(tmp_path):
     import os
     import shutil
 
-    pytest.importorskip("qdframe_planning")
+    pytest.importorskip("qdframe_planning", reason="needs the planning plugin (pip install -e plugins/planning)")
     work = tmp_path / "rover"
     shutil.copytree(ROVER, work, ignore=shutil.ignore_patterns("runs", "__pycache__"))
     commands = blocks("robot-plugin.md", "bash")[-1].strip().splitlines()

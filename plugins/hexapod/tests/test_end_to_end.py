@@ -146,7 +146,7 @@ def test_a_mujoco_run_says_its_engine_and_replays_on_it(tmp_path, monkeypatch):
         done = replay(tmp_path / "run", index=0, gui=False, out=tmp_path / "frames", every=100)
     except Exception as exc:  # no EGL / OSMesa here: the one-line reason
         assert "cannot render offscreen" in str(exc)
-        pytest.skip(str(exc))
+        pytest.skip(f"needs a system GL library for offscreen rendering (EGL or OSMesa), absent here: {exc}")
     assert done["engine"] == "mujoco" and Path(done["gif"]).read_bytes()[:6] == b"GIF89a"
     assert len(done["frames"]) == 15  # 1,500 steps, every 100th from step 0
     assert done["pose"][:2] == archive["descriptor"][0].tolist()

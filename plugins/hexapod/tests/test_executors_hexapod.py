@@ -6,7 +6,7 @@ import pytest
 from qdframe.executors import DaskExecutor, ProcessExecutor, SerialExecutor
 from qdframe.task import TaskSpec
 
-pytest.importorskip("distributed")
+pytest.importorskip("distributed", reason="needs dask.distributed: the dask or test extra (pip install -e \".[test]\")")
 
 
 @pytest.mark.parametrize("engine", ["pybullet", "mujoco"])

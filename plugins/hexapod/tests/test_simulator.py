@@ -185,7 +185,7 @@ def test_render_frames(sim, tmp_path):
         result, frames = sim.render(traj, tmp_path, every=10, width=64, height=48)
     except RuntimeError as exc:  # MuJoCo without EGL / OSMesa: the one-line reason
         assert "cannot render offscreen" in str(exc)
-        pytest.skip(str(exc))
+        pytest.skip(f"needs a system GL library for offscreen rendering (EGL or OSMesa), absent here: {exc}")
     assert len(frames) == 3 and result.steps == 30
     img = Image.open(frames[0])
     assert img.size == (64, 48)

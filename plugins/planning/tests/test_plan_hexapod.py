@@ -17,7 +17,7 @@ from qdframe.cli import main as cli_main
 from qdframe.errors import UserError
 from qdframe.results import load_archive
 
-pytest.importorskip("qdframe_hexapod")
+pytest.importorskip("qdframe_hexapod", reason="needs the hexapod plugin (pip install -e plugins/hexapod)")
 
 TIMESTEP = 1 / 120
 

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("qdframe_quadruped")
-pytest.importorskip("qdframe_planning")  # the pipeline's last stage
+pytest.importorskip("qdframe_quadruped", reason="needs the quadruped plugin (pip install -e plugins/quadruped)")
+pytest.importorskip("qdframe_planning", reason="needs the planning plugin (pip install -e plugins/planning)")  # the pipeline's last stage
 
 from qdframe.errors import UserError  # noqa: E402
 from qdframe.pipeline import run_pipeline  # noqa: E402
