@@ -67,7 +67,8 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py"]),
     "bo": (f"{PLANNING}/qdframe_planning/bo.py", PLANNING, [f"{PLANNING}/tests/test_bo.py"]),
     "fitness": (f"{HEXAPOD}/qdframe_hexapod/fitness.py", HEXAPOD,
-                [f"{HEXAPOD}/tests/test_fitness.py"] + props("arrival_orientation_fitness_is_the_arc_tangent_error")),
+                [f"{HEXAPOD}/tests/test_fitness.py", f"{HEXAPOD}/tests/test_ablations.py::test_the_three_readings_against_the_tangent"]
+                + props("arrival_orientation_fitness_is_the_arc_tangent_error")),
     "gait": (f"{HEXAPOD}/qdframe_hexapod/gait.py", HEXAPOD, [f"{HEXAPOD}/tests/test_gait.py"]),
     "primitives": (f"{HEXAPOD}/qdframe_hexapod/primitives.py", HEXAPOD, [f"{HEXAPOD}/tests/test_primitives.py"]),
 }

@@ -7,9 +7,10 @@ special-casing: y = 0, x > 0 (straight ahead) and y = 0, x < 0 (straight back) g
 lateral point (x = 0, y != 0), a half circle, gives beta = +-pi (both signs are the same direction).
 theta = wrap(lambda - beta) to (-pi, pi]; fitness = -|theta| in [-pi, 0].
 
-Runs ending within ``min_distance`` (default 0.1 m) of the start have no meaningful tangent
+Runs ending closer than ``min_distance`` (default 0.1 m) to the start have no meaningful tangent
 (beta would be noise): for them beta is taken as 0, i.e. fitness = -|lambda| rewards ending with the
-starting orientation, which is what a planner assumes of a controller that barely moves.
+starting orientation, which is what a planner assumes of a controller that barely moves (a run
+ending exactly ``min_distance`` away is scored against its tangent).
 
 ``orientation`` names how the error is read, among the readings the thesis's "fitness = -|beta -
 lambda|" allows (an ablation; "direction" is the default and what every shipped run used):
@@ -34,7 +35,7 @@ def wrap_angle(a) -> np.ndarray:
 
 
 def desired_orientation(x, y, min_distance: float = MIN_DISTANCE) -> np.ndarray:
-    """beta (n,) rad: arc tangent at final points x, y (n,) m; 0 within min_distance of the start."""
+    """beta (n,) rad: arc tangent at final points x, y (n,) m; 0 closer than min_distance to the start."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     beta = wrap_angle(2.0 * np.arctan2(y, x))
     return np.where(np.hypot(x, y) < min_distance, 0.0, beta)

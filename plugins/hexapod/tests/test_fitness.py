@@ -61,3 +61,22 @@ def test_min_distance_default_is_a_tenth_of_a_metre():
     assert arc_fitness(0.0, 0.05, math.pi) == pytest.approx(-math.pi)
     assert desired_orientation(np.array([0.0, 0.0]), np.array([0.15, 0.05])).tolist() == pytest.approx([math.pi, 0.0])
     assert orientation_error(0.3, 0.3, 0.0).tolist() == pytest.approx(-math.pi / 2)  # beta = 2 atan2(1, 1)
+
+
+def test_float32_angles_are_wrapped_in_double_precision():
+    """A float32 angle (a simulator's yaw, say) is converted to float64 before the arithmetic: the
+    result is the double-precision wrap of its exact value, here math.remainder's (float32
+    arithmetic would be off by about 1e-7)."""
+    a = np.array([0.1, 3.0, -3.0, 7.0, -20.0, 1e-3], dtype=np.float32)
+    out = wrap_angle(a)
+    assert out.dtype == np.float64
+    np.testing.assert_allclose(out, [math.remainder(float(v), 2 * math.pi) for v in a], rtol=0, atol=1e-14)
+
+
+def test_a_run_ending_exactly_min_distance_away_is_scored_against_its_tangent():
+    """(3, 4) is exactly 5 from the start (hypot is exact on the 3-4-5 triangle): at min_distance
+    5 it is not closer than min_distance, so beta is the tangent-chord angle 2 atan2(4, 3); a hair
+    further out, the start orientation 0."""
+    assert float(desired_orientation(3.0, 4.0, min_distance=5.0)) == pytest.approx(2 * math.atan2(4.0, 3.0), abs=1e-12)
+    assert float(desired_orientation(3.0, 4.0, min_distance=5.0 + 1e-9)) == 0.0
+    assert float(arc_fitness(-3.0, -4.0, 0.0, min_distance=5.0)) == pytest.approx(-abs(math.remainder(2 * math.atan2(-4.0, -3.0), 2 * math.pi)), abs=1e-12)
