@@ -97,3 +97,15 @@ qdframe/variation.py | PolynomialMutation.__call__ | lo_side = u < 0.5  ->  lo_s
 : parents lie in [low, high], so d1 and d2 are in [0, 1] and 1 - d1, 1 - d2 are >= 0 already
 ? qdframe/variation.py | PolynomialMutation.__call__ | xy2 = np.power(np.clip(1.0 - d2, 0, None), self.eta + 1.0)  ->  xy2 = np.power(np.clip(1.0 - d2, None, None), self.eta + 1.0)
 : parents lie in [low, high], so d1 and d2 are in [0, 1] and 1 - d1, 1 - d2 are >= 0 already
+? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, dtype=None), np.asarray(y, dtype=float)
+: 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
+? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, ), np.asarray(y, dtype=float)
+: 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
+? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=None)
+: 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
+? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, dtype=float), np.asarray(y, )
+: 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
+? plugins/hexapod/qdframe_hexapod/fitness.py | orientation_error | return wrap_angle(np.asarray(yaw, dtype=float) - desired_orientation(x, y, min_distance))  ->  return wrap_angle(np.asarray(yaw, dtype=None) - desired_orientation(x, y, min_distance))
+: desired_orientation returns float64, so the subtraction promotes the yaw to float64 with the same values (integer and float32 inputs convert exactly); wrap_angle converts again
+? plugins/hexapod/qdframe_hexapod/fitness.py | orientation_error | return wrap_angle(np.asarray(yaw, dtype=float) - desired_orientation(x, y, min_distance))  ->  return wrap_angle(np.asarray(yaw, ) - desired_orientation(x, y, min_distance))
+: desired_orientation returns float64, so the subtraction promotes the yaw to float64 with the same values (integer and float32 inputs convert exactly); wrap_angle converts again

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from qdframe_hexapod.fitness import arc_fitness, desired_orientation, orientation_error, wrap_angle
+from qdframe_hexapod.fitness import arc_fitness, desired_orientation, orientation_error, orientation_fitness, wrap_angle
 
 
 def test_wrap():
@@ -80,3 +80,21 @@ def test_a_run_ending_exactly_min_distance_away_is_scored_against_its_tangent():
     assert float(desired_orientation(3.0, 4.0, min_distance=5.0)) == pytest.approx(2 * math.atan2(4.0, 3.0), abs=1e-12)
     assert float(desired_orientation(3.0, 4.0, min_distance=5.0 + 1e-9)) == 0.0
     assert float(arc_fitness(-3.0, -4.0, 0.0, min_distance=5.0)) == pytest.approx(-abs(math.remainder(2 * math.atan2(-4.0, -3.0), 2 * math.pi)), abs=1e-12)
+
+
+def test_every_reading_takes_min_distance_and_direction_is_the_default():
+    """Poses 0.2-0.4 m from the start, inside a min_distance of 0.5 m: beta is 0 for every reading,
+    so the readings are those of the yaw alone, written out here (direction -|yaw|, unwrapped
+    -|yaw|, axis -min(|yaw|, pi - |yaw|), yaw in (-pi, pi]); at the default 0.1 m they are read
+    against the tangent, which differs. Without ``orientation`` the reading is direction's."""
+    rng = np.random.default_rng(5)
+    r, phi = rng.uniform(0.2, 0.4, 200), rng.uniform(-math.pi, math.pi, 200)
+    x, y, yaw = r * np.cos(phi), r * np.sin(phi), rng.uniform(-math.pi, math.pi, 200)
+    e = np.abs(yaw)
+    expected = {"direction": -e, "unwrapped": -e, "axis": -np.minimum(e, math.pi - e)}
+    for reading, want in expected.items():
+        np.testing.assert_allclose(orientation_fitness(x, y, yaw, reading, min_distance=0.5), want, atol=1e-12)
+        assert not np.allclose(orientation_fitness(x, y, yaw, reading), want, atol=1e-3)
+    np.testing.assert_allclose(orientation_fitness(x, y, yaw, min_distance=0.5), -e, atol=1e-12)
+    beta = 2 * np.arctan2(y, x)  # the tangent-chord angle, away from the start
+    np.testing.assert_allclose(orientation_fitness(x, y, yaw), -np.abs(np.remainder(yaw - beta + math.pi, 2 * math.pi) - math.pi), atol=1e-9)
