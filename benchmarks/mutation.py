@@ -151,7 +151,10 @@ def run_module(name: str, work: Path, children: int, mutmut: list[str], report_o
         dest = work / name
     else:
         dest, _ = scratch_copy(name, work)
-        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+        # one OpenMP / BLAS thread: mutmut forks a warm process per mutant, and GNU OpenMP's thread
+        # pool (scikit-learn's k-means) deadlocks in a forked child, so every CVT mutant "timed out"
+        threads = {v: "1" for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", **threads)
         with open(dest / "mutmut.log", "w") as f:
             subprocess.run(["nice", "-n", "5"] + mutmut + ["run", "--max-children", str(children)],
                            cwd=dest, stdout=f, stderr=subprocess.STDOUT, env=env)
