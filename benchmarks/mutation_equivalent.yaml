@@ -109,3 +109,11 @@ qdframe/variation.py | PolynomialMutation.__call__ | lo_side = u < 0.5  ->  lo_s
 : desired_orientation returns float64, so the subtraction promotes the yaw to float64 with the same values (integer and float32 inputs convert exactly); wrap_angle converts again
 ? plugins/hexapod/qdframe_hexapod/fitness.py | orientation_error | return wrap_angle(np.asarray(yaw, dtype=float) - desired_orientation(x, y, min_distance))  ->  return wrap_angle(np.asarray(yaw, ) - desired_orientation(x, y, min_distance))
 : desired_orientation returns float64, so the subtraction promotes the yaw to float64 with the same values (integer and float32 inputs convert exactly); wrap_angle converts again
+? qdframe/containers/cvt.py | CVTGrid.cell_index | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, dtype=None)
+: 'the k-d tree converts the query to float64 itself and isfinite takes any numeric dtype: integer or float32 descriptors get the same cells'
+? qdframe/containers/cvt.py | CVTGrid.cell_index | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, )
+: 'the k-d tree converts the query to float64 itself and isfinite takes any numeric dtype: integer or float32 descriptors get the same cells'
+? qdframe/containers/cvt.py | CVTGrid.cell_index | idx = np.full(d.shape[0], -1, dtype=np.int64)  ->  idx = np.full(d.shape[0], -1, dtype=None)
+: np.full infers int64 from the fill value -1
+? qdframe/containers/cvt.py | CVTGrid.cell_index | idx = np.full(d.shape[0], -1, dtype=np.int64)  ->  idx = np.full(d.shape[0], -1, )
+: np.full infers int64 from the fill value -1

@@ -76,6 +76,87 @@ class TestCVT:
         assert idx.tolist() == list(range(10))
 
 
+    def test_default_tessellation_is_the_documented_k_means(self):
+        """Without samples, kmeans_iterations and seed (the recipe reference's defaults: 25,000,
+        20, 0), the centroids are scikit-learn's k-means, random init, one run, of 25,000 uniform
+        samples from numpy's generator seeded 0, in the given bounds; called here directly."""
+        from sklearn.cluster import KMeans
+
+        bounds = [(-2.0, 3.0), (10.0, 11.0)]
+        x = np.random.default_rng(0).uniform([-2.0, 10.0], [3.0, 11.0], size=(25000, 2))
+        km = KMeans(n_clusters=8, init="random", n_init=1, max_iter=20, random_state=0).fit(x)
+        np.testing.assert_array_equal(CVTGrid(cells=8, bounds=bounds).centroids, km.cluster_centers_)
+        # a run of k-means cut at 2 iterations: the iteration count is passed on
+        x = np.random.default_rng(5).uniform([-2.0, 10.0], [3.0, 11.0], size=(3000, 2))
+        km = KMeans(n_clusters=40, init="random", n_init=1, max_iter=2, random_state=5).fit(x)
+        c = CVTGrid(cells=40, bounds=bounds, samples=3000, kmeans_iterations=2, seed=5)
+        np.testing.assert_array_equal(c.centroids, km.cluster_centers_)
+
+    def test_as_many_samples_as_cells_puts_a_centroid_on_each_sample(self):
+        """k-means with k = n points: each point is its own cluster, so the centroids are the
+        samples themselves (the smallest sample count allowed); one cell is allowed too, its
+        centroid the samples' mean."""
+        x = np.random.default_rng(7).uniform([0.0, -1.0, 5.0], [1.0, 1.0, 6.0], size=(6, 3))
+        c = CVTGrid(cells=6, bounds=[(0, 1), (-1, 1), (5, 6)], samples=6, seed=7)
+        assert c.descriptor_dim == 3
+        np.testing.assert_allclose(np.sort(c.centroids, axis=0), np.sort(x, axis=0), rtol=0, atol=1e-12)
+        x = np.random.default_rng(1).uniform(0.0, 1.0, size=(50, 1))
+        one = CVTGrid(cells=1, bounds=[(0, 1)], samples=50, seed=1)
+        np.testing.assert_allclose(one.centroids, [[x.mean()]], rtol=0, atol=1e-12)
+        assert one.cell_index(np.array([[0.0], [1.0]])).tolist() == [0, 0]
+
+    def test_bad_sizes_and_bounds_are_named(self):
+        for kw in ({"cells": 0}, {"cells": -3}, {"cells": 11, "samples": 10}):
+            with pytest.raises(ValueError, match=r"^cvt: need 1 <= cells <= samples, got cells="):
+                CVTGrid(bounds=[(0, 1)], **{"samples": 100, **kw})
+        with pytest.raises(ValueError, match=r"^cvt: bounds are required"):
+            CVTGrid(cells=3, samples=10)
+        with pytest.raises(ValueError, match=r"^cvt: bounds are required"):
+            CVTGrid(cells=3, samples=10, descriptor_low=[0.0])
+        with pytest.raises(ValueError, match=r"^cvt: learning_rate < 1 needs a finite threshold_min"):
+            CVTGrid(cells=3, bounds=[(0, 1)], samples=10, learning_rate=0.5)
+
+    def test_bounds_default_to_the_tasks_descriptor_range(self):
+        given = CVTGrid(cells=5, bounds=[(-2.0, 3.0), (10.0, 11.0)], samples=200, seed=2)
+        task = CVTGrid(cells=5, descriptor_low=[-2.0, 10.0], descriptor_high=[3.0, 11.0], samples=200, seed=2)
+        np.testing.assert_array_equal(task.centroids, given.centroids)
+
+    def test_non_finite_descriptors_have_no_cell(self, batch):
+        c = CVTGrid(cells=10, bounds=[(0, 1), (0, 1)], samples=500, genome_dim=2)
+        d = np.array([[0.3, 0.7], [np.nan, 0.5], [0.9, np.inf], [0.1, 0.2]])
+        nearest = np.linalg.norm(d[[0, 3], None] - c.centroids[None], axis=2).argmin(axis=1)
+        assert c.cell_index(d).tolist() == [nearest[0], -1, -1, nearest[1]]
+        assert nearest[0] != nearest[1]
+        assert c.add(batch(d, [1.0, 1.0, 1.0, 1.0])).status.tolist() == [NEW, NOT_ADDED, NOT_ADDED, NEW]
+
+    def test_a_restored_tessellation_maps_to_the_restored_centroids(self, batch):
+        a = CVTGrid(cells=30, bounds=[(0, 1), (0, 1)], samples=1000, seed=3, genome_dim=2)
+        c = CVTGrid(cells=30, bounds=[(0, 1), (0, 1)], samples=1000, seed=4, genome_dim=2)
+        c.load_state(a.state())
+        q = np.random.default_rng(9).random((200, 2))
+        brute = np.linalg.norm(q[:, None] - a.centroids[None], axis=2).argmin(axis=1)
+        assert c.cell_index(q).tolist() == brute.tolist()
+
+    def test_without_genome_dim_it_holds_descriptors_only(self):
+        """genome_dim defaults to 0: a tessellation used for its cells alone stores genomes of width 0."""
+        from qdframe.individuals import Individuals
+
+        c = CVTGrid(cells=4, bounds=[(0, 1)], samples=40)
+        d = np.array([[0.1], [0.9]])
+        c.add(Individuals(np.zeros((2, 0)), d, np.ones(2), np.arange(2), -np.ones(2, dtype=np.int64)))
+        assert len(c) == 2 and c.members().genome.shape == (2, 0)
+
+    def test_soft_archive_thresholds_on_a_cvt(self, batch):
+        """CMA-MAE's threshold rule on a one-cell CVT, written out: t starts at threshold_min 0;
+        f = 1 > 0 takes the cell, t = 0 + 0.5 (1 - 0) = 0.5; 0.4 < 0.5 does not; 0.8 > 0.5 takes
+        it from the fitter elite, t = 0.5 + 0.5 (0.8 - 0.5) = 0.65."""
+        c = CVTGrid(cells=1, bounds=[(0, 1)], samples=20, learning_rate=0.5, threshold_min=0.0, genome_dim=2)
+        r = c.add(batch([[0.2], [0.5], [0.7]], [1.0, 0.4, 0.8]))
+        assert r.status.tolist() == [NEW, NOT_ADDED, IMPROVED]
+        assert c.members().fitness.tolist() == [0.8]
+        assert c.thresholds.tolist() == pytest.approx([0.65])
+
+
 class TestArchive:
     def arch(self, **kw):
         return Archive(threshold=kw.pop("threshold", 0.1), k=kw.pop("k", 1),
