@@ -117,3 +117,45 @@ qdframe/variation.py | PolynomialMutation.__call__ | lo_side = u < 0.5  ->  lo_s
 : np.full infers int64 from the fill value -1
 ? qdframe/containers/cvt.py | CVTGrid.cell_index | idx = np.full(d.shape[0], -1, dtype=np.int64)  ->  idx = np.full(d.shape[0], -1, )
 : np.full infers int64 from the fill value -1
+? qdframe/containers/archive.py | Archive.__init__ | self.store = Store(0, genome_dim, self.descriptor_dim, growable=True)  ->  self.store = Store(1, genome_dim, self.descriptor_dim, growable=True)
+: 'the store grows on demand and is read only up to the archive''s size (slots, state, coverage): its initial capacity cannot be seen'
+qdframe/containers/archive.py | Archive.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, dtype=None): np.full infers int64 from the fill value -1
+qdframe/containers/archive.py | Archive.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, ): np.full infers int64 from the fill value -1
+? 'qdframe/containers/archive.py | Archive._reference_knn | if self.include_batch and desc.shape[0] > 1:  ->  if self.include_batch and desc.shape[0] >= 1:'
+: 'a lone newcomer has no other newcomer: its batch distances are all padding (inf), and merging them changes nothing'
+? qdframe/containers/archive.py | Archive._reference_knn | dist = np.sort(np.hstack([dist, dist_b]), axis=1)[:, :k]  ->  dist = np.sort(np.hstack([dist, dist_b]), )[:, :k]
+: np.sort's default axis is the last one, axis 1 of this 2-D array
+? 'qdframe/containers/archive.py | Archive._add_novel | if cand.size > 1 and not self.include_batch:  ->  if cand.size >= 1 and not self.include_batch:'
+: with a single candidate the loop finds no earlier accepted one and changes nothing
+? qdframe/containers/archive.py | Archive._add_novel | finite_r = np.where(np.isfinite(radius), radius, np.inf)  ->  finite_r = np.where(None, radius, np.inf)
+: 'every earlier accepted candidate instead of those within the k-th neighbour''s distance: one farther than the k-th neighbour is never among the k nearest, so the novelty is the same'
+? qdframe/containers/archive.py | Archive._add_novel | near = tree.query_ball_point(desc[i], finite_r[j]) if np.isfinite(finite_r[j]) \  ->  near = tree.query_ball_point(desc[i], finite_r[j]) if (np.isfinite(finite_r[j])) and False \
+: 'every earlier accepted candidate instead of those within the k-th neighbour''s distance: one farther than the k-th neighbour is never among the k nearest, so the novelty is the same'
+? qdframe/containers/archive.py | Archive._add_novel | near = tree.query_ball_point(desc[i], finite_r[j]) if np.isfinite(finite_r[j]) \  ->  near = tree.query_ball_point(desc[i], finite_r[j]) if (np.isfinite(finite_r[j])) or True \
+: a ball of infinite radius (the case it guarded) holds every point, the same set as range(cand.size)
+? qdframe/containers/archive.py | Archive._add_replace | pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)  ->  pairs = cKDTree(desc).query_pairs(thr * (2 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)
+: 'only widens the pair search: pairs are then kept exactly by dist <= thr'
+? qdframe/containers/archive.py | Archive._add_replace | pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)  ->  pairs = cKDTree(desc).query_pairs(thr * (1 + 1.000000001) + 1e-12, output_type="ndarray").reshape(-1, 2)
+: 'only widens the pair search: pairs are then kept exactly by dist <= thr'
+? qdframe/containers/archive.py | Archive._add_replace | pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)  ->  pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1.000000000001, output_type="ndarray").reshape(-1, 2)
+: 'only widens the pair search: pairs are then kept exactly by dist <= thr'
+? qdframe/containers/archive.py | Archive._add_replace | pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)  ->  pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-2, 2)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? qdframe/containers/archive.py | Archive._add_replace | conflict = pairs[is_new[pairs[:, 0]] & is_new[pairs[:, 1]]]  ->  conflict = pairs[is_new[pairs[:, 1]] & is_new[pairs[:, 1]]]
+: 'the extra pairs'' earlier member is not a candidate and the loop never makes one, so they only add False to the any(): the same decisions'
+? qdframe/containers/archive.py | Archive._add_replace | conflict = conflict[np.argsort(conflict[:, 1], kind="stable")]  ->  conflict = conflict[np.argsort(conflict[:, 1], kind=None)]
+: only reorders the earlier partners of one later newcomer, which the loop tests together (any)
+? qdframe/containers/archive.py | Archive._add_replace | conflict = conflict[np.argsort(conflict[:, 1], kind="stable")]  ->  conflict = conflict[np.argsort(conflict[:, 1], )]
+: only reorders the earlier partners of one later newcomer, which the loop tests together (any)
+? qdframe/containers/archive.py | Archive._add_replace | conflict = conflict[np.argsort(conflict[:, 1], kind="stable")]  ->  conflict = conflict[np.argsort(conflict[:, 1], kind="STABLE")]
+: 'numpy reads only the first letter of the sort kind, case-insensitively: STABLE is the stable sort'
+? qdframe/containers/archive.py | Archive._add_replace | new_slot = np.full(n, -1, dtype=np.int64)  ->  new_slot = np.full(n, -1, dtype=None)
+: np.full infers int64 from the fill value -1
+? qdframe/containers/archive.py | Archive._add_replace | new_slot = np.full(n, -1, dtype=np.int64)  ->  new_slot = np.full(n, -1, )
+: np.full infers int64 from the fill value -1
+? qdframe/containers/archive.py | Archive._add_replace | new_slot = np.full(n, -1, dtype=np.int64)  ->  new_slot = np.full(n, +1, dtype=np.int64)
+: 'the fill value is never read: new_slot is read only at newcomers added as new, which all get their slot'
+? qdframe/containers/archive.py | Archive._add_replace | new_slot = np.full(n, -1, dtype=np.int64)  ->  new_slot = np.full(n, -2, dtype=np.int64)
+: 'the fill value is never read: new_slot is read only at newcomers added as new, which all get their slot'
+? qdframe/containers/archive.py | Archive._add_replace | target = np.where(~is_new & (d_arch <= thr), i_arch, -1)  ->  target = np.where(~is_new & (d_arch <= thr), i_arch, -2)
+: 'target is only compared with >= 0: any negative value means no target'

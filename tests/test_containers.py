@@ -253,6 +253,180 @@ class TestArchive:
         assert np.array_equal(b.members().descriptor, a.members().descriptor)
 
 
+    def test_defaults_are_novelty_mode_with_15_neighbours(self, batch):
+        """Archive(threshold) alone: novelty mode (a close, fitter newcomer is not added: replace
+        mode would put it in its neighbour's place) with k = 15 (the recipe reference's default):
+        the threshold is set between a newcomer's brute-force mean distance to its 15 and to its
+        16 nearest members, so only k = 15 accepts it."""
+        a = Archive(threshold=0.1, descriptor_low=[0, 0], descriptor_high=[1, 1], genome_dim=2)
+        a.add(batch([[0.5, 0.5]], [0.0]))
+        assert a.add(batch([[0.52, 0.5]], [5.0], start_id=1)).status.tolist() == [NOT_ADDED]
+        assert a.members().fitness.tolist() == [0.0]
+        ring = np.array([[0.5 + r * np.cos(t), 0.5 + r * np.sin(t)]
+                         for r, t in zip(np.linspace(0.05, 0.45, 30), np.linspace(0, 12, 30))])
+        b = Archive(threshold=0.0, descriptor_low=[0, 0], descriptor_high=[1, 1], genome_dim=2)
+        assert b.add(batch(ring)).status.tolist() == [NEW] * 30
+        q = np.array([[0.5, 0.5]])
+        dist = np.sort(np.linalg.norm(ring - q, axis=1))
+        m15, m16 = dist[:15].mean(), dist[:16].mean()
+        assert m16 > m15  # the 16th neighbour is farther than the mean of the first 15
+        b.threshold = (m15 + m16) / 2
+        assert b.add(batch(q, start_id=30)).status.tolist() == [NOT_ADDED]
+        b.threshold = m15 - 1e-9
+        assert b.add(batch(q, start_id=31)).status.tolist() == [NEW]
+
+    def test_novelty_must_exceed_the_threshold(self, batch):
+        """Exact binary distances: a newcomer whose novelty equals the threshold is not added, by
+        itself or after an earlier newcomer of its batch (one by one: the second sees the first
+        0.25 away, nearer than the member)."""
+        a = self.arch(threshold=0.25)
+        a.add(batch([[0.0, 0.0]]))
+        assert a.add(batch([[0.25, 0.0]], start_id=1)).status.tolist() == [NOT_ADDED]
+        assert a.add(batch([[0.5, 0.0]], start_id=2)).status.tolist() == [NEW]
+        b = self.arch(threshold=0.25)
+        b.add(batch([[1.0, 1.0]]))
+        assert b.add(batch([[0.0, 0.0], [0.25, 0.0]], start_id=1)).status.tolist() == [NEW, NOT_ADDED]
+
+    def test_include_batch_distances_skip_only_the_newcomer_itself(self, batch):
+        """include_batch, k = 1: three newcomers 0.5 apart (more newcomers than descriptor
+        dimensions) are each 0.5 from the nearest other, past the threshold: all new. In one
+        dimension the batch counts as well: two newcomers 0.02 apart block each other."""
+        a = self.arch(threshold=0.1, include_batch=True)
+        a.add(batch([[1.0, 1.0]]))
+        r = a.add(batch([[0.0, 0.0], [0.5, 0.0], [0.0, 0.5]], start_id=1))
+        assert r.status.tolist() == [NEW, NEW, NEW]
+        line = Archive(threshold=0.1, k=1, include_batch=True, coverage_bounds=[(0, 1)], genome_dim=2)
+        line.add(batch([[0.0]]))
+        assert line.add(batch([[0.9], [0.92]], start_id=1)).status.tolist() == [NOT_ADDED, NOT_ADDED]
+        assert line.add(batch([[0.5]], start_id=3)).status.tolist() == [NEW]
+
+    def test_include_batch_counts_each_newcomer_once(self, batch):
+        """include_batch, k = 2, one member at (0.9, 0.9): newcomers A (0, 0) and B (0.3, 0) have
+        as their two nearest the other newcomer (0.3) and the member (1.27 and 1.08): novelties
+        0.79 and 0.69, both above 0.5, so both are added (B must not count A twice)."""
+        a = self.arch(threshold=0.5, k=2, include_batch=True)
+        a.add(batch([[0.9, 0.9]]))
+        assert a.add(batch([[0.0, 0.0], [0.3, 0.0]], start_id=1)).status.tolist() == [NEW, NEW]
+
+    def test_non_finite_newcomers_are_rejected_alone(self, batch):
+        for mode in ("novelty", "replace"):
+            a = self.arch(mode=mode)
+            r = a.add(batch([[0.2, 0.2], [np.nan, 0.5], [0.5, 0.5], [0.8, np.inf]], [1.0, 1.0, np.nan, 1.0]))
+            assert r.status.tolist() == [NEW, NOT_ADDED, NOT_ADDED, NOT_ADDED]
+            assert a.members().id.tolist() == [0]
+
+    def test_replace_mode_pairs_exactly_at_a_small_threshold(self, batch):
+        """threshold 2^-14, two newcomers exactly 2^-14 apart (exact in binary): the second is
+        within the threshold of the first, so it replaces it (fitter), one by one."""
+        t = 2.0 ** -14
+        a = self.arch(mode="replace", threshold=t)
+        r = a.add(batch([[0.5, 0.5], [0.5 + t, 0.5]], [0.0, 1.0]))
+        assert r.status.tolist() == [NEW, IMPROVED] and r.slot.tolist() == [0, 0]
+        assert len(a) == 1 and a.members().fitness.tolist() == [1.0]
+
+    @pytest.mark.parametrize("order", [[0, 1, 2], [1, 0, 2]])
+    def test_replace_mode_tie_goes_to_the_earlier_newcomer(self, batch, order):
+        """(0.625, 0.5) is 0.375 from both (0.25, 0.5) and (1.0, 0.5), added as new before it:
+        it replaces the earlier of the two, whichever order they come in."""
+        d = np.array([[0.25, 0.5], [1.0, 0.5], [0.625, 0.5]])[order]
+        a = self.arch(mode="replace", threshold=0.375)
+        r = a.add(batch(d, [0.0, 0.0, 1.0]))
+        assert r.status.tolist() == [NEW, NEW, IMPROVED] and r.slot.tolist() == [0, 1, 0]
+
+    def test_replace_mode_tie_goes_to_the_earliest_among_many(self, batch):
+        """A 9 x 9 lattice 1/8 apart (all new at threshold 1/16) in shuffled orders, then a newcomer
+        exactly halfway between two lattice points: it replaces the earlier of the two in the
+        batch (the one-by-one rule's nearest entry, the earliest on a tie)."""
+        lattice = np.stack(np.meshgrid(np.arange(9) / 8, np.arange(9) / 8), -1).reshape(-1, 2)
+        halfway = np.array([[0.5 + 1 / 16, 0.5]])
+        for seed in range(10):
+            d = np.vstack([lattice[np.random.default_rng(seed).permutation(81)], halfway])
+            a = self.arch(mode="replace", threshold=1 / 16)
+            r = a.add(batch(d, np.r_[np.zeros(81), 1.0]))
+            tied = [i for i in range(81) if np.linalg.norm(d[i] - halfway[0]) == 1 / 16]
+            assert len(tied) == 2 and r.status.tolist() == [NEW] * 81 + [IMPROVED]
+            assert r.slot[81] == min(tied)
+
+    def test_threshold_adaptation_follows_its_rule(self, batch):
+        """Defaults adapt_high 4, adapt_stall 10, the rule written out: x1.05 after a batch adding
+        more than 4, x0.95 after 10 batches in a row adding none (the count restarting then and
+        after any batch that adds). Newcomers 0.1 apart on a fresh lattice are always added;
+        a copy of a member never is."""
+        a = self.arch(threshold=0.01, adapt_threshold=True)
+        fresh = iter(np.stack(np.meshgrid(np.arange(30) / 30, np.arange(30) / 30), -1).reshape(-1, 2))
+        ids = iter(range(1, 10 ** 6))
+        for i in range(10):  # a fresh archive's count starts at 0: empty batches add none
+            assert a.threshold == pytest.approx(0.01, rel=1e-12)
+            a.add(batch(np.empty((0, 2))))
+        assert a.threshold == pytest.approx(0.01 * 0.95, rel=1e-12)
+        a.threshold = 0.01
+        a.add(batch([[0.99, 0.99]]))  # adds one: neither rule applies
+
+        def feed(added, rejected=0):
+            d = [next(fresh) for _ in range(added)] + [a.members().descriptor[0]] * rejected
+            b = batch(np.array(d).reshape(-1, 2), start_id=next(ids) * 100)
+            assert a.add(b).added.sum() == added
+
+        t = 0.01
+        feed(5, 1)  # 5 added of 6: more than 4
+        t *= 1.05
+        assert a.threshold == pytest.approx(t, rel=1e-12)
+        feed(4, 3)
+        assert a.threshold == pytest.approx(t, rel=1e-12)
+        for _ in range(9):
+            feed(0, 2)
+        assert a.threshold == pytest.approx(t, rel=1e-12)
+        feed(0, 1)  # the 10th in a row
+        t *= 0.95
+        assert a.threshold == pytest.approx(t, rel=1e-12)
+        for _ in range(5):
+            feed(0, 1)
+        feed(1)  # an addition restarts the count
+        for _ in range(9):
+            feed(0, 1)
+        assert a.threshold == pytest.approx(t, rel=1e-12)
+        feed(0, 1)
+        t *= 0.95
+        assert a.threshold == pytest.approx(t, rel=1e-12)
+        for _ in range(6):
+            feed(0, 1)
+        b = self.arch(threshold=0.5, adapt_threshold=True)  # the count survives a checkpoint
+        b.load_state(a.state())
+        a = b
+        for _ in range(3):
+            feed(0, 1)
+        assert a.threshold == pytest.approx(t, rel=1e-12)
+        feed(0, 1)  # 6 + 4 = 10
+        assert a.threshold == pytest.approx(t * 0.95, rel=1e-12)
+
+    def test_bad_parameters_are_named(self):
+        with pytest.raises(ValueError, match=r"^archive: need threshold >= 0 and k >= 1, got -0.1, 15"):
+            Archive(threshold=-0.1, coverage_bounds=[(0, 1)])
+        with pytest.raises(ValueError, match=r"^archive: need threshold >= 0 and k >= 1, got 0.1, 0"):
+            Archive(threshold=0.1, k=0, coverage_bounds=[(0, 1)])
+        with pytest.raises(ValueError, match=r"^archive: bounds are required"):
+            Archive(threshold=0.1)
+        with pytest.raises(ValueError, match=r"^archive: coverage_shape has 1 entries but the task's "
+                                             r"descriptors have 2 dimensions \(one entry per descriptor"):
+            Archive(threshold=0.1, coverage_shape=[4], descriptor_low=[0, 0], descriptor_high=[1, 1])
+        with pytest.raises(ValueError, match=r"^archive: coverage_shape has 3 entries but coverage_bounds "
+                                             r"has 2 dimensions"):
+            Archive(threshold=0.1, coverage_shape=[4, 4, 4], coverage_bounds=[(0, 1), (0, 1)])
+
+    def test_coverage_grid_defaults_to_ten_cells_a_side(self, batch):
+        a = self.arch(threshold=0.0)
+        a.add(batch([[0.05, 0.05], [0.95, 0.95], [0.99, 0.99]]))
+        assert a.coverage() == pytest.approx(2 / 100)
+
+    def test_without_genome_dim_it_holds_descriptors_only(self):
+        from qdframe.individuals import Individuals
+
+        a = Archive(threshold=0.1, coverage_bounds=[(0, 1)])
+        a.add(Individuals(np.zeros((2, 0)), np.array([[0.1], [0.9]]), np.ones(2), np.arange(2),
+                          -np.ones(2, dtype=np.int64)))
+        assert len(a) == 2 and a.members().genome.shape == (2, 0)
+
+
 class TestPopulation:
     def test_generational_replaces(self, batch):
         p = Population(size=3, genome_dim=2, descriptor_dim=2)
@@ -341,3 +515,28 @@ def test_grid_passes_the_soft_archive_parameters_on(batch):
         Grid(shape=[2], bounds=[(0, 1)], learning_rate=2)
     g = Grid(shape=[2], bounds=[(0, 1)], learning_rate=0.5, threshold_min=1.0, genome_dim=2)
     assert g.add(make_batch([[0.2], [0.8]], [0.5, 1.5])).status.tolist() == [NOT_ADDED, NEW]
+
+
+@pytest.mark.parametrize("make", [
+    lambda: Grid(shape=[4, 4], bounds=[(0, 1), (0, 1)], genome_dim=2),
+    lambda: CVTGrid(cells=8, bounds=[(0, 1), (0, 1)], samples=200, genome_dim=2),
+    lambda: Archive(threshold=0.1, k=1, coverage_bounds=[(0, 1), (0, 1)], genome_dim=2),
+    lambda: Archive(threshold=0.1, k=1, mode="replace", coverage_bounds=[(0, 1), (0, 1)], genome_dim=2),
+    lambda: Population(size=3, genome_dim=2, descriptor_dim=2),
+    lambda: Population(size=3, replacement="plus", k=1, genome_dim=2, descriptor_dim=2),
+], ids=["grid", "cvt", "archive", "archive-replace", "population", "population-plus"])
+def test_add_result_follows_its_contract(batch, make):
+    """AddResult's documented types: status (n,) int8, slot (n,) int64, -1 exactly where not
+    added, and an added individual is found at its slot. A non-finite descriptor is never added;
+    in the second batch a copy of a member (not added by the archive and the grid)."""
+    c = make()
+    for d, f, start in (([[0.1, 0.1], [np.nan, 0.5], [0.9, 0.9], [0.5, 0.5]], [1.0, 1.0, 2.0, 0.5], 0),
+                        ([[0.1, 0.1], [0.3, 0.8]], [0.0, 3.0], 10)):
+        r = c.add(batch(d, f, start_id=start))
+        assert r.status.dtype == np.int8 and r.slot.dtype == np.int64
+        assert r.status.shape == r.slot.shape == (len(d),)
+        assert ((r.slot == -1) == (r.status == NOT_ADDED)).all()
+        ids = c.store.arrays["id"]
+        added = np.flatnonzero(r.status != NOT_ADDED)
+        assert (ids[r.slot[added]] == start + added).all() and c.store.occupied[r.slot[added]].all()
+        assert r.status[1] == NOT_ADDED or start == 10
