@@ -39,7 +39,11 @@ def props(*names: str) -> list[str]:
 
 GRID_PROPS = props("grid_cells_follow_the_documented_rule",
                    "every_cell_centre_maps_to_its_own_cell_and_bounds_to_the_edges", "grid_insertion_is_sequential")
-CONTAINER_TESTS = ["tests/test_containers.py"] + GRID_PROPS + props(
+# the cell containers' CMA-MAE thresholds, improvement values and batch statuses, against a one-by-one oracle
+THRESHOLD_TESTS = [f"tests/test_emitters.py::test_{n}" for n in (
+    "threshold_update_is_the_one_by_one_rule", "plain_grid_value_is_improvement_over_the_cell_before_the_batch",
+    "thresholds_checkpoint_and_cvt_has_them_too", "threshold_options_are_validated")]
+CONTAINER_TESTS = ["tests/test_containers.py"] + THRESHOLD_TESTS + GRID_PROPS + props(
     "cvt_cells_are_the_nearest_centroids", "cvt_insertion_is_sequential_into_the_nearest_centroid",
     "archive_insertion_is_the_documented_sequence", "population_replacement_against_its_definition")
 VARIATION_PROPS = props("polynomial_mutation_matches_debs_distribution", "polynomial_offspring_stay_in_bounds",

@@ -540,3 +540,42 @@ def test_add_result_follows_its_contract(batch, make):
         added = np.flatnonzero(r.status != NOT_ADDED)
         assert (ids[r.slot[added]] == start + added).all() and c.store.occupied[r.slot[added]].all()
         assert r.status[1] == NOT_ADDED or start == 10
+        if r.batch_status is not None:
+            assert r.batch_status.dtype == np.int8 and r.value.dtype == np.float64
+    for d in (np.empty((0, 2)), np.array([[np.nan, 0.5], [0.5, np.inf]])):  # nothing to add
+        r = c.add(batch(d, np.ones(len(d)), start_id=20))
+        assert r.status.dtype == np.int8 and r.slot.dtype == np.int64
+        assert r.status.tolist() == [NOT_ADDED] * len(d) and r.slot.tolist() == [-1] * len(d)
+    assert all(isinstance(v, np.ndarray) for v in c.state().values())  # arrays only, for checkpoints
+
+
+def test_cell_coverage_is_the_share_of_cells_filled(batch):
+    g = Grid(shape=[4, 4], bounds=[(0, 1), (0, 1)], genome_dim=2)
+    g.add(batch([[0.1, 0.1], [0.12, 0.1], [0.9, 0.9], [0.6, 0.1]]))
+    assert g.coverage() == 3 / 16
+    c = CVTGrid(cells=5, bounds=[(0, 1)], samples=50, genome_dim=2)
+    c.add(batch(c.centroids[:2]))
+    assert c.coverage() == 2 / 5
+
+
+def test_plain_cells_batch_status_needs_strictly_fitter(batch):
+    """Against the grid before the batch, a newcomer as fit as the cell's elite does not beat it
+    (MAP-Elites keeps the incumbent on a tie), one fitter does."""
+    g = Grid(shape=[2], bounds=[(0, 1)], genome_dim=2)
+    g.add(batch([[0.1]], [1.0]))
+    r = g.add(batch([[0.2], [0.3]], [1.0, 1.5], start_id=1))
+    assert r.batch_status.tolist() == [NOT_ADDED, IMPROVED] and r.status.tolist() == [NOT_ADDED, IMPROVED]
+
+
+def test_soft_cells_with_no_newcomer_above_the_threshold(batch):
+    """CMA-MAE cells (threshold_min 0): a batch none of which beats its cell's threshold adds
+    nothing and leaves the thresholds; the messages of the bad settings."""
+    g = Grid(shape=[3], bounds=[(0, 1)], learning_rate=0.5, threshold_min=0.0, genome_dim=2)
+    r = g.add(batch([[0.1], [0.5], [0.9]], [-1.0, 0.0, -0.5]))
+    assert r.status.tolist() == [NOT_ADDED] * 3 and r.batch_status.tolist() == [NOT_ADDED] * 3
+    assert r.value.tolist() == [-1.0, 0.0, -0.5] and len(g) == 0 and g.thresholds.tolist() == [0.0] * 3
+    with pytest.raises(ValueError, match=r"^grid: learning_rate < 1 needs a finite threshold_min "
+                                         r"\(the threshold of an empty cell\)$"):
+        Grid(shape=[3], bounds=[(0, 1)], learning_rate=0.5)
+    with pytest.raises(ValueError, match=r"^grid: threshold_min must be finite, got -inf$"):
+        Grid(shape=[3], bounds=[(0, 1)], learning_rate=0.5, threshold_min=-np.inf)

@@ -94,8 +94,10 @@ class CellContainer(Container):
         w = np.flatnonzero(won[order])  # winners by cell, then batch order
         wc = cells[order][w]
         first = np.zeros(n, dtype=bool)
+        if not w.size:  # no newcomer beat its cell's threshold
+            return won, first, w
         first[order[w[np.r_[True, wc[1:] != wc[:-1]]]]] = True
-        final = order[w[np.r_[wc[1:] != wc[:-1], True]]] if w.size else w
+        final = order[w[np.r_[wc[1:] != wc[:-1], True]]]
         return won, first, final
 
     def coverage(self) -> float:
