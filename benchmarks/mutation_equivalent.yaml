@@ -159,3 +159,30 @@ qdframe/containers/archive.py | Archive.add | slot = np.full(n, -1, dtype=np.int
 : 'the fill value is never read: new_slot is read only at newcomers added as new, which all get their slot'
 ? qdframe/containers/archive.py | Archive._add_replace | target = np.where(~is_new & (d_arch <= thr), i_arch, -1)  ->  target = np.where(~is_new & (d_arch <= thr), i_arch, -2)
 : 'target is only compared with >= 0: any negative value means no target'
+? 'qdframe/containers/cells.py | CellContainer._init_store | def _init_store(self, genome_dim: int, learning_rate: float = 1.0,  ->  def _init_store(self, genome_dim: int, learning_rate: float = 2.0,'
+: 'both callers (grid, CVT) pass learning_rate: the default is never used'
+? qdframe/containers/cells.py | CellContainer._init_store | self.store = Store(self.n_cells, genome_dim, self.descriptor_dim, growable=False)  ->  self.store = Store(self.n_cells, genome_dim, self.descriptor_dim, growable=True)
+: a cell container writes only slots below n_cells and never calls ensure_capacity, the flag's one reader
+? qdframe/containers/cells.py | CellContainer._init_store | self.store = Store(self.n_cells, genome_dim, self.descriptor_dim, growable=False)  ->  self.store = Store(self.n_cells, genome_dim, self.descriptor_dim, growable=None)
+: a cell container writes only slots below n_cells and never calls ensure_capacity, the flag's one reader
+? qdframe/containers/cells.py | CellContainer.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, dtype=None)
+: np.full infers int64 from the fill value -1
+qdframe/containers/cells.py | CellContainer.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, ): np.full infers int64 from the fill value -1
+? qdframe/containers/cells.py | CellContainer._threshold_winners | start = np.r_[True, cells[order][1:] != cells[order][:-1]]  ->  start = None
+: 'cells do not interact and each cell''s newcomers keep their batch order in any of these schedules (one newcomer a round, or ranks spread out): the same sequential thresholds and winners'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | start = np.r_[True, cells[order][1:] != cells[order][:-1]]  ->  start = np.r_[False, cells[order][1:] != cells[order][:-1]]
+: 'the first newcomer''s index is 0, which is also what where() gives a non-start: the same ranks'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | rank = np.empty(n, dtype=np.int64)  ->  rank = np.empty(n, dtype=None)
+: 'the ranks are whole numbers compared with whole numbers (rank == r, rank.max()): float64 storage gives the same rounds'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | rank = np.empty(n, dtype=np.int64)  ->  rank = np.empty(n, )
+: 'the ranks are whole numbers compared with whole numbers (rank == r, rank.max()): float64 storage gives the same rounds'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | rank[order] = np.arange(n) - np.maximum.accumulate(np.where(start, np.arange(n), 0))  ->  rank[order] = np.arange(n) + np.maximum.accumulate(np.where(start, np.arange(n), 0))
+: 'cells do not interact and each cell''s newcomers keep their batch order in any of these schedules (one newcomer a round, or ranks spread out): the same sequential thresholds and winners'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | rank[order] = np.arange(n) - np.maximum.accumulate(np.where(start, np.arange(n), 0))  ->  rank[order] = np.arange(n) - np.maximum.accumulate(np.where(None, np.arange(n), 0))
+: 'cells do not interact and each cell''s newcomers keep their batch order in any of these schedules (one newcomer a round, or ranks spread out): the same sequential thresholds and winners'
+? 'qdframe/containers/cells.py | CellContainer._threshold_winners | for r in range(int(rank.max()) + 1):  ->  for r in range(int(rank.max()) + 2):'
+: one more round, with no newcomer in it
+? qdframe/containers/cells.py | CellContainer.load_state | self.thresholds = np.asarray(state.pop("_thresholds"), dtype=float).copy()  ->  self.thresholds = np.asarray(state.pop("_thresholds"), dtype=None).copy()
+: 'thresholds are saved as float64 (np.full of a float, float updates) and come back so from a checkpoint: asarray keeps them float64'
+? qdframe/containers/cells.py | CellContainer.load_state | self.thresholds = np.asarray(state.pop("_thresholds"), dtype=float).copy()  ->  self.thresholds = np.asarray(state.pop("_thresholds"), ).copy()
+: 'thresholds are saved as float64 (np.full of a float, float updates) and come back so from a checkpoint: asarray keeps them float64'
