@@ -186,3 +186,52 @@ qdframe/containers/cells.py | CellContainer.add | slot = np.full(n, -1, dtype=np
 : 'thresholds are saved as float64 (np.full of a float, float updates) and come back so from a checkpoint: asarray keeps them float64'
 ? qdframe/containers/cells.py | CellContainer.load_state | self.thresholds = np.asarray(state.pop("_thresholds"), dtype=float).copy()  ->  self.thresholds = np.asarray(state.pop("_thresholds"), ).copy()
 : 'thresholds are saved as float64 (np.full of a float, float updates) and come back so from a checkpoint: asarray keeps them float64'
+? qdframe/containers/base.py | sequential_winners | return_inverse=True)[1].astype(np.int64) + 1  ->  return_inverse=True)[1].astype(np.int64) + 2
+: 'dense ranks only need to be positive (0 is an empty slot''s) and ordered, and segment offsets only farther apart than the largest rank: every comparison is the same'
+? qdframe/containers/base.py | sequential_winners | return_inverse=True)[1].astype(np.int64) + 1  ->  return_inverse=True)[1].astype(None) + 1
+: 'whole-number ranks held in float64 are exact (far below 2^53): the same comparisons'
+qdframe/containers/base.py | sequential_winners | r_inc = np.zeros(n, dtype=np.int64)  ->  r_inc = np.zeros(n, dtype=None): 'whole-number ranks held in float64 are exact (far below 2^53): the same comparisons'
+qdframe/containers/base.py | sequential_winners | r_inc = np.zeros(n, dtype=np.int64)  ->  r_inc = np.zeros(n, ): 'whole-number ranks held in float64 are exact (far below 2^53): the same comparisons'
+? qdframe/containers/base.py | sequential_winners | base = (np.cumsum(start) - 1) * (int(ranks.max()) + 1)  ->  base = (np.cumsum(start) + 1) * (int(ranks.max()) + 1)
+: 'dense ranks only need to be positive (0 is an empty slot''s) and ordered, and segment offsets only farther apart than the largest rank: every comparison is the same'
+? qdframe/containers/base.py | sequential_winners | base = (np.cumsum(start) - 1) * (int(ranks.max()) + 1)  ->  base = (np.cumsum(start) - 1) * (int(ranks.max()) + 2)
+: 'dense ranks only need to be positive (0 is an empty slot''s) and ordered, and segment offsets only farther apart than the largest rank: every comparison is the same'
+? 'qdframe/containers/base.py | Store.__init__ | "id": np.full(capacity, -1, dtype=np.int64),  ->  "id": np.full(capacity, -1, dtype=None),'
+: np.full infers int64 from the fill value -1
+? 'qdframe/containers/base.py | Store.__init__ | "id": np.full(capacity, -1, dtype=np.int64),  ->  "id": np.full(capacity, -1, ),'
+: np.full infers int64 from the fill value -1
+? 'qdframe/containers/base.py | Store.__init__ | "id": np.full(capacity, -1, dtype=np.int64),  ->  "id": np.full(capacity, +1, dtype=np.int64),'
+: 'the id / parent id of an empty slot is never read: every reader selects occupied slots first (members, knn, find_ids over slots, load_archive)'
+? 'qdframe/containers/base.py | Store.__init__ | "id": np.full(capacity, -1, dtype=np.int64),  ->  "id": np.full(capacity, -2, dtype=np.int64),'
+: 'the id / parent id of an empty slot is never read: every reader selects occupied slots first (members, knn, find_ids over slots, load_archive)'
+? 'qdframe/containers/base.py | Store.__init__ | "parent_id": np.full(capacity, -1, dtype=np.int64),  ->  "parent_id": np.full(capacity, -1, dtype=None),'
+: np.full infers int64 from the fill value -1
+? 'qdframe/containers/base.py | Store.__init__ | "parent_id": np.full(capacity, -1, dtype=np.int64),  ->  "parent_id": np.full(capacity, -1, ),'
+: np.full infers int64 from the fill value -1
+? 'qdframe/containers/base.py | Store.__init__ | "parent_id": np.full(capacity, -1, dtype=np.int64),  ->  "parent_id": np.full(capacity, +1, dtype=np.int64),'
+: 'the id / parent id of an empty slot is never read: every reader selects occupied slots first (members, knn, find_ids over slots, load_archive)'
+? 'qdframe/containers/base.py | Store.__init__ | "parent_id": np.full(capacity, -1, dtype=np.int64),  ->  "parent_id": np.full(capacity, -2, dtype=np.int64),'
+: 'the id / parent id of an empty slot is never read: every reader selects occupied slots first (members, knn, find_ids over slots, load_archive)'
+? 'qdframe/containers/base.py | Store.__init__ | self.version = 0  # bumped on every change, to invalidate cached neighbour indexes  ->  self.version = 1  # bumped on every change, to invalidate cached neighbour indexes'
+: 'the version is only compared with the one the k-d tree was cached at, and there is no cache before the first query: any start value works'
+qdframe/containers/base.py | Store.write | self.version += 1  ->  self.version += 2: 'the version is only compared for equality with the one the k-d tree was cached at: any increase invalidates the cache as +1 does'
+qdframe/containers/base.py | Store.clear | self.occupied[:] = False  ->  self.occupied[:] = None: None converts to False in a bool array
+qdframe/containers/base.py | Store.clear | self.version += 1  ->  self.version += 2: 'the version is only compared for equality with the one the k-d tree was cached at: any increase invalidates the cache as +1 does'
+? qdframe/containers/base.py | Store.load_state | self.occupied = np.asarray(state["occupied"], dtype=bool).copy()  ->  self.occupied = np.asarray(state["occupied"], dtype=None).copy()
+: 'occupied is saved as a bool array (state() hands out the store''s own) and comes back so from a checkpoint: asarray keeps it bool'
+? qdframe/containers/base.py | Store.load_state | self.occupied = np.asarray(state["occupied"], dtype=bool).copy()  ->  self.occupied = np.asarray(state["occupied"], ).copy()
+: 'occupied is saved as a bool array (state() hands out the store''s own) and comes back so from a checkpoint: asarray keeps it bool'
+qdframe/containers/base.py | Store.load_state | self.version += 1  ->  self.version += 2: 'the version is only compared for equality with the one the k-d tree was cached at: any increase invalidates the cache as +1 does'
+qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache", None)  ->  cached = None: 'the cache only spares rebuilding the k-d tree: rebuilt on every call, the neighbours are the same'
+? qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache", None)  ->  cached = getattr(None, "_knn_cache", None)
+: 'the cache only spares rebuilding the k-d tree: rebuilt on every call, the neighbours are the same'
+? qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache", None)  ->  cached = getattr(self, "XX_knn_cacheXX", None)
+: 'the cache only spares rebuilding the k-d tree: rebuilt on every call, the neighbours are the same'
+? qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache", None)  ->  cached = getattr(self, "_KNN_CACHE", None)
+: 'the cache only spares rebuilding the k-d tree: rebuilt on every call, the neighbours are the same'
+? 'qdframe/containers/base.py | Container.knn | if cached is None or cached[0] != self.store.version:  ->  if cached is None or cached[1] != self.store.version:'
+: 'cached[1] is the tree (or None), never equal to a version number: the tree is rebuilt on every call, the neighbours are the same'
+? qdframe/containers/base.py | Container.knn | return np.full((q, k), np.inf), np.full((q, k), -1, dtype=np.int64)  ->  return np.full((q, k), np.inf), np.full((q, k), -1, dtype=None)
+: np.full infers int64 from the fill value -1
+? qdframe/containers/base.py | Container.knn | return np.full((q, k), np.inf), np.full((q, k), -1, dtype=np.int64)  ->  return np.full((q, k), np.inf), np.full((q, k), -1, )
+: np.full infers int64 from the fill value -1

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from qdframe.containers import Archive, CVTGrid, Grid, Population
-from qdframe.individuals import IMPROVED, NEW, NOT_ADDED
+from qdframe.containers.base import Store
+from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, Individuals
 
 
 def grid(**kw):
@@ -579,3 +580,142 @@ def test_soft_cells_with_no_newcomer_above_the_threshold(batch):
         Grid(shape=[3], bounds=[(0, 1)], learning_rate=0.5)
     with pytest.raises(ValueError, match=r"^grid: threshold_min must be finite, got -inf$"):
         Grid(shape=[3], bounds=[(0, 1)], learning_rate=0.5, threshold_min=-np.inf)
+
+
+def with_extras(descriptors, fitness, start_id=0):
+    """A batch whose individuals carry two extras: a float (n, 3) trace and an int8 tag."""
+    d = np.asarray(descriptors, dtype=float)
+    n = d.shape[0]
+    ids = np.arange(start_id, start_id + n, dtype=np.int64)
+    return Individuals(np.zeros((n, 2)), d, np.asarray(fitness, dtype=float), ids, ids - 100,
+                       {"trace": np.arange(3 * n, dtype=float).reshape(n, 3) + start_id,
+                        "tag": (ids % 7).astype(np.int8)})
+
+
+class TestStore:
+    def test_extras_are_stored_with_their_individual(self):
+        """Each member keeps the extras (shape and dtype) of the individual it is, through a
+        replacement, the archive's growth and a state round trip."""
+        g = Grid(shape=[4], bounds=[(0, 1)], genome_dim=2)
+        g.add(with_extras([[0.1], [0.6], [0.62]], [1.0, 1.0, 2.0]))
+        g.add(with_extras([[0.12], [0.9]], [0.5, 1.0], start_id=10))
+        a = Archive(threshold=0.001, k=1, coverage_bounds=[(0, 1)], genome_dim=2)
+        for start in range(0, 60, 20):  # 60 members: the store grows past 16 and 32
+            a.add(with_extras(np.linspace(0, 1, 20)[:, None] + start / 1000, np.ones(20), start_id=start))
+        restored = Grid(shape=[4], bounds=[(0, 1)], genome_dim=2)
+        restored.load_state(g.state())
+        for c, ids in ((g, [0, 2, 11]), (a, list(range(60))), (restored, [0, 2, 11])):
+            m = c.members()
+            assert sorted(m.id.tolist()) == ids
+            assert set(m.extras) == {"trace", "tag"}
+            assert m.extras["trace"].dtype == np.float64 and m.extras["tag"].dtype == np.int8
+            for i, trace, tag in zip(m.id, m.extras["trace"], m.extras["tag"]):
+                start = i - i % 10 if c is not a else i - i % 20
+                assert trace.tolist() == [3 * (i - start) + start + j for j in range(3)]
+                assert tag == i % 7
+            assert (m.parent_id == m.id - 100).all()
+
+    def test_scores_restart_at_zero_where_written(self):
+        s = Store(4, 1, 1, growable=False)
+        novelty = s.score("novelty")
+        assert novelty.shape == (4,) and (novelty == 0).all() and s.score("novelty") is novelty
+        assert "score/novelty" in s.state()
+        novelty[:] = 5.0
+        b = Individuals(np.zeros((1, 1)), np.zeros((1, 1)), np.ones(1), np.arange(1), -np.ones(1, dtype=np.int64))
+        s.write(np.array([2]), b, np.array([0]))
+        assert s.score("novelty").tolist() == [5.0, 5.0, 0.0, 5.0]
+
+    def test_growth_doubles_and_keeps_everything(self):
+        """The documented policy (doubling, at least 16 slots, or what is needed); the grown
+        arrays keep their dtypes, contents and which slots are occupied."""
+        s = Store(0, 2, 1, growable=True)
+        assert s.capacity == 0
+        s.ensure_capacity(0)
+        assert s.capacity == 0
+        s.ensure_capacity(1)
+        assert s.capacity == 16
+        b = Individuals(np.ones((3, 2)), np.ones((3, 1)), np.ones(3), np.array([7, 8, 9]), np.array([-1, 7, 7]))
+        s.write(np.array([0, 1, 5]), b, np.arange(3))
+        s.ensure_capacity(16)
+        assert s.capacity == 16
+        s.ensure_capacity(17)
+        assert s.capacity == 32
+        s.ensure_capacity(100)
+        assert s.capacity == 100
+        assert s.arrays["id"].dtype == np.int64 and s.arrays["parent_id"].dtype == np.int64
+        assert s.occupied.dtype == bool and np.flatnonzero(s.occupied).tolist() == [0, 1, 5]
+        assert s.arrays["id"][[0, 1, 5]].tolist() == [7, 8, 9]
+        fixed = Store(4, 1, 1, growable=False)
+        fixed.ensure_capacity(4)  # fits
+        with pytest.raises(ValueError, match=r"^store of fixed capacity 4 cannot hold 5$"):
+            fixed.ensure_capacity(5)
+
+    def test_a_loaded_state_is_the_store_from_then_on(self):
+        """After load_state, later writes show in the next state (occupied is the store's own,
+        not a stale copy among the arrays)."""
+        g = Grid(shape=[4], bounds=[(0, 1)], genome_dim=2)
+        g.add(with_extras([[0.1]], [1.0]))
+        h = Grid(shape=[4], bounds=[(0, 1)], genome_dim=2)
+        h.load_state(g.state())
+        h.add(with_extras([[0.9]], [1.0], start_id=5))
+        k = Grid(shape=[4], bounds=[(0, 1)], genome_dim=2)
+        k.load_state(h.state())
+        assert sorted(k.members().id.tolist()) == [0, 5] and len(k) == 2
+        assert set(h.state()) == set(g.state())
+        p = Population(size=3, genome_dim=2, descriptor_dim=1)  # the base class's load_state
+        p.add(with_extras([[0.1], [0.2]], [1.0, 1.0]))
+        q = Population(size=3, genome_dim=2, descriptor_dim=1)
+        q.load_state(p.state())
+        assert q.members().id.tolist() == [0, 1] and q.members().extras["tag"].tolist() == [0, 1]
+
+
+class TestContainerKnn:
+    def brute(self, members, queries, k):
+        dist = np.linalg.norm(queries[:, None] - members[None], axis=2)
+        return np.sort(dist, axis=1)[:, :k]
+
+    def test_padding_and_self_exclusion(self, batch):
+        """Fewer members than k: padded with inf and slot -1 (an empty container: all padding).
+        With query_ids, a query skips the member with its own id, not a duplicate with another."""
+        g = Grid(shape=[10], bounds=[(0, 1)], genome_dim=2)
+        dist, slot = g.knn(np.array([[0.5]]), 2)
+        assert dist.tolist() == [[np.inf, np.inf]] and slot.tolist() == [[-1, -1]]
+        assert slot.dtype == np.int64
+        g.add(batch([[0.05], [0.45], [0.95]], [1.0, 1.0, 1.0]))  # ids 0, 1, 2 in cells 0, 4, 9
+        dist, slot = g.knn(np.array([[0.45], [0.05]]), 4)
+        assert slot.tolist() == [[4, 0, 9, -1], [0, 4, 9, -1]]
+        np.testing.assert_allclose(dist[:, :3], self.brute(np.array([[0.05], [0.45], [0.95]]), np.array([[0.45], [0.05]]), 3))
+        assert np.isinf(dist[:, 3]).all()
+        dist, slot = g.knn(np.array([[0.45], [0.45]]), 2, query_ids=np.array([1, 7]))
+        assert slot.tolist() == [[0, 9], [4, 0]]  # id 1 skips itself; id 7 (a copy) meets it at 0
+        assert dist[1, 0] == 0.0
+
+    def test_neighbours_follow_every_change(self, batch):
+        """The cached k-d tree is rebuilt after each change: a generational replacement (clear,
+        then write), a load_state after a query, a write after a load_state."""
+        p = Population(size=2, genome_dim=2, descriptor_dim=1)
+        p.add(batch([[0.1], [0.2]], [1.0, 1.0]))
+        assert p.knn(np.array([[0.0]]), 1)[0].tolist() == [[pytest.approx(0.1)]]
+        p.add(batch([[0.7], [0.8]], [1.0, 1.0], start_id=2))
+        assert p.knn(np.array([[0.0]]), 1)[0].tolist() == [[pytest.approx(0.7)]]
+        full = Grid(shape=[10], bounds=[(0, 1)], genome_dim=2)
+        full.add(batch([[0.55]], [1.0]))
+        g = Grid(shape=[10], bounds=[(0, 1)], genome_dim=2)
+        g.add(batch([[0.05]], [1.0]))
+        assert g.knn(np.array([[0.5]]), 1)[1].tolist() == [[0]]
+        g.load_state(full.state())
+        assert g.knn(np.array([[0.5]]), 1)[1].tolist() == [[5]]
+        fresh = Grid(shape=[10], bounds=[(0, 1)], genome_dim=2)
+        assert fresh.knn(np.array([[0.5]]), 1)[1].tolist() == [[-1]]
+        fresh.load_state(full.state())
+        fresh.add(batch([[0.95]], [1.0], start_id=3))
+        assert fresh.knn(np.array([[1.0]]), 1)[1].tolist() == [[9]]
+
+
+def test_bounds_are_checked_with_the_containers_name():
+    for bounds, message in (([(0, 1, 2)], r"^grid: bounds must be a \(low, high\) pair per dimension, got \[\(0, 1, 2\)\]$"),
+                            ([0, 1], r"^grid: bounds must be a \(low, high\) pair per dimension"),
+                            ([(0, 1), (1, 1)], r"^grid: every bound needs low < high, got \[\[0.0, 1.0\], \[1.0, 1.0\]\]$"),
+                            ([(2, 1)], r"^grid: every bound needs low < high")):
+        with pytest.raises(ValueError, match=message):
+            Grid(shape=[2] * (len(bounds) if np.ndim(bounds) == 2 else 1), bounds=bounds)

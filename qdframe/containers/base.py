@@ -62,7 +62,8 @@ def sequential_winners(target: np.ndarray, fitness: np.ndarray, incumbent: np.nd
 class Store:
     """Column arrays indexed by slot: core fields, extras ("extra/NAME") and scores ("score/NAME").
 
-    capacity grows by doubling when ``growable``; ``occupied`` (capacity,) marks used slots.
+    capacity grows by doubling (to at least 16 slots, or what is needed) when ``growable``;
+    ``occupied`` (capacity,) marks used slots.
     """
 
     def __init__(self, capacity: int, genome_dim: int, descriptor_dim: int, growable: bool):
