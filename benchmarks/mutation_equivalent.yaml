@@ -235,3 +235,14 @@ qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache"
 : np.full infers int64 from the fill value -1
 ? qdframe/containers/base.py | Container.knn | return np.full((q, k), np.inf), np.full((q, k), -1, dtype=np.int64)  ->  return np.full((q, k), np.inf), np.full((q, k), -1, )
 : np.full infers int64 from the fill value -1
+? qdframe/containers/population.py | Population.__init__ | self.store = Store(self.size, genome_dim, descriptor_dim, growable=False)  ->  self.store = Store(self.size, genome_dim, descriptor_dim, growable=None)
+: a population writes only slots below its size and never calls ensure_capacity, the flag's one reader
+? qdframe/containers/population.py | Population.__init__ | self.store = Store(self.size, genome_dim, descriptor_dim, growable=False)  ->  self.store = Store(self.size, genome_dim, descriptor_dim, growable=True)
+: a population writes only slots below its size and never calls ensure_capacity, the flag's one reader
+? qdframe/containers/population.py | Population.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, dtype=None)
+: np.full infers int64 from the fill value -1
+qdframe/containers/population.py | Population.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, ): np.full infers int64 from the fill value -1
+? 'qdframe/containers/population.py | Population.add | survivors = np.sort(np.argsort(-novelty, kind="stable")[: self.size])  ->  survivors = np.sort(np.argsort(-novelty, kind="STABLE")[: self.size])'
+: 'numpy reads only the first letter of the sort kind, case-insensitively: STABLE is the stable sort'
+? qdframe/containers/population.py | Population.add | self.store.write(np.arange(old_kept.size), kept, np.arange(old_kept.size))  ->  self.store.write(np.arange(old_kept.size), kept, None)
+: 'kept already holds the rows to write, in order: indexing it with None only adds a leading axis of length 1, which the assignment into the slots drops'

@@ -436,6 +436,37 @@ class TestPopulation:
         p.add(batch([[5, 5], [6, 6], [7, 7]], start_id=10))
         assert p.members().id.tolist() == [10, 11, 12]
 
+    def test_plus_keeps_the_most_novel_by_15_neighbours(self, batch):
+        """plus replacement with the default k = 15: the 10 survivors of 10 members and 12
+        newcomers are the 10 with the largest mean distance to their 15 nearest others in the
+        pool, computed here by brute force (k = 16 would keep another set: checked)."""
+        rng = np.random.default_rng(4)
+        old, new = rng.random((10, 2)), rng.random((12, 2))
+
+        def most_novel(pool, k):
+            d = np.linalg.norm(pool[:, None] - pool[None], axis=2)
+            np.fill_diagonal(d, np.inf)
+            novelty = np.sort(d, axis=1)[:, :k].mean(axis=1)
+            return sorted(np.argsort(-novelty)[:10].tolist())
+
+        pool = np.vstack([old, new])
+        assert most_novel(pool, 15) != most_novel(pool, 16)
+        p = Population(size=10, replacement="plus", genome_dim=2, descriptor_dim=2)
+        p.add(batch(old))
+        p.add(batch(new, start_id=10))
+        assert sorted(p.members().id.tolist()) == most_novel(pool, 15)
+        assert p.coverage() == 1.0
+
+    def test_size_coverage_and_dimensions(self, batch):
+        with pytest.raises(ValueError, match=r"^population: size must be >= 1, got 0$"):
+            Population(size=0)
+        p = Population(size=4, genome_dim=2, descriptor_dim=1)
+        p.add(batch([[0.1], [0.2], [0.3]]))
+        assert p.coverage() == 3 / 4
+        bare = Population(size=2)  # genome_dim and descriptor_dim default to 0: nothing but ids and fitness
+        bare.add(Individuals(np.zeros((2, 0)), np.zeros((2, 0)), np.ones(2), np.arange(2), -np.ones(2, dtype=np.int64)))
+        assert len(bare) == 2 and bare.members().genome.shape == (2, 0) and bare.members().descriptor.shape == (2, 0)
+
     def test_plus_keeps_most_novel(self, batch):
         p = Population(size=2, replacement="plus", k=1, genome_dim=2, descriptor_dim=2)
         p.add(batch([[0, 0], [0.01, 0], [5, 5]]))
@@ -541,6 +572,7 @@ def test_add_result_follows_its_contract(batch, make):
         added = np.flatnonzero(r.status != NOT_ADDED)
         assert (ids[r.slot[added]] == start + added).all() and c.store.occupied[r.slot[added]].all()
         assert r.status[1] == NOT_ADDED or start == 10
+        assert c.descriptor_dim == 2
         if r.batch_status is not None:
             assert r.batch_status.dtype == np.int8 and r.value.dtype == np.float64
     for d in (np.empty((0, 2)), np.array([[np.nan, 0.5], [0.5, np.inf]])):  # nothing to add
