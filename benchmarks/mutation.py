@@ -39,7 +39,11 @@ def props(*names: str) -> list[str]:
 
 GRID_PROPS = props("grid_cells_follow_the_documented_rule",
                    "every_cell_centre_maps_to_its_own_cell_and_bounds_to_the_edges", "grid_insertion_is_sequential")
-CONTAINER_TESTS = ["tests/test_containers.py"] + GRID_PROPS + props(
+# the cell containers' CMA-MAE thresholds, improvement values and batch statuses, against a one-by-one oracle
+THRESHOLD_TESTS = [f"tests/test_emitters.py::test_{n}" for n in (
+    "threshold_update_is_the_one_by_one_rule", "plain_grid_value_is_improvement_over_the_cell_before_the_batch",
+    "thresholds_checkpoint_and_cvt_has_them_too", "threshold_options_are_validated")]
+CONTAINER_TESTS = ["tests/test_containers.py"] + THRESHOLD_TESTS + GRID_PROPS + props(
     "cvt_cells_are_the_nearest_centroids", "cvt_insertion_is_sequential_into_the_nearest_centroid",
     "archive_insertion_is_the_documented_sequence", "population_replacement_against_its_definition")
 VARIATION_PROPS = props("polynomial_mutation_matches_debs_distribution", "polynomial_offspring_stay_in_bounds",
@@ -67,7 +71,8 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py"]),
     "bo": (f"{PLANNING}/qdframe_planning/bo.py", PLANNING, [f"{PLANNING}/tests/test_bo.py"]),
     "fitness": (f"{HEXAPOD}/qdframe_hexapod/fitness.py", HEXAPOD,
-                [f"{HEXAPOD}/tests/test_fitness.py"] + props("arrival_orientation_fitness_is_the_arc_tangent_error")),
+                [f"{HEXAPOD}/tests/test_fitness.py", f"{HEXAPOD}/tests/test_ablations.py::test_the_three_readings_against_the_tangent"]
+                + props("arrival_orientation_fitness_is_the_arc_tangent_error")),
     "gait": (f"{HEXAPOD}/qdframe_hexapod/gait.py", HEXAPOD, [f"{HEXAPOD}/tests/test_gait.py"]),
     "primitives": (f"{HEXAPOD}/qdframe_hexapod/primitives.py", HEXAPOD, [f"{HEXAPOD}/tests/test_primitives.py"]),
 }
@@ -150,7 +155,10 @@ def run_module(name: str, work: Path, children: int, mutmut: list[str], report_o
         dest = work / name
     else:
         dest, _ = scratch_copy(name, work)
-        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+        # one OpenMP / BLAS thread: mutmut forks a warm process per mutant, and GNU OpenMP's thread
+        # pool (scikit-learn's k-means) deadlocks in a forked child, so every CVT mutant "timed out"
+        threads = {v: "1" for v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+        env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1", **threads)
         with open(dest / "mutmut.log", "w") as f:
             subprocess.run(["nice", "-n", "5"] + mutmut + ["run", "--max-children", str(children)],
                            cwd=dest, stdout=f, stderr=subprocess.STDOUT, env=env)

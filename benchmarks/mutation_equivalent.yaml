@@ -97,3 +97,152 @@ qdframe/variation.py | PolynomialMutation.__call__ | lo_side = u < 0.5  ->  lo_s
 : parents lie in [low, high], so d1 and d2 are in [0, 1] and 1 - d1, 1 - d2 are >= 0 already
 ? qdframe/variation.py | PolynomialMutation.__call__ | xy2 = np.power(np.clip(1.0 - d2, 0, None), self.eta + 1.0)  ->  xy2 = np.power(np.clip(1.0 - d2, None, None), self.eta + 1.0)
 : parents lie in [low, high], so d1 and d2 are in [0, 1] and 1 - d1, 1 - d2 are >= 0 already
+? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, dtype=None), np.asarray(y, dtype=float)
+: 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
+? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, ), np.asarray(y, dtype=float)
+: 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
+? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=None)
+: 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
+? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, dtype=float), np.asarray(y, )
+: 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
+? plugins/hexapod/qdframe_hexapod/fitness.py | orientation_error | return wrap_angle(np.asarray(yaw, dtype=float) - desired_orientation(x, y, min_distance))  ->  return wrap_angle(np.asarray(yaw, dtype=None) - desired_orientation(x, y, min_distance))
+: desired_orientation returns float64, so the subtraction promotes the yaw to float64 with the same values (integer and float32 inputs convert exactly); wrap_angle converts again
+? plugins/hexapod/qdframe_hexapod/fitness.py | orientation_error | return wrap_angle(np.asarray(yaw, dtype=float) - desired_orientation(x, y, min_distance))  ->  return wrap_angle(np.asarray(yaw, ) - desired_orientation(x, y, min_distance))
+: desired_orientation returns float64, so the subtraction promotes the yaw to float64 with the same values (integer and float32 inputs convert exactly); wrap_angle converts again
+? qdframe/containers/cvt.py | CVTGrid.cell_index | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, dtype=None)
+: 'the k-d tree converts the query to float64 itself and isfinite takes any numeric dtype: integer or float32 descriptors get the same cells'
+? qdframe/containers/cvt.py | CVTGrid.cell_index | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, )
+: 'the k-d tree converts the query to float64 itself and isfinite takes any numeric dtype: integer or float32 descriptors get the same cells'
+? qdframe/containers/cvt.py | CVTGrid.cell_index | idx = np.full(d.shape[0], -1, dtype=np.int64)  ->  idx = np.full(d.shape[0], -1, dtype=None)
+: np.full infers int64 from the fill value -1
+? qdframe/containers/cvt.py | CVTGrid.cell_index | idx = np.full(d.shape[0], -1, dtype=np.int64)  ->  idx = np.full(d.shape[0], -1, )
+: np.full infers int64 from the fill value -1
+? qdframe/containers/archive.py | Archive.__init__ | self.store = Store(0, genome_dim, self.descriptor_dim, growable=True)  ->  self.store = Store(1, genome_dim, self.descriptor_dim, growable=True)
+: 'the store grows on demand and is read only up to the archive''s size (slots, state, coverage): its initial capacity cannot be seen'
+qdframe/containers/archive.py | Archive.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, dtype=None): np.full infers int64 from the fill value -1
+qdframe/containers/archive.py | Archive.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, ): np.full infers int64 from the fill value -1
+? 'qdframe/containers/archive.py | Archive._reference_knn | if self.include_batch and desc.shape[0] > 1:  ->  if self.include_batch and desc.shape[0] >= 1:'
+: 'a lone newcomer has no other newcomer: its batch distances are all padding (inf), and merging them changes nothing'
+? qdframe/containers/archive.py | Archive._reference_knn | dist = np.sort(np.hstack([dist, dist_b]), axis=1)[:, :k]  ->  dist = np.sort(np.hstack([dist, dist_b]), )[:, :k]
+: np.sort's default axis is the last one, axis 1 of this 2-D array
+? 'qdframe/containers/archive.py | Archive._add_novel | if cand.size > 1 and not self.include_batch:  ->  if cand.size >= 1 and not self.include_batch:'
+: with a single candidate the loop finds no earlier accepted one and changes nothing
+? qdframe/containers/archive.py | Archive._add_novel | finite_r = np.where(np.isfinite(radius), radius, np.inf)  ->  finite_r = np.where(None, radius, np.inf)
+: 'every earlier accepted candidate instead of those within the k-th neighbour''s distance: one farther than the k-th neighbour is never among the k nearest, so the novelty is the same'
+? qdframe/containers/archive.py | Archive._add_novel | near = tree.query_ball_point(desc[i], finite_r[j]) if np.isfinite(finite_r[j]) \  ->  near = tree.query_ball_point(desc[i], finite_r[j]) if (np.isfinite(finite_r[j])) and False \
+: 'every earlier accepted candidate instead of those within the k-th neighbour''s distance: one farther than the k-th neighbour is never among the k nearest, so the novelty is the same'
+? qdframe/containers/archive.py | Archive._add_novel | near = tree.query_ball_point(desc[i], finite_r[j]) if np.isfinite(finite_r[j]) \  ->  near = tree.query_ball_point(desc[i], finite_r[j]) if (np.isfinite(finite_r[j])) or True \
+: a ball of infinite radius (the case it guarded) holds every point, the same set as range(cand.size)
+? qdframe/containers/archive.py | Archive._add_replace | pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)  ->  pairs = cKDTree(desc).query_pairs(thr * (2 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)
+: 'only widens the pair search: pairs are then kept exactly by dist <= thr'
+? qdframe/containers/archive.py | Archive._add_replace | pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)  ->  pairs = cKDTree(desc).query_pairs(thr * (1 + 1.000000001) + 1e-12, output_type="ndarray").reshape(-1, 2)
+: 'only widens the pair search: pairs are then kept exactly by dist <= thr'
+? qdframe/containers/archive.py | Archive._add_replace | pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)  ->  pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1.000000000001, output_type="ndarray").reshape(-1, 2)
+: 'only widens the pair search: pairs are then kept exactly by dist <= thr'
+? qdframe/containers/archive.py | Archive._add_replace | pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-1, 2)  ->  pairs = cKDTree(desc).query_pairs(thr * (1 + 1e-9) + 1e-12, output_type="ndarray").reshape(-2, 2)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? qdframe/containers/archive.py | Archive._add_replace | conflict = pairs[is_new[pairs[:, 0]] & is_new[pairs[:, 1]]]  ->  conflict = pairs[is_new[pairs[:, 1]] & is_new[pairs[:, 1]]]
+: 'the extra pairs'' earlier member is not a candidate and the loop never makes one, so they only add False to the any(): the same decisions'
+? qdframe/containers/archive.py | Archive._add_replace | conflict = conflict[np.argsort(conflict[:, 1], kind="stable")]  ->  conflict = conflict[np.argsort(conflict[:, 1], kind=None)]
+: only reorders the earlier partners of one later newcomer, which the loop tests together (any)
+? qdframe/containers/archive.py | Archive._add_replace | conflict = conflict[np.argsort(conflict[:, 1], kind="stable")]  ->  conflict = conflict[np.argsort(conflict[:, 1], )]
+: only reorders the earlier partners of one later newcomer, which the loop tests together (any)
+? qdframe/containers/archive.py | Archive._add_replace | conflict = conflict[np.argsort(conflict[:, 1], kind="stable")]  ->  conflict = conflict[np.argsort(conflict[:, 1], kind="STABLE")]
+: 'numpy reads only the first letter of the sort kind, case-insensitively: STABLE is the stable sort'
+? qdframe/containers/archive.py | Archive._add_replace | new_slot = np.full(n, -1, dtype=np.int64)  ->  new_slot = np.full(n, -1, dtype=None)
+: np.full infers int64 from the fill value -1
+? qdframe/containers/archive.py | Archive._add_replace | new_slot = np.full(n, -1, dtype=np.int64)  ->  new_slot = np.full(n, -1, )
+: np.full infers int64 from the fill value -1
+? qdframe/containers/archive.py | Archive._add_replace | new_slot = np.full(n, -1, dtype=np.int64)  ->  new_slot = np.full(n, +1, dtype=np.int64)
+: 'the fill value is never read: new_slot is read only at newcomers added as new, which all get their slot'
+? qdframe/containers/archive.py | Archive._add_replace | new_slot = np.full(n, -1, dtype=np.int64)  ->  new_slot = np.full(n, -2, dtype=np.int64)
+: 'the fill value is never read: new_slot is read only at newcomers added as new, which all get their slot'
+? qdframe/containers/archive.py | Archive._add_replace | target = np.where(~is_new & (d_arch <= thr), i_arch, -1)  ->  target = np.where(~is_new & (d_arch <= thr), i_arch, -2)
+: 'target is only compared with >= 0: any negative value means no target'
+? 'qdframe/containers/cells.py | CellContainer._init_store | def _init_store(self, genome_dim: int, learning_rate: float = 1.0,  ->  def _init_store(self, genome_dim: int, learning_rate: float = 2.0,'
+: 'both callers (grid, CVT) pass learning_rate: the default is never used'
+? qdframe/containers/cells.py | CellContainer._init_store | self.store = Store(self.n_cells, genome_dim, self.descriptor_dim, growable=False)  ->  self.store = Store(self.n_cells, genome_dim, self.descriptor_dim, growable=True)
+: a cell container writes only slots below n_cells and never calls ensure_capacity, the flag's one reader
+? qdframe/containers/cells.py | CellContainer._init_store | self.store = Store(self.n_cells, genome_dim, self.descriptor_dim, growable=False)  ->  self.store = Store(self.n_cells, genome_dim, self.descriptor_dim, growable=None)
+: a cell container writes only slots below n_cells and never calls ensure_capacity, the flag's one reader
+? qdframe/containers/cells.py | CellContainer.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, dtype=None)
+: np.full infers int64 from the fill value -1
+qdframe/containers/cells.py | CellContainer.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, ): np.full infers int64 from the fill value -1
+? qdframe/containers/cells.py | CellContainer._threshold_winners | start = np.r_[True, cells[order][1:] != cells[order][:-1]]  ->  start = None
+: 'cells do not interact and each cell''s newcomers keep their batch order in any of these schedules (one newcomer a round, or ranks spread out): the same sequential thresholds and winners'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | start = np.r_[True, cells[order][1:] != cells[order][:-1]]  ->  start = np.r_[False, cells[order][1:] != cells[order][:-1]]
+: 'the first newcomer''s index is 0, which is also what where() gives a non-start: the same ranks'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | rank = np.empty(n, dtype=np.int64)  ->  rank = np.empty(n, dtype=None)
+: 'the ranks are whole numbers compared with whole numbers (rank == r, rank.max()): float64 storage gives the same rounds'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | rank = np.empty(n, dtype=np.int64)  ->  rank = np.empty(n, )
+: 'the ranks are whole numbers compared with whole numbers (rank == r, rank.max()): float64 storage gives the same rounds'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | rank[order] = np.arange(n) - np.maximum.accumulate(np.where(start, np.arange(n), 0))  ->  rank[order] = np.arange(n) + np.maximum.accumulate(np.where(start, np.arange(n), 0))
+: 'cells do not interact and each cell''s newcomers keep their batch order in any of these schedules (one newcomer a round, or ranks spread out): the same sequential thresholds and winners'
+? qdframe/containers/cells.py | CellContainer._threshold_winners | rank[order] = np.arange(n) - np.maximum.accumulate(np.where(start, np.arange(n), 0))  ->  rank[order] = np.arange(n) - np.maximum.accumulate(np.where(None, np.arange(n), 0))
+: 'cells do not interact and each cell''s newcomers keep their batch order in any of these schedules (one newcomer a round, or ranks spread out): the same sequential thresholds and winners'
+? 'qdframe/containers/cells.py | CellContainer._threshold_winners | for r in range(int(rank.max()) + 1):  ->  for r in range(int(rank.max()) + 2):'
+: one more round, with no newcomer in it
+? qdframe/containers/cells.py | CellContainer.load_state | self.thresholds = np.asarray(state.pop("_thresholds"), dtype=float).copy()  ->  self.thresholds = np.asarray(state.pop("_thresholds"), dtype=None).copy()
+: 'thresholds are saved as float64 (np.full of a float, float updates) and come back so from a checkpoint: asarray keeps them float64'
+? qdframe/containers/cells.py | CellContainer.load_state | self.thresholds = np.asarray(state.pop("_thresholds"), dtype=float).copy()  ->  self.thresholds = np.asarray(state.pop("_thresholds"), ).copy()
+: 'thresholds are saved as float64 (np.full of a float, float updates) and come back so from a checkpoint: asarray keeps them float64'
+? qdframe/containers/base.py | sequential_winners | return_inverse=True)[1].astype(np.int64) + 1  ->  return_inverse=True)[1].astype(np.int64) + 2
+: 'dense ranks only need to be positive (0 is an empty slot''s) and ordered, and segment offsets only farther apart than the largest rank: every comparison is the same'
+? qdframe/containers/base.py | sequential_winners | return_inverse=True)[1].astype(np.int64) + 1  ->  return_inverse=True)[1].astype(None) + 1
+: 'whole-number ranks held in float64 are exact (far below 2^53): the same comparisons'
+qdframe/containers/base.py | sequential_winners | r_inc = np.zeros(n, dtype=np.int64)  ->  r_inc = np.zeros(n, dtype=None): 'whole-number ranks held in float64 are exact (far below 2^53): the same comparisons'
+qdframe/containers/base.py | sequential_winners | r_inc = np.zeros(n, dtype=np.int64)  ->  r_inc = np.zeros(n, ): 'whole-number ranks held in float64 are exact (far below 2^53): the same comparisons'
+? qdframe/containers/base.py | sequential_winners | base = (np.cumsum(start) - 1) * (int(ranks.max()) + 1)  ->  base = (np.cumsum(start) + 1) * (int(ranks.max()) + 1)
+: 'dense ranks only need to be positive (0 is an empty slot''s) and ordered, and segment offsets only farther apart than the largest rank: every comparison is the same'
+? qdframe/containers/base.py | sequential_winners | base = (np.cumsum(start) - 1) * (int(ranks.max()) + 1)  ->  base = (np.cumsum(start) - 1) * (int(ranks.max()) + 2)
+: 'dense ranks only need to be positive (0 is an empty slot''s) and ordered, and segment offsets only farther apart than the largest rank: every comparison is the same'
+? 'qdframe/containers/base.py | Store.__init__ | "id": np.full(capacity, -1, dtype=np.int64),  ->  "id": np.full(capacity, -1, dtype=None),'
+: np.full infers int64 from the fill value -1
+? 'qdframe/containers/base.py | Store.__init__ | "id": np.full(capacity, -1, dtype=np.int64),  ->  "id": np.full(capacity, -1, ),'
+: np.full infers int64 from the fill value -1
+? 'qdframe/containers/base.py | Store.__init__ | "id": np.full(capacity, -1, dtype=np.int64),  ->  "id": np.full(capacity, +1, dtype=np.int64),'
+: 'the id / parent id of an empty slot is never read: every reader selects occupied slots first (members, knn, find_ids over slots, load_archive)'
+? 'qdframe/containers/base.py | Store.__init__ | "id": np.full(capacity, -1, dtype=np.int64),  ->  "id": np.full(capacity, -2, dtype=np.int64),'
+: 'the id / parent id of an empty slot is never read: every reader selects occupied slots first (members, knn, find_ids over slots, load_archive)'
+? 'qdframe/containers/base.py | Store.__init__ | "parent_id": np.full(capacity, -1, dtype=np.int64),  ->  "parent_id": np.full(capacity, -1, dtype=None),'
+: np.full infers int64 from the fill value -1
+? 'qdframe/containers/base.py | Store.__init__ | "parent_id": np.full(capacity, -1, dtype=np.int64),  ->  "parent_id": np.full(capacity, -1, ),'
+: np.full infers int64 from the fill value -1
+? 'qdframe/containers/base.py | Store.__init__ | "parent_id": np.full(capacity, -1, dtype=np.int64),  ->  "parent_id": np.full(capacity, +1, dtype=np.int64),'
+: 'the id / parent id of an empty slot is never read: every reader selects occupied slots first (members, knn, find_ids over slots, load_archive)'
+? 'qdframe/containers/base.py | Store.__init__ | "parent_id": np.full(capacity, -1, dtype=np.int64),  ->  "parent_id": np.full(capacity, -2, dtype=np.int64),'
+: 'the id / parent id of an empty slot is never read: every reader selects occupied slots first (members, knn, find_ids over slots, load_archive)'
+? 'qdframe/containers/base.py | Store.__init__ | self.version = 0  # bumped on every change, to invalidate cached neighbour indexes  ->  self.version = 1  # bumped on every change, to invalidate cached neighbour indexes'
+: 'the version is only compared with the one the k-d tree was cached at, and there is no cache before the first query: any start value works'
+qdframe/containers/base.py | Store.write | self.version += 1  ->  self.version += 2: 'the version is only compared for equality with the one the k-d tree was cached at: any increase invalidates the cache as +1 does'
+qdframe/containers/base.py | Store.clear | self.occupied[:] = False  ->  self.occupied[:] = None: None converts to False in a bool array
+qdframe/containers/base.py | Store.clear | self.version += 1  ->  self.version += 2: 'the version is only compared for equality with the one the k-d tree was cached at: any increase invalidates the cache as +1 does'
+? qdframe/containers/base.py | Store.load_state | self.occupied = np.asarray(state["occupied"], dtype=bool).copy()  ->  self.occupied = np.asarray(state["occupied"], dtype=None).copy()
+: 'occupied is saved as a bool array (state() hands out the store''s own) and comes back so from a checkpoint: asarray keeps it bool'
+? qdframe/containers/base.py | Store.load_state | self.occupied = np.asarray(state["occupied"], dtype=bool).copy()  ->  self.occupied = np.asarray(state["occupied"], ).copy()
+: 'occupied is saved as a bool array (state() hands out the store''s own) and comes back so from a checkpoint: asarray keeps it bool'
+qdframe/containers/base.py | Store.load_state | self.version += 1  ->  self.version += 2: 'the version is only compared for equality with the one the k-d tree was cached at: any increase invalidates the cache as +1 does'
+qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache", None)  ->  cached = None: 'the cache only spares rebuilding the k-d tree: rebuilt on every call, the neighbours are the same'
+? qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache", None)  ->  cached = getattr(None, "_knn_cache", None)
+: 'the cache only spares rebuilding the k-d tree: rebuilt on every call, the neighbours are the same'
+? qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache", None)  ->  cached = getattr(self, "XX_knn_cacheXX", None)
+: 'the cache only spares rebuilding the k-d tree: rebuilt on every call, the neighbours are the same'
+? qdframe/containers/base.py | Container.knn | cached = getattr(self, "_knn_cache", None)  ->  cached = getattr(self, "_KNN_CACHE", None)
+: 'the cache only spares rebuilding the k-d tree: rebuilt on every call, the neighbours are the same'
+? 'qdframe/containers/base.py | Container.knn | if cached is None or cached[0] != self.store.version:  ->  if cached is None or cached[1] != self.store.version:'
+: 'cached[1] is the tree (or None), never equal to a version number: the tree is rebuilt on every call, the neighbours are the same'
+? qdframe/containers/base.py | Container.knn | return np.full((q, k), np.inf), np.full((q, k), -1, dtype=np.int64)  ->  return np.full((q, k), np.inf), np.full((q, k), -1, dtype=None)
+: np.full infers int64 from the fill value -1
+? qdframe/containers/base.py | Container.knn | return np.full((q, k), np.inf), np.full((q, k), -1, dtype=np.int64)  ->  return np.full((q, k), np.inf), np.full((q, k), -1, )
+: np.full infers int64 from the fill value -1
+? qdframe/containers/population.py | Population.__init__ | self.store = Store(self.size, genome_dim, descriptor_dim, growable=False)  ->  self.store = Store(self.size, genome_dim, descriptor_dim, growable=None)
+: a population writes only slots below its size and never calls ensure_capacity, the flag's one reader
+? qdframe/containers/population.py | Population.__init__ | self.store = Store(self.size, genome_dim, descriptor_dim, growable=False)  ->  self.store = Store(self.size, genome_dim, descriptor_dim, growable=True)
+: a population writes only slots below its size and never calls ensure_capacity, the flag's one reader
+? qdframe/containers/population.py | Population.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, dtype=None)
+: np.full infers int64 from the fill value -1
+qdframe/containers/population.py | Population.add | slot = np.full(n, -1, dtype=np.int64)  ->  slot = np.full(n, -1, ): np.full infers int64 from the fill value -1
+? 'qdframe/containers/population.py | Population.add | survivors = np.sort(np.argsort(-novelty, kind="stable")[: self.size])  ->  survivors = np.sort(np.argsort(-novelty, kind="STABLE")[: self.size])'
+: 'numpy reads only the first letter of the sort kind, case-insensitively: STABLE is the stable sort'
+? qdframe/containers/population.py | Population.add | self.store.write(np.arange(old_kept.size), kept, np.arange(old_kept.size))  ->  self.store.write(np.arange(old_kept.size), kept, None)
+: 'kept already holds the rows to write, in order: indexing it with None only adds a leading axis of length 1, which the assignment into the slots drops'
