@@ -51,6 +51,14 @@ VARIATION_PROPS = props("polynomial_mutation_matches_debs_distribution", "polyno
                         "reflected_gaussian_matches_the_folded_normal", "bounded_sbx_spread_is_cut_at_the_bound",
                         "sbx_spread_factor_follows_its_eta")
 
+# the loop with emitters, budgets, seeds and resumes, run in-process
+LOOP_TESTS = [f"tests/test_emitters.py::test_{n}" for n in (
+    "interrupted_and_resumed_equals_uninterrupted", "per_emitter_metrics_add_up", "shipped_emitter_recipes_run",
+    "selection_emitter_entry_is_todays_selector_and_variation", "bad_emitter_recipes_get_one_clear_error")] + [
+    f"tests/test_run.py::test_{n}" for n in (
+        "evaluation_budget_is_exact", "same_seed_same_result_different_seed_different",
+        "init_from_starts_from_an_earlier_runs_members", "a_budget_of_no_generations_runs_the_initial_batch_and_says_so")]
+
 # name -> (source file, package root it is imported from, targeted test files)
 MODULES: dict[str, tuple[str, str, list[str]]] = {
     "grid": ("qdframe/containers/grid.py", ".", CONTAINER_TESTS),
@@ -62,8 +70,8 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "scores": ("qdframe/scores.py", ".", ["tests/test_scores.py"]),
     "selectors": ("qdframe/selectors.py", ".", ["tests/test_selectors.py"]),
     "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py"] + VARIATION_PROPS),
-    "algorithm": ("qdframe/algorithm.py", ".",
-                  ["tests/test_algorithm.py"] + props("a_loop_restored_into_a_fresh_object_asks_the_same")),
+    "algorithm": ("qdframe/algorithm.py", ".", ["tests/test_algorithm.py"] + LOOP_TESTS
+                  + props("a_loop_restored_into_a_fresh_object_asks_the_same")),
     "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_checkpoint.py"]),
     "recipe": ("qdframe/recipe.py", ".", ["tests/test_recipe.py"]),
     "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py"]),

@@ -246,3 +246,39 @@ qdframe/containers/population.py | Population.add | slot = np.full(n, -1, dtype=
 : 'numpy reads only the first letter of the sort kind, case-insensitively: STABLE is the stable sort'
 ? qdframe/containers/population.py | Population.add | self.store.write(np.arange(old_kept.size), kept, np.arange(old_kept.size))  ->  self.store.write(np.arange(old_kept.size), kept, None)
 : 'kept already holds the rows to write, in order: indexing it with None only adds a leading axis of length 1, which the assignment into the slots drops'
+? qdframe/algorithm.py | QDAlgorithm.__init__ | self.low = np.asarray(genome_low, dtype=float)  ->  self.low = np.asarray(genome_low, dtype=None)
+: 'integer genome bounds: every use is float arithmetic (the uniform draws, the variation operators'' clip and reflection), which promotes them'
+? qdframe/algorithm.py | QDAlgorithm.__init__ | self.low = np.asarray(genome_low, dtype=float)  ->  self.low = np.asarray(genome_low, )
+: 'integer genome bounds: every use is float arithmetic (the uniform draws, the variation operators'' clip and reflection), which promotes them'
+? qdframe/algorithm.py | QDAlgorithm.__init__ | self.high = np.asarray(genome_high, dtype=float)  ->  self.high = np.asarray(genome_high, dtype=None)
+: 'integer genome bounds: every use is float arithmetic (the uniform draws, the variation operators'' clip and reflection), which promotes them'
+? qdframe/algorithm.py | QDAlgorithm.__init__ | self.high = np.asarray(genome_high, dtype=float)  ->  self.high = np.asarray(genome_high, )
+: 'integer genome bounds: every use is float arithmetic (the uniform draws, the variation operators'' clip and reflection), which promotes them'
+? qdframe/algorithm.py | QDAlgorithm.__init__ | self.scheduler = scheduler or Fixed(batch_size=self.batch_size, shares=[1.0] * len(self.emitters))  ->  self.scheduler = scheduler or Fixed(batch_size=self.batch_size, shares=[2.0] * len(self.emitters))
+: 'only the shares'' ratios count: [2.0] * k splits the batch as [1.0] * k does'
+? qdframe/algorithm.py | QDAlgorithm.ask | parents = np.full(n, -1, dtype=np.int64)  ->  parents = np.full(n, -1, dtype=None)
+: np.full infers int64 from the fill value -1
+qdframe/algorithm.py | QDAlgorithm.ask | parents = np.full(n, -1, dtype=np.int64)  ->  parents = np.full(n, -1, ): np.full infers int64 from the fill value -1
+? qdframe/algorithm.py | QDAlgorithm.ask | genomes, parents = np.zeros((0, self.low.size)), np.zeros(0, dtype=np.int64)  ->  genomes, parents = np.zeros((0, self.low.size)), np.zeros(0, dtype=None)
+: 'an empty batch cannot be told (an Evaluation of no individual cannot be built: reshape(0, -1) fails), so the parents of an empty ask are never read'
+? qdframe/algorithm.py | QDAlgorithm.ask | genomes, parents = np.zeros((0, self.low.size)), np.zeros(0, dtype=np.int64)  ->  genomes, parents = np.zeros((0, self.low.size)), np.zeros(0, )
+: 'an empty batch cannot be told (an Evaluation of no individual cannot be built: reshape(0, -1) fails), so the parents of an empty ask are never read'
+? qdframe/algorithm.py | QDAlgorithm.ask | genomes, parents = np.zeros((0, self.low.size)), np.zeros(0, dtype=np.int64)  ->  genomes, parents = np.zeros((0, self.low.size)), np.zeros(1, dtype=np.int64)
+: 'an empty batch cannot be told (an Evaluation of no individual cannot be built: reshape(0, -1) fails), so the parents of an empty ask are never read'
+? qdframe/algorithm.py | QDAlgorithm.ask | self.seeds = self.rng.integers(0, 2**63, size=genomes.shape[0], dtype=np.uint64)  ->  self.seeds = self.rng.integers(2**63, size=genomes.shape[0], dtype=np.uint64)
+: 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
+? qdframe/algorithm.py | QDAlgorithm.tell | status = np.where(evaluation.valid, Status.OK, Status.INVALID).astype(np.int8)  ->  status = np.where(evaluation.valid, Status.OK, Status.INVALID).astype(None)
+: the default status is only compared with Status.OK, which int64 values match as int8 ones do
+? qdframe/algorithm.py | QDAlgorithm.tell | ids = np.arange(self.next_id, self.next_id + n, dtype=np.int64)  ->  ids = np.arange(self.next_id, self.next_id + n, dtype=None)
+: np.arange of Python ints gives int64
+? qdframe/algorithm.py | QDAlgorithm.tell | ids = np.arange(self.next_id, self.next_id + n, dtype=np.int64)  ->  ids = np.arange(self.next_id, self.next_id + n, )
+: np.arange of Python ints gives int64
+qdframe/algorithm.py | QDAlgorithm.tell | has_parent = parents >= 0  ->  has_parent = None: parent id -1 matches no member (ids are >= 0), so credit() skips those anyway; the leading axis None adds is flattened by its boolean selection
+? qdframe/algorithm.py | QDAlgorithm._tell_emitters | added = np.zeros(len(counts), dtype=np.int64)  ->  added = np.zeros(len(counts), dtype=None)
+: the schedulers read added only as added / counts (a float division) or not at all
+? qdframe/algorithm.py | QDAlgorithm._tell_emitters | added = np.zeros(len(counts), dtype=np.int64)  ->  added = np.zeros(len(counts), )
+: the schedulers read added only as added / counts (a float division) or not at all
+? qdframe/algorithm.py | _expand | out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, dtype=np.int64))  ->  out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, dtype=None))
+: np.full infers int64 from the fill value -1
+? qdframe/algorithm.py | _expand | out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, dtype=np.int64))  ->  out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, ))
+: np.full infers int64 from the fill value -1
