@@ -282,3 +282,39 @@ qdframe/algorithm.py | QDAlgorithm.tell | has_parent = parents >= 0  ->  has_par
 : np.full infers int64 from the fill value -1
 ? qdframe/algorithm.py | _expand | out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, dtype=np.int64))  ->  out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, ))
 : np.full infers int64 from the fill value -1
+? qdframe/recipe.py | recipe_hash | registry = load_registry(tuple(recipe.get("plugins", [])))  ->  registry = load_registry(tuple(recipe.get("plugins", None)))
+: 'recipe_hash takes a resolved recipe, which always has ''plugins'' (resolve fills it in): the default is never used'
+? qdframe/recipe.py | recipe_hash | registry = load_registry(tuple(recipe.get("plugins", [])))  ->  registry = load_registry(tuple(recipe.get("plugins", )))
+: 'recipe_hash takes a resolved recipe, which always has ''plugins'' (resolve fills it in): the default is never used'
+? qdframe/recipe.py | recipe_hash | return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(core, sort_keys=True, default=None).encode()).hexdigest()
+: 'a resolved recipe is plain JSON data (resolve ends in plain(), inputs are strings): json.dumps never calls the fallback'
+? qdframe/recipe.py | recipe_hash | return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(core, sort_keys=True, ).encode()).hexdigest()
+: 'a resolved recipe is plain JSON data (resolve ends in plain(), inputs are strings): json.dumps never calls the fallback'
+? 'qdframe/recipe.py | _retype | for key in [k for k in node if k != "type" and k not in accepted]:  ->  for key in [k for k in node if k != "XXtypeXX" and k not in accepted]:'
+: 'dropping ''type'' too changes nothing: apply_override sets the type again right after _retype'
+? 'qdframe/recipe.py | _retype | for key in [k for k in node if k != "type" and k not in accepted]:  ->  for key in [k for k in node if k != "TYPE" and k not in accepted]:'
+: 'dropping ''type'' too changes nothing: apply_override sets the type again right after _retype'
+qdframe/recipe.py | read_yaml | text = path.read_text(encoding="utf-8")  ->  text = path.read_text(encoding="UTF-8"): 'the same codec: Python''s codec names are case-insensitive'
+? qdframe/recipe.py | resolve | close = difflib.get_close_matches(unknown[0], list(TOP), n=1)  ->  close = difflib.get_close_matches(unknown[0], list(TOP), )
+: only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
+? qdframe/recipe.py | resolve | close = difflib.get_close_matches(unknown[0], list(TOP), n=1)  ->  close = difflib.get_close_matches(unknown[0], list(TOP), n=2)
+: only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
+? qdframe/recipe.py | resolve | value = raw[key] if given else copy.deepcopy(default)  ->  value = raw[key] if given else copy.copy(default)
+: 'every default is flat (a number, a string, None, an empty list or mapping, {''type'': ''serial''}): a shallow copy is already independent of it'
+? 'qdframe/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k == "type"}, **out["recheck"]["task"]}'
+: 'only the recheck''s own keys are read back from merged, and those come from the recheck: the task''s part of merged is never read'
+? 'qdframe/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k != "XXtypeXX"}, **out["recheck"]["task"]}'
+: 'only the recheck''s own keys are read back from merged, and those come from the recheck: the task''s part of merged is never read'
+? 'qdframe/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k != "TYPE"}, **out["recheck"]["task"]}'
+: 'only the recheck''s own keys are read back from merged, and those come from the recheck: the task''s part of merged is never read'
+qdframe/recipe.py | resolve | "scheduler")  ->  None): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
+qdframe/recipe.py | resolve | "scheduler")  ->  "XXschedulerXX"): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
+qdframe/recipe.py | resolve | "scheduler")  ->  "SCHEDULER"): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
+? 'qdframe/recipe.py | section | return {k: check(value[k], ann, f"{where}.{k}") if k in value else copy.deepcopy(d)  ->  return {k: check(value[k], ann, f"{where}.{k}") if k in value else copy.copy(d)'
+: 'every section default is flat (a number, a string, None, an empty mapping): a shallow copy is already independent of it'
+? 'qdframe/recipe.py | substitute_inputs | def substitute_inputs(value: Any, inputs: dict, placeholders: bool = False, where: str = "task") -> Any:  ->  def substitute_inputs(value: Any, inputs: dict, placeholders: bool = True, where: str = "task") -> Any:'
+: 'every call passes placeholders (resolve, and the recursion): the default is never used'
+? 'qdframe/recipe.py | substitute_inputs | return {k: substitute_inputs(v, inputs, placeholders, where) for k, v in value.items()}  ->  return {k: substitute_inputs(v, inputs, placeholders, ) for k, v in value.items()}'
+: only the task mapping is recursed into, and its where is the default, 'task'
+? qdframe/recipe.py | substitute_inputs | return [substitute_inputs(v, inputs, placeholders, where) for v in value]  ->  return [substitute_inputs(v, inputs, placeholders, ) for v in value]
+: only the task mapping is recursed into, and its where is the default, 'task'

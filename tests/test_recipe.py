@@ -189,6 +189,7 @@ def test_overrides_through_lists_and_past_them():
         (["batch_size", "x", "y"], "--set batch_size.x.y: batch_size is 10, not a mapping or a list"),
         (["batch_size", "x"], "--set batch_size.x: batch_size is 10, not a mapping"),
         (["budget", "generations", "x"], "--set budget.generations.x: budget.generations is 2, not a mapping"),
+        (["budget", "generations", "x", "y"], "--set budget.generations.x.y: budget.generations is 2, not a mapping or a list"),
     ]
     for parts, message in cases:
         with pytest.raises(RecipeError) as err:
@@ -211,9 +212,13 @@ def late_plugin(tmp_path, monkeypatch):
         "    def __init__(self, *, extra: float = 1.0):\n"
         "        super().__init__(dim=3)\n"
         "        self.extra = extra\n"
+        "class Bare:  # an emitter not derived from qdframe's Emitter (no component_params)\n"
+        "    def __init__(self, *, n: int = 1):\n"
+        "        self.n = n\n"
         "@hookimpl\n"
         "def qdframe_register(registry):\n"
-        "    registry.add('task', 'late_sphere', Late)\n")
+        "    registry.add('task', 'late_sphere', Late)\n"
+        "    registry.add('emitter', 'bare', Bare)\n")
     monkeypatch.syspath_prepend(str(tmp_path))
     yield "qdtest_late"
     sys.modules.pop("qdtest_late", None)
@@ -240,6 +245,12 @@ def test_a_new_type_keeps_only_the_keys_it_takes(late_plugin):
     r = raw(plugins=[late_plugin])
     apply_override(r, ["task", "type"], "late_sphere")  # a type of the recipe's own plugin module
     assert r["task"] == {"type": "late_sphere"}
+    r = raw(zz={"type": "a", "k": 1})  # not a section: left to the recipe check
+    apply_override(r, ["zz", "type"], "b")
+    assert r["zz"] == {"type": "b", "k": 1}
+    r = raw(selector=None, emitters=[{"type": "selection", "selector": {"type": "uniform"}}])
+    apply_override(r, ["emitters", "0", "type"], "gaussian")  # an emitter entry is not a variation entry
+    assert r["emitters"] == [{"type": "gaussian", "selector": {"type": "uniform"}}]
 
 
 def test_late_parameters_of_a_recipe_plugin_are_hashed_only_when_set(late_plugin):
@@ -249,6 +260,8 @@ def test_late_parameters_of_a_recipe_plugin_are_hashed_only_when_set(late_plugin
     without = {**at_default, "task": {"type": "late_sphere"}}
     assert recipe_hash(at_default) == recipe_hash(without)
     assert recipe_hash(resolve({**base, "task": {"type": "late_sphere", "extra": 2.0}})) != recipe_hash(at_default)
+    bare = resolve(raw(plugins=[late_plugin], selector=None, emitters=[{"type": "bare"}]))["emitters"]
+    assert bare == [{"type": "bare", "n": 1, "share": 1.0, "batch": None}]
 
 
 def test_files_that_are_not_recipes(tmp_path):
@@ -306,7 +319,7 @@ def test_components_and_sections_are_checked_with_their_key():
     refused("plugins: expected a list of strings, got 'x'", plugins="x")
     refused("inputs: expected a mapping of names to a string or a list of strings, got 5", inputs=5)
     r = resolve(raw(checkpoint={"every": 0, "keep": 1, "min_seconds": 0}, outputs={"progress_every": 0},
-                    budget={"generations": 0}, batch_size=1, init_size=0, seed=0, name="a.b-c_1"))
+                    budget={"generations": 0}, batch_size=1, init_size=0, seed=0, name="Xa.b-c_1"))
     assert (r["checkpoint"], r["outputs"]["progress_every"], r["budget"]) == (
         {"every": 0, "keep": 1, "min_seconds": 0.0}, 0.0, {"generations": 0, "evaluations": None})
     two = resolve(raw()), resolve(raw())
@@ -400,6 +413,7 @@ def test_inputs_are_checked_and_substituted(finished_run, tmp_path, monkeypatch)
     task = {"type": "cube", "sources": ["${inputs.prev}"]}  # any task parameter may name an input
     r = resolve(raw(inputs={"prev": "done"}, init_from="${inputs.prev}"))
     assert r["inputs"] == {"prev": str(finished_run.resolve())} and r["init_from"] == str(finished_run.resolve())
+    assert resolve(raw(init_from="done"))["init_from"] == str(finished_run.resolve())  # made absolute
     lists = resolve(raw(inputs={"prev": ["done", "done"]}), check_inputs=True)["inputs"]
     assert lists == {"prev": [str(finished_run.resolve())] * 2}
     with pytest.raises(UserError) as err:
