@@ -318,3 +318,8 @@ qdframe/recipe.py | resolve | "scheduler")  ->  "SCHEDULER"): the scheduler was 
 : only the task mapping is recursed into, and its where is the default, 'task'
 ? qdframe/recipe.py | substitute_inputs | return [substitute_inputs(v, inputs, placeholders, where) for v in value]  ->  return [substitute_inputs(v, inputs, placeholders, ) for v in value]
 : only the task mapping is recursed into, and its where is the default, 'task'
+qdframe/schema.py | check | return check(value, a, where)  ->  return check(value, a, None): a member's error is caught and replaced by the union's own message, so the where given to a member is never shown
+? qdframe/schema.py | check_params | close = difflib.get_close_matches(k, list(params), n=1)  ->  close = difflib.get_close_matches(k, list(params), )
+: only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
+? qdframe/schema.py | check_params | close = difflib.get_close_matches(k, list(params), n=1)  ->  close = difflib.get_close_matches(k, list(params), n=2)
+: only the best match, close[0], is shown, and get_close_matches returns the best first whatever n

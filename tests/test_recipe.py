@@ -438,3 +438,83 @@ def test_inputs_are_checked_and_substituted(finished_run, tmp_path, monkeypatch)
         listed = ", ".join(inputs) or "none"
         assert str(err.value) == (f"{where}: ${{inputs.x}} names no entry of 'inputs' (inputs: {listed}); give it "
                                   f"with --set 'inputs.x=...' or run the recipe as a pipeline stage")
+
+
+# --- the schema: how annotations read and check --------------------------------------------------
+import typing  # noqa: E402
+from typing import Any, Literal  # noqa: E402
+
+from qdframe.schema import Param, check_params, non_finite, params_of  # noqa: E402
+
+
+def test_describe_reads_every_annotation():
+    from pathlib import PurePath
+
+    cases = [(Any, "any value"), (bool, "true or false"), (int, "an integer"), (float, "a number"),
+             (str, "a string"), (type(None), "null"), (Literal["a", "b"], "one of 'a', 'b'"),
+             (int | None, "an integer or null"), (typing.List, "a list"), (list[int], "a list of integers"),
+             (list[float], "a list of numbers"), (list[str], "a list of strings"), (list[bool], "a list of booleans"),
+             (list[list[int]], "a list of a list of integers"), (tuple[int, ...], "a list of integers"),
+             (tuple[float, float], "a list of 2 (a number, a number)"), (tuple[int, str], "a list of 2 (an integer, a string)"),
+             (tuple[int, str, float], "a list of 3 (an integer, a string, a number)"), (typing.Dict, "a mapping"),
+             (dict[str, int], "a mapping of names to integers"), (dict[str, list[str]], "a mapping of names to a list of strings"),
+             (PurePath, "PurePath"), ("Forward", "Forward")]
+    for ann, words in cases:
+        assert describe(ann) == words, ann
+    assert Param("x", list[int], None, True).describe() == "a list of integers"
+
+
+def test_params_of_reads_the_constructor():
+    class Plain:
+        context_params = ("genome_dim",)
+
+        def __init__(self, *args, a, b=2, c: "NoSuchName" = 3, genome_dim: int = 0, **kw):  # noqa: F821
+            pass
+
+    class Typed:
+        def __init__(self, *, n: int = 1, rate: float | None = None):
+            pass
+
+    class Bare:
+        pass
+
+    # unresolvable annotations: every parameter takes any value; required ones have no default
+    assert params_of(Plain) == [Param("a", Any, None, True), Param("b", Any, 2, False), Param("c", Any, 3, False)]
+    assert params_of(Typed) == [Param("n", int, 1, False), Param("rate", float | None, None, False)]
+    assert params_of(Bare) == []
+    with pytest.raises(RecipeError) as err:
+        check_params(Bare, {"x": 1}, "w")
+    assert str(err.value) == "w: unknown key 'x' (keys: none)"
+    with pytest.raises(RecipeError) as err:
+        check_params(Typed, {"rat": 1}, "w")
+    assert str(err.value) == "w: unknown key 'rat'; did you mean 'rate'? (keys: n, rate)"
+    with pytest.raises(RecipeError) as err:
+        check_params(Plain, {}, "w")
+    assert str(err.value) == "w: missing required key 'a' (any value)"
+    assert check_params(Typed, {"n": "<inputs.x>"}, "w") == {"n": "<inputs.x>", "rate": None}  # a placeholder
+
+
+def test_check_normalises_and_names_the_entry():
+    def bad(value, ann, message):
+        with pytest.raises(RecipeError) as err:
+            check(value, ann, "w")
+        assert str(err.value) == message
+
+    bad(float("inf"), float, "w: expected a finite number, got inf")
+    bad("x", int | None, "w: expected an integer or null, got 'x'")
+    bad(float("inf"), float | None, "w: expected a number or null, got inf")
+    assert check((1, 2), typing.List, "w") == [1, 2]  # a bare List (typing's, which has an origin)
+    assert check([1], list[float], "w") == [1.0] and isinstance(check([1], list[float], "w")[0], float)
+    bad([1, "a"], list[int], "w[1]: expected an integer, got 'a'")
+    got = check([1, 2], tuple[float, ...], "w")
+    assert got == (1.0, 2.0) and all(isinstance(v, float) for v in got)
+    bad([1, 2, "x"], tuple[int, ...], "w[2]: expected an integer, got 'x'")
+    assert check([1, "a"], tuple[int, str], "w") == (1, "a")
+    bad([1, 2], tuple[int, str], "w[1]: expected a string, got 2")
+    bad([1], tuple[float, float], "w: expected a list of 2 (a number, a number), got [1]")
+    assert check({"a": 1}, dict[str, float], "w") == {"a": 1.0} and isinstance(check({"a": 1}, dict[str, float], "w")["a"], float)
+    bad({"a": "x"}, dict[str, float], "w.a: expected a number, got 'x'")
+    bad({1: 2}, dict[str, int], "w: expected a string, got 1")
+    assert check({"a": [1]}, typing.Dict, "w") == {"a": [1]}
+    bad(5, typing.Dict, "w: expected a mapping, got 5")
+    assert non_finite(float("nan")) == "value" and non_finite({"a": [1.0, float("-inf")]}) == "a[1]"
