@@ -323,3 +323,13 @@ qdframe/schema.py | check | return check(value, a, where)  ->  return check(valu
 : only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
 ? qdframe/schema.py | check_params | close = difflib.get_close_matches(k, list(params), n=1)  ->  close = difflib.get_close_matches(k, list(params), n=2)
 : only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
+? plugins/planning/qdframe_planning/astar.py | astar | return Path(np.array(out[::-1], dtype=int), gs)  ->  return Path(np.array(out[::-1], dtype=None), gs)
+: np.array of tuples of Python ints is int64, what dtype=int gives
+? plugins/planning/qdframe_planning/astar.py | astar | return Path(np.array(out[::-1], dtype=int), gs)  ->  return Path(np.array(out[::-1], ), gs)
+: np.array of tuples of Python ints is int64, what dtype=int gives
+plugins/planning/qdframe_planning/astar.py | astar | closed.add(cell)  ->  closed.add(None): 'the closed set only skips stale heap entries: under the consistent heuristic a cell''s first pop has its least cost, and expanding it again from a costlier entry improves no neighbour (ng < g fails), so the same path comes back'
+? plugins/planning/qdframe_planning/astar.py | cost_to_go | blocked = np.asarray(blocked, dtype=bool)  ->  blocked = np.asarray(blocked, dtype=None)
+: cost_to_go reads blocked only at the goal (the same truthiness) and through allowed_moves, which converts it to bool itself
+? plugins/planning/qdframe_planning/astar.py | cost_to_go | blocked = np.asarray(blocked, dtype=bool)  ->  blocked = np.asarray(blocked, )
+: cost_to_go reads blocked only at the goal (the same truthiness) and through allowed_moves, which converts it to bool itself
+'plugins/planning/qdframe_planning/astar.py | cost_to_go | if nd < d[nr][nc]:  ->  if nd <= d[nr][nc]:': 'a cell reached again at an equal distance is pushed again but its distance does not change: the same field'

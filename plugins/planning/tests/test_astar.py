@@ -116,3 +116,64 @@ def test_movingai_optimal_lengths():
         result = astar(blocked, (sy, sx), (gy, gx))
         assert result is not None, s
         assert result.length == pytest.approx(float(s[8]), abs=1e-6), s
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_astar_is_optimal_on_cells_taller_than_wide(seed):
+    """Cells 0.25 wide and 0.4 tall: every start and goal of a small grid against scipy's Dijkstra."""
+    rng = np.random.default_rng(100 + seed)
+    blocked = rng.random((8, 9)) < 0.3
+    dist = dijkstra(reference_graph(blocked, 0.25, 0.4), directed=True)
+    free = [tuple(int(v) for v in c) for c in np.argwhere(~blocked)]
+    for s in free:
+        for g in free:
+            expected = dist[s[0] * 9 + s[1], g[0] * 9 + g[1]]
+            result = astar(blocked, s, g, (0.25, 0.4))
+            if np.isfinite(expected):
+                assert result is not None and result.length == pytest.approx(expected, abs=1e-9)
+            else:
+                assert result is None
+
+
+def test_grids_given_as_integers_and_cells_outside():
+    """0/1 integer grids mean the same as booleans; a cell outside the grid is an error naming it;
+    a blocked start or goal has no path."""
+    from qdframe_planning.astar import allowed_moves
+
+    ints = np.array([[0, 1, 0], [0, 1, 0], [0, 0, 0]])
+    path = astar(ints, (0, 0), (0, 2))
+    assert path is not None and path.length == 6.0  # round the wall, no corner cut: 6 straight moves
+    np.testing.assert_array_equal(allowed_moves(ints), allowed_moves(ints.astype(bool)))
+    np.testing.assert_array_equal(cost_to_go(ints, (0, 2)), cost_to_go(ints.astype(bool), (0, 2)))
+    for cell in ((3, 0), (0, 3), (-1, 0), (0, -1)):
+        with pytest.raises(ValueError, match=rf"^cell \({cell[0]}, {cell[1]}\) is outside the grid of shape \(3, 3\)$"):
+            astar(ints, cell, (0, 0))
+        with pytest.raises(ValueError, match=r"is outside the grid"):
+            astar(ints, (0, 0), cell)
+    assert astar(ints, (0, 1), (2, 2)) is None and astar(ints, (2, 2), (0, 1)) is None
+
+
+def test_allowed_moves_from_a_blocked_cell():
+    """The documented rule, written out: a move lands on a free cell, a diagonal also needs both
+    orthogonal neighbours free, and the source may be blocked (a robot beside a wall)."""
+    from qdframe_planning.astar import MOVES, allowed_moves
+
+    blocked = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=bool)
+    ok = allowed_moves(blocked)
+    assert ok.dtype == bool and ok.shape == (8, 3, 3)
+    free = lambda r, c: 0 <= r < 3 and 0 <= c < 3 and not blocked[r, c]  # noqa: E731
+    for m, (dr, dc) in enumerate(MOVES):
+        for r in range(3):
+            for c in range(3):
+                want = free(r + dr, c + dc) and (not (dr and dc) or (free(r + dr, c) and free(r, c + dc)))
+                assert ok[m, r, c] == want, (m, r, c)
+    assert ok[MOVES.index((0, 1)), 1, 1] and ok[MOVES.index((1, 0)), 1, 1]  # out of the blocked centre
+
+
+def test_cost_to_go_at_and_to_a_blocked_goal():
+    blocked = np.zeros((3, 4), dtype=bool)
+    field = cost_to_go(blocked, (1, 2))
+    assert field[1, 2] == 0.0 and field[1, 3] == 1.0 and field[0, 0] == pytest.approx(1 + math.sqrt(2))
+    blocked[1, 2] = True
+    field = cost_to_go(blocked, (1, 2))
+    assert field.shape == (3, 4) and field.dtype == float and np.isinf(field).all()
