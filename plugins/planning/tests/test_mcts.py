@@ -162,3 +162,171 @@ def test_kinematic_executor_blocks_moves_by_the_planner_rule():
             expected = bool(planner.collides(np.array([start[:2]]), predicted[None, :2])[0])
             assert collisions == int(expected)
             np.testing.assert_allclose(pose, start if expected else predicted)
+
+
+# --- the planner's rules, one at a time, against values written out here -------------------------
+def test_config_bounds_and_messages():
+    ok = [dict(iterations=1, rollout_depth=0, candidates=1), dict(discount=1.0, alpha=1.0),
+          dict(expansion="uniform", leaf="astar")]
+    for kw in ok:
+        MCTSConfig(**kw)
+    counts = "iterations and candidates must be >= 1, rollout_depth >= 0"
+    unit = "discount and alpha must be in (0, 1]"
+    bad = [(dict(iterations=0), counts), (dict(rollout_depth=-1), counts), (dict(candidates=0), counts),
+           (dict(discount=0.0), unit), (dict(discount=1.01), unit), (dict(alpha=0.0), unit), (dict(alpha=1.5), unit),
+           (dict(expansion="greedy"), "expansion must be astar|uniform, leaf rollout|astar: greedy, rollout"),
+           (dict(leaf="value"), "expansion must be astar|uniform, leaf rollout|astar: astar, value")]
+    for kw, message in bad:
+        with pytest.raises(ValueError) as err:
+            MCTSConfig(**kw)
+        assert str(err.value) == message, kw
+    with pytest.raises(ValueError) as err:
+        MCTSPlanner(np.zeros((0, 3)), NO_WALLS, OPEN)
+    assert str(err.value) == "the repertoire has no actions"
+
+
+def test_build_and_the_default_robot_radius():
+    """build() is the planner of the given arena and config; a planner's walls are inflated by
+    0.2 m unless told otherwise. Segments ending exactly on an inflated border, or on a raw wall
+    from inside the inflation, collide (t = 1 is inside the segment)."""
+    cfg = MCTSConfig(iterations=3, expansion="uniform")
+    walls = np.array([[2.0, 0.0, 2.5, 4.0]])
+    planner = cfg.build([[0.5, 0.0, 0.0]], walls, OPEN, 0.25)
+    assert planner.config is cfg and planner.actions.tolist() == [[0.5, 0.0, 0.0]]
+    p0 = np.array([[1.0, 1.0], [1.0, 1.0], [1.875, 1.0], [1.875, 1.0]])
+    p1 = np.array([[1.75, 1.0], [1.7, 1.0], [2.0, 1.0], [1.95, 1.0]])
+    assert planner.collides(p0, p1).tolist() == [True, False, True, False]
+    default = MCTSPlanner([[0.5, 0.0, 0.0]], walls, OPEN)
+    assert default.collides(np.array([[1.0, 1.0], [1.0, 1.0]]), np.array([[1.85, 1.0], [1.75, 1.0]])).tolist() == [True, False]
+
+
+def test_wrap_angle_and_predict_against_the_rotation():
+    a = np.array([-math.pi, math.pi, 4.0, -4.0, 7.5, 0.3])
+    want = a - 2 * math.pi * np.floor((a + math.pi) / (2 * math.pi))  # into [-pi, pi)
+    np.testing.assert_allclose(wrap_angle(a), want, atol=1e-12)
+    assert wrap_angle(math.pi) == pytest.approx(-math.pi)
+    planner = MCTSPlanner([[2.0, 0.5, 0.4]], NO_WALLS, OPEN)
+    x, y, yaw = 1.0, 2.0, 0.7
+    want = [x + 2.0 * math.cos(yaw) - 0.5 * math.sin(yaw), y + 2.0 * math.sin(yaw) + 0.5 * math.cos(yaw), yaw + 0.4]
+    np.testing.assert_allclose(planner.predict([x, y, yaw], 0), want, atol=1e-12)
+
+
+def test_the_plan_reports_what_it_did():
+    """One action 0.5 m ahead, the goal 1 m ahead: the tree is root -> one child -> the goal child
+    (depth 2); the predicted pose is the action's; visits are integers; a goal given as a (1, 2)
+    row is the same goal; the time is what the call took."""
+    import time
+
+    planner = MCTSPlanner([[0.5, 0.0, 0.0]], NO_WALLS, OPEN, config=MCTSConfig(iterations=30, expansion="uniform"))
+    before = time.perf_counter()
+    plan = planner.plan([1.0, 1.0, 0.0], [2.0, 1.0], 0.1, rng=0)
+    took = time.perf_counter() - before
+    assert plan.max_depth == 2 and plan.nodes == 3
+    np.testing.assert_allclose(plan.predicted_pose, [1.5, 1.0, 0.0])
+    assert plan.root_visits.dtype.kind == "i" and plan.root_actions.dtype.kind == "i"
+    assert 0.0 <= plan.seconds <= took
+    row = planner.plan([1.0, 1.0, 0.0], np.array([[2.0, 1.0]]), 0.1, rng=0)
+    assert row.root_values.tolist() == plan.root_values.tolist() and row.max_depth == 2
+
+
+def test_landing_exactly_on_the_goal_radius_reaches_it():
+    planner = MCTSPlanner([[0.5, 0.0, 0.0]], NO_WALLS, OPEN, config=MCTSConfig(iterations=5, expansion="uniform"))
+    plan = planner.plan([1.0, 1.0, 0.0], [2.0, 1.0], 0.5, rng=0)  # lands 0.5 m from the goal
+    assert plan.root_values.tolist() == [1000.0] and plan.nodes == 2
+
+
+class FixedDistance:
+    """A guide whose path length to the goal is given (the A* leaf value reads only that)."""
+
+    def __init__(self, d):
+        self.d = d
+
+    def distance(self, xy):
+        assert len(xy) == 2
+        return self.d
+
+    def waypoint(self, xy):
+        return np.zeros(2)
+
+
+@pytest.mark.parametrize("d, discount", [(2.25, 0.9), (0.5, 0.9), (0.1, 0.9), (np.inf, 1.0), (np.inf, 0.9), (1.0, 0.5)])
+def test_astar_leaf_value_is_the_documented_estimate(d, discount):
+    """leaf="astar": r_goal discount ** (max(moves, 1) - 1), moves = max(d - goal_radius, 0) / stride,
+    stride the 90th percentile of the displacement lengths (nine 0.5 m steps, (0.3, 0.4), and one of
+    1.3 m); 0 when the goal is unreachable. One iteration: the root's child is worth discount x it."""
+    actions = np.array([[0.3, 0.4, 1.0]] * 9 + [[1.2, 0.5, 0.0]])
+    lengths = np.hypot(actions[:, 0], actions[:, 1])
+    stride = np.quantile(lengths, 0.9)
+    assert stride == pytest.approx(0.5 + 0.1 * 0.8)  # linear interpolation between the 9th and 10th of 10
+    cfg = MCTSConfig(iterations=1, expansion="uniform", leaf="astar", discount=discount)
+    planner = MCTSPlanner(actions, NO_WALLS, (-50, -50, 50, 50), config=cfg)
+    moves = max(d - 0.25, 0.0) / stride
+    leaf = 1000.0 * discount ** (max(moves, 1.0) - 1.0) if math.isfinite(moves) else 0.0
+    plan = planner.plan([0.0, 0.0, 0.0], [30.0, 0.0], 0.25, rng=0, guide=FixedDistance(d))
+    assert plan.root_values[0] == pytest.approx(discount * leaf)
+    # uniform expansion with an A* leaf: the guide's waypoint does not choose the actions
+    firsts = {MCTSPlanner(np.eye(3) * 0.3, NO_WALLS, OPEN, config=cfg).plan(
+        [2.0, 2.0, 0.0], [3.5, 3.5], 0.1, rng=seed, guide=FixedDistance(1.0)).root_actions[0] for seed in range(12)}
+    assert len(firsts) > 1
+
+
+def test_guided_expansion_never_repeats_an_action_even_with_one_candidate():
+    """candidates=1: the one sampled action is taken unless already tried (then the untried nearest
+    the waypoint); a root child per action at most, whatever the draws."""
+    actions = np.array([[0.3, 0.0, 0.0], [0.0, 0.3, 0.0], [-0.3, 0.0, 0.0], [0.0, -0.3, 0.0]])
+    cfg = MCTSConfig(iterations=16, alpha=1.0, candidates=1, expansion="astar")
+    planner = MCTSPlanner(actions, NO_WALLS, OPEN, config=cfg)
+    for seed in range(20):
+        plan = planner.plan([2.0, 2.0, 0.0], [3.9, 3.9], 0.05, rng=seed, guide=FixedWaypoint([2.0, 2.5]))
+        assert len(set(plan.root_actions.tolist())) == len(plan.root_actions) == 4
+
+
+@pytest.mark.parametrize("pose, waypoint, best", [([0.5, 2.0, 0.0], [0.5, 1.1], 2), ([2.0, 0.5, math.pi / 2], [3.0, 0.6], 2),
+                                                   ([2.0, 0.5, math.pi / 2], [1.0, 0.6], 1)])
+def test_guided_expansion_lands_from_the_pose(pose, waypoint, best):
+    """Landings are the pose plus the action's displacement rotated by the yaw: forward (1, 0),
+    left (0, 1), right (0, -1) in the robot's frame; the first child is the one landing nearest."""
+    actions = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, -1.0, 0.0]])
+    planner = MCTSPlanner(actions, NO_WALLS, OPEN, robot_radius=0.0, config=MCTSConfig(iterations=1, candidates=100))
+    plan = planner.plan(pose, [3.9, 3.9], 0.01, rng=0, guide=FixedWaypoint(waypoint))
+    assert plan.root_actions.tolist() == [best]
+
+
+def rollout_by_hand(planner, pose, goal, goal_radius, seed):
+    """The rollout's definition, one move at a time: rollout_depth uniform actions (drawn as the
+    planner draws them), the first collision or goal ends it, discounted by its move index."""
+    cfg = planner.config
+    idx = np.random.default_rng(seed).integers(len(planner.actions), size=cfg.rollout_depth)
+    p = np.asarray(pose, dtype=float)
+    for t, a in enumerate(idx):
+        new = planner.predict(p, int(a))
+        if planner.collides(p[None, :2], new[None, :2])[0]:
+            return cfg.r_collision * cfg.discount ** t
+        if math.hypot(new[0] - goal[0], new[1] - goal[1]) <= goal_radius:
+            return cfg.r_goal * cfg.discount ** t
+        p = new
+    return 0.0
+
+
+def test_rollouts_follow_their_definition():
+    """Turning actions (so headings compound), walls, exact goal-radius landings, and rollouts
+    that meet nothing (worth 0)."""
+    square = MCTSPlanner([[1.0, 0.0, math.pi / 2]], NO_WALLS, (-5, -5, 5, 5),
+                         config=MCTSConfig(rollout_depth=6, discount=0.5))
+    # a unit square: (1, 0), (1, 1), (0, 1), ... from the origin facing +x; from facing +y: (0, 1), (-1, 1), ...
+    assert square._rollout([0.0, 0.0, 0.0], [0.0, 1.0], 0.01, np.random.default_rng(0)) == pytest.approx(1000.0 * 0.5 ** 2)
+    assert square._rollout([0.0, 0.0, math.pi / 2], [-1.0, 1.0], 0.01, np.random.default_rng(0)) == pytest.approx(1000.0 * 0.5)
+    exact = MCTSPlanner([[0.5, 0.0, 0.0]], NO_WALLS, OPEN, config=MCTSConfig(rollout_depth=3, discount=0.5))
+    assert exact._rollout([1.0, 1.0, 0.0], [2.0, 1.0], 0.5, np.random.default_rng(0)) == 1000.0  # 0.5 m away: reached
+    assert square._rollout([0.0, 0.0, 0.0], [3.0, 3.0], 0.5, np.random.default_rng(0)) == 0.0
+    actions = np.array([[0.5, 0.0, 0.6], [0.4, 0.1, -0.9], [0.25, 0.0, 0.0], [0.3, -0.2, 2.0]])
+    walls = np.array([[2.0, 1.0, 2.5, 3.0]])
+    planner = MCTSPlanner(actions, walls, (0, 0, 4, 4), robot_radius=0.1, config=MCTSConfig(rollout_depth=25, discount=0.9))
+    events = set()
+    for seed in range(40):
+        for pose in ([1.0, 2.0, 0.0], [0.5, 0.5, 1.0]):
+            want = rollout_by_hand(planner, pose, [1.5, 2.2], 0.3, seed)
+            got = planner._rollout(pose, [1.5, 2.2], 0.3, np.random.default_rng(seed))
+            assert got == pytest.approx(want, abs=1e-9)
+            events.add(np.sign(want))
+    assert events == {-1.0, 0.0, 1.0}  # collisions, goals and neither all occurred
