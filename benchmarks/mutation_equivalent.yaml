@@ -378,3 +378,33 @@ plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | cap = cfg.iterati
 : 'np.stack of 1-D arrays: axis +1 is axis -1'
 ? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner._rollout | xy = np.stack([pts.real, pts.imag], axis=-1)  ->  xy = np.stack([pts.real, pts.imag], axis=+1)
 : 'np.stack of 1-D arrays: axis +1 is axis -1'
+? plugins/planning/qdframe_planning/bo.py | energy_per_step | return 1.0 - np.asarray(x, dtype=float)  ->  return 1.0 - np.asarray(x, dtype=None)
+: 1.0 - x promotes integer input to the same floats
+? plugins/planning/qdframe_planning/bo.py | energy_per_step | return 1.0 - np.asarray(x, dtype=float)  ->  return 1.0 - np.asarray(x, )
+: 1.0 - x promotes integer input to the same floats
+plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._chol = None  ->  self._chol = "": read only by predict after a fit with observations, which sets it; with none, predict returns the prior first
+plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._weights = np.zeros(0)  ->  self._weights = None: read only by predict after a fit with observations, which sets it; with none, predict returns the prior first
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._weights = np.zeros(0)  ->  self._weights = np.zeros(1)
+: read only by predict after a fit with observations, which sets it; with none, predict returns the prior first
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=None))
+: 'd / length_scale is float arithmetic whatever the inputs'' dtype: the same kernel'
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, ))
+: 'd / length_scale is float arithmetic whatever the inputs'' dtype: the same kernel'
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=None), np.asarray(b, dtype=float))
+: 'd / length_scale is float arithmetic whatever the inputs'' dtype: the same kernel'
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, ), np.asarray(b, dtype=float))
+: 'd / length_scale is float arithmetic whatever the inputs'' dtype: the same kernel'
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, dtype=None).reshape(-1)
+: 'integer observations: every use of x is float arithmetic (the kernel, y - x, xs + ...), which promotes them exactly'
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, ).reshape(-1)
+: 'integer observations: every use of x is float arithmetic (the kernel, y - x, xs + ...), which promotes them exactly'
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, dtype=float).reshape(-2)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, dtype=None).reshape(-1)
+: 'integer observations: y is used only in y - x, float arithmetic'
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, ).reshape(-1)
+: 'integer observations: y is used only in y - x, float arithmetic'
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, dtype=float).reshape(-2)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/planning/qdframe_planning/bo.py | GaussianProcess.predict | xs = np.asarray(xs, dtype=float).reshape(-1)  ->  xs = np.asarray(xs, dtype=float).reshape(-2)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1

@@ -99,3 +99,52 @@ def test_window_of_five_forgets_old_observations():
     fresh = GaussianProcess().fit(x_obs, y_obs)
     np.testing.assert_allclose(bo.gp.predict(bo.grid)[0], fresh.predict(bo.grid)[0], atol=1e-14)
     assert bo.suggest() == pytest.approx(0.4)  # the collisions at 0.35-0.4 are forgotten
+
+
+def test_settings_are_checked_with_one_message():
+    GaussianProcess(noise_variance=0.0)  # noise-free observations are allowed
+    gp_message = "length_scale and signal_variance must be > 0, noise_variance >= 0"
+    for kw in (dict(length_scale=0.0), dict(signal_variance=0.0), dict(length_scale=-1.0),
+               dict(noise_variance=-1e-9), dict(length_scale=1.0, signal_variance=1.0, noise_variance=-0.5)):
+        with pytest.raises(ValueError) as err:
+            GaussianProcess(**kw)
+        assert str(err.value) == gp_message, kw
+    SwingHeightBO(window=1, grid_size=2, low=0.1, high=0.2)
+    bo_message = "need low < high, window >= 1, grid_size >= 2"
+    for kw in (dict(low=0.2, high=0.2), dict(low=0.3, high=0.2), dict(window=0), dict(grid_size=1)):
+        with pytest.raises(ValueError) as err:
+            SwingHeightBO(**kw)
+        assert str(err.value) == bo_message, kw
+
+
+def test_the_default_bo_and_its_parts():
+    """Defaults: x on a 401-point grid of [0, 0.4] (steps of 0.001), a window of 5 observations, the
+    default GP unless one is given, and the BO's own collision penalty in its observations."""
+    bo = SwingHeightBO()
+    np.testing.assert_array_equal(bo.grid, np.linspace(0.0, 0.4, 401))
+    for i in range(7):
+        bo.observe(0.05 * i, 0)
+    assert bo.observations[0].tolist() == pytest.approx([0.1, 0.15, 0.2, 0.25, 0.3])
+    mine = GaussianProcess(length_scale=0.05)
+    assert SwingHeightBO(gp=mine).gp is mine
+    harsh = SwingHeightBO(penalty=0.5)
+    harsh.observe(0.3, 2)
+    assert harsh.observations[1].tolist() == [pytest.approx(0.3 - 0.5 * 2)]
+
+
+def test_gp_inputs_of_any_shape_and_type():
+    """Inputs are flattened and read as floats: a column of observations, a scalar query, and
+    integer queries give what the flat float ones do (against the one-point formula)."""
+    l, s2, n2 = 0.1, 0.04, 0.01
+    flat = GaussianProcess(l, s2, n2).fit([0.4, 0.1], [0.1, 0.1])
+    column = GaussianProcess(l, s2, n2).fit(np.array([[0.4], [0.1]]), np.array([[0.1], [0.1]]))
+    xs = np.array([0.0, 0.25, 0.4])
+    for a, b in zip(flat.predict(xs), column.predict(xs[:, None])):
+        np.testing.assert_allclose(a, b, atol=1e-15)
+    mean, std = flat.predict(0.25)
+    assert mean.shape == std.shape == (1,)
+    prior_mean, prior_std = GaussianProcess(l, s2, n2).predict(np.array([0, 1]))
+    assert prior_mean.dtype == np.float64 and prior_mean.tolist() == [0.0, 1.0] and prior_std.tolist() == [0.2, 0.2]
+    one = GaussianProcess(l, s2, n2).fit([0], [0])  # integer observations
+    k = s2 * np.exp(-(0.3 ** 2) / (2 * l * l))
+    np.testing.assert_allclose(one.predict([0.3])[0], [0.3 + k / (s2 + n2) * (0.0 - 0.0)], atol=1e-15)
