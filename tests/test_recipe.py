@@ -189,6 +189,7 @@ def test_overrides_through_lists_and_past_them():
         (["batch_size", "x", "y"], "--set batch_size.x.y: batch_size is 10, not a mapping or a list"),
         (["batch_size", "x"], "--set batch_size.x: batch_size is 10, not a mapping"),
         (["budget", "generations", "x"], "--set budget.generations.x: budget.generations is 2, not a mapping"),
+        (["budget", "generations", "x", "y"], "--set budget.generations.x.y: budget.generations is 2, not a mapping or a list"),
     ]
     for parts, message in cases:
         with pytest.raises(RecipeError) as err:
@@ -211,9 +212,13 @@ def late_plugin(tmp_path, monkeypatch):
         "    def __init__(self, *, extra: float = 1.0):\n"
         "        super().__init__(dim=3)\n"
         "        self.extra = extra\n"
+        "class Bare:  # an emitter not derived from qdframe's Emitter (no component_params)\n"
+        "    def __init__(self, *, n: int = 1):\n"
+        "        self.n = n\n"
         "@hookimpl\n"
         "def qdframe_register(registry):\n"
-        "    registry.add('task', 'late_sphere', Late)\n")
+        "    registry.add('task', 'late_sphere', Late)\n"
+        "    registry.add('emitter', 'bare', Bare)\n")
     monkeypatch.syspath_prepend(str(tmp_path))
     yield "qdtest_late"
     sys.modules.pop("qdtest_late", None)
@@ -240,6 +245,12 @@ def test_a_new_type_keeps_only_the_keys_it_takes(late_plugin):
     r = raw(plugins=[late_plugin])
     apply_override(r, ["task", "type"], "late_sphere")  # a type of the recipe's own plugin module
     assert r["task"] == {"type": "late_sphere"}
+    r = raw(zz={"type": "a", "k": 1})  # not a section: left to the recipe check
+    apply_override(r, ["zz", "type"], "b")
+    assert r["zz"] == {"type": "b", "k": 1}
+    r = raw(selector=None, emitters=[{"type": "selection", "selector": {"type": "uniform"}}])
+    apply_override(r, ["emitters", "0", "type"], "gaussian")  # an emitter entry is not a variation entry
+    assert r["emitters"] == [{"type": "gaussian", "selector": {"type": "uniform"}}]
 
 
 def test_late_parameters_of_a_recipe_plugin_are_hashed_only_when_set(late_plugin):
@@ -249,6 +260,8 @@ def test_late_parameters_of_a_recipe_plugin_are_hashed_only_when_set(late_plugin
     without = {**at_default, "task": {"type": "late_sphere"}}
     assert recipe_hash(at_default) == recipe_hash(without)
     assert recipe_hash(resolve({**base, "task": {"type": "late_sphere", "extra": 2.0}})) != recipe_hash(at_default)
+    bare = resolve(raw(plugins=[late_plugin], selector=None, emitters=[{"type": "bare"}]))["emitters"]
+    assert bare == [{"type": "bare", "n": 1, "share": 1.0, "batch": None}]
 
 
 def test_files_that_are_not_recipes(tmp_path):
@@ -306,7 +319,7 @@ def test_components_and_sections_are_checked_with_their_key():
     refused("plugins: expected a list of strings, got 'x'", plugins="x")
     refused("inputs: expected a mapping of names to a string or a list of strings, got 5", inputs=5)
     r = resolve(raw(checkpoint={"every": 0, "keep": 1, "min_seconds": 0}, outputs={"progress_every": 0},
-                    budget={"generations": 0}, batch_size=1, init_size=0, seed=0, name="a.b-c_1"))
+                    budget={"generations": 0}, batch_size=1, init_size=0, seed=0, name="Xa.b-c_1"))
     assert (r["checkpoint"], r["outputs"]["progress_every"], r["budget"]) == (
         {"every": 0, "keep": 1, "min_seconds": 0.0}, 0.0, {"generations": 0, "evaluations": None})
     two = resolve(raw()), resolve(raw())
@@ -400,6 +413,7 @@ def test_inputs_are_checked_and_substituted(finished_run, tmp_path, monkeypatch)
     task = {"type": "cube", "sources": ["${inputs.prev}"]}  # any task parameter may name an input
     r = resolve(raw(inputs={"prev": "done"}, init_from="${inputs.prev}"))
     assert r["inputs"] == {"prev": str(finished_run.resolve())} and r["init_from"] == str(finished_run.resolve())
+    assert resolve(raw(init_from="done"))["init_from"] == str(finished_run.resolve())  # made absolute
     lists = resolve(raw(inputs={"prev": ["done", "done"]}), check_inputs=True)["inputs"]
     assert lists == {"prev": [str(finished_run.resolve())] * 2}
     with pytest.raises(UserError) as err:
@@ -424,3 +438,83 @@ def test_inputs_are_checked_and_substituted(finished_run, tmp_path, monkeypatch)
         listed = ", ".join(inputs) or "none"
         assert str(err.value) == (f"{where}: ${{inputs.x}} names no entry of 'inputs' (inputs: {listed}); give it "
                                   f"with --set 'inputs.x=...' or run the recipe as a pipeline stage")
+
+
+# --- the schema: how annotations read and check --------------------------------------------------
+import typing  # noqa: E402
+from typing import Any, Literal  # noqa: E402
+
+from qdframe.schema import Param, check_params, non_finite, params_of  # noqa: E402
+
+
+def test_describe_reads_every_annotation():
+    from pathlib import PurePath
+
+    cases = [(Any, "any value"), (bool, "true or false"), (int, "an integer"), (float, "a number"),
+             (str, "a string"), (type(None), "null"), (Literal["a", "b"], "one of 'a', 'b'"),
+             (int | None, "an integer or null"), (typing.List, "a list"), (list[int], "a list of integers"),
+             (list[float], "a list of numbers"), (list[str], "a list of strings"), (list[bool], "a list of booleans"),
+             (list[list[int]], "a list of a list of integers"), (tuple[int, ...], "a list of integers"),
+             (tuple[float, float], "a list of 2 (a number, a number)"), (tuple[int, str], "a list of 2 (an integer, a string)"),
+             (tuple[int, str, float], "a list of 3 (an integer, a string, a number)"), (typing.Dict, "a mapping"),
+             (dict[str, int], "a mapping of names to integers"), (dict[str, list[str]], "a mapping of names to a list of strings"),
+             (PurePath, "PurePath"), ("Forward", "Forward")]
+    for ann, words in cases:
+        assert describe(ann) == words, ann
+    assert Param("x", list[int], None, True).describe() == "a list of integers"
+
+
+def test_params_of_reads_the_constructor():
+    class Plain:
+        context_params = ("genome_dim",)
+
+        def __init__(self, *args, a, b=2, c: "NoSuchName" = 3, genome_dim: int = 0, **kw):  # noqa: F821
+            pass
+
+    class Typed:
+        def __init__(self, *, n: int = 1, rate: float | None = None):
+            pass
+
+    class Bare:
+        pass
+
+    # unresolvable annotations: every parameter takes any value; required ones have no default
+    assert params_of(Plain) == [Param("a", Any, None, True), Param("b", Any, 2, False), Param("c", Any, 3, False)]
+    assert params_of(Typed) == [Param("n", int, 1, False), Param("rate", float | None, None, False)]
+    assert params_of(Bare) == []
+    with pytest.raises(RecipeError) as err:
+        check_params(Bare, {"x": 1}, "w")
+    assert str(err.value) == "w: unknown key 'x' (keys: none)"
+    with pytest.raises(RecipeError) as err:
+        check_params(Typed, {"rat": 1}, "w")
+    assert str(err.value) == "w: unknown key 'rat'; did you mean 'rate'? (keys: n, rate)"
+    with pytest.raises(RecipeError) as err:
+        check_params(Plain, {}, "w")
+    assert str(err.value) == "w: missing required key 'a' (any value)"
+    assert check_params(Typed, {"n": "<inputs.x>"}, "w") == {"n": "<inputs.x>", "rate": None}  # a placeholder
+
+
+def test_check_normalises_and_names_the_entry():
+    def bad(value, ann, message):
+        with pytest.raises(RecipeError) as err:
+            check(value, ann, "w")
+        assert str(err.value) == message
+
+    bad(float("inf"), float, "w: expected a finite number, got inf")
+    bad("x", int | None, "w: expected an integer or null, got 'x'")
+    bad(float("inf"), float | None, "w: expected a number or null, got inf")
+    assert check((1, 2), typing.List, "w") == [1, 2]  # a bare List (typing's, which has an origin)
+    assert check([1], list[float], "w") == [1.0] and isinstance(check([1], list[float], "w")[0], float)
+    bad([1, "a"], list[int], "w[1]: expected an integer, got 'a'")
+    got = check([1, 2], tuple[float, ...], "w")
+    assert got == (1.0, 2.0) and all(isinstance(v, float) for v in got)
+    bad([1, 2, "x"], tuple[int, ...], "w[2]: expected an integer, got 'x'")
+    assert check([1, "a"], tuple[int, str], "w") == (1, "a")
+    bad([1, 2], tuple[int, str], "w[1]: expected a string, got 2")
+    bad([1], tuple[float, float], "w: expected a list of 2 (a number, a number), got [1]")
+    assert check({"a": 1}, dict[str, float], "w") == {"a": 1.0} and isinstance(check({"a": 1}, dict[str, float], "w")["a"], float)
+    bad({"a": "x"}, dict[str, float], "w.a: expected a number, got 'x'")
+    bad({1: 2}, dict[str, int], "w: expected a string, got 1")
+    assert check({"a": [1]}, typing.Dict, "w") == {"a": [1]}
+    bad(5, typing.Dict, "w: expected a mapping, got 5")
+    assert non_finite(float("nan")) == "value" and non_finite({"a": [1.0, float("-inf")]}) == "a[1]"
