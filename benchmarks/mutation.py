@@ -192,6 +192,8 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         p.error(f"unknown module(s) {unknown}; choose among {', '.join(MODULES)}")
     mutmut = [str(Path(sys.executable).with_name("mutmut"))]
+    if not Path(mutmut[0]).exists():
+        p.error(f"mutmut is not installed beside {sys.executable}: pip install -e \".[mutation]\"")
     equivalent = yaml.safe_load(EQUIVALENT.read_text()) or {} if EQUIVALENT.exists() else {}
     work = args.work or Path(tempfile.mkdtemp(prefix="qdframe-mutation-"))
     rows, survivors, excluded = [], [], []
