@@ -86,7 +86,7 @@ def test_damage_changes_the_walk_and_the_intact_robot_is_unchanged(engine):
 
 
 def test_a_removed_legs_links_have_no_geoms_in_mujoco():
-    mujoco = pytest.importorskip("mujoco")
+    import mujoco  # a dependency of the hexapod plugin
     from qdframe_hexapod.mujoco_sim import build_model
 
     model, _, _ = build_model(HexapodRobot(damage=[{"leg": 3, "kind": "removed"}]).spec)
