@@ -408,3 +408,27 @@ plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._weigh
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
 ? plugins/planning/qdframe_planning/bo.py | GaussianProcess.predict | xs = np.asarray(xs, dtype=float).reshape(-1)  ->  xs = np.asarray(xs, dtype=float).reshape(-2)
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/gait.py | Repertoire.__post_init__ | self.genotypes = np.asarray(self.genotypes, dtype=float).reshape(-1, 3)  ->  self.genotypes = np.asarray(self.genotypes, dtype=float).reshape(-2, 3)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/gait.py | Repertoire.__post_init__ | self.descriptors = np.asarray(self.descriptors, dtype=float).reshape(-1, 3)  ->  self.descriptors = np.asarray(self.descriptors, dtype=float).reshape(-2, 3)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/gait.py | Repertoire.nearest | _, idx = self.tree.query(np.asarray(queries, dtype=float).reshape(-1, 3))  ->  _, idx = self.tree.query(np.asarray(queries, dtype=float).reshape(-2, 3))
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/gait.py | Repertoire.nearest | _, idx = self.tree.query(np.asarray(queries, dtype=float).reshape(-1, 3))  ->  _, idx = self.tree.query(np.asarray(queries, ).reshape(-1, 3))
+: 'cKDTree.query converts the queries itself, np.ascontiguousarray(x, dtype=np.float64) (scipy/spatial/_ckdtree.pyx): the same floats reach the search'
+? plugins/hexapod/qdframe_hexapod/gait.py | Repertoire.nearest | _, idx = self.tree.query(np.asarray(queries, dtype=float).reshape(-1, 3))  ->  _, idx = self.tree.query(np.asarray(queries, dtype=None).reshape(-1, 3))
+: 'cKDTree.query converts the queries itself, np.ascontiguousarray(x, dtype=np.float64) (scipy/spatial/_ckdtree.pyx): the same floats reach the search'
+? plugins/hexapod/qdframe_hexapod/gait.py | primitive_queries | g = g.reshape(-1, g.shape[-1])  ->  g = g.reshape(-2, g.shape[-1])
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/gait.py | select_primitives | return primitives.genotypes_from_descriptors(queries.reshape(-1, 3)).reshape(queries.shape)  ->  return primitives.genotypes_from_descriptors(queries.reshape(-1, )).reshape(queries.shape)
+: 'genotypes_from_descriptors reshapes its input to (-1, 3) itself: the flattened queries give the same rows'
+? plugins/hexapod/qdframe_hexapod/gait.py | select_primitives | return primitives.genotypes_from_descriptors(queries.reshape(-1, 3)).reshape(queries.shape)  ->  return primitives.genotypes_from_descriptors(queries.reshape(-2, 3)).reshape(queries.shape)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/gait.py | walk_trajectories | swing = primitives.joint_angles(select_primitives(swing_q, repertoires).reshape(-1, 3), t)  ->  swing = primitives.joint_angles(select_primitives(swing_q, repertoires).reshape(-1, ), t)
+: 'joint_angles reshapes its genotypes to (-1, 3) itself: the flattened array gives the same rows'
+? plugins/hexapod/qdframe_hexapod/gait.py | walk_trajectories | stance = primitives.joint_angles(select_primitives(stance_q, repertoires).reshape(-1, 3), t)  ->  stance = primitives.joint_angles(select_primitives(stance_q, repertoires).reshape(-1, ), t)
+: 'joint_angles reshapes its genotypes to (-1, 3) itself: the flattened array gives the same rows'
+? plugins/hexapod/qdframe_hexapod/gait.py | walk_trajectories | swing = primitives.joint_angles(select_primitives(swing_q, repertoires).reshape(-1, 3), t)  ->  swing = primitives.joint_angles(select_primitives(swing_q, repertoires).reshape(-2, 3), t)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? plugins/hexapod/qdframe_hexapod/gait.py | walk_trajectories | stance = primitives.joint_angles(select_primitives(stance_q, repertoires).reshape(-1, 3), t)  ->  stance = primitives.joint_angles(select_primitives(stance_q, repertoires).reshape(-2, 3), t)
+: numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1

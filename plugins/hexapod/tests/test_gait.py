@@ -5,7 +5,7 @@ import pytest
 from hexapod_cases import FORWARD
 from qdframe_hexapod import primitives as P
 from qdframe_hexapod.baseline import baseline_trajectories
-from qdframe_hexapod.gait import Repertoire, primitive_queries, walk_trajectories
+from qdframe_hexapod.gait import Repertoire, primitive_queries, select_primitives, swing_first_mask, walk_trajectories
 
 
 def test_repertoire_nearest():
@@ -120,8 +120,53 @@ def test_gait_arguments_are_checked():
     for bad in ((0, 6), (-1,)):
         with pytest.raises(ValueError, match=r"names legs outside 0\.\.5$"):
             walk_trajectories(g, 0.01, swing_first=bad)
-    with pytest.raises(ValueError, match="at least one"):
+    message = "^a repertoire needs as many genotypes as descriptors, at least one$"
+    with pytest.raises(ValueError, match=message):
         Repertoire(np.zeros((0, 3)), np.zeros((0, 3)))
-    with pytest.raises(ValueError, match="as many genotypes as descriptors"):
+    with pytest.raises(ValueError, match=message):
         Repertoire(np.zeros((2, 3)), np.zeros((3, 3)))
     assert walk_trajectories(g, 0.01).shape == (1, 500, 18)  # 5 cycles by default
+
+
+def test_a_repertoire_of_integer_arrays_holds_floats():
+    """Integer genotypes and descriptors (corners of the genome box, (p_s, p_e, h) = ((1 - phi) / 2,
+    p_s + a1, (1 - a2) / 2) worked out by hand) are held as floats: a genotype that nearest returns
+    can be adjusted in place to a fraction (an integer array would truncate 0.25 to 0)."""
+    genotypes = np.array([[1, -1, 1], [0, 1, -1]])
+    desc = np.array([[0, 1, 1], [1, 1, 0]])
+    rep = Repertoire(genotypes, desc)
+    assert rep.genotypes.dtype == np.float64 and rep.descriptors.dtype == np.float64
+    got = rep.nearest([[0.1, 0.9, 0.8], [0.9, 0.8, 0.1]])
+    got[:, 2] = 0.25
+    assert got.tolist() == [[1.0, -1.0, 0.25], [0.0, 1.0, 0.25]]
+
+
+def test_queries_of_a_single_genome_with_integer_genes():
+    """A single genome (2 L,) is a batch of one, and integer genes (0 / 1, the ends of [0, 1]) give
+    the float queries of the module's formula: swing (p_s, p_e, 1 - x), stance (p_e, p_s, 0)."""
+    genome = np.array([0, 1, 1, 0])  # two legs: p_s = (0, 1), p_e = (1, 0)
+    swing, stance = primitive_queries(genome, 0.25)
+    assert swing.tolist() == [[[0.0, 1.0, 0.75], [1.0, 0.0, 0.75]]]
+    assert stance.tolist() == [[[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]]
+    swing, stance = primitive_queries(genome, 0.25, "thesis")
+    assert stance.tolist() == [[[1.0, 0.0, 0.25], [0.0, 1.0, 0.25]]]
+
+
+def test_exact_primitives_keep_the_queries_shape():
+    """Without repertoires each query (n, L, 3) gets the genotype of the exact inverse
+    (a1, a2, phi) = (p_e - p_s, 1 - 2 h, 1 - 2 p_s), in the same (n, L, 3) layout."""
+    q = np.random.default_rng(3).random((2, 4, 3))
+    got = select_primitives(q, None)
+    assert got.shape == (2, 4, 3)
+    for n in range(2):
+        for leg in range(4):
+            p_s, p_e, h = q[n, leg]
+            assert got[n, leg].tolist() == pytest.approx([p_e - p_s, 1 - 2 * h, 1 - 2 * p_s], abs=1e-15)
+
+
+def test_swing_first_mask_is_a_boolean_mask():
+    """(L,) bool: it selects the swing-first legs when used as an index."""
+    mask = swing_first_mask((0, 2, 4), 6)
+    assert mask.dtype == np.bool_
+    assert np.arange(6)[mask].tolist() == [0, 2, 4]
+    assert np.arange(4)[swing_first_mask((3,), 4)].tolist() == [3]
