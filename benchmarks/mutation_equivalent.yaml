@@ -87,8 +87,6 @@ qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->
 ? qdframe/selectors.py | pareto_ranks | run_start = np.r_[True, np.any(o[order][1:] != o[order][:-1], axis=1)]  ->  run_start = np.r_[False, np.any(o[order][1:] != o[order][:-1], axis=1)]
 : 'first[0] is 0 either way: np.where gives arange[0] = 0 or the fallback 0'
 qdframe/variation.py | PolynomialMutation.__call__ | lo_side = u < 0.5  ->  lo_side = u <= 0.5: a uniform draw equals the threshold with probability 0 (continuous law)
-? qdframe/variation.py | PolynomialMutation.__call__ | mutate = rng.random(x.shape) < self.rate  ->  mutate = rng.random(x.shape) <= self.rate
-: a uniform draw equals the threshold with probability 0 (continuous law)
 ? 'qdframe/variation.py | PolynomialMutation.__call__ | return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding  ->  return np.clip(x, None, high)  # delta lies in [-d1, d2]: this only catches rounding'
 : 'Deb''s bounded step lies in [-d1, d2]: the final clip only catches a rounding of about 1e-16, on either side'
 ? 'qdframe/variation.py | PolynomialMutation.__call__ | return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding  ->  return np.clip(x, low, None)  # delta lies in [-d1, d2]: this only catches rounding'
@@ -432,3 +430,19 @@ plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._weigh
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
 ? plugins/hexapod/qdframe_hexapod/gait.py | walk_trajectories | stance = primitives.joint_angles(select_primitives(stance_q, repertoires).reshape(-1, 3), t)  ->  stance = primitives.joint_angles(select_primitives(stance_q, repertoires).reshape(-2, 3), t)
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
+? qdframe/variation.py | into_bounds | period = np.where(span > 0, 2 * span, 1.0)  ->  period = np.where(span > 0, 2 * span, 2.0)
+: the fallback period applies only where span <= 0, and there np.clip(x, low, high) returns high (= low for span 0) whatever x is
+? qdframe/variation.py | into_bounds | x = low + np.where(t > span, period - t, t)  ->  x = low + np.where(t >= span, period - t, t)
+: at t == span both branches give low + span (period - t = 2 span - span is exact); where span is 0 the final clip sets x on the bound anyway
+qdframe/variation.py | _mates | return (np.arange(n) + offset) % n  ->  return (np.arange(n) - offset) % n: '-offset mod n is uniform on 1..n-1 as offset is, independently per parent: the same law of mates; only the stream changes (which mate a seed gives), which a test could pin only by copying the code''s draws'
+'qdframe/variation.py | GaussianMutation.__call__ | if self.rate < 1.0:  ->  if self.rate <= 1.0:': 'rate is at most 1 (validated); at rate 1 the branch draws a mask that zeroes nothing (random() < 1): the same offspring, only the generator is left further on (the stream, not the law: the draw that f143469 skipped for speed)'
+'qdframe/variation.py | GaussianMutation.__call__ | if self.rate < 1.0:  ->  if self.rate < 2.0:': 'rate is at most 1 (validated); at rate 1 the branch draws a mask that zeroes nothing (random() < 1): the same offspring, only the generator is left further on (the stream, not the law: the draw that f143469 skipped for speed)'
+? qdframe/variation.py | IsoLine.__call__ | return into_bounds(genomes + iso + line * (y - genomes), low, high, self.bounds)  ->  return into_bounds(genomes + iso - line * (y - genomes), low, high, self.bounds)
+: 'line is N(0, line_sigma^2), symmetric and independent of the rest: -line has the same law; only the stream changes (which side of the parent a seed puts the child), which a test could pin only by copying the code''s draws'
+? qdframe/variation.py | IsoLine.__call__ | return into_bounds(genomes + iso + line * (y - genomes), low, high, self.bounds)  ->  return into_bounds(genomes - iso + line * (y - genomes), low, high, self.bounds)
+: 'iso is N(0, iso_sigma^2 I), symmetric and independent of the rest: -iso has the same law; only the stream changes (the sign of a seed''s step), which a test could pin only by copying the code''s draws'
+? qdframe/variation.py | SBX.__call__ | room = np.where(x < y, x - low, high - x)  ->  room = np.where(x <= y, x - low, high - x)
+: room is used only where gap = |x - y| > 0 (alpha takes inf where gap is 0), and there x < y and x <= y agree; the 0 / 0 or r / 0 it may give at x == y is silenced by the errstate
+'qdframe/variation.py | SBX.__call__ | with np.errstate(divide="ignore"):  ->  with np.errstate(divide=None):': 'nothing in it divides by zero: au = alpha u is in [0, 2) (alpha in [1, 2], u in [0, 1)), so 2 - au > 0, and 1 / e has e = eta + 1 >= 1: no warning to silence'
+? qdframe/variation.py | SBX.__call__ | beta = np.where(au <= 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))  ->  beta = np.where(au < 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))
+: 'at au == 1 both branches give beta = 1: 1 ** (1 / e) and (1 / (2 - 1)) ** (1 / e)'

@@ -180,3 +180,129 @@ def test_clip_mode_is_the_unbounded_law_clipped():
     kids = IsoLine(iso_sigma=0.0, line_sigma=1.0, bounds="clip")(np.array([[0.5], [0.9]]).repeat(1, 0), rng,
                                                                  np.zeros(1), np.ones(1))
     assert kids.min() >= 0 and kids.max() <= 1
+
+
+class _Uniforms:
+    """A generator whose uniform draws all equal ``value``, its other draws from a real one.
+    numpy's random() is uniform on the 2^53 multiples of 2^-53 in [0, 1): 0.0 and 0.5 are among
+    the values it returns, so an operator must treat them as its law says."""
+
+    def __init__(self, value: float, seed: int = 0):
+        self.value, self._rng = value, np.random.default_rng(seed)
+
+    def random(self, size):
+        return np.full(size, self.value)
+
+    def __getattr__(self, name):
+        return getattr(self._rng, name)
+
+
+def test_draws_on_the_thresholds_follow_the_rates():
+    """A gene moves (a parent is crossed) when its uniform draw is < rate: rate 0 moves none even
+    on a draw of 0.0 (polynomial, Gaussian) and disables SBX; SBX crosses a gene when its draw is
+    < 0.5, exactly half of random()'s values, so not on a draw of 0.5 (0.25 crosses every gene)."""
+    low, high = np.zeros(2), np.ones(2)
+    x = np.array([[0.05, 0.1], [0.95, 0.9]])  # each the other's mate
+    assert np.array_equal(PolynomialMutation(rate=0.0)(x, _Uniforms(0.0), low, high), x)
+    assert np.array_equal(GaussianMutation(rate=0.0)(x, _Uniforms(0.0), low, high), x)
+    assert np.array_equal(SBX(rate=0.0)(x, _Uniforms(0.0), low, high), x)
+    assert np.array_equal(SBX(rate=1.0)(x, _Uniforms(0.5), low, high), x)
+    assert np.all(SBX(rate=1.0)(x, _Uniforms(0.25), low, high) != x)
+
+
+def test_mates_are_drawn_independently_for_each_parent():
+    """Each parent's mate is uniform over the others, independently of the other parents' mates:
+    with three parents on three axes (iso 0, so a child lies on the line to its mate) the mates
+    of parents 0 and 1 take each of the 4 pairs {1, 2} x {0, 2} a quarter of the time (chi-square)."""
+    from scipy.stats import chisquare
+
+    rng = np.random.default_rng(16)
+    parents = np.eye(3) * np.arange(1, 4)
+    op = IsoLine(iso_sigma=0.0, line_sigma=1.0)
+    counts = {}
+    for _ in range(1200):
+        child = op(parents, rng, np.full(3, -100.0), np.full(3, 100.0))
+        pair = tuple(next(j for j in range(3) if j != i and child[i, j] != 0) for i in (0, 1))
+        counts[pair] = counts.get(pair, 0) + 1
+    assert sorted(counts) == [(1, 0), (1, 2), (2, 0), (2, 2)]
+    assert chisquare(list(counts.values())).pvalue > 1e-3
+
+
+def test_iso_line_draws_fresh_noise_for_each_parent_and_gene():
+    """In one batch, the isotropic steps are i.i.d. N(0, iso_sigma^2) over parents and genes, and
+    the line factors t i.i.d. N(0, line_sigma^2) over parents (KS tests). Parents at (i, i^2) / n:
+    a child's step t (y - x) to its mate j points along (1, (i + j) / n), which names j, then t."""
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(17)
+    n = 2000
+    wide_low, wide_high = np.full(3, -10.0), np.full(3, 10.0)
+    x = rng.random((n, 3))
+    steps = IsoLine(iso_sigma=0.05, line_sigma=0.0)(x, rng, wide_low, wide_high) - x
+    assert kstest(steps.ravel(), "norm", args=(0.0, 0.05)).pvalue > 1e-3
+    i = np.arange(n)
+    x = np.stack([i / n, (i / n) ** 2], axis=1)
+    step = IsoLine(iso_sigma=0.0, line_sigma=0.3)(x, rng, wide_low[:2], wide_high[:2]) - x
+    j = np.rint(n * step[:, 1] / step[:, 0]).astype(int) - i
+    assert np.all((j >= 0) & (j < n) & (j != i))
+    t = step[:, 0] * n / (j - i)
+    np.testing.assert_allclose(step[:, 1], t * (j ** 2 - i ** 2) / n ** 2, rtol=1e-9, atol=1e-15)
+    assert kstest(t, "norm", args=(0.0, 0.3)).pvalue > 1e-3
+
+
+def test_default_etas_and_bounds_away_from_zero():
+    """Defaults eta = 20 (polynomial) and 15 (SBX), each against its published law. Polynomial
+    mutation on [2, 4] from 2.5: the step over the range 2 follows Deb's bounded law at d1 = 0.25,
+    d2 = 0.75 (CDF integrated by hand, as in test_properties); SBX from 0.49 and 0.51, far from
+    bounds: the spread beta has P(beta <= b) = b^16 / 2 below 1, 1 - b^-16 / 2 above."""
+    from scipy.stats import kstest
+
+    rng = np.random.default_rng(18)
+    e, d1, d2 = 21.0, 0.25, 0.75
+    a, b = (1 - d1) ** e, (1 - d2) ** e
+
+    def deb_cdf(delta):
+        delta = np.atleast_1d(delta)
+        down = ((1 + delta) ** e - a) / (2 * (1 - a))
+        up = 1 - ((1 - delta) ** e - b) / (2 * (1 - b))
+        return np.where(delta < 0, down, up)
+
+    child = PolynomialMutation(rate=1.0)(np.full((400_000, 1), 2.5), rng, np.full(1, 2.0), np.full(1, 4.0))
+    assert kstest((child[:, 0] - 2.5) / 2.0, deb_cdf).pvalue > 1e-3
+    genes = 200_000
+    parents = np.vstack([np.full(genes, 0.49), np.full(genes, 0.51)])
+    child = SBX()(parents, rng, np.full(genes, -10.0), np.full(genes, 10.0)).ravel()
+    crossed = (child != 0.49) & (child != 0.51)
+    assert crossed.sum() > 0.4 * genes  # both parents crossed (90 % each), half their genes
+    beta = np.abs(child[crossed] - 0.5) / 0.01
+    cdf = lambda s: np.where(s <= 1, 0.5 * s ** 16, 1 - 0.5 * s ** -16.0)  # noqa: E731
+    assert kstest(beta, cdf).pvalue > 1e-3
+
+
+def test_sbx_clip_keeps_children_under_the_upper_bound():
+    """bounds: clip, the mirror of test_clip_mode_is_the_unbounded_law_clipped: from 0.95 and 0.85
+    (mate), beta > 2 puts the child of 0.95 past 1, so on 1, with P(beta > 2) = 2^-(eta + 1) / 2."""
+    from scipy.stats import binomtest
+
+    rng = np.random.default_rng(19)
+    genes, eta = 40_000, 2.0
+    parents = np.vstack([np.full(genes, 0.95), np.full(genes, 0.85)])
+    child = SBX(eta=eta, rate=1.0, bounds="clip")(parents, rng, np.zeros(genes), np.ones(genes))[0]
+    assert child.max() <= 1.0
+    crossed = child != 0.95
+    assert binomtest(int((child[crossed] == 1).sum()), int(crossed.sum()), 2 ** -(eta + 1) / 2).pvalue > 1e-3
+
+
+def test_sbx_of_identical_mates_keeps_them_without_warnings():
+    """A mate equal to its parent (a batch of one, duplicates) has no gap to spread: the child is
+    the parent (to rounding), also on a bound where the room is 0 too, and no RuntimeWarning is raised."""
+    import warnings
+
+    rng = np.random.default_rng(20)
+    one = np.array([[0.3, 1.0, 0.0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for parents in (one, np.repeat(one, 200, axis=0)):
+            for bounds in ("deb", "clip"):
+                child = SBX(rate=1.0, bounds=bounds)(parents, rng, np.zeros(3), np.ones(3))
+                np.testing.assert_allclose(child, parents, rtol=0, atol=1e-15)
