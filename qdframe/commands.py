@@ -213,6 +213,9 @@ class Compare(Command):
         parser.add_argument("--stat", choices=["median", "mean"], default="median",
                             help="group curves: median and inter-quartile band (default), or mean "
                                  "and 95 %% interval")
+        parser.add_argument("--generation", type=int, metavar="G",
+                            help="read every run at generation G rather than at its end (runs of "
+                                 "different budgets, compared where the shorter end)")
         add_overwrite(parser)
 
     def run(self, args):
@@ -226,10 +229,10 @@ class Compare(Command):
         for folder in folders:
             check_complete(folder, "compare")
         with OutputFolder(args.out, "compare", overwrite=args.overwrite, inputs=folders):
-            if all(len(group) == 1 for group in groups.values()):
+            if all(len(group) == 1 for group in groups.values()) and args.generation is None:
                 table, figures = compare(folders, args.out)
             else:
-                table, figures = compare_groups(groups, args.out, args.stat)
+                table, figures = compare_groups(groups, args.out, args.stat, args.generation)
         print(table)
         for path in figures:
             print(path)

@@ -8,6 +8,11 @@ out/comparison.md, out/comparison.json (``summarise``: the same numbers, unround
 figure per metric: the median over a group's runs with the inter-quartile band (or the mean
 with its 95 % t-interval), against evaluations.
 
+``generation``: read every run at that generation instead of at its end (its metrics row; the
+curves stop there), so runs of a longer budget compare with shorter ones where the shorter end:
+a run's first G generations do not depend on its budget. Reach fill needs the container, so it
+is given only for runs that end at G.
+
 Final figures per group: median and inter-quartile range, mean and 95 % t-interval. Between each
 pair of groups with at least two runs each: the two-sided Mann-Whitney U test (scipy; exact for
 small samples without ties), its p-value and the effect size A12 = U / (n1 n2) (Vargha and
@@ -84,25 +89,42 @@ def rank_test(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
             "a12": float(result.statistic) / (len(a) * len(b))}
 
 
-def finals(folders: list[Path]) -> dict[str, np.ndarray]:
-    """Metric -> (runs,) final values of each run (reach fill for grids, nan otherwise)."""
+def _rows_to(folder: Path, rows: list[dict], generation: int | None) -> list[dict]:
+    """A run's metric rows up to and including ``generation`` (all of them for None)."""
+    if generation is None:
+        return rows
+    kept = [row for row in rows if int(row["generation"]) <= generation]
+    if not kept or int(kept[-1]["generation"]) != generation:
+        raise UserError(f"compare: {folder} has no generation {generation} (it ran generations "
+                        f"{int(rows[0]['generation'])}-{int(rows[-1]['generation'])})")
+    return kept
+
+
+def finals(folders: list[Path], generation: int | None = None) -> dict[str, np.ndarray]:
+    """Metric -> (runs,) values of each run at its end, or at ``generation`` (reach fill for
+    grids, and only where the run ends there; nan otherwise)."""
     from .report import _load, _reach_fill
 
     out: dict[str, list[float]] = {k: [] for k in METRICS}
     for folder in folders:
         path, recipe, rows = _load(folder, "compare")
+        kept = _rows_to(folder, rows, generation)
+        at_end = len(kept) == len(rows)
         for key in METRICS:
-            out[key].append(_reach_fill(path, recipe) if key == "reach_fill" else float(rows[-1][key]))
+            if key == "reach_fill":
+                out[key].append(_reach_fill(path, recipe) if at_end else np.nan)
+            else:
+                out[key].append(float(kept[-1][key]))
     return {k: np.array(v) for k, v in out.items()}
 
 
-def group_curve(folders: list[Path], key: str, statistic: str):
+def group_curve(folders: list[Path], key: str, statistic: str, generation: int | None = None):
     """(evaluations, centre, band low, band high) over a group's runs, on the evaluations every
-    run reached (runs are cut to the shortest); median and quartiles, or mean and its 95 %
-    t-interval."""
+    run reached (runs are cut to the shortest, or at ``generation``); median and quartiles, or
+    mean and its 95 % t-interval."""
     from .results import read_metrics
 
-    runs = [read_metrics(f) for f in folders]
+    runs = [_rows_to(f, read_metrics(f), generation) for f in folders]
     length = min(len(r) for r in runs)
     values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=float)
     evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=float)
@@ -116,19 +138,20 @@ def group_curve(folders: list[Path], key: str, statistic: str):
     return evaluations, centre, low, high
 
 
-def summarise(groups: dict[str, list[Path]]) -> dict:
+def summarise(groups: dict[str, list[Path]], generation: int | None = None) -> dict:
     """The final figures of groups of runs, as plain data (JSON-ready):
 
-    {"metrics": [key, ...], "groups": {label: {"runs": [folder, ...], "values": {key: [per run]},
+    {"metrics": [key, ...], "generation": generation, "groups": {label: {"runs": [folder, ...], "values": {key: [per run]},
     "summary": {key: interval(...) or None}}}, "tests": [{"a": label, "b": label, key: rank_test
     or None, ...}]}; a summary or test is None where a value is not finite (reach fill of a
-    container that is not a grid). Tests: each pair of groups with at least two runs each."""
+    container that is not a grid, or a run read before its end). Tests: each pair of groups with
+    at least two runs each."""
     for folders in groups.values():
         for folder in folders:
             RunDir(folder).read_status()  # a clear error for a folder that is not a run
-    values = {label: finals(folders) for label, folders in groups.items()}
+    values = {label: finals(folders, generation) for label, folders in groups.items()}
     finite = lambda v: bool(np.isfinite(v).all())  # noqa: E731
-    out = {"metrics": list(METRICS), "groups": {}, "tests": []}
+    out = {"metrics": list(METRICS), "generation": generation, "groups": {}, "tests": []}
     for label, v in values.items():
         out["groups"][label] = {"runs": [str(f) for f in groups[label]],
                                 "values": {k: v[k].tolist() for k in METRICS},
@@ -166,16 +189,20 @@ def rank_cell(test: dict | None) -> str:
     return "n/a" if test is None else f"U {test['u']:.1f}, p {test['p']:.3g}, A12 {test['a12']:.2f}"
 
 
-def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: str = "median") -> tuple[str, list[Path]]:
-    """(Markdown: the final figures per group and the rank tests between groups, the figures);
-    also out/comparison.md and out/comparison.json (``summarise``)."""
+def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: str = "median",
+                   generation: int | None = None) -> tuple[str, list[Path]]:
+    """(Markdown: the final figures per group, or at ``generation``, and the rank tests between
+    groups, the figures); also out/comparison.md and out/comparison.json (``summarise``)."""
     from .report import _figure, _save
 
     if statistic not in ("median", "mean"):
         raise UserError(f"compare: --stat must be median or mean, got {statistic!r}")
+    if generation is not None and (isinstance(generation, bool) or not isinstance(generation, int) or generation < 0):
+        raise UserError(f"compare: the generation must be a whole number >= 0, got {generation!r}")
     out = Path(out)
-    summary = summarise(groups)
-    lines = ["Final figures per group: median [inter-quartile range]; mean (95 % t-interval), "
+    summary = summarise(groups, generation)
+    when = "Final figures" if generation is None else f"Figures at generation {generation:,}"
+    lines = [f"{when} per group: median [inter-quartile range]; mean (95 % t-interval), "
              "over the group's runs.", "",
              "| group | runs | " + " | ".join(m[0] for m in METRICS.values()) + " |",
              "|" + "|".join(["---", "---:"] + ["---:"] * len(METRICS)) + "|"]
@@ -199,7 +226,7 @@ def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: st
         ax = axes[0, 0]
         label, scale = METRICS[key][0], METRICS[key][1]
         for name, folders in groups.items():
-            x, centre, low, high = group_curve(folders, key, statistic)
+            x, centre, low, high = group_curve(folders, key, statistic, generation)
             line, = ax.plot(x, centre * scale, label=f"{name} (n = {len(folders)})")
             ax.fill_between(x, low * scale, high * scale, color=line.get_color(), alpha=0.2, lw=0)
         ax.set(xlabel="evaluations", ylabel=label, title=f"{label}: {statistic} and {band}")

@@ -222,7 +222,7 @@ def _run_stages(path, name: str, stages: list[Stage], out: Path, overrides, prog
             registry = load_registry()
             cls = registry.get("stage", stage.component, where=f"{path}: {stage.name}.stage")
             params = check_params(cls, stage.params, f"{path}: {stage.name}.params")
-            component = cls(**params, **stage_context(cls, path))
+            component = make_stage(cls, params, path, stage.name)
             files = [Path(f) for f in getattr(component, "digest_files", lambda: [])()]
             contents = {_relative_name(f, Path(path)): hashlib.sha256(f.read_bytes()).hexdigest()
                         for f in files}
@@ -263,6 +263,15 @@ def check_stage_inputs(path, stages: list[Stage]) -> None:
                 cls.check_inputs(list(stage.inputs), f"{path}: {stage.name}.inputs")
 
 
+def make_stage(cls: type, params: dict, pipeline_file: Path, name: str):
+    """A plugin stage built from its checked params; a value it refuses is a RecipeError naming
+    the stage's params."""
+    try:
+        return cls(**params, **stage_context(cls, pipeline_file))
+    except (ValueError, TypeError) as exc:
+        raise RecipeError(f"{pipeline_file}: {name}.params: {exc}") from None
+
+
 def stage_context(cls: type, pipeline_file: Path) -> dict:
     """The context params a plugin stage class asks for: ``base_dir``, the pipeline file's folder."""
     wanted = getattr(cls, "context_params", ())
@@ -292,7 +301,7 @@ def validate_pipeline(path: str | Path, overrides: list[str] = ()) -> list[str]:
 
             cls = load_registry().get("stage", stage.component, where=f"{path}: {stage.name}.stage")
             params = check_params(cls, stage.params, f"{path}: {stage.name}.params")
-            component = cls(**params, **stage_context(cls, path))
+            component = make_stage(cls, params, path, stage.name)
             if hasattr(component, "digest_files"):
                 component.digest_files()  # the files it names exist and can be read
         else:

@@ -24,8 +24,13 @@ class Compare:
     """Pipeline stage: groups of runs (each input: a run, or a foreach stage's runs) compared as
     ``qdframe compare`` does: comparison.md, comparison.json, one figure per metric."""
 
-    def __init__(self, *, statistic: Literal["median", "mean"] = "median"):
+    def __init__(self, *, statistic: Literal["median", "mean"] = "median", generation: int | None = None):
+        """statistic: the curves' centre and band; generation: read every run there rather than
+        at its end (a run's first G generations do not depend on its budget)."""
+        if generation is not None and generation < 0:
+            raise ValueError(f"generation must be >= 0, got {generation}")
         self.statistic = statistic
+        self.generation = generation
 
     @staticmethod
     def check_inputs(names: list[str], where: str) -> None:
@@ -39,4 +44,4 @@ class Compare:
         self.check_inputs(list(inputs), "compare stage")
         groups = {label: [Path(v)] if isinstance(v, (str, Path)) else [Path(p) for p in v]
                   for label, v in inputs.items()}
-        compare_groups(groups, out, self.statistic)
+        compare_groups(groups, out, self.statistic, self.generation)

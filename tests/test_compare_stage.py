@@ -112,3 +112,27 @@ def test_a_compare_stage_without_inputs_is_one_error_before_anything_runs(tmp_pa
                        capture_output=True, text=True)
     assert r.returncode == 2 and "a compare stage needs inputs" in r.stderr
     assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_a_compare_stage_at_a_generation_reads_the_runs_there(study):
+    """params: {generation: 2}: every run's row at generation 2 (read with the csv module), the
+    figure's title says so, and reach fill is not given for runs that end later."""
+    root, out, _ = study
+    (root / "at.yaml").write_text(PIPELINE.replace("    inputs: {narrow: narrow, wide: wide, single: one}",
+                                                   "    inputs: {narrow: narrow, wide: wide, single: one}\n"
+                                                   "    params: {generation: 2}"))
+    run_pipeline(root / "at.yaml", out, progress=False, log=lambda s: None)
+    table = (out / "arms" / "comparison.md").read_text()
+    assert table.startswith("Figures at generation 2 per group")
+    sizes = []
+    for f in sorted((out / "narrow").iterdir()):
+        with open(f / "metrics.csv", newline="") as fh:
+            sizes.append(float(next(r for r in csv.DictReader(fh) if float(r["generation"]) == 2)["size"]))
+    cells = [c.strip() for c in next(l for l in table.splitlines() if l.startswith("| narrow |")).split("|")[1:-1]]
+    assert cells[2].startswith(f"{np.median(sizes):.0f} [") and cells[4] == "n/a"
+    (root / "bad.yaml").write_text(PIPELINE.replace("    inputs: {narrow: narrow, wide: wide, single: one}",
+                                                    "    inputs: {narrow: narrow, wide: wide, single: one}\n"
+                                                    "    params: {generation: -1}"))
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "validate", str(root / "bad.yaml")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "generation must be >= 0" in r.stderr and "Traceback" not in r.stderr, r.stderr

@@ -98,3 +98,54 @@ def test_compare_command_with_groups(seeds, tmp_path):
     assert f"| narrow vs wide | U {t['u']:.1f}, p {t['p']:.3g}, A12 {t['a12']:.2f} |" in table
     assert {p.name for p in (tmp_path / "cmp").glob("*.png")} == {
         "compare-size.png", "compare-coverage.png", "compare-qd-score.png", "compare-mean-fitness.png"}
+
+
+def _row(folder: Path, generation: int) -> dict:
+    with open(folder / "metrics.csv", newline="") as fh:
+        return next(r for r in csv.DictReader(fh) if int(float(r["generation"])) == generation)
+
+
+def test_compare_at_a_generation_reads_the_runs_there(seeds, tmp_path):
+    """A run's first generations do not depend on its budget: a 3-generation run ends where the
+    6-generation run of the same seed is at generation 3, and compare --generation 3 reads the
+    longer runs there (their metric rows, read here with the csv module)."""
+    short = tmp_path / "short"
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(QUICK), "--set", "seed=1",
+                        "--set", "budget.generations=3", "--set", "variation.0.sigma=0.05",
+                        "--out", str(short), "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    with open(short / "metrics.csv", newline="") as fh:
+        last = list(csv.DictReader(fh))[-1]
+    at3 = _row(seeds / "narrow" / "seed1", 3)
+    assert {k: last[k] for k in ("size", "qd_score", "mean_fitness")} == \
+        {k: at3[k] for k in ("size", "qd_score", "mean_fitness")}
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), str(seeds / "wide"),
+                        f"short={short}", "--generation", "3", "--out", str(tmp_path / "cmp")],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    table = (tmp_path / "cmp" / "comparison.md").read_text()
+    assert table.startswith("Figures at generation 3 per group")
+    for group in ("narrow", "wide"):
+        sizes = [float(_row(f, 3)["size"]) for f in sorted((seeds / group).iterdir())]
+        qd = [float(_row(f, 3)["qd_score"]) for f in sorted((seeds / group).iterdir())]
+        line = next(l for l in table.splitlines() if l.startswith(f"| {group} |"))
+        cells = [c.strip() for c in line.split("|")[1:-1]]
+        assert cells[2].startswith(f"{np.median(sizes):.0f} [")
+        assert cells[5].startswith(f"{np.median(qd):.6g} [")
+        assert cells[4] == "n/a"  # reach fill: the 6-generation runs' containers are not at 3
+    short_cells = [c.strip() for c in next(l for l in table.splitlines() if l.startswith("| short |")).split("|")[1:-1]]
+    assert short_cells[4] != "n/a"  # the short run ends at 3: its container is the one there
+    x, centre, _, _ = group_curve(sorted((seeds / "wide").iterdir()), "size", "median", 3)
+    assert x.tolist() == [100.0 * (g + 1) for g in range(4)]
+    assert centre[-1] == np.median([float(_row(f, 3)["size"]) for f in sorted((seeds / "wide").iterdir())])
+
+
+def test_compare_at_a_generation_a_run_has_not_reached(seeds, tmp_path):
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), "--generation", "9",
+                        "--out", str(tmp_path / "cmp")], capture_output=True, text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "has no generation 9 (it ran generations 0-6)" in r.stderr, r.stderr
+    assert not (tmp_path / "cmp").exists()
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), "--generation", "-1",
+                        "--out", str(tmp_path / "cmp")], capture_output=True, text=True)
+    assert r.returncode == 2 and "whole number >= 0, got -1" in r.stderr, r.stderr
