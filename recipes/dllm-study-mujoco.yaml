@@ -2,14 +2,36 @@
 # (the controlled factor: both arms are compared given the same primitives), then layer 2 and the
 # single-layer baseline at the thesis's budgets (180,100 walks each) on MuJoCo at its faithful
 # timestep (1/300 s, no fast mode, no re-check), 5 seeds per arm. About 50 minutes per run on two
-# idle cores, so about 8.5 hours in all; an interrupted study resumes where it stopped (run the same
-# command again). Compare the arms with their spread:
-#   qdframe compare runs/dllm-study-mujoco/layer2 runs/dllm-study-mujoco/single_layer --out runs/study-compare
+# idle cores, so about 8.5 hours to the main comparison (stages compare and report); an
+# interrupted study resumes where it stopped (run the same command again).
+# Then the ablations that could explain why our baseline's controllers are as good as the
+# hierarchy's, where the thesis finds them worse (-0.26 against -0.13 rad): each changes one thing
+# of both arms (or of the baseline), 3 seeds at 1,000 generations (90,100 walks a run; the thesis
+# compares its curves there too), and its compare stage reads the main arms at generation 1,000
+# (a run's first 1,000 generations do not depend on its budget), so the reference is not run twice:
+#   servo range        the baseline's yaw unclipped (task.yaw_limit = 3 pi/8, the range a1 and phi
+#                      reach, within the servo's +-pi/2; self-collision on, as neighbouring feet
+#                      would otherwise pass through each other) against pi/8, layer 1's range;
+#   fitness readings   the arrival-orientation error read three other ways the thesis's
+#                      "-|beta - lambda|" allows (qdframe_hexapod/fitness.py): unwrapped (the
+#                      formula literally, in [-2 pi, 0]), axis (the tangent as a line, facing
+#                      backwards along the arc as good as forwards), and no near-start rule
+#                      (task.min_distance = 0: every walk scored against its arc's tangent);
+#   fitted grids       each arm's 100 x 100 grid fitted to its own reach instead of the shared
+#                      x +-1.25, y +-0.8 m (the reaches of the MuJoCo runs at 2,000 generations:
+#                      layer 2 x -0.87..0.78, y -0.45..0.52 m over seeds 0-1; the single layer's
+#                      from the pybullet baseline, y -0.65..0.60 m), which also tests whether
+#                      the bounds explain the thesis's 5,347.
+# 27 ablation runs of about 37 minutes each on 2 idle cores (40 walks/s): about 17 hours more.
+# On a Dask cluster: --set 'executor={type: dask, address: ...}' (docs/tutorials/dask.md).
+# Compare the arms by hand, at any generation:
+#   qdframe compare runs/dllm-study-mujoco/layer2 runs/dllm-study-mujoco/single_layer --generation 1000 --out runs/study-1000
 # Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-study-mujoco.yaml
 name: dllm-study-mujoco
 description: >
   Layer 2 against the single-layer baseline, 5 seeds each at the thesis's budgets on MuJoCo at
-  1/300 s: about 8.5 hours on 2 cores; it resumes where it stopped when run again.
+  1/300 s (about 8.5 hours on 2 cores), then 27 ablation runs at 1,000 generations (about 17
+  hours more); it resumes where it stopped when run again.
 stages:
   - name: layer1
     recipe: hexapod-layer1.yaml
@@ -34,3 +56,73 @@ stages:
   - name: report
     stage: dllm_report
     inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer}
+  # The ablations, appended after the main comparison (new stages leave the earlier ones' hashes).
+  - name: compare_1000
+    stage: compare
+    params: {generation: 1000}
+    inputs: {hierarchical: layer2, single_layer: single_layer}
+  # the baseline's bounds
+  - name: single_servo
+    recipe: hexapod-single-layer.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
+          task.yaw_limit=1.1780972450961724, task.self_collision=true]
+  - name: compare_bounds
+    stage: compare
+    params: {generation: 1000}
+    inputs: {hierarchical: layer2, single_layer: single_layer, single_layer_servo_range: single_servo}
+  # the fitness readings
+  - name: layer2_unwrapped
+    recipe: hexapod-layer2.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: &unwrapped [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null,
+                     budget.generations=1000, task.orientation=unwrapped, outputs.qd_offset=-6.283185307179586]
+    inputs: {repertoires: layer1}
+  - name: single_unwrapped
+    recipe: hexapod-single-layer.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: *unwrapped
+  - name: compare_unwrapped
+    stage: compare
+    inputs: {hierarchical: layer2_unwrapped, single_layer: single_unwrapped}
+  - name: layer2_axis
+    recipe: hexapod-layer2.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: &axis [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
+                task.orientation=axis]
+    inputs: {repertoires: layer1}
+  - name: single_axis
+    recipe: hexapod-single-layer.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: *axis
+  - name: compare_axis
+    stage: compare
+    inputs: {hierarchical: layer2_axis, single_layer: single_axis}
+  - name: layer2_no_near_start
+    recipe: hexapod-layer2.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: &no_near_start [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null,
+                         budget.generations=1000, task.min_distance=0.0]
+    inputs: {repertoires: layer1}
+  - name: single_no_near_start
+    recipe: hexapod-single-layer.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: *no_near_start
+  - name: compare_no_near_start
+    stage: compare
+    inputs: {hierarchical: layer2_no_near_start, single_layer: single_no_near_start}
+  # grids fitted to each arm's reach
+  - name: layer2_fitted
+    recipe: hexapod-layer2.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
+          "container.bounds=[[-0.9, 0.85], [-0.55, 0.55]]"]
+    inputs: {repertoires: layer1}
+  - name: single_fitted
+    recipe: hexapod-single-layer.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
+          "container.bounds=[[-0.9, 0.85], [-0.7, 0.7]]"]
+  - name: compare_fitted
+    stage: compare
+    inputs: {hierarchical: layer2_fitted, single_layer: single_fitted}

@@ -113,30 +113,40 @@ def test_bad_readings_and_limits_are_one_line_each():
         assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
 
 
-def test_the_ablation_pipeline_at_a_tiny_budget(tmp_path):
-    """recipes/dllm-ablations-mujoco.yaml runs end to end (2 walks a generation, 1 generation); each
-    variant's runs carry its setting and each compare stage holds its arms, 3 seeds each."""
+def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
+    """recipes/dllm-study-mujoco.yaml runs end to end (2 walks a generation, 1 generation; its
+    compare stages read generation 1 instead of 1,000); each ablation's runs carry its setting,
+    each compare stage holds its arms, and the stages at a generation say so."""
     import json
 
     from qdframe.pipeline import run_pipeline
     from qdframe.results import RunDir
 
-    out = run_pipeline(RECIPES / "dllm-ablations-mujoco.yaml", tmp_path / "out", progress=False, log=lambda s: None,
+    text = (RECIPES / "dllm-study-mujoco.yaml").read_text()
+    assert text.count("params: {generation: 1000}") == 2
+    (tmp_path / "study.yaml").write_text(text.replace("params: {generation: 1000}", "params: {generation: 1}")
+                                         .replace("recipe: hexapod-", f"recipe: {RECIPES}/hexapod-"))
+    out = run_pipeline(tmp_path / "study.yaml", tmp_path / "out", progress=False, log=lambda s: None,
                        overrides=["budget.generations=1", "init_size=4", "batch_size=2", "executor={type: serial}"])
     task = lambda stage: RunDir(out / stage / "seed1").read_recipe()["task"]  # noqa: E731
-    assert task("layer2")["orientation"] == "direction" and task("single")["yaw_limit"] == pytest.approx(math.pi / 8)
+    assert task("layer2")["orientation"] == "direction" and task("single_layer")["yaw_limit"] == pytest.approx(math.pi / 8)
     assert task("single_servo")["yaw_limit"] == pytest.approx(3 * math.pi / 8) and task("single_servo")["self_collision"]
     assert task("layer2_unwrapped")["orientation"] == task("single_unwrapped")["orientation"] == "unwrapped"
     assert task("layer2_axis")["orientation"] == task("single_axis")["orientation"] == "axis"
     assert task("layer2_no_near_start")["min_distance"] == task("single_no_near_start")["min_distance"] == 0.0
+    assert RunDir(out / "layer2_fitted" / "seed0").read_recipe()["container"]["bounds"] == [[-0.9, 0.85], [-0.55, 0.55]]
     assert RunDir(out / "single_fitted" / "seed0").read_recipe()["container"]["bounds"] == [[-0.9, 0.85], [-0.7, 0.7]]
-    for stage in ("layer2", "single", "single_servo", "layer2_axis", "single_fitted"):
+    for stage in ("layer2", "single_layer", "single_servo", "layer2_axis", "single_fitted"):
         assert task(stage)["engine"] == "mujoco" and task(stage)["timestep"] == pytest.approx(1 / 300)
-    arms = {"compare_bounds": ["hierarchical", "single_layer", "single_layer_servo_range"],
-            **{f"compare_{v}": ["hierarchical", "single_layer"]
-               for v in ("direction", "unwrapped", "axis", "no_near_start", "fitted")}}
+    assert len(list((out / "layer2").iterdir())) == 5 and len(list((out / "single_servo").iterdir())) == 3
+    arms = {"compare": ["hierarchical", "single_layer"], "compare_1000": ["hierarchical", "single_layer"],
+            "compare_bounds": ["hierarchical", "single_layer", "single_layer_servo_range"],
+            **{f"compare_{v}": ["hierarchical", "single_layer"] for v in ("unwrapped", "axis", "no_near_start", "fitted")}}
     for stage, labels in arms.items():
         summary = json.loads((out / stage / "comparison.json").read_text())
         assert list(summary["groups"]) == labels
-        assert all(len(g["runs"]) == 3 for g in summary["groups"].values())
+        assert summary["generation"] == (1 if stage in ("compare_1000", "compare_bounds") else None)
+        main = stage in ("compare", "compare_1000", "compare_bounds")  # the main arms: 5 seeds
+        assert [len(g["runs"]) for g in summary["groups"].values()] == [5 if main and label != "single_layer_servo_range"
+                                                                        else 3 for label in labels]
         assert len(summary["tests"]) == len(labels) * (len(labels) - 1) // 2
