@@ -39,11 +39,12 @@ def spread(values, fmt: str, scale: float = 1.0) -> str:
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
-    """recipes/dllm-study-mujoco.yaml itself, at tiny budgets and two seeds per arm."""
+    """recipes/dllm-study-mujoco.yaml's main comparison, at tiny budgets and two seeds per arm."""
     root = tmp_path_factory.mktemp("study")
     raw = yaml.safe_load((RECIPES / "dllm-study-mujoco.yaml").read_text())
     names = [s["name"] for s in raw["stages"]]
-    assert names == ["layer1", "layer2", "single_layer", "compare", "report"]
+    assert names[:5] == ["layer1", "layer2", "single_layer", "compare", "report"]
+    raw["stages"] = raw["stages"][:5]  # the main comparison; test_ablations.py runs the ablations after it
     for stage in raw["stages"]:
         if "recipe" in stage:
             stage["recipe"] = str(RECIPES / stage["recipe"])
