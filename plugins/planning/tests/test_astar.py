@@ -97,7 +97,8 @@ def test_unreachable_goal_returns_none():
 def load_movingai():
     map_path, scen_path = MOVINGAI / "arena.map", MOVINGAI / "arena.map.scen"
     if not map_path.exists() or not scen_path.exists():
-        pytest.skip(f"Moving AI data not found in {MOVINGAI}")
+        pytest.skip(f"needs external data, not shipped: a Moving AI benchmark map and its scenarios (with the "
+                    f"published optimal lengths) in {MOVINGAI}")
     lines = map_path.read_text().splitlines()
     start = lines.index("map") + 1
     height = int(lines[1].split()[1])
