@@ -197,8 +197,8 @@ def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: st
 
     if statistic not in ("median", "mean"):
         raise UserError(f"compare: --stat must be median or mean, got {statistic!r}")
-    if generation is not None and (isinstance(generation, bool) or not isinstance(generation, int) or generation < 0):
-        raise UserError(f"compare: the generation must be a whole number >= 0, got {generation!r}")
+    if generation is not None and generation < 0:
+        raise UserError(f"compare: the generation must be a whole number >= 0, got {generation}")
     out = Path(out)
     summary = summarise(groups, generation)
     when = "Final figures" if generation is None else f"Figures at generation {generation:,}"
