@@ -1,3 +1,5 @@
+import warnings
+
 import numpy as np
 import pytest
 
@@ -529,10 +531,14 @@ def test_grid_a_nan_descriptor_has_no_cell_and_spoils_no_other(mode):
     from qdframe.containers.grid import Grid
 
     g = Grid(shape=[4, 4], bounds=[(0, 1), (0, 1)], out_of_bounds=mode, genome_dim=1)
-    d = np.array([[np.nan, 0.5], [0.6, 0.1], [0.1, np.inf], [0.9, 0.9]])
-    assert g.cell_index(d).tolist() == [-1, 2 * 4 + 0, -1, 3 * 4 + 3]  # row-major: x cell * 4 + y cell
-    coords, inside = g.cell_coords(d)
-    assert inside.tolist() == [False, True, False, True]
+    d = np.array([[np.nan, 0.5], [0.6, 0.1], [0.1, np.inf], [0.9, 0.9], [-np.inf, 0.2], [1e308, -1e308]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no "invalid value encountered in cast" on the way
+        cells = g.cell_index(d).tolist()
+        coords, inside = g.cell_coords(d)
+    far = 3 * 4 + 0 if mode == "clip" else -1  # 1e308 clips into the last x cell, -1e308 the first y cell
+    assert cells == [-1, 2 * 4 + 0, -1, 3 * 4 + 3, -1, far]  # row-major: x cell * 4 + y cell
+    assert inside.tolist() == [False, True, False, True, False, False]
 
 
 def test_grid_passes_the_soft_archive_parameters_on(batch):

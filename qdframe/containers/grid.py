@@ -57,8 +57,10 @@ class Grid(CellContainer):
         inside = np.all((d >= self.low) & (d <= self.high), axis=1) & np.all(np.isfinite(d), axis=1)
         frac = (d - self.low) / (self.high - self.low)
         dims = np.asarray(self.shape)
-        # a tiny epsilon keeps descriptors computed exactly on a boundary in the upper cell
-        coords = np.floor(np.nan_to_num(frac) * dims + 1e-9).astype(np.int64)
+        # non-finite and far-out descriptors are clamped before the cast (their cell is decided by
+        # ``inside``); a tiny epsilon keeps descriptors exactly on a boundary in the upper cell
+        frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
+        coords = np.floor(frac * dims + 1e-9).astype(np.int64)
         return np.clip(coords, 0, dims - 1), inside
 
     def cell_index(self, descriptors: np.ndarray) -> np.ndarray:
