@@ -24,6 +24,8 @@
 #                      x -1.05..1.15, y -0.65..0.75 m), which also tests whether the bounds
 #                      explain the thesis's 5,347.
 # 27 ablation runs of about 37 minutes each on 2 idle cores (40 walks/s): about 17 hours more.
+# Last, the tie-back to pybullet: one seed per arm evolved in pybullet at 1/240 s (no fast mode),
+# compared with the MuJoCo arms (stage compare_engines): 2 runs of about 5 h 45 min.
 # On a Dask cluster: --set 'executor={type: dask, address: ...}' (docs/tutorials/dask.md).
 # Compare the arms by hand, at any generation:
 #   qdframe compare runs/dllm-study-mujoco/layer2 runs/dllm-study-mujoco/single_layer --generation 1000 --out runs/study-1000
@@ -32,7 +34,8 @@ name: dllm-study-mujoco
 description: >
   Layer 2 against the single-layer baseline, 5 seeds each at the thesis's budgets on MuJoCo at
   1/300 s (about 8.5 hours on 2 cores), then 27 ablation runs at 1,000 generations (about 17
-  hours more); it resumes where it stopped when run again.
+  hours more), then one seed per arm in pybullet at 1/240 s (about 11.5 hours more); it resumes
+  where it stopped when run again.
 stages:
   - name: layer1
     recipe: hexapod-layer1.yaml
@@ -127,3 +130,19 @@ stages:
   - name: compare_fitted
     stage: compare
     inputs: {hierarchical: layer2_fitted, single_layer: single_fitted}
+  # The tie-back to pybullet: one seed per arm evolved at the thesis's budget in pybullet at
+  # 1/240 s (no fast mode, no re-check; about 5 h 45 min a run, 8.7 walks/s), compared with the
+  # MuJoCo arms above, so the study ties back to the pybullet runs of dllm-paper.yaml.
+  - name: layer2_pybullet
+    recipe: hexapod-layer2.yaml
+    foreach: {seed: [0]}
+    set: [task.engine=pybullet, task.timestep=0.004166666666666667, recheck=null]
+    inputs: {repertoires: layer1}
+  - name: single_pybullet
+    recipe: hexapod-single-layer.yaml
+    foreach: {seed: [0]}
+    set: [task.engine=pybullet, task.timestep=0.004166666666666667, recheck=null]
+  - name: compare_engines
+    stage: compare
+    inputs: {hierarchical_mujoco: layer2, single_layer_mujoco: single_layer,
+             hierarchical_pybullet: layer2_pybullet, single_layer_pybullet: single_pybullet}

@@ -139,14 +139,22 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     for stage in ("layer2", "single_layer", "single_servo", "layer2_axis", "single_fitted"):
         assert task(stage)["engine"] == "mujoco" and task(stage)["timestep"] == pytest.approx(1 / 300)
     assert len(list((out / "layer2").iterdir())) == 5 and len(list((out / "single_servo").iterdir())) == 3
+    for stage in ("layer2_pybullet", "single_pybullet"):  # the tie-back: one seed, pybullet at 240 Hz
+        tie = RunDir(out / stage / "seed0").read_recipe()
+        assert tie["task"]["engine"] == "pybullet" and tie["task"]["timestep"] == pytest.approx(1 / 240)
+        assert tie["recheck"] is None and [p.name for p in (out / stage).iterdir()] == ["seed0"]
     arms = {"compare": ["hierarchical", "single_layer"], "compare_1000": ["hierarchical", "single_layer"],
             "compare_bounds": ["hierarchical", "single_layer", "single_layer_servo_range"],
-            **{f"compare_{v}": ["hierarchical", "single_layer"] for v in ("unwrapped", "axis", "no_near_start", "fitted")}}
+            **{f"compare_{v}": ["hierarchical", "single_layer"] for v in ("unwrapped", "axis", "no_near_start", "fitted")},
+            "compare_engines": ["hierarchical_mujoco", "single_layer_mujoco", "hierarchical_pybullet",
+                                "single_layer_pybullet"]}
+    seeds = {"compare_engines": [5, 5, 1, 1]}
     for stage, labels in arms.items():
         summary = json.loads((out / stage / "comparison.json").read_text())
         assert list(summary["groups"]) == labels
         assert summary["generation"] == (1 if stage in ("compare_1000", "compare_bounds") else None)
         main = stage in ("compare", "compare_1000", "compare_bounds")  # the main arms: 5 seeds
-        assert [len(g["runs"]) for g in summary["groups"].values()] == [5 if main and label != "single_layer_servo_range"
-                                                                        else 3 for label in labels]
-        assert len(summary["tests"]) == len(labels) * (len(labels) - 1) // 2
+        assert [len(g["runs"]) for g in summary["groups"].values()] == seeds.get(stage, [
+            5 if main and label != "single_layer_servo_range" else 3 for label in labels])
+        tested = sum(len(g["runs"]) > 1 for g in summary["groups"].values())  # a rank test needs 2 runs a side
+        assert len(summary["tests"]) == tested * (tested - 1) // 2
