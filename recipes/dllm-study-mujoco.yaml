@@ -19,9 +19,9 @@
 #                      (task.min_distance = 0: every walk scored against its arc's tangent);
 #   fitted grids       each arm's 100 x 100 grid fitted to its own reach instead of the shared
 #                      x +-1.25, y +-0.8 m (the reaches of the MuJoCo runs at 2,000 generations:
-#                      layer 2 x -0.87..0.78, y -0.45..0.52 m over seeds 0-1, so x -0.9..0.85,
-#                      y +-0.55 m; the single layer x -0.99..1.08, y -0.60..0.72 m on seed 0, so
-#                      x -1.05..1.15, y -0.65..0.75 m), which also tests whether the bounds
+#                      layer 2 x -0.90..0.78, y -0.45..0.52 m over seeds 0-2, so x -0.95..0.85,
+#                      y +-0.55 m; the single layer x -0.99..1.08, y -0.77..0.72 m over seeds 0-1, so
+#                      x -1.05..1.15, y -0.8..0.75 m), which also tests whether the bounds
 #                      explain the thesis's 5,347.
 # 27 ablation runs of about 37 minutes each on 2 idle cores (40 walks/s): about 17 hours more.
 # Last, the tie-back to pybullet: one seed per arm evolved in pybullet at 1/240 s (no fast mode),
@@ -120,13 +120,13 @@ stages:
     recipe: hexapod-layer2.yaml
     foreach: {seed: [0, 1, 2]}
     set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
-          "container.bounds=[[-0.9, 0.85], [-0.55, 0.55]]"]
+          "container.bounds=[[-0.95, 0.85], [-0.55, 0.55]]"]
     inputs: {repertoires: layer1}
   - name: single_fitted
     recipe: hexapod-single-layer.yaml
     foreach: {seed: [0, 1, 2]}
     set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
-          "container.bounds=[[-1.05, 1.15], [-0.65, 0.75]]"]
+          "container.bounds=[[-1.05, 1.15], [-0.8, 0.75]]"]
   - name: compare_fitted
     stage: compare
     inputs: {hierarchical: layer2_fitted, single_layer: single_fitted}
