@@ -23,7 +23,8 @@
 #                      y +-0.55 m; the single layer x -0.99..1.08, y -0.77..0.72 m over seeds 0-1, so
 #                      x -1.05..1.15, y -0.8..0.75 m), which also tests whether the bounds
 #                      explain the thesis's 5,347.
-# 27 ablation runs of about 37 minutes each on 2 idle cores (40 walks/s): about 17 hours more.
+# 27 ablation runs of about 25 minutes each on 2 idle cores (60 walks/s; more with self-collision):
+# about 12 hours more.
 # Last, the tie-back to pybullet: one seed per arm evolved in pybullet at 1/240 s (no fast mode),
 # compared with the MuJoCo arms (stage compare_engines): 2 runs of about 5 h 45 min.
 # On a Dask cluster: --set 'executor={type: dask, address: ...}' (docs/tutorials/dask.md).
@@ -33,7 +34,7 @@
 name: dllm-study-mujoco
 description: >
   Layer 2 against the single-layer baseline, 5 seeds each at the thesis's budgets on MuJoCo at
-  1/300 s (about 8.5 hours on 2 cores), then 27 ablation runs at 1,000 generations (about 17
+  1/300 s (about 8.5 hours on 2 cores), then 27 ablation runs at 1,000 generations (about 12
   hours more), then one seed per arm in pybullet at 1/240 s (about 11.5 hours more); it resumes
   where it stopped when run again.
 stages:
