@@ -304,6 +304,63 @@ def test_worker_killed_between_batches_is_replaced(tmp_path):
         assert victim not in ex.pids and victim not in set(ev.extras["pid"].tolist())
 
 
+class StrandingDaskExecutor(DaskExecutor):
+    """Its first job is pinned, loosely, to a worker that left while the cluster had none, the
+    state a scale-down leaves behind: dask keeps such a job waiting after new workers join."""
+
+    GONE = "tcp://127.0.0.1:9"
+
+    def _submit(self, batch, inflight):
+        from qdframe.executors.dask import _evaluate
+
+        if not getattr(self, "stranded", None):
+            self._scale_and_wait(0)
+            job = batch.pending.popleft()
+            self.stranded = self._client.submit(_evaluate, self._token, self._spec, batch.genomes[job],
+                                                batch.seeds[job], workers=[self.GONE], allow_other_workers=True,
+                                                pure=False)
+            inflight[self.stranded] = (job, self.GONE, None)
+            self._scale_and_wait(1)
+            self._workers_at = -float("inf")
+        super()._submit(batch, inflight)
+
+    def _scale_and_wait(self, n: int) -> None:
+        self._cluster.scale(n)
+        deadline = time.monotonic() + 30
+        while len(self._client.nthreads()) != n and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert len(self._client.nthreads()) == n
+
+
+def test_dask_job_stranded_by_a_worker_that_left_is_handed_out_again(tmp_path):
+    """A job dask left waiting for a worker that is gone runs on the workers there are (it
+    hung the batch for ever before), and the batch has the reference's results."""
+    import threading
+
+    def stranded_state(dask_scheduler, key):
+        return dask_scheduler.tasks[key].state if key in dask_scheduler.tasks else None
+
+    genomes, seeds = batch(4)
+    result, states = {}, []
+    with StrandingDaskExecutor(workers=1, chunk_size=1) as ex:
+        ex.start(spec(tmp_path))
+        original = ex._requeue_stranded
+
+        def watched(batch_, inflight):
+            if ex.stranded in inflight:
+                states.append(ex._client.run_on_scheduler(stranded_state, key=ex.stranded.key))
+            original(batch_, inflight)
+
+        ex._requeue_stranded = watched
+        thread = threading.Thread(target=lambda: result.update(zip(("ev", "status"), ex.evaluate(genomes, seeds))))
+        thread.start()
+        thread.join(120)
+        assert not thread.is_alive(), "the batch waits for ever on the stranded job"
+    assert "no-worker" in states  # dask did strand it: this is the case under test
+    assert (result["status"] == Status.OK).all()
+    assert same_bits(result["ev"].fitness, reference(genomes, seeds).fitness)
+
+
 def test_dask_local_cluster_that_lost_its_workers_gets_new_ones(tmp_path):
     """Jobs never wait for ever on the executor's own cluster: with every worker gone (its
     nannies closed), a new set is started and the batch completes with the reference's results."""

@@ -8,7 +8,8 @@ gives each idle worker thread one job pinned to it, so a deadline starts about w
 running and no job waits behind (and dies with) another; a job past its deadline has its worker
 process killed, and its nanny starts a new one. Jobs never wait for ever on a cluster without
 workers: the executor's own LocalCluster gets a fresh set after ``no_worker_grace`` s (30), and a
-cluster of the user's is given up with a RuntimeError after NO_WORKER_LIMIT s (300).
+cluster of the user's is given up with a RuntimeError after NO_WORKER_LIMIT s (300). A job that
+dask keeps waiting for a worker that has left is handed out again (``_stranded``).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from ..task import Evaluation, Task, TaskSpec
 from .base import Batch, Executor, Failure, run_job
 
 NO_WORKER_LIMIT = 300.0  # s with jobs waiting and no worker before a user's cluster is given up
+STRANDED_CHECK = 1.0  # s between looks for running jobs whose worker has left (see _stranded)
 
 # Scheduler setting the fault tolerance relies on: no dask-side re-runs of a job whose worker
 # died (the executor retries individually instead; dask's default re-runs it 3 more times).
@@ -91,6 +93,13 @@ def _allowed_failures(dask_scheduler=None) -> int:
 
 def _has_worker(address: str, dask_scheduler=None) -> bool:
     return address in dask_scheduler.workers
+
+
+def _stranded(keys: list, dask_scheduler=None) -> list:
+    """On the scheduler: the keys waiting for a worker ('no-worker'). A job pinned, loosely, to a
+    worker that left while no worker was there stays so even after new workers join (the
+    scheduler offers them only tasks they are listed for), so the executor hands it out again."""
+    return [key for key in keys if (ts := dask_scheduler.tasks.get(key)) is not None and ts.state == "no-worker"]
 
 
 def _processing_on(keys: list, dask_scheduler=None) -> dict:
@@ -184,8 +193,9 @@ class DaskExecutor(Executor):
             idle_since = None
             deadlines = [d for _, _, d in inflight.values() if d is not None]
             timeout = max(0.0, min(deadlines) - time.monotonic()) if deadlines else None
-            if batch.pending:  # look again soon for workers that joined or came back
-                timeout = min(timeout, 0.2) if timeout is not None else 0.2
+            # look again soon for workers that joined or came back (pending jobs), or left (their jobs)
+            poll = 0.2 if batch.pending else STRANDED_CHECK
+            timeout = min(timeout, poll) if timeout is not None else poll
             try:
                 done = wait(list(inflight), timeout=timeout, return_when="FIRST_COMPLETED").done
             except TimeoutError:
@@ -208,6 +218,8 @@ class DaskExecutor(Executor):
                 else:
                     batch.settle(job, outcome)
             self._expire(batch, inflight)
+            if not done:
+                self._requeue_stranded(batch, inflight)
 
     def _no_workers(self, since: float | None) -> float:
         """Jobs are waiting and no worker takes them (since: monotonic s, None the first time).
@@ -249,6 +261,19 @@ class DaskExecutor(Executor):
                 )
                 limit = batch.deadline(job)
                 inflight[future] = (job, address, None if limit is None else time.monotonic() + limit)
+
+    def _requeue_stranded(self, batch: Batch, inflight: dict) -> None:
+        """Hand out again the jobs whose worker has left and that dask keeps waiting for it."""
+        if time.monotonic() - self._workers_at > 0.5:
+            self._workers, self._workers_at = self._client.nthreads(), time.monotonic()
+        orphans = {f.key: f for f, (_, address, _) in inflight.items() if address not in self._workers}
+        if not orphans:
+            return
+        for key in self._client.run_on_scheduler(_stranded, list(orphans)):
+            future = orphans[key]
+            job, _, _ = inflight.pop(future)
+            future.cancel()
+            batch.pending.appendleft(job)
 
     def _expire(self, batch: Batch, inflight: dict) -> None:
         """Kill the workers of jobs running past their deadline; restart the clock of the others."""
