@@ -248,9 +248,7 @@ class DaskExecutor(Executor):
         busy: dict[str, int] = {}
         for _, address, _ in inflight.values():
             busy[address] = busy.get(address, 0) + 1
-        if time.monotonic() - self._workers_at > 0.5:  # a scheduler round trip: not every job
-            self._workers, self._workers_at = self._client.nthreads(), time.monotonic()
-        for address, nthreads in self._workers.items():
+        for address, nthreads in self._current_workers().items():
             for _ in range(nthreads - busy.get(address, 0)):
                 if not batch.pending:
                     return
@@ -262,11 +260,16 @@ class DaskExecutor(Executor):
                 limit = batch.deadline(job)
                 inflight[future] = (job, address, None if limit is None else time.monotonic() + limit)
 
-    def _requeue_stranded(self, batch: Batch, inflight: dict) -> None:
-        """Hand out again the jobs whose worker has left and that dask keeps waiting for it."""
+    def _current_workers(self) -> dict:
+        """address -> threads, asked of the scheduler at most every 0.5 s (a round trip)."""
         if time.monotonic() - self._workers_at > 0.5:
             self._workers, self._workers_at = self._client.nthreads(), time.monotonic()
-        orphans = {f.key: f for f, (_, address, _) in inflight.items() if address not in self._workers}
+        return self._workers
+
+    def _requeue_stranded(self, batch: Batch, inflight: dict) -> None:
+        """Hand out again the jobs whose worker has left and that dask keeps waiting for it."""
+        workers = self._current_workers()
+        orphans = {f.key: f for f, (_, address, _) in inflight.items() if address not in workers}
         if not orphans:
             return
         for key in self._client.run_on_scheduler(_stranded, list(orphans)):
