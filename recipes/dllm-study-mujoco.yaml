@@ -2,7 +2,8 @@
 # (the controlled factor: both arms are compared given the same primitives), then layer 2 and the
 # single-layer baseline at the thesis's budgets (180,100 walks each) on MuJoCo at its faithful
 # timestep (1/300 s, no fast mode, no re-check), 5 seeds per arm. About 50 minutes per run on two
-# idle cores, so about 8.5 hours to the main comparison (stages compare and report); an
+# idle cores, so about 8.5 hours to the main comparison (stages compare and report; between them
+# the four planning scenarios on the 5 hierarchical repertoires, about 15 minutes); an
 # interrupted study resumes where it stopped (run the same command again).
 # Then the ablations that could explain why our baseline's controllers are as good as the
 # hierarchy's, where the thesis finds them worse (-0.26 against -0.13 rad): each changes one thing
@@ -34,7 +35,7 @@
 name: dllm-study-mujoco
 description: >
   Layer 2 against the single-layer baseline, 5 seeds each at the thesis's budgets on MuJoCo at
-  1/300 s (about 8.5 hours on 2 cores), then 27 ablation runs at 1,000 generations (about 12
+  1/300 s (about 8.5 hours on 2 cores) and the planning scenarios on each repertoire, then 27 ablation runs at 1,000 generations (about 12
   hours more), then one seed per arm in pybullet at 1/240 s (about 11.5 hours more); it resumes
   where it stopped when run again.
 stages:
@@ -54,13 +55,35 @@ stages:
   # Appended after the runs above (a new stage leaves the earlier stages' hashes, and so their
   # runs, as they are): the two arms compared over their seeds (median and inter-quartile curves,
   # the final figures with intervals, Mann-Whitney U; runs/dllm-study-mujoco/compare/comparison.md),
-  # and the reproduction report with the group table beside the thesis's numbers.
+  # the planning scenarios over the repertoires, and the reproduction report with the group
+  # tables beside the thesis's numbers.
   - name: compare
     stage: compare
     inputs: {hierarchical: layer2, single_layer: single_layer}
+  # The four planning scenarios on each of the 5 hierarchical repertoires, planner seeds 0-4 (25
+  # runs a scenario, pooled in its summary; the wall with MCTS + A* only, as MCTS alone does not get
+  # round it): about 15 minutes in all.
+  - name: goals
+    stage: plan
+    params: {plan: planning-goals.yaml, set: [seed=null, "seeds=[0, 1, 2, 3, 4]"]}
+    inputs: {repertoire: layer2}
+  - name: wall
+    stage: plan
+    params: {plan: planning-wall.yaml, set: [seed=null, "seeds=[0, 1, 2, 3, 4]",
+             "variants=[{name: mcts_astar, mcts: {iterations: 1000, expansion: astar}}]"]}
+    inputs: {repertoire: layer2}
+  - name: uneven
+    stage: plan
+    params: {plan: planning-uneven.yaml, set: [seed=null, "seeds=[0, 1, 2, 3, 4]"]}
+    inputs: {repertoire: layer2}
+  - name: changing
+    stage: plan
+    params: {plan: planning-changing.yaml, set: [seed=null, "seeds=[0, 1, 2, 3, 4]"]}
+    inputs: {repertoire: layer2}
   - name: report
     stage: dllm_report
-    inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer}
+    inputs: {layer1: layer1, layer2: layer2, single_layer: single_layer, goals: goals, wall: wall,
+             uneven: uneven, changing: changing}
   # The ablations, appended after the main comparison (new stages leave the earlier ones' hashes).
   - name: compare_1000
     stage: compare

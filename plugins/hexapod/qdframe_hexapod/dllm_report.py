@@ -39,6 +39,8 @@ THESIS = {
     "wall_mcts": "reached (10,000 iterations), off the optimum, one wall contact",
     "swing": "adaptive about as fast as max height; energy about 0.78 per step",
 }
+PLAN_SCENARIOS = (("goals", "eight goals"), ("wall", "wall"), ("uneven", "uneven terrain"),
+                  ("changing", "changing terrain"))
 DAMAGE_SCENARIOS = (("damage_goal", "one goal"), ("damage_goals", "eight goals"))
 
 
@@ -114,10 +116,43 @@ def _members_task(recipe: dict) -> dict:
     return {**recipe["task"], **((recipe.get("recheck") or {}).get("task") or {})}
 
 
-def _plan_rows(folder: Path | None) -> list[dict]:
+def _plan_summary(folder: Path | None) -> dict | None:
+    """A plan stage's summary.json (None when it has none)."""
     if folder is None or not (Path(folder) / "summary.json").exists():
-        return []
-    return json.loads((Path(folder) / "summary.json").read_text())["rows"]
+        return None
+    return json.loads((Path(folder) / "summary.json").read_text())
+
+
+def _thesis(scenario: str, variant: str) -> str:
+    if scenario == "wall":
+        return THESIS["wall_astar"] if "astar" in variant else THESIS["wall_mcts"]
+    return {"goals": THESIS["goals"], "uneven": THESIS["swing"],
+            "changing": "swing raised on the obstacles only"}[scenario]
+
+
+def _row_cell(scenario: str, r: dict) -> str:
+    """One run's goal row (a plan's summary.json row) in words (the wall, uneven or changing terrain)."""
+    if scenario == "wall":
+        return (f"{r['status']}, {r['steps']} controllers, path {r['path_length']:.1f} m vs A* "
+                f"{r['astar_length']:.1f} m, {r['collisions']} collisions, {r['wall_contacts']} wall contacts")
+    if scenario == "uneven":
+        return (f"{r['status']}, {r['steps']} controllers, energy {r['energy']:.1f} "
+                f"({r['energy'] / max(r['steps'], 1):.2f} per step), {r['collisions']} trips")
+    return f"{r['status']}, {r['steps']} controllers, mean x {r['mean_x']:.2f}, {r['collisions']} trips"
+
+
+def _search(r: dict) -> str:
+    """' (A*-guided expansion, 1,000 iterations)': how an MCTS row searched ('' for other planners)."""
+    if "iterations" not in r:
+        return ""
+    return f" ({'A*-guided' if r['expansion'] == 'astar' else 'uniform'} expansion, {r['iterations']:,} iterations)"
+
+
+def _group_cell(g: dict) -> str:
+    """A variant group over runs (a plan's summary.json groups entry) in words."""
+    return (f"{g['reached']}/{g['goals']} goals reached over {g['runs']} runs; per run: "
+            f"{cell_ci(g['controllers'], 1)} controllers, path / A* optimum {cell_ci(g['path_ratio'], 2)}, "
+            f"energy {cell_ci(g['energy'], 1)} ({cell_ci(g['energy_per_step'], 2)} per controller)")
 
 
 class DllmReport:
@@ -273,41 +308,50 @@ class DllmReport:
                       + f"; median {np.median(means):.0%} (thesis {THESIS['versatility']}).")
 
     def _planning(self, page: Page, get: dict, out: Path) -> None:
+        """The four scenarios: one row per run, or per variant group where a plan ran over seeds
+        or repertoires (mean ± 95 % t-interval per run); each group's first run's figures."""
         page.heading("Layer 3: planning (MCTS + A*, model predictive control) and swing-height adaptation")
-        rows = []
-        goals = _plan_rows(get.get("goals"))
-        if goals:
-            reached = sum(r["status"] == "reached" for r in goals)
-            ratio = np.mean([r["path_length"] / r["astar_length"] for r in goals if r["astar_length"]])
-            rows.append(["eight goals", f"{reached} of {len(goals)} reached; path / A* optimum {ratio:.2f}; "
-                         f"{sum(r['steps'] for r in goals)} controllers", THESIS["goals"]])
-        for r in _plan_rows(get.get("wall")):
-            search = (f" ({'A*-guided' if r['expansion'] == 'astar' else 'uniform'} expansion, "
-                      f"{r['iterations']:,} iterations)" if "iterations" in r else "")
-            rows.append([f"wall, {r['variant']}{search}", f"{r['status']}, {r['steps']} controllers, path "
-                         f"{r['path_length']:.1f} m vs A* {r['astar_length']:.1f} m, {r['collisions']} "
-                         f"collisions, {r['wall_contacts']} wall contacts",
-                         THESIS["wall_astar"] if "astar" in r["variant"] else THESIS["wall_mcts"]])
-        for r in _plan_rows(get.get("uneven")):
-            rows.append([f"uneven terrain, {r['variant']}", f"{r['status']}, {r['steps']} controllers, energy "
-                         f"{r['energy']:.1f} ({r['energy'] / max(r['steps'], 1):.2f} per step), "
-                         f"{r['collisions']} trips", THESIS["swing"]])
-        for r in _plan_rows(get.get("changing")):
-            rows.append([f"changing terrain, {r['variant']}", f"{r['status']}, {r['steps']} controllers, "
-                         f"mean x {r['mean_x']:.2f}, {r['collisions']} trips", "swing raised on the obstacles only"])
+        rows, pooled = [], False
+        for key, label in PLAN_SCENARIOS:
+            summary = _plan_summary(get.get(key))
+            if summary is None:
+                continue
+            groups = summary.get("groups") or {}
+            pooled = pooled or bool(groups)
+            rows += [[f"{label}, {group}", _group_cell(g), _thesis(key, group)] for group, g in groups.items()]
+            single = [r for r in summary["rows"] if r.get("group", r["variant"]) not in groups]
+            if key == "goals" and single:  # one run over the goals: one row
+                reached = sum(r["status"] == "reached" for r in single)
+                ratio = np.mean([r["path_length"] / r["astar_length"] for r in single if r["astar_length"]])
+                rows.append([label, f"{reached} of {len(single)} reached; path / A* optimum {ratio:.2f}; "
+                             f"{sum(r['steps'] for r in single)} controllers", THESIS["goals"]])
+            elif single:
+                rows += [[f"{label}, {r['variant']}{_search(r)}", _row_cell(key, r), _thesis(key, r["variant"])]
+                         for r in single]
         if not rows:
             page.text("No planning stages were given.")
             return
+        if pooled:
+            page.text("Where a scenario ran over several seeds (or repertoires), a row is a variant group: "
+                      "per run (a seed on a repertoire, all its goals), mean ± 95 % t-interval over the runs.")
         page.table(["scenario", "ours", "thesis"], rows)
         for key, caption in (("goals", "Eight goals (thesis figure 4.6)"), ("wall", "Wall (thesis figure 4.7)"),
                              ("uneven", "Uneven terrain: distance and energy (thesis figure 4.8)"),
                              ("changing", "Changing terrain (thesis figure 4.9)")):
-            folder = get.get(key)
-            if folder is None:
+            summary = _plan_summary(get.get(key))
+            if summary is None:
                 continue
-            for png in sorted(Path(folder).rglob("*.png")):
-                if png.name in ("trajectories.png", "progress.png"):
-                    rel = png.relative_to(folder)
+            folder = Path(get[key])
+            if summary.get("repertoires"):  # the figures of the first repertoire's run
+                folder = folder / next(iter(summary["repertoires"]))
+                summary = _plan_summary(folder)
+            firsts = {}
+            for r in summary["rows"]:
+                firsts.setdefault(r.get("group", r["variant"]), r["variant"])
+            pngs = [folder / v / "trajectories.png" for v in firsts.values()] + [folder / "progress.png"]
+            for png in pngs:
+                if png.exists():
+                    rel = png.relative_to(get[key])
                     name = f"{key}-{'-'.join(rel.parts)}"
                     page.image(_copy(png, out, name), f"{caption}: {rel.parent if rel.parent.name else key}")
 

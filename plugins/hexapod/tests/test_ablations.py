@@ -122,10 +122,18 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     from qdframe.pipeline import run_pipeline
     from qdframe.results import RunDir
 
+    import yaml
+
     text = (RECIPES / "dllm-study-mujoco.yaml").read_text()
     assert text.count("params: {generation: 1000}") == 2
-    (tmp_path / "study.yaml").write_text(text.replace("params: {generation: 1000}", "params: {generation: 1}")
-                                         .replace("recipe: hexapod-", f"recipe: {RECIPES}/hexapod-"))
+    raw = yaml.safe_load(text.replace("params: {generation: 1000}", "params: {generation: 1}"))
+    for stage in raw["stages"]:
+        if "recipe" in stage:
+            stage["recipe"] = str(RECIPES / stage["recipe"])
+        if stage.get("stage") == "plan":  # one controller per goal, one planner seed
+            stage["params"]["plan"] = str(RECIPES / stage["params"]["plan"])
+            stage["params"]["set"] += ["max_steps=1", "seeds=[0]"]
+    (tmp_path / "study.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
     out = run_pipeline(tmp_path / "study.yaml", tmp_path / "out", progress=False, log=lambda s: None,
                        overrides=["budget.generations=1", "init_size=4", "batch_size=2", "executor={type: serial}"])
     task = lambda stage: RunDir(out / stage / "seed1").read_recipe()["task"]  # noqa: E731
@@ -148,6 +156,19 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
             **{f"compare_{v}": ["hierarchical", "single_layer"] for v in ("unwrapped", "axis", "no_near_start", "fitted")},
             "compare_engines": ["hierarchical_mujoco", "single_layer_mujoco", "hierarchical_pybullet",
                                 "single_layer_pybullet"]}
+    for scenario, groups in (("goals", ["main"]), ("wall", ["mcts_astar"]), ("uneven", ["min_swing", "max_swing", "bo"]),
+                             ("changing", ["main"])):  # each on the 5 repertoires, pooled
+        plan = json.loads((out / scenario / "summary.json").read_text())
+        assert list(plan["repertoires"]) == [f"seed{i}" for i in range(5)]
+        assert list(plan["groups"]) == groups and {g["runs"] for g in plan["groups"].values()} == {5}
+    from scipy import stats
+
+    rows = json.loads((out / "uneven" / "summary.json").read_text())["rows"]
+    energy = [sum(r["energy"] for r in rows if r["variant"] == f"seed{i}/bo-seed0") for i in range(5)]
+    half = stats.t.ppf(0.975, 4) * np.std(energy, ddof=1) / np.sqrt(5)
+    md = (out / "report" / "report.md").read_text()
+    assert "| eight goals, main | " in md and "| wall, mcts_astar | " in md
+    assert f"| uneven terrain, bo | " in md and f"energy {np.mean(energy):.1f} ± {half:.1f} (" in md
     seeds = {"compare_engines": [5, 5, 1, 1]}
     for stage, labels in arms.items():
         summary = json.loads((out / stage / "comparison.json").read_text())

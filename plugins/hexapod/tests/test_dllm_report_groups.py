@@ -42,9 +42,11 @@ def study(tmp_path_factory):
     """recipes/dllm-study-mujoco.yaml's main comparison, at tiny budgets and two seeds per arm."""
     root = tmp_path_factory.mktemp("study")
     raw = yaml.safe_load((RECIPES / "dllm-study-mujoco.yaml").read_text())
-    names = [s["name"] for s in raw["stages"]]
-    assert names[:5] == ["layer1", "layer2", "single_layer", "compare", "report"]
-    raw["stages"] = raw["stages"][:5]  # the main comparison; test_ablations.py runs the ablations after it
+    main = ["layer1", "layer2", "single_layer", "compare", "report"]
+    # the main comparison; test_ablations.py runs the planning scenarios and the ablations with it
+    raw["stages"] = [s for s in raw["stages"] if s["name"] in main]
+    assert [s["name"] for s in raw["stages"]] == main
+    raw["stages"][-1]["inputs"] = {k: raw["stages"][-1]["inputs"][k] for k in ("layer1", "layer2", "single_layer")}
     for stage in raw["stages"]:
         if "recipe" in stage:
             stage["recipe"] = str(RECIPES / stage["recipe"])

@@ -78,7 +78,10 @@ def _is_arena(raw: dict) -> bool:
 
 class PlanStage:
     """Pipeline stage: run the plan ``plan`` with overrides ``set``; the input ``repertoire`` (an earlier
-    stage's run folder), when given, replaces the plan's.
+    stage's run folder), when given, replaces the plan's. Given a foreach stage (several run
+    folders), the plan runs once per repertoire into NAME/ (NAME the folder's name, e.g. seed0) and
+    the stage's summary.json / summary.md pool them (outputs.pooled_summary): the plan's groups
+    over repertoires and planner seeds.
 
     plan: a plan file, relative to the pipeline file's folder, or the plan itself as a mapping
     (its paths relative to that folder too). The pipeline reuses a finished stage when its params,
@@ -110,20 +113,36 @@ class PlanStage:
         return files + ([extra] if extra is not None and extra.exists() else [])  # a missing one: load_arena says so
 
     def run(self, inputs: dict, out: Path, progress: bool) -> None:
-        from .plan import apply_overrides, load_plan, plan_from_dict
+        import json
+
+        from .outputs import plain, pooled_markdown, pooled_summary
         from .runner import run_plan
 
         unknown = sorted(name for name in inputs if name != "repertoire")
         if unknown:
             raise UserError(f"plan stage: unknown input {unknown[0]!r} (inputs: repertoire)")
         repertoire = inputs.get("repertoire")
-        if isinstance(repertoire, list):
-            raise UserError("plan stage: inputs.repertoire must be one run folder, not a foreach stage")
+        if not isinstance(repertoire, list):
+            run_plan(self._load(repertoire), out, progress=progress)
+            return
+        names = [Path(folder).name for folder in repertoire]
+        if len(set(names)) < len(names):
+            raise UserError(f"plan stage: inputs.repertoire: two run folders share a name ({names}); "
+                            "the runs are written to one folder per name")
+        plans = [self._load(folder) for folder in repertoire]  # every one checked before any runs
+        out = Path(out)
+        summaries = {name: run_plan(plan, out / name, progress=progress) for name, plan in zip(names, plans)}
+        pooled = pooled_summary(summaries)
+        (out / "summary.json").write_text(json.dumps(plain(pooled), indent=1))
+        (out / "summary.md").write_text(pooled_markdown(pooled))
+
+    def _load(self, repertoire):
+        """The plan with ``repertoire`` (a run folder, or None: the plan's own)."""
+        from .plan import apply_overrides, load_plan, plan_from_dict
+
         if isinstance(self.plan, dict):
             data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")
             if repertoire is not None:
                 data["repertoire"] = str(repertoire)
-            plan = plan_from_dict(data, source="plan stage: params.plan", base_dir=self.base_dir)
-        else:
-            plan = load_plan(self.plan, self.overrides, repertoire=repertoire)
-        run_plan(plan, out, progress=progress)
+            return plan_from_dict(data, source="plan stage: params.plan", base_dir=self.base_dir)
+        return load_plan(self.plan, self.overrides, repertoire=repertoire)

@@ -12,6 +12,10 @@
   planning s per step, final distance (m), simulated seconds (None when the robot does not say),
   the median prediction error (m, |achieved - predicted| position per controller); then totals
   per variant and, for groups run over several seeds, ``group_table``'s means with 95 % intervals.
+- a plan run on several repertoires (the ``plan`` stage given a foreach stage's runs): each run in
+  ``NAME/`` (NAME its repertoire folder's name) and a pooled ``summary.json`` / ``summary.md``
+  (``pooled_summary``, ``pooled_markdown``): every row with its ``repertoire``, groups over all
+  repertoires and planner seeds, and each repertoire's own groups.
 - figures (``write_figures``): ``VARIANT/trajectories.png`` (thesis figures 4.6, 4.7, 4.9a),
   ``VARIANT/bo-NNN.png`` (the GP before controller NNN, figure 4.9b; adaptations with a GP model
   only), ``progress.png`` (distance to the goal and total energy per controller, 4.8b, c) and
@@ -122,8 +126,8 @@ def mean_interval(values) -> tuple[float, float]:
 def group_stats(rows: list[dict]) -> dict[str, dict]:
     """Per group of several seeds: runs, goals reached and per run (a seed's run, all its goals):
     the fraction of goals reached, controllers, simulated s, path length, path / A* optimum (summed
-    over the goals), energy per controller, median prediction error, each as (mean, 95 % half
-    width). Groups of one run are left out."""
+    over the goals), energy, energy per controller, median prediction error, each as (mean, 95 %
+    half width). A run is a variant (a row's ``variant``); groups of one run are left out."""
     runs: dict[str, dict[str, list]] = {}
     for r in rows:
         runs.setdefault(r.get("group", r["variant"]), {}).setdefault(r["variant"], []).append(r)
@@ -147,6 +151,7 @@ def group_stats(rows: list[dict]) -> dict[str, dict]:
             "path_length": each(lambda rs: sum(r["path_length"] for r in rs)),
             "path_ratio": each(lambda rs: None if any(r["astar_length"] is None for r in rs)
                                else sum(r["path_length"] for r in rs) / sum(r["astar_length"] for r in rs)),
+            "energy": each(lambda rs: sum(r["energy"] for r in rs)),
             "energy_per_step": each(lambda rs: sum(r["energy"] for r in rs) / max(sum(r["steps"] for r in rs), 1)),
             "prediction_error": each(lambda rs: None if any(r.get("prediction_error") is None for r in rs)
                                      else float(np.median([r["prediction_error"] for r in rs]))),
@@ -154,7 +159,7 @@ def group_stats(rows: list[dict]) -> dict[str, dict]:
     return out
 
 
-def group_table(rows: list[dict]) -> list[str]:
+def group_table(rows: list[dict], title: str = "Over seeds") -> list[str]:
     """Markdown lines of group_stats (nothing when no group has several seeds)."""
     stats = group_stats(rows)
     if not stats:
@@ -163,15 +168,46 @@ def group_table(rows: list[dict]) -> list[str]:
     def ci(v, fmt="{:.2f}"):
         return "-" if v is None else (fmt.format(v[0]) + ("" if np.isnan(v[1]) else " ± " + fmt.format(v[1])))
 
-    lines = ["", "Over seeds (per run: all its goals; mean ± 95 % t-interval half width):", "",
+    lines = ["", f"{title} (per run: all its goals; mean ± 95 % t-interval half width):", "",
              "| group | runs | goals reached | reached per run | controllers | simulated s | path m "
-             "| path / A* | energy per step | prediction error m |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "| path / A* | energy | energy per step | prediction error m |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for group, g in stats.items():
         lines.append(f"| {group} | {g['runs']} | {g['reached']}/{g['goals']} | {ci(g['reached_fraction'])} "
                      f"| {ci(g['controllers'], '{:.1f}')} | {ci(g['sim_seconds'], '{:.0f}')} "
-                     f"| {ci(g['path_length'])} | {ci(g['path_ratio'])} | {ci(g['energy_per_step'])} "
-                     f"| {ci(g['prediction_error'], '{:.3f}')} |")
+                     f"| {ci(g['path_length'])} | {ci(g['path_ratio'])} | {ci(g['energy'], '{:.1f}')} "
+                     f"| {ci(g['energy_per_step'])} | {ci(g['prediction_error'], '{:.3f}')} |")
     return lines
+
+
+def pooled_summary(summaries: dict[str, dict]) -> dict:
+    """One summary of a plan run on several repertoires (NAME -> run_plan's summary of its run in
+    NAME/): every row with its ``repertoire`` NAME and its variant as NAME/VARIANT (its group kept),
+    so ``groups`` pool a variant group over the repertoires and planner seeds; ``per_repertoire``:
+    NAME -> that run's own groups."""
+    first = next(iter(summaries.values()))
+    rows = [{**r, "repertoire": name, "variant": f"{name}/{r['variant']}"}
+            for name, s in summaries.items() for r in s["rows"]]
+    return {"name": first["name"], "plan": first["plan"], "arena": first["arena"],
+            "repertoires": {name: s["repertoire"] for name, s in summaries.items()},
+            "actions": {name: s["actions"] for name, s in summaries.items()}, "robot": first["robot"],
+            "robot_radius": first["robot_radius"], "rows": rows, "groups": group_stats(rows),
+            "per_repertoire": {name: s["groups"] for name, s in summaries.items()}}
+
+
+def pooled_markdown(summary: dict) -> str:
+    """summary.md of pooled_summary: the pooled groups, then each repertoire's (rows: NAME/summary.md)."""
+    lines = [f"# {summary['name']}", "",
+             f"plan `{summary['plan']}`, arena `{summary['arena']}`, robot `{summary['robot']['type']}` "
+             f"(radius {summary['robot_radius']:.3f} m), on {len(summary['repertoires'])} repertoires "
+             "(each run's rows in NAME/summary.md):", ""]
+    lines += [f"- {name}: `{path}` ({summary['actions'][name]} controllers)"
+              for name, path in summary["repertoires"].items()]
+    rows = summary["rows"]
+    lines += group_table(rows, f"Over the {len(summary['repertoires'])} repertoires and their seeds")
+    lines += group_table([{**r, "group": f"{r['repertoire']}: {r['group']}"} for r in rows],
+                         "Per repertoire, over its seeds")
+    return "\n".join(lines) + "\n"
 
 
 def write_figures(plan, episodes_by_variant: dict, recorders: dict, out: Path) -> None:

@@ -141,3 +141,57 @@ def test_the_outside_planner_gets_round_the_walls_of_a_map_arena(tmp_path, rover
     traj = json.loads((out / "main" / "trajectory.json").read_text())
     path = np.array(traj["goals"][0]["astar_path"])
     assert path[:, 1].max() > 2.0  # the grid path goes over the wall's top end (y = 2 m)
+
+
+def test_a_plan_stage_on_a_foreach_stage_runs_each_repertoire_and_pools_them(tmp_path, rover_run, on_path):
+    """Two repertoires (a foreach stage's runs) x two planner seeds: a run per repertoire in its
+    folder, and the pooled groups over the four runs (mean and t-interval computed here from the
+    runs' own rows)."""
+    import shutil
+
+    from scipy import stats
+
+    from qdframe.plugins import load_registry
+
+    runs = []
+    for name in ("seed0", "seed1"):
+        runs.append(tmp_path / "layer2" / name)
+        shutil.copytree(rover_run, runs[-1])
+    plan = plan_file(tmp_path, tmp_path / "not-a-run", seed=None, seeds=[0, 1], max_steps=30,
+                     planner={"type": "mcts", "iterations": 60})
+    stage = load_registry().get("stage", "plan")(plan=str(plan))
+    out = tmp_path / "stage"
+    stage.run({"repertoire": [str(r) for r in runs]}, out, progress=False)
+    pooled = json.loads((out / "summary.json").read_text())
+    assert pooled["repertoires"] == {"seed0": str(runs[0].resolve()), "seed1": str(runs[1].resolve())}
+    per_run = {}
+    for name in ("seed0", "seed1"):
+        own = json.loads((out / name / "summary.json").read_text())
+        assert own["repertoire"] == str((tmp_path / "layer2" / name).resolve())
+        assert (out / name / "main-seed1" / "trajectory.json").exists()
+        for r in own["rows"]:
+            per_run[f"{name}/{r['variant']}"] = r
+    assert {r["variant"]: r["repertoire"] for r in pooled["rows"]} == {
+        "seed0/main-seed0": "seed0", "seed0/main-seed1": "seed0", "seed1/main-seed0": "seed1",
+        "seed1/main-seed1": "seed1"}
+    g = pooled["groups"]["main"]
+    steps = [per_run[r["variant"]]["steps"] for r in pooled["rows"]]
+    energy = [per_run[r["variant"]]["energy"] for r in pooled["rows"]]
+    half = stats.t.ppf(0.975, 3) * np.std(steps, ddof=1) / 2
+    assert g["runs"] == 4 and g["goals"] == 4
+    assert g["controllers"] == pytest.approx([np.mean(steps), half])
+    assert g["energy"][0] == pytest.approx(np.mean(energy))
+    assert g["reached"] == sum(r["status"] == "reached" for r in per_run.values())
+    assert set(pooled["per_repertoire"]) == {"seed0", "seed1"}
+    assert pooled["per_repertoire"]["seed1"]["main"]["controllers"][0] == pytest.approx(np.mean(steps[2:]))
+    md = (out / "summary.md").read_text()
+    assert "Over the 2 repertoires and their seeds" in md and "| seed1: main | 2 |" in md
+
+
+def test_a_plan_stage_refuses_repertoires_that_share_a_folder_name(tmp_path, rover_run, on_path):
+    from qdframe.plugins import load_registry
+
+    stage = load_registry().get("stage", "plan")(plan=str(plan_file(tmp_path, rover_run)))
+    with pytest.raises(UserError, match=r"plan stage: inputs.repertoire: two run folders share a name"):
+        stage.run({"repertoire": [str(rover_run), str(rover_run)]}, tmp_path / "stage", progress=False)
+    assert not (tmp_path / "stage").exists()  # refused before anything ran
