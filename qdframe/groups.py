@@ -13,6 +13,12 @@ curves stop there), so runs of a longer budget compare with shorter ones where t
 a run's first G generations do not depend on its budget. Reach fill needs the container, so it
 is given only for runs that end at G.
 
+Mean fitness on shared cells: each run's mean fitness over the cells that every run of every
+group fills, so that groups which fill different regions compare on the same cells (a group
+that also fills cells where good controllers are hard to find has a lower mean fitness over
+its whole container without being worse cell for cell). Given only where every run is a grid
+run of one shape and bounds, read at its end.
+
 Final figures per group: median and inter-quartile range, mean and 95 % t-interval. Between each
 pair of groups with at least two runs each: the two-sided Mann-Whitney U test (scipy; exact for
 small samples without ties), its p-value and the effect size A12 = U / (n1 n2) (Vargha and
@@ -38,6 +44,7 @@ METRICS = {  # key -> (label, scale for display, format)
     "reach_fill": ("reach fill (%)", 100.0, ".1f"),
     "qd_score": ("QD score", 1.0, ".6g"),
     "mean_fitness": ("mean fitness", 1.0, ".4g"),
+    "shared_fitness": ("mean fitness on shared cells", 1.0, ".4g"),
 }
 CURVES = ("size", "coverage", "qd_score", "mean_fitness")
 
@@ -102,20 +109,43 @@ def _rows_to(folder: Path, rows: list[dict], generation: int | None) -> list[dic
 
 def finals(folders: list[Path], generation: int | None = None) -> dict[str, np.ndarray]:
     """Metric -> (runs,) values of each run at its end, or at ``generation`` (reach fill for
-    grids, and only where the run ends there; nan otherwise)."""
+    grids, and only where the run ends there; nan otherwise), but for shared_fitness (a
+    property of the runs together: ``shared_cells``)."""
     from .report import _load, _reach_fill
 
-    out: dict[str, list[float]] = {k: [] for k in METRICS}
+    out: dict[str, list[float]] = {k: [] for k in METRICS if k != "shared_fitness"}
     for folder in folders:
         path, recipe, rows = _load(folder, "compare")
         kept = _rows_to(folder, rows, generation)
         at_end = len(kept) == len(rows)
-        for key in METRICS:
+        for key in out:
             if key == "reach_fill":
                 out[key].append(_reach_fill(path, recipe) if at_end else np.nan)
             else:
                 out[key].append(float(kept[-1][key]))
     return {k: np.array(v) for k, v in out.items()}
+
+
+def shared_cells(folders: list[Path], generation: int | None = None) -> tuple[np.ndarray | None, list[dict]]:
+    """(the grid cells every run fills, each run's {cell: fitness}); (None, []) unless every run
+    is a grid run of one shape and bounds read at its end (cells then mean the same region)."""
+    from .report import _load
+    from .results import load_archive
+
+    geometry = None
+    for folder in folders:
+        _path, recipe, rows = _load(folder, "compare")
+        container = recipe.get("container") or {}
+        here = (container.get("type"), container.get("shape"), container.get("bounds"))
+        if here[0] != "grid" or geometry not in (None, here) or len(_rows_to(folder, rows, generation)) != len(rows):
+            return None, []
+        geometry = here
+    fitness = []
+    for folder in folders:
+        archive = load_archive(folder)
+        fitness.append(dict(zip(archive["slot"].tolist(), archive["fitness"].tolist())))
+    cells = set(fitness[0]).intersection(*fitness[1:])
+    return np.array(sorted(cells), dtype=int), fitness
 
 
 def group_curve(folders: list[Path], key: str, statistic: str, generation: int | None = None):
@@ -141,7 +171,8 @@ def group_curve(folders: list[Path], key: str, statistic: str, generation: int |
 def summarise(groups: dict[str, list[Path]], generation: int | None = None) -> dict:
     """The final figures of groups of runs, as plain data (JSON-ready):
 
-    {"metrics": [key, ...], "generation": generation, "groups": {label: {"runs": [folder, ...], "values": {key: [per run]},
+    {"metrics": [key, ...], "generation": generation, "shared_cells": how many (None: not given),
+    "groups": {label: {"runs": [folder, ...], "values": {key: [per run]},
     "summary": {key: interval(...) or None}}}, "tests": [{"a": label, "b": label, key: rank_test
     or None, ...}]}; a summary or test is None where a value is not finite (reach fill of a
     container that is not a grid, or a run read before its end). Tests: each pair of groups with
@@ -150,8 +181,16 @@ def summarise(groups: dict[str, list[Path]], generation: int | None = None) -> d
         for folder in folders:
             RunDir(folder).read_status()  # a clear error for a folder that is not a run
     values = {label: finals(folders, generation) for label, folders in groups.items()}
+    cells, fitness = shared_cells([f for folders in groups.values() for f in folders], generation)
+    first = 0  # the group's first run in fitness
+    for label, folders in groups.items():
+        values[label]["shared_fitness"] = np.array([
+            np.mean([fitness[first + i][c] for c in cells]) if cells is not None and len(cells) else np.nan
+            for i in range(len(folders))])
+        first += len(folders)
     finite = lambda v: bool(np.isfinite(v).all())  # noqa: E731
-    out = {"metrics": list(METRICS), "generation": generation, "groups": {}, "tests": []}
+    out = {"metrics": list(METRICS), "generation": generation,
+           "shared_cells": None if cells is None else len(cells), "groups": {}, "tests": []}
     for label, v in values.items():
         out["groups"][label] = {"runs": [str(f) for f in groups[label]],
                                 "values": {k: v[k].tolist() for k in METRICS},
@@ -209,6 +248,11 @@ def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: st
     for label, g in summary["groups"].items():
         cells = [cell(g["summary"][k], fmt, scale) for k, (_, scale, fmt) in METRICS.items()]
         lines.append(f"| {label} | {len(groups[label])} | " + " | ".join(cells) + " |")
+    shared = summary["shared_cells"]
+    lines += ["", "Mean fitness on shared cells: " + (
+        "n/a (given where every run is a grid run of one shape and bounds, read at its end)." if shared is None
+        else "n/a (no cell is filled by every run)." if shared == 0
+        else f"each run's mean over the {shared:,} cells every run fills.")]
     if summary["tests"]:
         lines += ["", "Two-sided Mann-Whitney U test between groups: U of the first group, p-value, "
                   "A12 (the chance that a run of the first scores higher; 0.5: no difference).", "",

@@ -149,3 +149,36 @@ def test_compare_at_a_generation_a_run_has_not_reached(seeds, tmp_path):
     r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), "--generation", "-1",
                         "--out", str(tmp_path / "cmp")], capture_output=True, text=True)
     assert r.returncode == 2 and "whole number >= 0, got -1" in r.stderr, r.stderr
+
+
+def test_mean_fitness_on_shared_cells_against_the_container_files(seeds, tmp_path):
+    """Each run's mean fitness over the cells every run fills, from the container files read here
+    with numpy (occupied masks intersected); the rank test on those; n/a where cells differ."""
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), str(seeds / "wide"),
+                        "--out", str(tmp_path / "cmp")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    files = {g: [np.load(f / "container.npz") for f in sorted((seeds / g).iterdir())] for g in ("narrow", "wide")}
+    every = np.logical_and.reduce([z["container/occupied"].astype(bool) for zs in files.values() for z in zs])
+    assert 0 < every.sum() < 400
+    means = {g: np.array([z["container/fitness"][every].mean() for z in zs]) for g, zs in files.items()}
+    table = (tmp_path / "cmp" / "comparison.md").read_text()
+    assert f"each run's mean over the {every.sum():,} cells every run fills" in table
+    header = [c.strip() for c in table.splitlines()[2].split("|")[1:-1]]
+    column = header.index("mean fitness on shared cells")
+    for group, values in means.items():
+        line = next(l for l in table.splitlines() if l.startswith(f"| {group} |"))
+        cell = [c.strip() for c in line.split("|")[1:-1]][column]
+        assert cell.startswith(f"{np.median(values):.4g} [{np.percentile(values, 25):.4g}, ")
+    t = rank_test(means["narrow"], means["wide"])
+    test_line = next(l for l in table.splitlines() if l.startswith("| narrow vs wide |"))
+    assert test_line.rstrip(" |").endswith(f"U {t['u']:.1f}, p {t['p']:.3g}, A12 {t['a12']:.2f}")
+    other = tmp_path / "other"  # another grid: its cells are other regions
+    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(QUICK), "--set", "budget.generations=2",
+                        "--set", "container.shape=[10, 10]", "--out", str(other), "--quiet"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    for args in ([str(seeds / "narrow"), str(other)], [str(seeds / "narrow"), "--generation", "3"]):
+        r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", *args, "--out", str(tmp_path / "n"),
+                            "--overwrite"], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        table = (tmp_path / "n" / "comparison.md").read_text()
+        assert "Mean fitness on shared cells: n/a (given where every run is a grid run of one shape" in table

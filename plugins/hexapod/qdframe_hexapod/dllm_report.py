@@ -261,23 +261,30 @@ class DllmReport:
         _, figures = compare_groups(groups, folder)
         summary = json.loads((folder / "comparison.json").read_text())
         columns = (("size", ",.0f", 1.0), ("reach_fill", ".1f", 100.0), ("mean_fitness", ".3f", 1.0),
-                   ("qd_score", ",.0f", 1.0))
+                   ("qd_score", ",.0f", 1.0), ("shared_fitness", ".3f", 1.0))
         rows = []
         for name, folders in groups.items():
             task = _members_task(RunDir(folders[0]).read_recipe())
             at = f"{task.get('engine', 'pybullet')}, {1 / task['timestep']:.0f} Hz"
             g = summary["groups"][name]["summary"]
             rows.append([name, at, str(len(folders))] + [cell(g[k], fmt, scale) for k, fmt, scale in columns])
-        rows += [["thesis, hierarchical", "", "1", THESIS["layer2_size"], "", THESIS["layer2_fitness"], ""],
-                 ["thesis, single layer", "", "1", THESIS["single_size"], "", THESIS["single_fitness"], ""]]
+        rows += [["thesis, hierarchical", "", "1", THESIS["layer2_size"], "", THESIS["layer2_fitness"], "", ""],
+                 ["thesis, single layer", "", "1", THESIS["single_size"], "", THESIS["single_fitness"], "", ""]]
         page.table(["repertoire", "physics", "seeds", "controllers", "reach fill (%)", "mean fitness (rad)",
-                    "QD score (offset -pi)"], rows)
+                    "QD score (offset -pi)", "mean fitness on shared cells (rad)"], rows)
+        shared = summary["shared_cells"]
         page.text("Each cell: median [inter-quartile range]; mean (95 % t-interval) over the seeds (one "
                   "value for a single run). Reach fill: the share of the grid cells inside the convex hull "
                   "of the filled ones that are filled; unlike the count it does not depend on how far the "
-                  "grid's bounds reach past where the robot can walk (the thesis does not state its bounds).")
+                  "grid's bounds reach past where the robot can walk (the thesis does not state its bounds). "
+                  + ("Mean fitness on shared cells: n/a, the runs' grids differ." if shared is None else
+                   "Mean fitness on shared cells: n/a, no cell is filled by every run." if shared == 0 else
+                   f"Mean fitness on shared cells: over the {shared:,} cells that every run of both arms "
+                   "fills, so the arms compare cell for cell (a mean over the whole repertoire also "
+                   "weighs where each arm reaches)."))
         if summary["tests"]:
-            page.table(["arms (first vs second)", "controllers", "reach fill", "mean fitness", "QD score"],
+            page.table(["arms (first vs second)", "controllers", "reach fill", "mean fitness", "QD score",
+                        "mean fitness on shared cells"],
                        [[f"{t['a']} vs {t['b']}"] + [rank_cell(t[k]) for k, _, _ in columns]
                         for t in summary["tests"]])
             page.text("Two-sided Mann-Whitney U test over the seeds: U of the first arm, p-value and A12 "

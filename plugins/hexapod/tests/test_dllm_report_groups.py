@@ -73,14 +73,18 @@ def test_the_report_shows_the_arms_as_groups_beside_the_thesis(study):
         assert row in md
         line = next(line for line in md.splitlines() if line.startswith(f"| {name} |"))
         assert spread(fill, ".1f", 100) in line and spread(fitness, ".3f") in line and spread(qd, ",.0f") in line
-        values[arm] = {"size": sizes, "reach_fill": fill, "mean_fitness": fitness, "qd_score": qd}
+        values[arm] = {"size": sizes, "reach_fill": fill, "mean_fitness": fitness, "qd_score": qd, "archives": archives}
+    # the cells every run fills: at these budgets none (tests/test_groups.py has the values)
+    every = set.intersection(*(set(a["slot"].tolist()) for arm in values.values() for a in arm["archives"]))
+    assert not every and "Mean fitness on shared cells: n/a, no cell is filled by every run." in md
     cells = []
     for key in ("size", "reach_fill", "mean_fitness", "qd_score"):
         u, p = mannwhitneyu(values["layer2"][key], values["single_layer"][key], alternative="two-sided")
         cells.append(f"U {u:.1f}, p {p:.3g}, A12 {u / 4:.2f}")
+    cells.append("n/a")
     assert "| hierarchical vs single layer | " + " | ".join(cells) + " |" in md
-    assert "| thesis, hierarchical |  | 1 | 5,347 |  | -0.13 |  |" in md
-    assert "| thesis, single layer |  | 1 | 5,762 |  | -0.26 |  |" in md
+    assert "| thesis, hierarchical |  | 1 | 5,347 |  | -0.13 |  |  |" in md
+    assert "| thesis, single layer |  | 1 | 5,762 |  | -0.26 |  |  |" in md
     assert "median [inter-quartile range]; mean (95 % t-interval) over the seeds" in md
     images = re.findall(r"\]\((figures/[^)]+)\)", md)
     assert {"figures/groups-compare-size.png", "figures/groups-compare-mean-fitness.png"} <= set(images)
