@@ -1,0 +1,63 @@
+"""Where the walking controllers of layer-2 repertoires are, and how good they are there.
+
+Per run of each group: the convex hull of the final positions (m^2), the controllers at the side
+(their final position more than 45 degrees from the x axis) and their mean fitness there and
+ahead / behind, the Spearman correlation of lateral distance |y| with fitness (thesis 4.2.1:
+"controllers with a lateral distance further away ... have lower quality"), the reach (x and y
+ranges, m) and, for hierarchical runs, layer 1's versatility (qdframe_hexapod.versatility); then
+per group the median [inter-quartile range]; mean (95 % t-interval) of each.
+Usage: python repertoire_sides.py GROUP_FOLDER [GROUP_FOLDER ...]   (a foreach stage's folder,
+e.g. runs/dllm-study-mujoco/layer2; its complete runs)
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import ConvexHull
+from scipy.stats import spearmanr
+
+from qdframe.groups import interval
+from qdframe.results import RunDir, load_archive
+from qdframe_hexapod.versatility import versatility
+
+SIDE = np.pi / 4  # rad from the x axis
+
+
+def figures(run: Path) -> dict:
+    a = load_archive(run)
+    xy, f = a["descriptor"][:, :2], a["fitness"]
+    side = np.abs(np.arctan2(xy[:, 1], np.abs(xy[:, 0]))) > SIDE
+    out = {"controllers": len(f), "hull_m2": ConvexHull(xy).volume, "side": int(side.sum()),
+           "fitness_side": f[side].mean(), "fitness_ahead": f[~side].mean(),
+           "rho_y_fitness": spearmanr(np.abs(xy[:, 1]), f).statistic,
+           "x_min": xy[:, 0].min(), "x_max": xy[:, 0].max(), "y_min": xy[:, 1].min(), "y_max": xy[:, 1].max()}
+    if RunDir(run).read_recipe()["task"].get("repertoires"):  # a hierarchical run
+        out["versatility"] = 100 * versatility(run)["mean"]
+    return out
+
+
+def main() -> None:
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    for group in map(Path, sys.argv[1:]):
+        runs = [p for p in sorted(group.iterdir()) if (p / "run.json").is_file()
+                and json.loads((p / "run.json").read_text()).get("status") == "complete"]
+        if not runs:
+            sys.exit(f"{group}: no complete run folders")
+        rows = [figures(r) for r in runs]
+        print(f"{group} ({len(runs)} runs)")
+        for run, row in zip(runs, rows):
+            print(f"  {run.name}: " + ", ".join(f"{k} {v:.3g}" for k, v in row.items()))
+        for key in rows[0]:
+            s = interval([row[key] for row in rows])
+            print(f"  {key}: {s['median']:.4g} [{s['q1']:.4g}, {s['q3']:.4g}]; {s['mean']:.4g} "
+                  f"({s['low']:.4g} to {s['high']:.4g})")
+        if "x_min" in rows[0]:
+            print(f"  reach over the runs: x {min(r['x_min'] for r in rows):.2f}..{max(r['x_max'] for r in rows):.2f}, "
+                  f"y {min(r['y_min'] for r in rows):.2f}..{max(r['y_max'] for r in rows):.2f} m")
+
+
+if __name__ == "__main__":
+    main()
