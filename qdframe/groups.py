@@ -128,7 +128,8 @@ def finals(folders: list[Path], generation: int | None = None) -> dict[str, np.n
 
 def shared_cells(folders: list[Path], generation: int | None = None) -> tuple[np.ndarray | None, list[dict]]:
     """(the grid cells every run fills, each run's {cell: fitness}); (None, []) unless every run
-    is a grid run of one shape and bounds read at its end (cells then mean the same region)."""
+    is a grid run of one shape and bounds (the recipe's, or else the same task's range) read at
+    its end: cells then mean the same region."""
     from .report import _load
     from .results import load_archive
 
@@ -136,7 +137,8 @@ def shared_cells(folders: list[Path], generation: int | None = None) -> tuple[np
     for folder in folders:
         _path, recipe, rows = _load(folder, "compare")
         container = recipe.get("container") or {}
-        here = (container.get("type"), container.get("shape"), container.get("bounds"))
+        bounds = container.get("bounds")  # none given: the task's range, so the same task
+        here = (container.get("type"), container.get("shape"), bounds if bounds is not None else recipe.get("task"))
         if here[0] != "grid" or geometry not in (None, here) or len(_rows_to(folder, rows, generation)) != len(rows):
             return None, []
         geometry = here
