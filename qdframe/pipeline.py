@@ -22,6 +22,7 @@ makes this decision.
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import multiprocessing as mp
@@ -128,13 +129,21 @@ def _stage_hash(payload: dict) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()
 
 
-def _recipe_for(stage: Stage, inputs: dict[str, Any], item: dict | None,
+def _recipe_for(pipeline: Path, stage: Stage, inputs: dict[str, Any], item: dict | None,
                 check_inputs: bool = True, overrides: list[str] = ()) -> dict:
-    raw = read_yaml(stage.recipe)
-    texts = list(stage.overrides)
-    texts += [f"{k}={json.dumps(v)}" for k, v in (item or {}).items()]
-    for text in texts:
-        apply_override(raw, *parse_override(text))
+    """The resolved recipe of one of stage's runs (item: its foreach values); an error names the
+    pipeline, the stage and the recipe file, and says when the stage's or the command line's
+    settings, not the file, hold the bad value."""
+    where = f"{pipeline}: stage {stage.name}"
+    base = read_yaml(stage.recipe)
+    raw = copy.deepcopy(base)
+    for text in stage.overrides:
+        try:
+            apply_override(raw, *parse_override(text))
+        except RecipeError as exc:
+            raise RecipeError(f"{where}: set: {text}: {exc}") from None
+    for k, v in (item or {}).items():
+        apply_override(raw, *parse_override(f"{k}={json.dumps(v)}"))
     for text in overrides:
         try:
             apply_override(raw, *parse_override(text))
@@ -144,7 +153,13 @@ def _recipe_for(stage: Stage, inputs: dict[str, Any], item: dict | None,
     try:
         recipe = resolve(raw, check_inputs=check_inputs)
     except UserError as exc:
-        raise type(exc)(f"{stage.recipe}: {exc}") from None
+        base["inputs"] = {**(base.get("inputs") or {}), **inputs}
+        try:
+            resolve(base, check_inputs=False)
+            source = " (a value of the stage's set: or foreach, or of --set)"
+        except UserError:
+            source = ""
+        raise type(exc)(f"{where}: {stage.recipe}{source}: {exc}") from None
     if recipe["name"] is None:
         recipe["name"] = stage.name if item is None else f"{stage.name}-{next(iter(item.values()))}"
     return recipe
@@ -209,7 +224,7 @@ def _run_stages(path, name: str, stages: list[Stage], out: Path, overrides, prog
         if stage.recipe is not None:
             jobs = []
             for folder, item in zip(folders, stage.items()):
-                recipe = _recipe_for(stage, inputs, item, overrides=overrides)
+                recipe = _recipe_for(Path(path), stage, inputs, item, overrides=overrides)
                 digest = _stage_hash({"recipe": recipe_hash(recipe), "budget": recipe["budget"],
                                       "inputs": input_hashes})
                 jobs.append((recipe, folder, digest, progress and stage.parallel == 1))
@@ -306,6 +321,6 @@ def validate_pipeline(path: str | Path, overrides: list[str] = ()) -> list[str]:
                 component.digest_files()  # the files it names exist and can be read
         else:
             for item in stage.items():
-                build(_recipe_for(stage, inputs, item, check_inputs=False, overrides=overrides))
+                build(_recipe_for(Path(path), stage, inputs, item, check_inputs=False, overrides=overrides))
         lines.append(f"{stage.name}: ok")
     return lines

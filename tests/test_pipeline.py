@@ -177,3 +177,23 @@ def test_overrides_apply_to_every_recipe_stage(pipe, tmp_path):
     assert validate_pipeline(pipe, ["executor={type: serial}"]) == ["first: ok", "second: ok"]
     with pytest.raises(RecipeError, match=r"--set budget.generations: .*KEY.PATH=VALUE"):
         run_pipeline(pipe, out, overrides=["budget.generations"], progress=False, log=lambda s: None)
+
+
+def test_a_bad_stage_setting_names_the_pipeline_the_stage_and_where_the_value_is(pipe, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(PIPE.replace("foreach: {seed: [1, 2]}", "foreach: {seed: [1, 2]}\n    set: [batch_size=0]"))
+    expected = (f"{bad}: stage first: {tmp_path / 'first.yaml'} (a value of the stage's set: or foreach, "
+                "or of --set): batch_size: must be")
+    for call in (lambda: validate_pipeline(bad), lambda: run_pipeline(bad, tmp_path / "out", progress=False,
+                                                                      log=lambda s: None)):
+        with pytest.raises(RecipeError) as info:
+            call()
+        assert str(info.value).startswith(expected), str(info.value)
+    assert not (tmp_path / "out").exists()  # refused before anything was written
+    bad.write_text(PIPE.replace("foreach: {seed: [1, 2]}", "foreach: {seed: [1, 2]}\n    set: [batch_size]"))
+    with pytest.raises(RecipeError, match=rf"^{bad}: stage first: set: batch_size: .*KEY.PATH=VALUE"):
+        validate_pipeline(bad)
+    (tmp_path / "first.yaml").write_text(FIRST.replace("batch_size: 10", "batch_size: 0"))  # the file's own value
+    with pytest.raises(RecipeError) as info:
+        validate_pipeline(pipe)
+    assert str(info.value).startswith(f"{pipe}: stage first: {tmp_path / 'first.yaml'}: batch_size: ")
