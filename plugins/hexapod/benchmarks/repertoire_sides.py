@@ -5,7 +5,9 @@ Per run of each group: the convex hull of the final positions (m^2), the control
 ahead / behind, the Spearman correlation of lateral distance |y| with fitness (thesis 4.2.1:
 "controllers with a lateral distance further away ... have lower quality"), the reach (x and y
 ranges, m) and, for hierarchical runs, layer 1's versatility (qdframe_hexapod.versatility); then
-per group the median [inter-quartile range]; mean (95 % t-interval) of each.
+per group the median [inter-quartile range]; mean (95 % t-interval) of each. Last, over the grid
+cells every run of every group fills (qdframe compare's shared cells; the runs share one grid):
+each run's mean fitness on those at the side and on those ahead or behind (cell centres).
 Usage: python repertoire_sides.py GROUP_FOLDER [GROUP_FOLDER ...]   (a foreach stage's folder,
 e.g. runs/dllm-study-mujoco/layer2; its complete runs)
 """
@@ -18,7 +20,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 from scipy.stats import spearmanr
 
-from qdframe.groups import interval
+from qdframe.groups import interval, shared_cells
 from qdframe.results import RunDir, load_archive
 from qdframe_hexapod.versatility import versatility
 
@@ -41,6 +43,7 @@ def figures(run: Path) -> dict:
 def main() -> None:
     if len(sys.argv) < 2:
         sys.exit(__doc__)
+    groups = {}
     for group in map(Path, sys.argv[1:]):
         runs = [p for p in sorted(group.iterdir()) if (p / "run.json").is_file()
                 and json.loads((p / "run.json").read_text()).get("status") == "complete"]
@@ -54,9 +57,32 @@ def main() -> None:
             s = interval([row[key] for row in rows])
             print(f"  {key}: {s['median']:.4g} [{s['q1']:.4g}, {s['q3']:.4g}]; {s['mean']:.4g} "
                   f"({s['low']:.4g} to {s['high']:.4g})")
-        if "x_min" in rows[0]:
-            print(f"  reach over the runs: x {min(r['x_min'] for r in rows):.2f}..{max(r['x_max'] for r in rows):.2f}, "
-                  f"y {min(r['y_min'] for r in rows):.2f}..{max(r['y_max'] for r in rows):.2f} m")
+        print(f"  reach over the runs: x {min(r['x_min'] for r in rows):.2f}..{max(r['x_max'] for r in rows):.2f}, "
+              f"y {min(r['y_min'] for r in rows):.2f}..{max(r['y_max'] for r in rows):.2f} m")
+        groups[group] = runs
+    shared_by_side(groups)
+
+
+def shared_by_side(groups: dict[Path, list[Path]]) -> None:
+    """Each run's mean fitness on the shared cells at the side and ahead / behind."""
+    cells, fitness = shared_cells([r for runs in groups.values() for r in runs])
+    if cells is None or not len(cells):
+        print("shared cells: none (the runs' grids differ, or no cell is filled by every run)")
+        return
+    container = RunDir(next(iter(groups.values()))[0]).read_recipe()["container"]
+    (x0, x1), (y0, y1) = container["bounds"]
+    i, j = np.unravel_index(cells, tuple(container["shape"]))
+    x = x0 + (i + 0.5) * (x1 - x0) / container["shape"][0]
+    y = y0 + (j + 0.5) * (y1 - y0) / container["shape"][1]
+    side = np.abs(np.arctan2(y, np.abs(x))) > SIDE
+    print(f"shared cells: {len(cells):,}, {side.sum():,} of them at the side")
+    per_run = iter(fitness)
+    for group, runs in groups.items():
+        values = np.array([[f[c] for c in cells] for f in (next(per_run) for _ in runs)])
+        for key, part in (("at the side", values[:, side]), ("ahead / behind", values[:, ~side])):
+            s = interval(part.mean(axis=1))
+            print(f"  {group.name}, mean fitness on the shared cells {key}: " + ", ".join(f"{v:.3f}" for v in part.mean(axis=1))
+                  + f"; {s['median']:.3f} [{s['q1']:.3f}, {s['q3']:.3f}]; {s['mean']:.3f} ({s['low']:.3f} to {s['high']:.3f})")
 
 
 if __name__ == "__main__":
