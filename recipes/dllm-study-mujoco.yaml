@@ -5,8 +5,8 @@
 # idle cores, so about 8.5 hours to the main comparison (stages compare and report; between them
 # the four planning scenarios on the 5 hierarchical repertoires, about 15 minutes); an
 # interrupted study resumes where it stopped (run the same command again).
-# Then the ablations that could explain why our baseline's controllers are as good as the
-# hierarchy's, where the thesis finds them worse (-0.26 against -0.13 rad): each changes one thing
+# Then the ablations that could explain where we differ from the thesis (the size of the quality
+# gap, -0.26 against -0.13 rad there; the counts, 5,762 and 5,347 there): each changes one thing
 # of both arms (or of the baseline), 3 seeds at 1,000 generations (90,100 walks a run; the thesis
 # compares its curves there too), and its compare stage reads the main arms at generation 1,000
 # (a run's first 1,000 generations do not depend on its budget), so the reference is not run twice:
