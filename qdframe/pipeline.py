@@ -155,7 +155,7 @@ def _recipe_for(pipeline: Path, stage: Stage, inputs: dict[str, Any], item: dict
     except UserError as exc:
         base["inputs"] = {**(base.get("inputs") or {}), **inputs}
         try:
-            resolve(base, check_inputs=False)
+            resolve(base, check_inputs=check_inputs)  # the file alone, with the same inputs
             source = " (a value of the stage's set: or foreach, or of --set)"
         except UserError:
             source = ""
