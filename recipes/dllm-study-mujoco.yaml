@@ -20,8 +20,8 @@
 #                      (task.min_distance = 0: every walk scored against its arc's tangent);
 #   fitted grids       each arm's 100 x 100 grid fitted to its own reach instead of the shared
 #                      x +-1.25, y +-0.8 m (the reaches of the MuJoCo runs at 2,000 generations:
-#                      layer 2 x -0.90..0.78, y -0.45..0.52 m over seeds 0-2, so x -0.95..0.85,
-#                      y +-0.55 m; the single layer x -1.09..1.08, y -0.77..0.72 m over seeds 0-2, so
+#                      layer 2 x -0.99..0.87, y -0.50..0.52 m over seeds 0-4, so x -1.05..0.95,
+#                      y +-0.55 m; the single layer x -1.09..1.08, y -0.77..0.72 m over seeds 0-3, so
 #                      x -1.15..1.15, y -0.8..0.75 m), which also tests whether the bounds
 #                      explain the thesis's 5,347.
 # 27 ablation runs of about 25 minutes each on 2 idle cores (60 walks/s; more with self-collision):
@@ -144,7 +144,7 @@ stages:
     recipe: hexapod-layer2.yaml
     foreach: {seed: [0, 1, 2]}
     set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
-          "container.bounds=[[-0.95, 0.85], [-0.55, 0.55]]"]
+          "container.bounds=[[-1.05, 0.95], [-0.55, 0.55]]"]
     inputs: {repertoires: layer1}
   - name: single_fitted
     recipe: hexapod-single-layer.yaml

@@ -142,7 +142,7 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     assert task("layer2_unwrapped")["orientation"] == task("single_unwrapped")["orientation"] == "unwrapped"
     assert task("layer2_axis")["orientation"] == task("single_axis")["orientation"] == "axis"
     assert task("layer2_no_near_start")["min_distance"] == task("single_no_near_start")["min_distance"] == 0.0
-    assert RunDir(out / "layer2_fitted" / "seed0").read_recipe()["container"]["bounds"] == [[-0.95, 0.85], [-0.55, 0.55]]
+    assert RunDir(out / "layer2_fitted" / "seed0").read_recipe()["container"]["bounds"] == [[-1.05, 0.95], [-0.55, 0.55]]
     assert RunDir(out / "single_fitted" / "seed0").read_recipe()["container"]["bounds"] == [[-1.15, 1.15], [-0.8, 0.75]]
     for stage in ("layer2", "single_layer", "single_servo", "layer2_axis", "single_fitted"):
         assert task(stage)["engine"] == "mujoco" and task(stage)["timestep"] == pytest.approx(1 / 300)
