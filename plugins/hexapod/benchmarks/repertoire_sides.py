@@ -20,6 +20,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 from scipy.stats import spearmanr
 
+from qdframe.containers.grid import Grid
 from qdframe.groups import interval, shared_cells
 from qdframe.results import RunDir, load_archive
 from qdframe_hexapod.versatility import versatility
@@ -70,10 +71,7 @@ def shared_by_side(groups: dict[Path, list[Path]]) -> None:
         print("shared cells: none (the runs' grids differ, or no cell is filled by every run)")
         return
     container = RunDir(next(iter(groups.values()))[0]).read_recipe()["container"]
-    (x0, x1), (y0, y1) = container["bounds"]
-    i, j = np.unravel_index(cells, tuple(container["shape"]))
-    x = x0 + (i + 0.5) * (x1 - x0) / container["shape"][0]
-    y = y0 + (j + 0.5) * (y1 - y0) / container["shape"][1]
+    x, y = Grid(shape=container["shape"], bounds=container["bounds"]).cell_centres()[cells].T
     side = np.abs(np.arctan2(y, np.abs(x))) > SIDE
     print(f"shared cells: {len(cells):,}, {side.sum():,} of them at the side")
     per_run = iter(fitness)
