@@ -12,7 +12,6 @@ Usage: python repertoire_sides.py GROUP_FOLDER [GROUP_FOLDER ...]   (a foreach s
 e.g. runs/dllm-study-mujoco/layer2; its complete runs)
 """
 
-import json
 import sys
 from pathlib import Path
 
@@ -21,7 +20,7 @@ from scipy.spatial import ConvexHull
 from scipy.stats import spearmanr
 
 from qdframe.containers.grid import Grid
-from qdframe.groups import interval, shared_cells
+from qdframe.groups import interval, run_folders_in, shared_cells
 from qdframe.results import RunDir, load_archive
 from qdframe_hexapod.versatility import versatility
 
@@ -46,8 +45,7 @@ def main() -> None:
         sys.exit(__doc__)
     groups = {}
     for group in map(Path, sys.argv[1:]):
-        runs = [p for p in sorted(group.iterdir()) if (p / "run.json").is_file()
-                and json.loads((p / "run.json").read_text()).get("status") == "complete"]
+        runs = [p for p in run_folders_in(group) if RunDir(p).read_status().get("status") == "complete"]
         if not runs:
             sys.exit(f"{group}: no complete run folders")
         rows = [figures(r) for r in runs]

@@ -318,9 +318,10 @@ class DllmReport:
         """The four scenarios: one row per run, or per variant group where a plan ran over seeds
         or repertoires (mean ± 95 % t-interval per run); each group's first run's figures."""
         page.heading("Layer 3: planning (MCTS + A*, model predictive control) and swing-height adaptation")
+        summaries = {key: _plan_summary(get.get(key)) for key, _ in PLAN_SCENARIOS}
         rows, pooled = [], False
         for key, label in PLAN_SCENARIOS:
-            summary = _plan_summary(get.get(key))
+            summary = summaries[key]
             if summary is None:
                 continue
             groups = summary.get("groups") or {}
@@ -345,7 +346,7 @@ class DllmReport:
         for key, caption in (("goals", "Eight goals (thesis figure 4.6)"), ("wall", "Wall (thesis figure 4.7)"),
                              ("uneven", "Uneven terrain: distance and energy (thesis figure 4.8)"),
                              ("changing", "Changing terrain (thesis figure 4.9)")):
-            summary = _plan_summary(get.get(key))
+            summary = summaries[key]
             if summary is None:
                 continue
             folder = Path(get[key])
