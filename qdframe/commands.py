@@ -11,7 +11,7 @@ import argparse
 from contextlib import contextmanager
 from pathlib import Path
 
-from .errors import RecipeError
+from .errors import RecipeError, UserError
 
 
 class Command:
@@ -46,6 +46,8 @@ class Run(Command):
         parser.add_argument("--out", help="run folder (default: runs/<recipe name>)")
         add_overwrite(parser)
         parser.add_argument("--quiet", action="store_true", help="no progress bar")
+        parser.add_argument("--until", metavar="STAGE",
+                            help="on a pipeline, stop after this stage (run again without it to go on)")
 
     def run(self, args):
         from .pipeline import is_pipeline, run_pipeline
@@ -55,9 +57,12 @@ class Run(Command):
         if is_pipeline(read_yaml(Path(args.recipe))):
             out = Path(args.out) if args.out else Path("runs") / Path(args.recipe).stem
             run_pipeline(args.recipe, out, overrides=args.overrides, progress=not args.quiet,
-                         overwrite=args.overwrite)
-            print(f"pipeline complete: {out}")
+                         overwrite=args.overwrite, until=args.until)
+            print(f"pipeline complete: {out}" if args.until is None else
+                  f"pipeline complete up to stage {args.until}: {out}")
             return 0
+        if args.until is not None:
+            raise UserError(f"{args.recipe}: --until names a pipeline's stage; this is a single recipe")
         recipe = load_recipe(args.recipe, args.overrides)
         out = Path(args.out) if args.out else Path("runs") / recipe["name"]
         with _in_file(args.recipe):  # a component refusing its parameters names the file too

@@ -183,13 +183,18 @@ def _run_one(args: tuple) -> str:
 
 
 def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = (), progress: bool = True,
-                 overwrite: bool = False, log=print) -> Path:
+                 overwrite: bool = False, until: str | None = None, log=print) -> Path:
     """Run every stage of the pipeline at path into out; returns out. overrides (KEY.PATH=YAML)
     apply to every recipe stage after its own ``set:`` (e.g. an executor for all of them).
-    An existing out is continued only if it is this pipeline's (same name); ``overwrite``
-    replaces any other qdframe output there."""
+    ``until`` names the last stage to run (the later ones are left for the next run, which
+    reuses these). An existing out is continued only if it is this pipeline's (same name);
+    ``overwrite`` replaces any other qdframe output there."""
     name, stages = load_pipeline(path)
     check_stage_inputs(path, stages)
+    names = [s.name for s in stages]
+    if until is not None and until not in names:
+        raise RecipeError(f"{path}: --until {until}: no such stage (the stages: {', '.join(names)})")
+    run = stages if until is None else stages[:names.index(until) + 1]
     description = read_yaml(Path(path)).get("description")
     out = Path(out)
     with OutputFolder(out, "pipeline", overwrite=overwrite, reuse=_pipeline_name(out) == name,
@@ -199,7 +204,7 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
         atomic_write_text(out / PLAN_FILE, json.dumps({"name": name, "stages": [
             {"name": s.name, "folders": [str(f.relative_to(out)) for f in s.folders(out)]} for s in stages]},
             indent=1))
-        _run_stages(path, name, stages, out, overrides, progress, log, claim)
+        _run_stages(path, name, run, out, overrides, progress, log, claim)
     return out
 
 

@@ -197,3 +197,25 @@ def test_a_bad_stage_setting_names_the_pipeline_the_stage_and_where_the_value_is
     with pytest.raises(RecipeError) as info:
         validate_pipeline(pipe)
     assert str(info.value).startswith(f"{pipe}: stage first: {tmp_path / 'first.yaml'}: batch_size: ")
+
+
+def test_until_stops_after_the_named_stage_and_the_next_run_goes_on(pipe, tmp_path):
+    import subprocess
+    import sys
+
+    logs = []
+    out = run_pipeline(pipe, tmp_path / "out", progress=False, until="first", log=logs.append)
+    assert sorted(p.name for p in out.iterdir()) == ["first", "pipeline.json"]  # second not begun
+    assert [s["name"] for s in json.loads((out / "pipeline.json").read_text())["stages"]] == ["first", "second"]
+    logs.clear()
+    run_pipeline(pipe, tmp_path / "out", progress=False, log=logs.append)
+    assert logs[1].count("reused") == 2 and "ran" in logs[2]
+    with pytest.raises(RecipeError, match="--until third: no such stage \\(the stages: first, second\\)"):
+        run_pipeline(pipe, tmp_path / "other", progress=False, until="third", log=lambda s: None)
+    assert not (tmp_path / "other").exists()
+    for args, message in (([str(pipe), "--until", "third"], "no such stage"),
+                          ([str(tmp_path / "first.yaml"), "--until", "first"], "--until names a pipeline's stage")):
+        r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", *args, "--out", str(tmp_path / "x")],
+                           capture_output=True, text=True)
+        assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, r.stderr
+        assert not (tmp_path / "x").exists()
