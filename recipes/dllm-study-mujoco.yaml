@@ -10,6 +10,13 @@
 # of both arms (or of the baseline), 3 seeds at 1,000 generations (90,100 walks a run; the thesis
 # compares its curves there too), and its compare stage reads the main arms at generation 1,000
 # (a run's first 1,000 generations do not depend on its budget), so the reference is not run twice:
+#   fitted grids       each arm's 100 x 100 grid fitted to its own reach instead of the shared
+#                      x +-1.25, y +-0.8 m (the reaches of the MuJoCo runs at 2,000 generations:
+#                      layer 2 x -0.99..0.87, y -0.50..0.52 m over seeds 0-4, so x -1.05..0.95,
+#                      y +-0.55 m; the single layer x -1.09..1.08, y -0.77..0.72 m over seeds 0-3, so
+#                      x -1.15..1.15, y -0.8..0.75 m), which also tests whether the bounds
+#                      explain the thesis's 5,347 (compare_fitted holds the main arms, on the shared
+#                      grid at generation 1,000, beside them);
 #   servo range        the baseline's yaw unclipped (task.yaw_limit = 3 pi/8, the range a1 and phi
 #                      reach, within the servo's +-pi/2; self-collision on, as neighbouring feet
 #                      would otherwise pass through each other) against pi/8, layer 1's range;
@@ -17,13 +24,8 @@
 #                      "-|beta - lambda|" allows (qdframe_hexapod/fitness.py): unwrapped (the
 #                      formula literally, in [-2 pi, 0]), axis (the tangent as a line, facing
 #                      backwards along the arc as good as forwards), and no near-start rule
-#                      (task.min_distance = 0: every walk scored against its arc's tangent);
-#   fitted grids       each arm's 100 x 100 grid fitted to its own reach instead of the shared
-#                      x +-1.25, y +-0.8 m (the reaches of the MuJoCo runs at 2,000 generations:
-#                      layer 2 x -0.99..0.87, y -0.50..0.52 m over seeds 0-4, so x -1.05..0.95,
-#                      y +-0.55 m; the single layer x -1.09..1.08, y -0.77..0.72 m over seeds 0-3, so
-#                      x -1.15..1.15, y -0.8..0.75 m), which also tests whether the bounds
-#                      explain the thesis's 5,347.
+#                      (task.min_distance = 0: every walk scored against its arc's tangent).
+# They run in that order (the fitted grids first: they bear on the counts and on the sides).
 # 27 ablation runs of about 25 minutes each on 2 idle cores (60 walks/s; more with self-collision):
 # about 12 hours more.
 # Last, the tie-back to pybullet: one seed per arm evolved in pybullet at 1/240 s (no fast mode),
@@ -32,6 +34,8 @@
 # Compare the arms by hand, at any generation:
 #   qdframe compare runs/dllm-study-mujoco/layer2 runs/dllm-study-mujoco/single_layer --generation 1000 --out runs/study-1000
 # Run from any folder (paths are relative to this file), e.g. from the repository root: qdframe run recipes/dllm-study-mujoco.yaml
+# (add --until report for the main comparison, its planning and its report only; the same command
+# without it goes on from there).
 name: dllm-study-mujoco
 description: >
   Layer 2 against the single-layer baseline, 5 seeds each at the thesis's budgets on MuJoCo at
@@ -89,6 +93,23 @@ stages:
     stage: compare
     params: {generation: 1000}
     inputs: {hierarchical: layer2, single_layer: single_layer}
+  # grids fitted to each arm's reach
+  - name: layer2_fitted
+    recipe: hexapod-layer2.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
+          "container.bounds=[[-1.05, 0.95], [-0.55, 0.55]]"]
+    inputs: {repertoires: layer1}
+  - name: single_fitted
+    recipe: hexapod-single-layer.yaml
+    foreach: {seed: [0, 1, 2]}
+    set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
+          "container.bounds=[[-1.15, 1.15], [-0.8, 0.75]]"]
+  - name: compare_fitted  # beside the main arms on the shared grid, read at generation 1,000
+    stage: compare
+    params: {generation: 1000}
+    inputs: {hierarchical: layer2_fitted, single_layer: single_fitted, hierarchical_shared_grid: layer2,
+             single_layer_shared_grid: single_layer}
   # the baseline's bounds
   - name: single_servo
     recipe: hexapod-single-layer.yaml
@@ -139,21 +160,6 @@ stages:
   - name: compare_no_near_start
     stage: compare
     inputs: {hierarchical: layer2_no_near_start, single_layer: single_no_near_start}
-  # grids fitted to each arm's reach
-  - name: layer2_fitted
-    recipe: hexapod-layer2.yaml
-    foreach: {seed: [0, 1, 2]}
-    set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
-          "container.bounds=[[-1.05, 0.95], [-0.55, 0.55]]"]
-    inputs: {repertoires: layer1}
-  - name: single_fitted
-    recipe: hexapod-single-layer.yaml
-    foreach: {seed: [0, 1, 2]}
-    set: [task.engine=mujoco, task.timestep=0.0033333333333333335, recheck=null, budget.generations=1000,
-          "container.bounds=[[-1.15, 1.15], [-0.8, 0.75]]"]
-  - name: compare_fitted
-    stage: compare
-    inputs: {hierarchical: layer2_fitted, single_layer: single_fitted}
   # The tie-back to pybullet: one seed per arm evolved at the thesis's budget in pybullet at
   # 1/240 s (no fast mode, no re-check; about 5 h 45 min a run, 8.7 walks/s), compared with the
   # MuJoCo arms above, so the study ties back to the pybullet runs of dllm-paper.yaml.

@@ -125,7 +125,7 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     import yaml
 
     text = (RECIPES / "dllm-study-mujoco.yaml").read_text()
-    assert text.count("params: {generation: 1000}") == 2
+    assert text.count("params: {generation: 1000}") == 3
     raw = yaml.safe_load(text.replace("params: {generation: 1000}", "params: {generation: 1}"))
     for stage in raw["stages"]:
         if "recipe" in stage:
@@ -153,7 +153,8 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
         assert tie["recheck"] is None and [p.name for p in (out / stage).iterdir()] == ["seed0"]
     arms = {"compare": ["hierarchical", "single_layer"], "compare_1000": ["hierarchical", "single_layer"],
             "compare_bounds": ["hierarchical", "single_layer", "single_layer_servo_range"],
-            **{f"compare_{v}": ["hierarchical", "single_layer"] for v in ("unwrapped", "axis", "no_near_start", "fitted")},
+            **{f"compare_{v}": ["hierarchical", "single_layer"] for v in ("unwrapped", "axis", "no_near_start")},
+            "compare_fitted": ["hierarchical", "single_layer", "hierarchical_shared_grid", "single_layer_shared_grid"],
             "compare_engines": ["hierarchical_mujoco", "single_layer_mujoco", "hierarchical_pybullet",
                                 "single_layer_pybullet"]}
     for scenario, groups in (("goals", ["main"]), ("wall", ["mcts_astar"]), ("uneven", ["min_swing", "max_swing", "bo"]),
@@ -169,11 +170,11 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     md = (out / "report" / "report.md").read_text()
     assert "| eight goals, main | " in md and "| wall, mcts_astar | " in md
     assert f"| uneven terrain, bo | " in md and f"energy {np.mean(energy):.1f} ± {half:.1f} (" in md
-    seeds = {"compare_engines": [5, 5, 1, 1]}
+    seeds = {"compare_engines": [5, 5, 1, 1], "compare_fitted": [3, 3, 5, 5]}
     for stage, labels in arms.items():
         summary = json.loads((out / stage / "comparison.json").read_text())
         assert list(summary["groups"]) == labels
-        assert summary["generation"] == (1 if stage in ("compare_1000", "compare_bounds") else None)
+        assert summary["generation"] == (1 if stage in ("compare_1000", "compare_bounds", "compare_fitted") else None)
         main = stage in ("compare", "compare_1000", "compare_bounds")  # the main arms: 5 seeds
         assert [len(g["runs"]) for g in summary["groups"].values()] == seeds.get(stage, [
             5 if main and label != "single_layer_servo_range" else 3 for label in labels])
