@@ -148,11 +148,16 @@ def _search(r: dict) -> str:
     return f" ({'A*-guided' if r['expansion'] == 'astar' else 'uniform'} expansion, {r['iterations']:,} iterations)"
 
 
-def _group_cell(g: dict) -> str:
-    """A variant group over runs (a plan's summary.json groups entry) in words."""
-    return (f"{g['reached']}/{g['goals']} goals reached over {g['runs']} runs; per run: "
+def _group_cell(g: dict, between: dict | None = None) -> str:
+    """A variant group over runs (a plan's summary.json groups entry) in words, with its spread
+    between the repertoires (its between_repertoires entry) when it ran on several."""
+    text = (f"{g['reached']}/{g['goals']} goals reached over {g['runs']} runs; per run: "
             f"{cell_ci(g['controllers'], 1)} controllers, path / A* optimum {cell_ci(g['path_ratio'], 2)}, "
             f"energy {cell_ci(g['energy'], 1)} ({cell_ci(g['energy_per_step'], 2)} per controller)")
+    if between:
+        text += (f"; between the {between['repertoires']} repertoires (each by its runs' mean): "
+                 f"{cell_ci(between['controllers'], 1)} controllers, energy {cell_ci(between['energy'], 1)}")
+    return text
 
 
 class DllmReport:
@@ -326,7 +331,9 @@ class DllmReport:
                 continue
             groups = summary.get("groups") or {}
             pooled = pooled or bool(groups)
-            rows += [[f"{label}, {group}", _group_cell(g), _thesis(key, group)] for group, g in groups.items()]
+            between = summary.get("between_repertoires") or {}
+            rows += [[f"{label}, {group}", _group_cell(g, between.get(group)), _thesis(key, group)]
+                     for group, g in groups.items()]
             single = [r for r in summary["rows"] if r.get("group", r["variant"]) not in groups]
             if key == "goals" and single:  # one run over the goals: one row
                 reached = sum(r["status"] == "reached" for r in single)

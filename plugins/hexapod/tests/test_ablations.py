@@ -132,7 +132,7 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
             stage["recipe"] = str(RECIPES / stage["recipe"])
         if stage.get("stage") == "plan":  # one controller per goal, one planner seed
             stage["params"]["plan"] = str(RECIPES / stage["params"]["plan"])
-            stage["params"]["set"] += ["max_steps=1", "seeds=[0]"]
+            stage["params"]["set"] += ["max_steps=1", "seeds=[0, 1]"]
     (tmp_path / "study.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
     out = run_pipeline(tmp_path / "study.yaml", tmp_path / "out", progress=False, log=lambda s: None,
                        overrides=["budget.generations=1", "init_size=4", "batch_size=2", "executor={type: serial}"])
@@ -161,15 +161,20 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
                              ("changing", ["main"])):  # each on the 5 repertoires, pooled
         plan = json.loads((out / scenario / "summary.json").read_text())
         assert list(plan["repertoires"]) == [f"seed{i}" for i in range(5)]
-        assert list(plan["groups"]) == groups and {g["runs"] for g in plan["groups"].values()} == {5}
+        assert list(plan["groups"]) == groups and {g["runs"] for g in plan["groups"].values()} == {10}
     from scipy import stats
 
     rows = json.loads((out / "uneven" / "summary.json").read_text())["rows"]
-    energy = [sum(r["energy"] for r in rows if r["variant"] == f"seed{i}/bo-seed0") for i in range(5)]
-    half = stats.t.ppf(0.975, 4) * np.std(energy, ddof=1) / np.sqrt(5)
+    energy = np.array([[sum(r["energy"] for r in rows if r["variant"] == f"seed{i}/bo-seed{j}") for j in (0, 1)]
+                       for i in range(5)])  # (repertoire, planner seed)
+    half = stats.t.ppf(0.975, 9) * np.std(energy, ddof=1) / np.sqrt(10)
+    means = energy.mean(axis=1)  # each repertoire once
+    between = stats.t.ppf(0.975, 4) * np.std(means, ddof=1) / np.sqrt(5)
     md = (out / "report" / "report.md").read_text()
     assert "| eight goals, main | " in md and "| wall, mcts_astar | " in md
-    assert f"| uneven terrain, bo | " in md and f"energy {np.mean(energy):.1f} ± {half:.1f} (" in md
+    assert f"| uneven terrain, bo | " in md and f"energy {energy.mean():.1f} ± {half:.1f} (" in md
+    assert f"between the 5 repertoires (each by its runs' mean): " in md
+    assert f"energy {means.mean():.1f} ± {between:.1f} |" in md
     seeds = {"compare_engines": [5, 5, 1, 1], "compare_fitted": [3, 3, 5, 5]}
     for stage, labels in arms.items():
         summary = json.loads((out / stage / "comparison.json").read_text())

@@ -184,8 +184,14 @@ def test_a_plan_stage_on_a_foreach_stage_runs_each_repertoire_and_pools_them(tmp
     assert g["reached"] == sum(r["status"] == "reached" for r in per_run.values())
     assert set(pooled["per_repertoire"]) == {"seed0", "seed1"}
     assert pooled["per_repertoire"]["seed1"]["main"]["controllers"][0] == pytest.approx(np.mean(steps[2:]))
+    means = [np.mean(steps[:2]), np.mean(steps[2:])]  # each repertoire once, by its seeds' mean
+    between = pooled["between_repertoires"]["main"]
+    assert between["repertoires"] == 2
+    assert between["controllers"] == pytest.approx([np.mean(means), stats.t.ppf(0.975, 1) * np.std(means, ddof=1)
+                                                    / np.sqrt(2)])
     md = (out / "summary.md").read_text()
     assert "Over the 2 repertoires and their seeds" in md and "| seed1: main | 2 |" in md
+    assert "Between the repertoires" in md and "| main | 2 | " in md
 
 
 def test_a_plan_stage_refuses_repertoires_that_share_a_folder_name(tmp_path, rover_run, on_path):
