@@ -81,7 +81,7 @@ class PlanStage:
     stage's run folder), when given, replaces the plan's. Given a foreach stage (several run
     folders), the plan runs once per repertoire into NAME/ (NAME the folder's name, e.g. seed0) and
     the stage's summary.json / summary.md pool them (outputs.pooled_summary): the plan's groups
-    over repertoires and planner seeds.
+    over repertoires and planner seeds, and between the repertoires (each once, by its runs' mean).
 
     plan: a plan file, relative to the pipeline file's folder, or the plan itself as a mapping
     (its paths relative to that folder too). The pipeline reuses a finished stage when its params,
