@@ -125,7 +125,7 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     import yaml
 
     text = (RECIPES / "dllm-study-mujoco.yaml").read_text()
-    assert text.count("params: {generation: 1000}") == 3
+    assert text.count("params: {generation: 1000}") == 4
     raw = yaml.safe_load(text.replace("params: {generation: 1000}", "params: {generation: 1}"))
     for stage in raw["stages"]:
         if "recipe" in stage:
@@ -151,6 +151,9 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
         tie = RunDir(out / stage / "seed0").read_recipe()
         assert tie["task"]["engine"] == "pybullet" and tie["task"]["timestep"] == pytest.approx(1 / 240)
         assert tie["recheck"] is None and [p.name for p in (out / stage).iterdir()] == ["seed0"]
+    ties = [s for s in raw["stages"] if s["name"].endswith("_pybullet")]  # 1,000 generations, as the ablations
+    assert len(ties) == 2 and all("budget.generations=1000" in s["set"] for s in ties)
+
     arms = {"compare": ["hierarchical", "single_layer"], "compare_1000": ["hierarchical", "single_layer"],
             "compare_bounds": ["hierarchical", "single_layer", "single_layer_servo_range"],
             **{f"compare_{v}": ["hierarchical", "single_layer"] for v in ("unwrapped", "axis", "no_near_start")},
@@ -179,7 +182,8 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     for stage, labels in arms.items():
         summary = json.loads((out / stage / "comparison.json").read_text())
         assert list(summary["groups"]) == labels
-        assert summary["generation"] == (1 if stage in ("compare_1000", "compare_bounds", "compare_fitted") else None)
+        at_1000 = ("compare_1000", "compare_bounds", "compare_fitted", "compare_engines")
+        assert summary["generation"] == (1 if stage in at_1000 else None)
         main = stage in ("compare", "compare_1000", "compare_bounds")  # the main arms: 5 seeds
         assert [len(g["runs"]) for g in summary["groups"].values()] == seeds.get(stage, [
             5 if main and label != "single_layer_servo_range" else 3 for label in labels])
