@@ -13,7 +13,7 @@
 #   fitted grids       each arm's 100 x 100 grid fitted to its own reach instead of the shared
 #                      x +-1.25, y +-0.8 m (the reaches of the MuJoCo runs at 2,000 generations:
 #                      layer 2 x -0.99..0.87, y -0.50..0.52 m over seeds 0-4, so x -1.05..0.95,
-#                      y +-0.55 m; the single layer x -1.09..1.08, y -0.77..0.72 m over seeds 0-3, so
+#                      y +-0.55 m; the single layer x -1.09..1.08, y -0.77..0.74 m over seeds 0-4, so
 #                      x -1.15..1.15, y -0.8..0.75 m), which also tests whether the bounds
 #                      explain the thesis's 5,347 (compare_fitted holds the main arms, on the shared
 #                      grid at generation 1,000, beside them);
