@@ -350,6 +350,14 @@ class DllmReport:
             page.text("Where a scenario ran over several seeds (or repertoires), a row is a variant group: "
                       "per run (a seed on a repertoire, all its goals), mean ± 95 % t-interval over the runs.")
         page.table(["scenario", "ours", "thesis"], rows)
+        for key, label in PLAN_SCENARIOS:
+            for test in (summaries[key] or {}).get("tests") or []:
+                page.text(f"{label}: {test['groups'][0]} against {test['groups'][1]}, run for run over "
+                          f"{test['pairs']} pairs (the same repertoire and planner seed): " + "; ".join(
+                              f"{name} {test[m]['mean_difference']:+.2f} (lower on {test[m]['first_lower']}, "
+                              f"Wilcoxon p {test[m]['p']:.2g})" for m, name in (
+                                  ("controllers", "controllers"), ("energy", "energy"),
+                                  ("reached", "goals reached (share)"))) + ".")
         for key, caption in (("goals", "Eight goals (thesis figure 4.6)"), ("wall", "Wall (thesis figure 4.7)"),
                              ("uneven", "Uneven terrain: distance and energy (thesis figure 4.8)"),
                              ("changing", "Changing terrain (thesis figure 4.9)")):

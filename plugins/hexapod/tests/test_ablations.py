@@ -178,6 +178,13 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     assert f"| uneven terrain, bo | " in md and f"energy {energy.mean():.1f} ± {half:.1f} (" in md
     assert f"between the 5 repertoires (each by its runs' mean): " in md
     assert f"energy {means.mean():.1f} ± {between:.1f} |" in md
+    test = next(t for t in json.loads((out / "uneven" / "summary.json").read_text())["tests"]
+                if t["groups"] == ["max_swing", "bo"])
+    bo = {(r["repertoire"], r["seed"]): r["energy"] for r in rows if r["group"] == "bo"}
+    diffs = [r["energy"] - bo[r["repertoire"], r["seed"]] for r in rows if r["group"] == "max_swing"]
+    assert test["pairs"] == 10 and test["energy"]["mean_difference"] == pytest.approx(np.mean(diffs))
+    assert (f"uneven terrain: max_swing against bo, run for run over 10 pairs (the same repertoire and planner "
+            f"seed): controllers ") in md and f"energy {np.mean(diffs):+.2f} (lower on {sum(d < 0 for d in diffs)}," in md
     seeds = {"compare_engines": [5, 5, 1, 1], "compare_fitted": [3, 3, 5, 5]}
     for stage, labels in arms.items():
         summary = json.loads((out / stage / "comparison.json").read_text())

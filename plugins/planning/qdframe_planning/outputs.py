@@ -110,6 +110,7 @@ def summary_markdown(summary: dict) -> str:
                      f"{sum(r['collisions'] for r in rs)} | {sum(r['wall_contacts'] for r in rs)} | "
                      f"{sum(r['energy'] for r in rs):.2f} |")
     lines += group_table(summary["rows"])
+    lines += _tests_table(summary.get("tests") or [])
     return "\n".join(lines) + "\n"
 
 
@@ -157,6 +158,53 @@ def group_stats(rows: list[dict]) -> dict[str, dict]:
                                      else float(np.median([r["prediction_error"] for r in rs]))),
         }
     return out
+
+
+def paired_tests(rows: list[dict]) -> list[dict]:
+    """Each pair of variant groups compared run for run: a run (all its goals) of one group is
+    paired with the other's run on the same repertoire with the same planner seed (the same
+    terrain, goals and repertoire; only the variant differs). Per metric (controllers, energy:
+    sums over the run's goals; reached: its share of goals reached) the mean difference first
+    minus second, how many pairs the first is lower on, and the two-sided Wilcoxon signed-rank p
+    (scipy; 1.0 when every difference is 0). Pairs of groups with fewer than 2 shared runs are
+    left out."""
+    from scipy import stats
+
+    runs: dict[str, dict[tuple, dict]] = {}
+    for r in rows:
+        group = r.get("group", r["variant"])
+        run = runs.setdefault(group, {}).setdefault((r.get("repertoire"), r.get("seed")),
+                                                     {"controllers": 0, "energy": 0.0, "reached": []})
+        run["controllers"] += r["steps"]
+        run["energy"] += r["energy"]
+        run["reached"].append(r["status"] == "reached")
+    names, out = list(runs), []
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            keys = [k for k in runs[a] if k in runs[b]]
+            if len(keys) < 2:
+                continue
+            test = {"groups": [a, b], "pairs": len(keys)}
+            for metric in ("controllers", "energy", "reached"):
+                d = np.array([np.mean(runs[a][k][metric]) - np.mean(runs[b][k][metric]) for k in keys])
+                p = 1.0 if not d.any() else float(stats.wilcoxon(d).pvalue)
+                test[metric] = {"mean_difference": float(d.mean()), "first_lower": int((d < 0).sum()), "p": p}
+            out.append(test)
+    return out
+
+
+def _tests_table(tests: list[dict]) -> list[str]:
+    """Markdown lines of paired_tests (nothing when there are none)."""
+    if not tests:
+        return []
+    lines = ["", "Variant against variant, run for run (the same repertoire and planner seed): mean difference "
+             "first minus second, the pairs the first is lower on, two-sided Wilcoxon signed-rank p:", "",
+             "| first | second | pairs | controllers | energy | goals reached (share) |", "|---|---|---|---|---|---|"]
+    for t in tests:
+        cells = [f"{t[m]['mean_difference']:+.2f}, lower on {t[m]['first_lower']}, p {t[m]['p']:.2g}"
+                 for m in ("controllers", "energy", "reached")]
+        lines.append(f"| {t['groups'][0]} | {t['groups'][1]} | {t['pairs']} | " + " | ".join(cells) + " |")
+    return lines
 
 
 def _ci(v, fmt="{:.2f}") -> str:
@@ -275,6 +323,7 @@ def pooled_summary(summaries: dict[str, dict]) -> dict:
             "repertoires": {name: s["repertoire"] for name, s in summaries.items()},
             "actions": {name: s["actions"] for name, s in summaries.items()}, "robot": first["robot"],
             "robot_radius": first["robot_radius"], "rows": rows, "groups": group_stats(rows),
+            "tests": paired_tests(rows),
             "per_repertoire": {name: s["groups"] for name, s in summaries.items()},
             "between_repertoires": between_repertoires({name: s["groups"] for name, s in summaries.items()})}
 
@@ -309,6 +358,7 @@ def pooled_markdown(summary: dict) -> str:
     rows = summary["rows"]
     lines += group_table(rows, f"Over the {len(summary['repertoires'])} repertoires and their seeds")
     lines += _between_table(summary.get("between_repertoires") or {})
+    lines += _tests_table(summary.get("tests") or [])
     lines += group_table([{**r, "group": f"{r['repertoire']}: {r['group']}"} for r in rows],
                          "Per repertoire, over its seeds")
     return "\n".join(lines) + "\n"

@@ -21,7 +21,7 @@ from qdframe.errors import UserError
 
 from .arena import Arena
 from .mpc import run_mpc
-from .outputs import group_stats, plain, summary_markdown, trajectory_doc, write_figures
+from .outputs import group_stats, paired_tests, plain, summary_markdown, trajectory_doc, write_figures
 from .plan import Plan, PlanError
 from .repertoire import load_repertoire
 
@@ -172,7 +172,7 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
     summary = {"name": plan.name, "plan": plan.source, "arena": str(plan.arena_path),
                "repertoire": str(plan.repertoire), "actions": int(len(actions)), "robot": plan.robot,
                "robot_radius": float(robot.radius), "build_seconds": build_seconds, "rows": rows,
-               "groups": group_stats(rows)}
+               "groups": group_stats(rows), "tests": paired_tests(rows)}
     (out / "summary.json").write_text(json.dumps(plain(summary), indent=1))
     (out / "summary.md").write_text(summary_markdown(summary))
     write_figures(plan, episodes_by_variant, recorders, out)
