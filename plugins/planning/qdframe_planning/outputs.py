@@ -227,87 +227,20 @@ def _between_table(stats: dict[str, dict]) -> list[str]:
     return lines
 
 
-def mean_interval(values) -> tuple[float, float]:
-    """(mean, half width of its 95 % Student-t interval; nan for fewer than 2 values)."""
-    from scipy import stats
-
-    v = np.asarray(values, dtype=float)
-    if len(v) < 2:
-        return float(v.mean()) if len(v) else float("nan"), float("nan")
-    return float(v.mean()), float(stats.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / np.sqrt(len(v)))
-
-
-def group_stats(rows: list[dict]) -> dict[str, dict]:
-    """Per group of several seeds: runs, goals reached and per run (a seed's run, all its goals):
-    the fraction of goals reached, controllers, simulated s, path length, path / A* optimum (summed
-    over the goals), energy, energy per controller, median prediction error, each as (mean, 95 %
-    half width). A run is a variant (a row's ``variant``); groups of one run are left out."""
-    runs: dict[str, dict[str, list]] = {}
-    for r in rows:
-        runs.setdefault(r.get("group", r["variant"]), {}).setdefault(r["variant"], []).append(r)
-    out = {}
-    for group, by_run in runs.items():
-        if len(by_run) < 2:
-            continue
-        per = list(by_run.values())
-
-        def each(f):
-            vals = [f(rs) for rs in per]
-            return None if any(v is None for v in vals) else mean_interval(vals)
-
-        out[group] = {
-            "runs": len(per), "goals": sum(len(rs) for rs in per),
-            "reached": sum(r["status"] == "reached" for rs in per for r in rs),
-            "reached_fraction": each(lambda rs: np.mean([r["status"] == "reached" for r in rs])),
-            "controllers": each(lambda rs: sum(r["steps"] for r in rs)),
-            "sim_seconds": each(lambda rs: None if any(r.get("sim_seconds") is None for r in rs)
-                                else sum(r["sim_seconds"] for r in rs)),
-            "path_length": each(lambda rs: sum(r["path_length"] for r in rs)),
-            "path_ratio": each(lambda rs: None if any(r["astar_length"] is None for r in rs)
-                               else sum(r["path_length"] for r in rs) / sum(r["astar_length"] for r in rs)),
-            "energy": each(lambda rs: sum(r["energy"] for r in rs)),
-            "energy_per_step": each(lambda rs: sum(r["energy"] for r in rs) / max(sum(r["steps"] for r in rs), 1)),
-            "prediction_error": each(lambda rs: None if any(r.get("prediction_error") is None for r in rs)
-                                     else float(np.median([r["prediction_error"] for r in rs]))),
-        }
-    return out
-
-
-def _ci(v, fmt="{:.2f}") -> str:
-    """(mean, half width) as 'mean ± half' ('-' for None; no ± for a nan width)."""
-    return "-" if v is None else (fmt.format(v[0]) + ("" if np.isnan(v[1]) else " ± " + fmt.format(v[1])))
-
-
-def _between_table(stats: dict[str, dict]) -> list[str]:
-    """Markdown lines of between_repertoires (nothing when it is empty)."""
-    if not stats:
-        return []
-    lines = ["", "Between the repertoires (each counted once, by the mean of its runs; mean ± 95 % t-interval "
-             "half width over the repertoires):", "",
-             "| group | repertoires | reached per run | controllers | path / A* | energy | energy per step "
-             "| prediction error m |", "|---|---|---|---|---|---|---|---|"]
-    for group, g in stats.items():
-        lines.append(f"| {group} | {g['repertoires']} | {_ci(g['reached_fraction'])} | "
-                     f"{_ci(g['controllers'], '{:.1f}')} | {_ci(g['path_ratio'])} | {_ci(g['energy'], '{:.1f}')} "
-                     f"| {_ci(g['energy_per_step'])} | {_ci(g['prediction_error'], '{:.3f}')} |")
-    return lines
-
-
 def group_table(rows: list[dict], title: str = "Over seeds") -> list[str]:
     """Markdown lines of group_stats (nothing when no group has several seeds)."""
     stats = group_stats(rows)
     if not stats:
         return []
-    ci = _ci
     lines = ["", f"{title} (per run: all its goals; mean ± 95 % t-interval half width):", "",
              "| group | runs | goals reached | reached per run | controllers | simulated s | path m "
              "| path / A* | energy | energy per step | prediction error m |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for group, g in stats.items():
-        lines.append(f"| {group} | {g['runs']} | {g['reached']}/{g['goals']} | {ci(g['reached_fraction'])} "
-                     f"| {ci(g['controllers'], '{:.1f}')} | {ci(g['sim_seconds'], '{:.0f}')} "
-                     f"| {ci(g['path_length'])} | {ci(g['path_ratio'])} | {ci(g['energy'], '{:.1f}')} "
-                     f"| {ci(g['energy_per_step'])} | {ci(g['prediction_error'], '{:.3f}')} |")
+        lines.append(f"| {group} | {g['runs']} | {g['reached']}/{g['goals']} | {_ci(g['reached_fraction'])} "
+                     f"| {_ci(g['controllers'], '{:.1f}')} | {_ci(g['sim_seconds'], '{:.0f}')} "
+                     f"| {_ci(g['path_length'])} | {_ci(g['path_ratio'])} | {_ci(g['energy'], '{:.1f}')} "
+                     f"| {_ci(g['energy_per_step'])} | {_ci(g['prediction_error'], '{:.3f}')} |")
     return lines
 
 
