@@ -213,7 +213,7 @@ class Compare(Command):
     def add_arguments(self, parser):
         parser.add_argument("runs", nargs="+", metavar="RUN_OR_GROUP",
                             help="a run folder, a folder of run folders (a foreach stage: one group), "
-                                 "or LABEL=DIR,DIR,... (a group)")
+                                 "or LABEL=DIR,DIR,... (a group of those runs, or of the runs in those folders)")
         parser.add_argument("--out", default="comparison", help="output folder (default: comparison)")
         parser.add_argument("--stat", choices=["median", "mean"], default="median",
                             help="group curves: median and inter-quartile band (default), or mean "

@@ -1,9 +1,9 @@
 """Groups of runs compared as QD papers do: several seeds per algorithm or setting, curves with
 their spread, final figures with intervals, and a rank test between groups.
 
-``parse_groups(args)``: each argument is ``LABEL=DIR[,DIR...]`` (a group of run folders), a run
-folder (a group of one), or a folder holding run folders (a pipeline's ``foreach`` stage: a group
-of its runs, labelled by the folder's name). ``compare_groups(groups, out)`` writes
+``parse_groups(args)``: each argument is ``LABEL=DIR[,DIR...]`` (a group of run folders, or of
+the runs in folders of run folders), a run folder (a group of one), or a folder holding run
+folders (a pipeline's ``foreach`` stage: a group of its runs, labelled by the folder's name). ``compare_groups(groups, out)`` writes
 out/comparison.md, out/comparison.json (``summarise``: the same numbers, unrounded) and one
 figure per metric: the median over a group's runs with the inter-quartile band (or the mean
 with its 95 % t-interval), against evaluations.
@@ -54,13 +54,19 @@ def run_folders_in(path: Path) -> list[Path]:
     return sorted(p for p in path.iterdir() if (p / "run.json").is_file()) if path.is_dir() else []
 
 
+def _runs_of(path: Path) -> list[Path]:
+    """[path] for a run folder (or anything else: the reader names what is wrong), the runs in it
+    for a folder of run folders."""
+    return [path] if (path / "run.json").is_file() else run_folders_in(path) or [path]
+
+
 def parse_groups(args: list[str]) -> dict[str, list[Path]]:
     """Group label -> run folders, from the command line's arguments (see the module docstring)."""
     groups: dict[str, list[Path]] = {}
     for arg in args:
         label, sep, rest = arg.partition("=")
         if sep and label and not Path(arg).exists():
-            folders = [Path(p) for p in rest.split(",") if p]
+            folders = [run for p in rest.split(",") if p for run in _runs_of(Path(p))]
             if not folders:
                 raise UserError(f"compare: group {label!r} names no run folder")
         else:

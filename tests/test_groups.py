@@ -63,6 +63,8 @@ def test_groups_from_arguments(seeds):
                            str(seeds / "wide" / "seed3")])
     assert list(groups) == ["narrow", "two", "seed3"]
     assert [p.name for p in groups["narrow"]] == ["seed1", "seed2", "seed3"] and len(groups["two"]) == 2
+    both = parse_groups([f"all={seeds / 'narrow'},{seeds / 'wide' / 'seed1'}"])  # a folder of runs, and a run
+    assert both == {"all": [seeds / "narrow" / f"seed{i}" for i in (1, 2, 3)] + [seeds / "wide" / "seed1"]}
     with pytest.raises(UserError, match="neither a run folder nor a folder of run folders"):
         parse_groups([str(seeds)])  # the groups are one level further down
     with pytest.raises(UserError, match="given twice"):
