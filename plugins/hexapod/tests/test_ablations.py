@@ -130,7 +130,7 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     for stage in raw["stages"]:
         if "recipe" in stage:
             stage["recipe"] = str(RECIPES / stage["recipe"])
-        if stage.get("stage") == "plan":  # one controller per goal, one planner seed
+        if stage.get("stage") == "plan":  # one controller per goal, two planner seeds
             stage["params"]["plan"] = str(RECIPES / stage["params"]["plan"])
             stage["params"]["set"] += ["max_steps=1", "seeds=[0, 1]"]
     (tmp_path / "study.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
