@@ -4,9 +4,9 @@ their spread, final figures with intervals, and a rank test between groups.
 ``parse_groups(args)``: each argument is ``LABEL=DIR[,DIR...]`` (a group of run folders, or of
 the runs in folders of run folders), a run folder (a group of one), or a folder holding run
 folders (a pipeline's ``foreach`` stage: a group of its runs, labelled by the folder's name).
-``compare_groups(groups, out)`` writes out/comparison.md, out/comparison.json (``summarise``: the same numbers, unrounded) and one
-figure per metric: the median over a group's runs with the inter-quartile band (or the mean
-with its 95 % t-interval), against evaluations.
+``compare_groups(groups, out)`` writes out/comparison.md, out/comparison.json (``summarise``: the
+same numbers, unrounded) and one figure per metric: the median over a group's runs with the
+inter-quartile band (or the mean with its 95 % t-interval), against evaluations.
 
 ``generation``: read every run at that generation instead of at its end (its metrics row; the
 curves stop there), so runs of a longer budget compare with shorter ones where the shorter end:
