@@ -248,17 +248,17 @@ def pooled_summary(summaries: dict[str, dict]) -> dict:
     """One summary of a plan run on several repertoires (NAME -> run_plan's summary of its run in
     NAME/): every row with its ``repertoire`` NAME and its variant as NAME/VARIANT (its group kept),
     so ``groups`` pool a variant group over the repertoires and planner seeds; ``per_repertoire``:
-    NAME -> that run's own groups."""
+    NAME -> that run's own groups; ``between_repertoires`` and ``tests``: see those functions."""
     first = next(iter(summaries.values()))
     rows = [{**r, "repertoire": name, "variant": f"{name}/{r['variant']}"}
             for name, s in summaries.items() for r in s["rows"]]
+    per_repertoire = {name: s["groups"] for name, s in summaries.items()}
     return {"name": first["name"], "plan": first["plan"], "arena": first["arena"],
             "repertoires": {name: s["repertoire"] for name, s in summaries.items()},
             "actions": {name: s["actions"] for name, s in summaries.items()}, "robot": first["robot"],
             "robot_radius": first["robot_radius"], "rows": rows, "groups": group_stats(rows),
             "tests": paired_tests(rows),
-            "per_repertoire": {name: s["groups"] for name, s in summaries.items()},
-            "between_repertoires": between_repertoires({name: s["groups"] for name, s in summaries.items()})}
+            "per_repertoire": per_repertoire, "between_repertoires": between_repertoires(per_repertoire)}
 
 
 def between_repertoires(per_repertoire: dict[str, dict]) -> dict[str, dict]:
