@@ -125,8 +125,9 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     import yaml
 
     text = (RECIPES / "dllm-study-mujoco.yaml").read_text()
-    assert text.count("params: {generation: 1000}") == 4
-    raw = yaml.safe_load(text.replace("params: {generation: 1000}", "params: {generation: 1}"))
+    assert text.count("params: {generation: 1000}") == 3 and text.count("params: {generation: 500}") == 1
+    raw = yaml.safe_load(text.replace("params: {generation: 1000}", "params: {generation: 1}")
+                         .replace("params: {generation: 500}", "params: {generation: 1}"))
     for stage in raw["stages"]:
         if "recipe" in stage:
             stage["recipe"] = str(RECIPES / stage["recipe"])
@@ -151,8 +152,8 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
         tie = RunDir(out / stage / "seed0").read_recipe()
         assert tie["task"]["engine"] == "pybullet" and tie["task"]["timestep"] == pytest.approx(1 / 240)
         assert tie["recheck"] is None and [p.name for p in (out / stage).iterdir()] == ["seed0"]
-    ties = [s for s in raw["stages"] if s["name"].endswith("_pybullet")]  # 1,000 generations, as the ablations
-    assert len(ties) == 2 and all("budget.generations=1000" in s["set"] for s in ties)
+    ties = [s for s in raw["stages"] if s["name"].endswith("_pybullet")]  # 500 generations
+    assert len(ties) == 2 and all("budget.generations=500" in s["set"] for s in ties)
 
     arms = {"compare": ["hierarchical", "single_layer"], "compare_1000": ["hierarchical", "single_layer"],
             "compare_bounds": ["hierarchical", "single_layer", "single_layer_servo_range"],
