@@ -126,6 +126,8 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
 
     text = (RECIPES / "dllm-study-mujoco.yaml").read_text()
     assert text.count("params: {generation: 1000}") == 3 and text.count("params: {generation: 500}") == 1
+    engines = next(s for s in yaml.safe_load(text)["stages"] if s["name"] == "compare_engines")
+    assert engines["params"] == {"generation": 500}  # the tie-back, read where its runs end
     raw = yaml.safe_load(text.replace("params: {generation: 1000}", "params: {generation: 1}")
                          .replace("params: {generation: 500}", "params: {generation: 1}"))
     for stage in raw["stages"]:
