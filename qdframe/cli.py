@@ -8,7 +8,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .errors import UserError
+from .errors import Interrupted, UserError
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,9 +38,9 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as exc:
         print(f"qdframe: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("qdframe: interrupted; `qdframe resume RUN_DIR` continues from the last checkpoint",
-              file=sys.stderr)
+    except KeyboardInterrupt as exc:  # a command that leaves something to continue says how
+        hint = exc.hint if isinstance(exc, Interrupted) else ""
+        print(f"qdframe: interrupted{'; ' + hint if hint else ''}", file=sys.stderr)
         return 130
 
 

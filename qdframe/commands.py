@@ -11,7 +11,7 @@ import argparse
 from contextlib import contextmanager
 from pathlib import Path
 
-from .errors import RecipeError, UserError
+from .errors import Interrupted, RecipeError, UserError
 
 
 class Command:
@@ -56,8 +56,12 @@ class Run(Command):
 
         if is_pipeline(read_yaml(Path(args.recipe))):
             out = Path(args.out) if args.out else Path("runs") / Path(args.recipe).stem
-            run_pipeline(args.recipe, out, overrides=args.overrides, progress=not args.quiet,
-                         overwrite=args.overwrite, until=args.until)
+            try:
+                run_pipeline(args.recipe, out, overrides=args.overrides, progress=not args.quiet,
+                             overwrite=args.overwrite, until=args.until)
+            except KeyboardInterrupt:
+                raise Interrupted("the same command continues it: finished stages are reused and "
+                                  "an interrupted run resumes") from None
             print(f"pipeline complete: {out}" if args.until is None else
                   f"pipeline complete up to stage {args.until}: {out}")
             return 0
@@ -66,9 +70,26 @@ class Run(Command):
         recipe = load_recipe(args.recipe, args.overrides)
         out = Path(args.out) if args.out else Path("runs") / recipe["name"]
         with _in_file(args.recipe):  # a component refusing its parameters names the file too
-            run = start_run(recipe, out, overwrite=args.overwrite, progress=not args.quiet)
+            try:
+                run = start_run(recipe, out, overwrite=args.overwrite, progress=not args.quiet)
+            except KeyboardInterrupt:
+                raise Interrupted(after_interrupt(out)) from None
         print(f"run complete: {run.path}")
         return 0
+
+
+def after_interrupt(out: Path) -> str:
+    """What is left of a run into ``out`` that a Ctrl-C stopped, and how to go on."""
+    from .results import RunDir
+
+    try:
+        status = RunDir(out).read_status().get("status")
+    except UserError:  # no run.json (nothing was kept), or an unreadable one
+        status = None
+    if status == "interrupted":
+        return f"`qdframe resume {out}` continues it from its newest checkpoint"
+    return (f"the run stopped before its first generation was recorded, so it kept nothing and {out} "
+            f"is as it was before; run the same command again")
 
 
 class Resume(Command):
@@ -81,7 +102,10 @@ class Resume(Command):
     def run(self, args):
         from .run import resume_run
 
-        run = resume_run(args.run_dir, progress=not args.quiet)
+        try:
+            run = resume_run(args.run_dir, progress=not args.quiet)
+        except KeyboardInterrupt:
+            raise Interrupted(after_interrupt(Path(args.run_dir))) from None
         print(f"run complete: {run.path}")
         return 0
 

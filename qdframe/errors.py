@@ -11,3 +11,11 @@ class RecipeError(UserError):
 
 class CheckpointError(UserError):
     """A checkpoint or run folder that is corrupt, incomplete or does not match the recipe."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """A Ctrl-C, with what the user can do next (``hint``: one clause, for the one-line message)."""
+
+    def __init__(self, hint: str) -> None:
+        super().__init__(hint)
+        self.hint = hint

@@ -123,3 +123,39 @@ def test_status_of_a_pipeline_and_of_a_running_run(tmp_path):
     (tmp_path / "void").mkdir()
     none = qdframe("status", tmp_path / "void")
     assert none.returncode == 2 and none.stderr.strip() == f"qdframe: error: {tmp_path / 'void'}: no run folders here (none has a run.json)"
+
+
+def test_ctrl_c_says_how_to_go_on(tmp_path, monkeypatch, capsys):
+    """A run stopped by SIGINT once generations are recorded is kept (run.json: interrupted) and
+    the message names `qdframe resume`; one stopped before its first generation keeps nothing,
+    and the message says so instead of pointing at a folder that is not there."""
+    import json
+    import signal
+    import time
+
+    out = tmp_path / "run"
+    p = subprocess.Popen([sys.executable, "-m", "qdframe.cli", "run", REPO / "recipes" / "quick-sphere.yaml",
+                          "--set", "budget.generations=1000000", "--out", out, "--quiet"],
+                         stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (out / "metrics.csv").is_file():
+        time.sleep(0.05)
+    time.sleep(0.5)  # generations are being recorded
+    p.send_signal(signal.SIGINT)
+    stderr = p.communicate(timeout=60)[1]
+    assert p.returncode == 130 and "Traceback" not in stderr
+    assert stderr.strip() == f"qdframe: interrupted; `qdframe resume {out}` continues it from its newest checkpoint"
+    assert json.loads((out / "run.json").read_text())["status"] == "interrupted"
+
+    from qdframe.cli import main
+    from qdframe.run import Runner
+
+    def stop_at_once(self, *args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(Runner, "metrics_row", stop_at_once)
+    fresh = tmp_path / "fresh"
+    rc = main(["run", str(REPO / "recipes" / "quick-sphere.yaml"), "--out", str(fresh), "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 130 and not fresh.exists()
+    assert "kept nothing" in err and "qdframe resume" not in err

@@ -219,3 +219,27 @@ def test_until_stops_after_the_named_stage_and_the_next_run_goes_on(pipe, tmp_pa
                            capture_output=True, text=True)
         assert r.returncode == 2 and message in r.stderr and "Traceback" not in r.stderr, r.stderr
         assert not (tmp_path / "x").exists()
+
+
+def test_ctrl_c_in_a_pipeline_says_to_run_it_again(pipe, tmp_path, monkeypatch, capsys):
+    """Interrupted in its second stage, a pipeline keeps its finished stages, and the message
+    says to run the same command again (not `qdframe resume`, which takes one run); run again,
+    it reuses the first stage."""
+    from qdframe.cli import main
+    from qdframe.run import Runner
+
+    original = Runner.metrics_row
+
+    def stop_in_second(self, *args):
+        if "second" in str(self.run.path):
+            raise KeyboardInterrupt
+        return original(self, *args)
+
+    monkeypatch.setattr(Runner, "metrics_row", stop_in_second)
+    args = ["run", str(pipe), "--out", str(tmp_path / "out"), "--quiet"]
+    assert main(args) == 130
+    err = capsys.readouterr().err
+    assert err.startswith("qdframe: interrupted; the same command continues it") and "qdframe resume" not in err
+    monkeypatch.setattr(Runner, "metrics_row", original)
+    assert main(args) == 0
+    assert "first: first/seed1 reused, first/seed2 reused" in capsys.readouterr().out
