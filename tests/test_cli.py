@@ -136,13 +136,18 @@ def test_ctrl_c_says_how_to_go_on(tmp_path, monkeypatch, capsys):
     out = tmp_path / "run"
     p = subprocess.Popen([sys.executable, "-m", "qdframe.cli", "run", REPO / "recipes" / "quick-sphere.yaml",
                           "--set", "budget.generations=1000000", "--out", out, "--quiet"],
-                         stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while time.monotonic() < deadline and not (out / "metrics.csv").is_file():
-        time.sleep(0.05)
-    time.sleep(0.5)  # generations are being recorded
-    p.send_signal(signal.SIGINT)
-    stderr = p.communicate(timeout=60)[1]
+                         stderr=subprocess.PIPE, text=True,
+                         # a shell's background job inherits SIGINT ignored; a terminal's Ctrl-C does not
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and not (out / "metrics.csv").is_file():
+            time.sleep(0.05)
+        time.sleep(0.5)  # generations are being recorded
+        p.send_signal(signal.SIGINT)
+        stderr = p.communicate(timeout=60)[1]
+    finally:
+        p.kill()
     assert p.returncode == 130 and "Traceback" not in stderr
     assert stderr.strip() == f"qdframe: interrupted; `qdframe resume {out}` continues it from its newest checkpoint"
     assert json.loads((out / "run.json").read_text())["status"] == "interrupted"
