@@ -29,8 +29,9 @@
 # 27 ablation runs of about 25 minutes each on 2 idle cores (60 walks/s; more with self-collision):
 # about 12 hours more.
 # Last, the tie-back to pybullet: one seed per arm evolved in pybullet at 1/240 s (no fast mode)
-# for 500 generations, compared with the MuJoCo arms at generation 500 (stage compare_engines):
-# 2 runs of about 1 h 27 min (45,100 walks at 8.7 walks/s; 1,000 generations would double it).
+# for 250 generations, compared with the MuJoCo arms at generation 250 (stage compare_engines):
+# 2 runs of about 45 minutes (22,600 walks at 8.7 walks/s; both fit one sitting of a 2-core
+# machine, where 500 generations would not).
 # On a Dask cluster: --set 'executor={type: dask, address: ...}' (docs/tutorials/dask.md).
 # Compare the arms by hand, at any generation:
 #   qdframe compare runs/dllm-study-mujoco/layer2 runs/dllm-study-mujoco/single_layer --generation 1000 --out runs/study-1000
@@ -41,7 +42,7 @@ name: dllm-study-mujoco
 description: >
   Layer 2 against the single-layer baseline, 5 seeds each at the thesis's budgets on MuJoCo at
   1/300 s (about 8.5 hours on 2 cores) and the planning scenarios on each repertoire, then 27 ablation runs at 1,000 generations (about 12
-  hours more), then one seed per arm in pybullet at 1/240 s for 500 generations (about 3 hours more); it resumes
+  hours more), then one seed per arm in pybullet at 1/240 s for 250 generations (about 1.5 hours more); it resumes
   where it stopped when run again.
 stages:
   - name: layer1
@@ -161,21 +162,21 @@ stages:
   - name: compare_no_near_start
     stage: compare
     inputs: {hierarchical: layer2_no_near_start, single_layer: single_no_near_start}
-  # The tie-back to pybullet: one seed per arm evolved for 500 generations in pybullet at
-  # 1/240 s (no fast mode, no re-check; about 1 h 27 min a run, 8.7 walks/s), compared with the
-  # MuJoCo arms at generation 500, so the study ties back to the pybullet runs of dllm-paper.yaml
-  # (their metrics.csv holds generation 500 too).
+  # The tie-back to pybullet: one seed per arm evolved for 250 generations in pybullet at
+  # 1/240 s (no fast mode, no re-check; about 45 minutes a run, 8.7 walks/s), compared with the
+  # MuJoCo arms at generation 250, so the study ties back to the pybullet runs of dllm-paper.yaml
+  # (their metrics.csv holds generation 250 too).
   - name: layer2_pybullet
     recipe: hexapod-layer2.yaml
     foreach: {seed: [0]}
-    set: [task.engine=pybullet, task.timestep=0.004166666666666667, recheck=null, budget.generations=500]
+    set: [task.engine=pybullet, task.timestep=0.004166666666666667, recheck=null, budget.generations=250]
     inputs: {repertoires: layer1}
   - name: single_pybullet
     recipe: hexapod-single-layer.yaml
     foreach: {seed: [0]}
-    set: [task.engine=pybullet, task.timestep=0.004166666666666667, recheck=null, budget.generations=500]
+    set: [task.engine=pybullet, task.timestep=0.004166666666666667, recheck=null, budget.generations=250]
   - name: compare_engines
     stage: compare
-    params: {generation: 500}
+    params: {generation: 250}
     inputs: {hierarchical_mujoco: layer2, single_layer_mujoco: single_layer,
              hierarchical_pybullet: layer2_pybullet, single_layer_pybullet: single_pybullet}

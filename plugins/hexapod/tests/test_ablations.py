@@ -125,11 +125,11 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     import yaml
 
     text = (RECIPES / "dllm-study-mujoco.yaml").read_text()
-    assert text.count("params: {generation: 1000}") == 3 and text.count("params: {generation: 500}") == 1
+    assert text.count("params: {generation: 1000}") == 3 and text.count("params: {generation: 250}") == 1
     engines = next(s for s in yaml.safe_load(text)["stages"] if s["name"] == "compare_engines")
-    assert engines["params"] == {"generation": 500}  # the tie-back, read where its runs end
+    assert engines["params"] == {"generation": 250}  # the tie-back, read where its runs end
     raw = yaml.safe_load(text.replace("params: {generation: 1000}", "params: {generation: 1}")
-                         .replace("params: {generation: 500}", "params: {generation: 1}"))
+                         .replace("params: {generation: 250}", "params: {generation: 1}"))
     for stage in raw["stages"]:
         if "recipe" in stage:
             stage["recipe"] = str(RECIPES / stage["recipe"])
@@ -154,8 +154,8 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
         tie = RunDir(out / stage / "seed0").read_recipe()
         assert tie["task"]["engine"] == "pybullet" and tie["task"]["timestep"] == pytest.approx(1 / 240)
         assert tie["recheck"] is None and [p.name for p in (out / stage).iterdir()] == ["seed0"]
-    ties = [s for s in raw["stages"] if s["name"].endswith("_pybullet")]  # 500 generations
-    assert len(ties) == 2 and all("budget.generations=500" in s["set"] for s in ties)
+    ties = [s for s in raw["stages"] if s["name"].endswith("_pybullet")]  # 250 generations
+    assert len(ties) == 2 and all("budget.generations=250" in s["set"] for s in ties)
 
     arms = {"compare": ["hierarchical", "single_layer"], "compare_1000": ["hierarchical", "single_layer"],
             "compare_bounds": ["hierarchical", "single_layer", "single_layer_servo_range"],
