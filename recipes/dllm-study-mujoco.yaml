@@ -30,8 +30,8 @@
 # about 12 hours more.
 # Last, the tie-back to pybullet: one seed per arm evolved in pybullet at 1/240 s (no fast mode)
 # for 250 generations, compared with the MuJoCo arms at generation 250 (stage compare_engines):
-# 2 runs of about 45 minutes (22,600 walks at 8.7 walks/s; both fit one sitting of a 2-core
-# machine, where 500 generations would not).
+# 2 runs of 45 to 80 minutes (22,600 walks at 5 to 8.7 walks/s; measured 58 and 78 minutes on
+# 2026-12-23; both fit one sitting of a 2-core machine, where 500 generations would not).
 # On a Dask cluster: --set 'executor={type: dask, address: ...}' (docs/tutorials/dask.md).
 # Compare the arms by hand, at any generation:
 #   qdframe compare runs/dllm-study-mujoco/layer2 runs/dllm-study-mujoco/single_layer --generation 1000 --out runs/study-1000
@@ -42,7 +42,7 @@ name: dllm-study-mujoco
 description: >
   Layer 2 against the single-layer baseline, 5 seeds each at the thesis's budgets on MuJoCo at
   1/300 s (about 8.5 hours on 2 cores) and the planning scenarios on each repertoire, then 27 ablation runs at 1,000 generations (about 12
-  hours more), then one seed per arm in pybullet at 1/240 s for 250 generations (about 1.5 hours more); it resumes
+  hours more), then one seed per arm in pybullet at 1/240 s for 250 generations (1.5 to 2.5 hours more); it resumes
   where it stopped when run again.
 stages:
   - name: layer1
@@ -163,7 +163,7 @@ stages:
     stage: compare
     inputs: {hierarchical: layer2_no_near_start, single_layer: single_no_near_start}
   # The tie-back to pybullet: one seed per arm evolved for 250 generations in pybullet at
-  # 1/240 s (no fast mode, no re-check; about 45 minutes a run, 8.7 walks/s), compared with the
+  # 1/240 s (no fast mode, no re-check; 45 to 80 minutes a run), compared with the
   # MuJoCo arms at generation 250, so the study ties back to the pybullet runs of dllm-paper.yaml
   # (their metrics.csv holds generation 250 too).
   - name: layer2_pybullet
