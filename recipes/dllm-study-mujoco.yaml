@@ -163,7 +163,7 @@ stages:
     stage: compare
     inputs: {hierarchical: layer2_no_near_start, single_layer: single_no_near_start}
   # The tie-back to pybullet: one seed per arm evolved for 250 generations in pybullet at
-  # 1/240 s (no fast mode, no re-check; 45 to 80 minutes a run), compared with the
+  # 1/240 s (no fast mode, no re-check; its time is in the header), compared with the
   # MuJoCo arms at generation 250, so the study ties back to the pybullet runs of dllm-paper.yaml
   # (their metrics.csv holds generation 250 too).
   - name: layer2_pybullet
