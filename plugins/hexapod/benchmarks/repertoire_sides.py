@@ -2,7 +2,8 @@
 
 Per run of each group: the convex hull of the final positions (m^2), the controllers at the side
 (their final position more than 45 degrees from the x axis) and their mean fitness there and
-ahead / behind, the Spearman correlation of lateral distance |y| with fitness (thesis 4.2.1:
+ahead / behind, the controllers ending within 0.1 m of the start (the fitness's near-start rule,
+min_distance) and their mean fitness, the Spearman correlation of lateral distance |y| with fitness (thesis 4.2.1:
 "controllers with a lateral distance further away ... have lower quality"), the reach (x and y
 ranges, m) and, for hierarchical runs, layer 1's versatility (qdframe_hexapod.versatility); then
 per group the median [inter-quartile range]; mean (95 % t-interval) of each. Last, over the grid
@@ -22,6 +23,7 @@ from scipy.stats import spearmanr
 from qdframe.containers.grid import Grid
 from qdframe.groups import interval, run_folders_in, shared_cells
 from qdframe.results import RunDir, load_archive
+from qdframe_hexapod.fitness import MIN_DISTANCE
 from qdframe_hexapod.versatility import versatility
 
 SIDE = np.pi / 4  # rad from the x axis
@@ -31,8 +33,10 @@ def figures(run: Path) -> dict:
     a = load_archive(run)
     xy, f = a["descriptor"][:, :2], a["fitness"]
     side = np.abs(np.arctan2(xy[:, 1], np.abs(xy[:, 0]))) > SIDE
+    near = np.hypot(xy[:, 0], xy[:, 1]) < MIN_DISTANCE
     out = {"controllers": len(f), "hull_m2": ConvexHull(xy).volume, "side": int(side.sum()),
            "fitness_side": f[side].mean(), "fitness_ahead": f[~side].mean(),
+           "near": int(near.sum()), "fitness_near": f[near].mean() if near.any() else np.nan,
            "rho_y_fitness": spearmanr(np.abs(xy[:, 1]), f).statistic,
            "x_min": xy[:, 0].min(), "x_max": xy[:, 0].max(), "y_min": xy[:, 1].min(), "y_max": xy[:, 1].max()}
     if RunDir(run).read_recipe()["task"].get("repertoires"):  # a hierarchical run
