@@ -2,7 +2,11 @@
 generations, against the final NS population and a random collection of the same size.
 
 Coverage is the share of cells of a regular grid over the descriptor cube [0, 1]^3 holding at
-least one primitive, reported on several grids (the thesis does not state its grid).
+least one primitive, reported on several grids (the thesis does not state its grid). Two
+figures test the thesis's reading of figure 4.1b: the share of primitives in the central cube
+[0.25, 0.75]^3 (1/8 for uniform points; the thesis sees more near the centre) and the spread of
+a vertical slice (the primitives starting in [0.45, 0.55)) over a 10 x 10 grid of end and height
+(the coefficient of variation of the cell counts: about 1/sqrt(mean count) for uniform points).
 Each member's generation is recovered from its id (ids count evaluations in order), so the
 curves come from the final archive alone, on any grid.
 """
@@ -30,6 +34,19 @@ def coverage(descriptors: np.ndarray, cells: int) -> float:
     idx = np.clip(np.floor(descriptors * cells).astype(np.int64), 0, cells - 1)
     flat = np.ravel_multi_index(idx.T, (cells,) * 3)
     return np.unique(flat).size / cells ** 3
+
+
+def centre_share(descriptors: np.ndarray) -> float:
+    """Share of the points of descriptors (n, 3) inside the central cube [0.25, 0.75]^3."""
+    return float(np.all(np.abs(descriptors - 0.5) < 0.25, axis=1).mean())
+
+
+def slice_spread(descriptors: np.ndarray, start=(0.45, 0.55), cells: int = 10) -> dict:
+    """The vertical slice of descriptors (n, 3) whose start lies in [start): its size and the
+    coefficient of variation of its counts over a cells x cells grid of (end, height)."""
+    s = descriptors[(descriptors[:, 0] >= start[0]) & (descriptors[:, 0] < start[1])]
+    counts, _, _ = np.histogram2d(s[:, 1], s[:, 2], bins=cells, range=[[0, 1], [0, 1]])
+    return {"size": int(len(s)), "cv": float(counts.std() / counts.mean()) if len(s) else float("nan")}
 
 
 def random_collection(size: int, seed: int) -> np.ndarray:
@@ -61,7 +78,8 @@ def study(run_dir: str | Path, seed: int = 0) -> dict:
         "archive_size": counts.tolist(),
         "archive_coverage": {g: [coverage(desc[:c], g) for c in counts] for g in GRIDS},
         "final": {
-            "archive": {"size": int(len(desc)), **{f"coverage_{g}": coverage(desc, g) for g in GRIDS}},
+            "archive": {"size": int(len(desc)), **{f"coverage_{g}": coverage(desc, g) for g in GRIDS},
+                        "centre_share": centre_share(desc), "slice": slice_spread(desc)},
             "population": {"size": int(len(population)),
                            **{f"coverage_{g}": coverage(population, g) for g in GRIDS}},
             "random": {"size": int(len(rand)), **{f"coverage_{g}": coverage(rand, g) for g in GRIDS}},
@@ -124,6 +142,10 @@ class Layer1StudyCommand:
         for name, row in final.items():
             cov = ", ".join(f"{g}^3 {row[f'coverage_{g}']:.1%}" for g in GRIDS)
             print(f"{name:>10}: {row['size']:>6} primitives, coverage {cov}")
+        archive, cut = final["archive"], final["archive"]["slice"]
+        uniform = f" (uniform about {(cut['size'] / 100) ** -0.5:.3f})" if cut["size"] else ""
+        print(f"   archive: {archive['centre_share']:.1%} in the central cube (uniform 12.5%); slice of "
+              f"{cut['size']} starting in [0.45, 0.55): cell counts' CV {cut['cv']:.3f}{uniform}")
         for p in paths:
             print(p)
         return 0
