@@ -142,7 +142,8 @@ class Layer1StudyCommand:
         for name, row in final.items():
             cov = ", ".join(f"{g}^3 {row[f'coverage_{g}']:.1%}" for g in GRIDS)
             print(f"{name:>10}: {row['size']:>6} primitives, coverage {cov}")
-        archive, cut = final["archive"], final["archive"]["slice"]
+        archive = final["archive"]
+        cut = archive["slice"]
         uniform = f" (uniform about {(cut['size'] / 100) ** -0.5:.3f})" if cut["size"] else ""
         print(f"   archive: {archive['centre_share']:.1%} in the central cube (uniform 12.5%); slice of "
               f"{cut['size']} starting in [0.45, 0.55): cell counts' CV {cut['cv']:.3f}{uniform}")
