@@ -8,6 +8,7 @@ so TaskSpec(..., plugins=(PLUGIN,)) builds the task in any worker.
 from __future__ import annotations
 
 import os
+import re
 import signal
 import time
 
@@ -15,6 +16,7 @@ import numpy as np
 import pytest
 
 from qdframe.executors import DaskExecutor, ProcessExecutor, SerialExecutor, Status
+from qdframe.executors import dask as dask_executor
 from qdframe.executors.dask import SCHEDULER_CONFIG
 from qdframe.plugins import hookimpl
 from qdframe.task import Evaluation, Task, TaskSpec
@@ -28,6 +30,8 @@ class ProbeTask(Task):
     """Deterministic per individual (genome, seed); misbehaves for the seeds it is given.
 
     *_once seeds misbehave only the first time in any process (a marker file in flag_dir).
+    setup() sleeps setup_sleep s except in the first fast_setups processes to set up (marker files
+    too); close() sleeps close_sleep s.
     Extras: pid of the evaluating process, setups (setup() calls for this tag there), noise.
     """
 
@@ -44,12 +48,16 @@ class ProbeTask(Task):
         hang_once: tuple = (),
         die_always: tuple = (),
         die_once: tuple = (),
+        setup_sleep: float = 0.0,
+        fast_setups: int = 0,
+        close_sleep: float = 0.0,
     ) -> None:
         self.tag, self.flag_dir, self.fail_setup = tag, flag_dir, fail_setup
         self.invalid, self.nan = set(invalid), set(nan)
         self.raise_always, self.raise_once = set(raise_always), set(raise_once)
         self.hang_always, self.hang_once = set(hang_always), set(hang_once)
         self.die_always, self.die_once = set(die_always), set(die_once)
+        self.setup_sleep, self.fast_setups, self.close_sleep = setup_sleep, fast_setups, close_sleep
         self.genome_dim, self.descriptor_dim = DIM, 2
         self.genome_low, self.genome_high = -np.ones(DIM), np.ones(DIM)
         self.descriptor_low, self.descriptor_high = -np.ones(2), np.ones(2)
@@ -57,7 +65,14 @@ class ProbeTask(Task):
     def setup(self) -> None:
         if self.fail_setup:
             raise RuntimeError("probe setup failure")
+        if self.setup_sleep:
+            rank = next(i for i in range(10_000) if self._first_time("setup", i))
+            if rank >= self.fast_setups:
+                time.sleep(self.setup_sleep)
         _SETUPS[self.tag] = _SETUPS.get(self.tag, 0) + 1
+
+    def close(self) -> None:
+        time.sleep(self.close_sleep)
 
     def _first_time(self, what: str, seed: int) -> bool:
         try:
@@ -124,10 +139,13 @@ def dask_address():
     dask = pytest.importorskip("dask", reason="needs dask.distributed: the dask or test extra (pip install -e \".[test]\")")
     from distributed import LocalCluster
 
-    with dask.config.set(SCHEDULER_CONFIG):
+    # for the whole test: a LocalCluster closes for good a nanny whose worker takes longer than this
+    # to restart (15 s by default, reached on a loaded machine), and then the test's executor waits
+    # NO_WORKER_LIMIT (300) s for workers of a cluster it cannot restart
+    with dask.config.set({**SCHEDULER_CONFIG, "distributed.deploy.lost-worker-timeout": "10 minutes"}):
         cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
-    yield cluster.scheduler_address
-    cluster.close()
+        yield cluster.scheduler_address
+        cluster.close()
 
 
 @pytest.fixture
@@ -377,3 +395,135 @@ def test_dask_local_cluster_that_lost_its_workers_gets_new_ones(tmp_path):
             ev, status = ex.evaluate(genomes, seeds)
     assert (status == Status.OK).all()
     assert same_bits(ev.fitness, reference(genomes, seeds).fitness)
+
+
+def test_dask_local_cluster_restarts_a_nanny_it_closed_for_a_slow_restart(tmp_path, monkeypatch):
+    """A nanny whose worker takes longer than distributed.deploy.lost-worker-timeout to restart
+    (here 1 s, by a restart slowed to 3 s) is closed for good by its LocalCluster: the executor
+    starts it again at once rather than after no_worker_grace s without workers."""
+    import warnings
+
+    import dask
+    from distributed import Nanny
+
+    genomes, seeds = batch(4)
+    with dask.config.set({"distributed.deploy.lost-worker-timeout": "1s"}), \
+            warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with DaskExecutor(workers=1, chunk_size=1, retries=1) as ex:
+            ex.start(spec(tmp_path, die_once=(1001,)))
+            instantiate = Nanny.instantiate
+
+            async def slow_instantiate(self):
+                import asyncio
+
+                await asyncio.sleep(3)
+                return await instantiate(self)
+
+            monkeypatch.setattr(Nanny, "instantiate", slow_instantiate)
+            ex.no_worker_grace = 60.0
+            t0 = time.monotonic()
+            ev, status = ex.evaluate(genomes, seeds)
+            elapsed = time.monotonic() - t0
+    assert (status == Status.OK).all() and ex.counters.worker_deaths == 1
+    assert same_bits(ev.fitness, reference(genomes, seeds).fitness)
+    assert elapsed < 40  # not the 60 s grace before a restart of the cluster
+    assert not [w for w in caught if "no worker for" in str(w.message)]
+
+
+# Bounded waits (issue 31, section 8): whatever the executor waits for besides a running
+# evaluation ends, past its limit (shortened here), in a RuntimeError saying what it waited for.
+
+
+def test_dask_setup_that_hangs_at_start_is_given_up(make, tmp_path):
+    ex = make("dask")
+    ex.setup_limit = 2.0
+    t0 = time.monotonic()
+    with pytest.raises(RuntimeError, match=r"2 of 2 dask workers did not finish the task's setup in 2 s"):
+        ex.start(spec(tmp_path, setup_sleep=30))
+    assert time.monotonic() - t0 < 12  # not the 30 s the setups sleep
+    assert ex._client is None  # start closed what it had opened
+
+
+def test_dask_replacement_worker_whose_setup_hangs_is_given_up(tmp_path):
+    """A worker that replaces a dead one sets up at its first job, which no job timeout bounds
+    (none here): past setup_limit the batch raises instead of waiting for it. One worker, so
+    that no other one takes (steals) the job."""
+    with DaskExecutor(workers=1, chunk_size=1, retries=1) as ex:
+        ex.start(spec(tmp_path, die_once=(1001,), setup_sleep=40, fast_setups=1))  # the replacement: 40 s
+        ex.setup_limit = 2.0
+        t0 = time.monotonic()
+        with pytest.raises(RuntimeError, match=r"dask worker \S+ did not finish the task's setup in 2 s"):
+            ex.evaluate(*batch(4))
+        assert time.monotonic() - t0 < 25  # the replacement's start, 2 s, not the 40 s it sleeps
+        assert ex.counters.worker_deaths == 1
+
+
+@pytest.mark.parametrize("how", ["never_start", "die_at_once"])
+def test_dask_local_cluster_whose_workers_do_not_come_back_is_given_up(how, tmp_path, monkeypatch):
+    """The executor's own cluster lost its workers and fresh ones do not start (never_start), or
+    (die_at_once) start as far as the executor sees and are gone again before taking a job."""
+    import threading
+
+    outcome = {}
+    with DaskExecutor(workers=1, chunk_size=1) as ex:
+        ex.start(spec(tmp_path))
+        ex.no_worker_grace, ex.no_worker_restarts = 0.5, 2
+        monkeypatch.setattr(dask_executor, "START_LIMIT", 3.0)
+        ex._cluster.scale(0)
+        deadline = time.monotonic() + 30
+        while ex._client.nthreads() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not ex._client.nthreads()
+        monkeypatch.setattr(ex._cluster, "scale", lambda n: None)  # no fresh worker comes up
+        if how == "die_at_once":
+            monkeypatch.setattr(ex._client, "wait_for_workers", lambda n, timeout: None)
+
+        def run():
+            try:
+                ex.evaluate(*batch(2))
+            except Exception as exc:
+                outcome["error"] = exc
+
+        with pytest.warns(UserWarning, match="no worker for"):
+            thread = threading.Thread(target=run, daemon=True)
+            t0 = time.monotonic()
+            thread.start()
+            thread.join(30)
+        assert not thread.is_alive(), "the batch waits for ever for workers"
+        assert time.monotonic() - t0 < 15
+    expected = {"never_start": r"no worker for \d+ s: none of 1 new ones started in 3 s",
+                "die_at_once": r"no worker for \d+ s after 2 restarts of its 1 workers"}[how]
+    assert isinstance(outcome.get("error"), RuntimeError)
+    assert re.search(expected, str(outcome["error"])), outcome["error"]
+
+
+def test_dask_close_whose_task_close_hangs_is_given_up(make, tmp_path, monkeypatch):
+    monkeypatch.setattr(dask_executor, "CLOSE_LIMIT", 2.0)
+    ex = make("dask")
+    ex.start(spec(tmp_path, close_sleep=30))
+    assert (ex.evaluate(*batch(4))[1] == Status.OK).all()
+    t0 = time.monotonic()
+    with pytest.raises(RuntimeError, match=r"the task's close\(\) on the dask workers took more than 2 s"):
+        ex.close()
+    assert time.monotonic() - t0 < 12  # not the 30 s close() sleeps
+    assert ex._client is None  # the client was closed all the same
+
+
+def test_dask_scheduler_that_does_not_answer_is_given_up(make, tmp_path, monkeypatch):
+    """A request to a scheduler that does not answer (its event loop blocked here) raises."""
+    import threading
+
+    monkeypatch.setattr(dask_executor, "CALL_LIMIT", 1.0)
+    with make("dask", chunk_size=1) as ex:
+        ex.start(spec(tmp_path))
+        blocker = threading.Thread(target=ex._client.run_on_scheduler, args=(time.sleep, 6), daemon=True)
+        blocker.start()
+        time.sleep(0.5)  # the scheduler is asleep now
+        t0 = time.monotonic()
+        answer = r"dask scheduler at \S+ did not answer a request for .* in 1 s"
+        with pytest.raises(RuntimeError, match=answer):
+            ex._workers_at = -float("inf")  # the executor asks for the workers first
+            ex.evaluate(*batch(2))
+        assert time.monotonic() - t0 < 5
+        blocker.join(30)
