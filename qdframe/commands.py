@@ -245,10 +245,14 @@ class Compare(Command):
         parser.add_argument("--generation", type=int, metavar="G",
                             help="read every run at generation G rather than at its end (runs of "
                                  "different budgets, compared where the shorter end)")
+        parser.add_argument("--allow-mismatch", action="store_true",
+                            help="compare groups anyway whose runs differ in task, container or budget "
+                                 "(or groups that differ in container or budget), with a warning line "
+                                 "saying what differs; a run given twice is always refused")
         add_overwrite(parser)
 
     def run(self, args):
-        from .groups import compare_groups, parse_groups
+        from .groups import check_groups, check_runs_once, compare_groups, parse_groups
         from .outputs import OutputFolder
         from .report import compare
         from .results import check_complete
@@ -257,11 +261,17 @@ class Compare(Command):
         folders = [f for group in groups.values() for f in group]
         for folder in folders:
             check_complete(folder, "compare")
+        per_run = all(len(group) == 1 for group in groups.values()) and args.generation is None
+        if per_run:  # a table of runs side by side (of any settings), not of groups
+            check_runs_once(groups)
+        else:  # before the output folder is claimed
+            check_groups(groups, args.generation, args.allow_mismatch)
         with OutputFolder(args.out, "compare", overwrite=args.overwrite, inputs=folders):
-            if all(len(group) == 1 for group in groups.values()) and args.generation is None:
+            if per_run:
                 table, figures = compare(folders, args.out)
             else:
-                table, figures = compare_groups(groups, args.out, args.stat, args.generation)
+                table, figures = compare_groups(groups, args.out, args.stat, args.generation,
+                                                args.allow_mismatch)
         print(table)
         for path in figures:
             print(path)

@@ -23,12 +23,25 @@ Final figures per group: median and inter-quartile range, mean and 95 % t-interv
 pair of groups with at least two runs each: the two-sided Mann-Whitney U test (scipy; exact for
 small samples without ties), its p-value and the effect size A12 = U / (n1 n2) (Vargha and
 Delaney: the probability that a run of the first group scores higher than one of the second,
-ties counted half; 0.5 is no effect).
+ties counted half; 0.5 is no effect), and the smallest p-value the exact test can give at those
+group sizes, ``p_floor`` = 2 / C(n1 + n2, n1) (0.1 for 3 runs against 3, 0.0079 for 5 against 5):
+small groups cannot show a difference at p < 0.05 however large it is.
+
+Comparisons that cannot mislead (``check_groups``, before any figure is read or written): a run
+folder (resolved path) counts once over all groups, always; within a group the runs share the
+task (its type and parameters, but for parameters that name the run's input folders: seeds of
+layer 2 may read different layer-1 runs), the container (type, shape or cells, bounds, coverage
+grid; null bounds are the task's range) and, unless read at ``generation``, the budget; across
+groups the runs share the container and, unless read at ``generation``, the budget (the task may
+differ: that is what groups compare). A mismatch is one UserError naming the two runs and what
+differs, unless ``allow_mismatch``: then the table and comparison.json say what differs
+(``mismatch``, ``warnings``). Fewer than 30 shared cells (but some) is a warning too.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from itertools import combinations
 from pathlib import Path
 
@@ -47,6 +60,9 @@ METRICS = {  # key -> (label, scale for display, format)
     "shared_fitness": ("mean fitness on shared cells", 1.0, ".4g"),
 }
 CURVES = ("size", "coverage", "qd_score", "mean_fitness")
+GEOMETRY = ("type", "shape", "cells", "bounds", "coverage_shape", "coverage_bounds")  # container keys compared
+FEW_SHARED_CELLS = 30  # below this (and above 0), the mean on shared cells is flagged as noisy
+CLI_FLAGS = ("--allow-mismatch", "--generation G")  # how the user waives a mismatch, reads at a generation
 
 
 def run_folders_in(path: Path) -> list[Path]:
@@ -100,6 +116,133 @@ def rank_test(a: np.ndarray, b: np.ndarray) -> dict[str, float]:
     result = stats.mannwhitneyu(a, b, alternative="two-sided")
     return {"u": float(result.statistic), "p": float(result.pvalue),
             "a12": float(result.statistic) / (len(a) * len(b))}
+
+
+def p_floor(n1: int, n2: int) -> float:
+    """The smallest two-sided p-value of the exact Mann-Whitney U test without ties for groups of
+    n1 and n2 runs: 2 / C(n1 + n2, n1) (every run of one group above every run of the other)."""
+    return min(1.0, 2.0 / math.comb(n1 + n2, n1))
+
+
+# -- what may be compared ----------------------------------------------------------------------
+def _show(value) -> str:
+    """A recipe value in a message: strings bare, the rest as JSON, long ones cut."""
+    text = value if isinstance(value, str) else json.dumps(value, default=str)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+def _without_inputs(value, paths: set[str]):
+    """value with the strings (and lists of strings) that name the run's input folders replaced
+    by a mark: seeds of a layer may read different runs of the layer below."""
+    if isinstance(value, str) and value in paths:
+        return "<input folder>"
+    if isinstance(value, list) and value and all(isinstance(v, str) and v in paths for v in value):
+        return "<input folders>"
+    if isinstance(value, dict):
+        return {k: _without_inputs(v, paths) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_without_inputs(v, paths) for v in value]
+    return value
+
+
+class _Setting:
+    """What a run folder's resolved recipe says of its task (input folders marked), container
+    (GEOMETRY) and budget; ``bounds()``: the container's bounds, or the task's range for null."""
+
+    def __init__(self, folder: Path):
+        self.folder = folder
+        self.recipe = RunDir(folder).read_recipe() or {}
+        paths = set()
+        for v in (self.recipe.get("inputs") or {}).values():
+            paths.update([v] if isinstance(v, str) else v or [])
+        self.task = _without_inputs(self.recipe.get("task"), paths)
+        container = self.recipe.get("container") or {}
+        self.container = {k: container.get(k) for k in GEOMETRY}
+        self.budget = self.recipe.get("budget")
+        self._range = None
+
+    def bounds(self):
+        if self.container["bounds"] is not None:
+            return self.container["bounds"]
+        if self._range is None:
+            from .report import _task
+
+            task = _task(self.recipe)
+            self._range = ([[float(lo), float(hi)] for lo, hi in zip(task.descriptor_low, task.descriptor_high)]
+                           if task is not None else f"the range of task {_show(self.task)}")
+        return self._range
+
+
+def _diff(a, b, where: str) -> list[str]:
+    """'key (a against b)' for each dotted key where a and b differ (only the type where the
+    types differ: the rest then means other things)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if "type" in a and "type" in b and a["type"] != b["type"]:
+            return [f"{where}.type ({_show(a['type'])} against {_show(b['type'])})"]
+        return [d for k in list(a) + [k for k in b if k not in a]
+                for d in _diff(a.get(k), b.get(k), f"{where}.{k}")]
+    return [] if a == b else [f"{where} ({_show(a)} against {_show(b)})"]
+
+
+def _differences(a: _Setting, b: _Setting, task: bool, budget: bool) -> list[str]:
+    """What differs between two runs' settings: the container always, the task and the budget
+    if asked. Null bounds are the task's range: read (the task built) unless both are null of
+    the same task."""
+    out = _diff(a.task, b.task, "task") if task else []
+    ca, cb = dict(a.container), dict(b.container)
+    if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) \
+            and not (ca["bounds"] is None and cb["bounds"] is None and a.task == b.task):
+        ca["bounds"], cb["bounds"] = a.bounds(), b.bounds()
+    out += _diff(ca, cb, "container")
+    if budget:
+        out += _diff(a.budget, b.budget, "budget")
+    return out
+
+
+def check_runs_once(groups: dict[str, list[Path]]) -> None:
+    """UserError if a run folder (resolved) is in the groups twice: never two seeds."""
+    seen: dict[Path, str] = {}
+    for label, folders in groups.items():
+        for folder in folders:
+            key = Path(folder).resolve()
+            if key in seen:
+                where = f"twice in group {label!r}" if seen[key] == label else \
+                    f"in group {seen[key]!r} and in group {label!r}"
+                raise UserError(f"compare: {folder} is given {where}; a run counts once over all groups "
+                                "(a group's seeds are different runs)")
+            seen[key] = label
+
+
+def check_groups(groups: dict[str, list[Path]], generation: int | None = None, allow_mismatch: bool = False,
+                 flags: tuple[str, str] = CLI_FLAGS) -> list[str]:
+    """Refuse groups that would mislead (see the module docstring): a run twice always; runs of
+    a group that differ in task, container or (``generation`` None) budget, or groups that differ
+    in container or (``generation`` None) budget, unless ``allow_mismatch``. Returns what differs
+    (one line each; empty when nothing does). ``flags``: how the user waives a mismatch and reads
+    runs at a generation, named in the refusal."""
+    check_runs_once(groups)
+    allow, at = flags
+    settings = {label: [_Setting(Path(f)) for f in folders] for label, folders in groups.items()}
+    found = []
+    for label, runs in settings.items():
+        for run in runs[1:]:
+            diffs = _differences(runs[0], run, task=True, budget=generation is None)
+            if diffs:
+                found.append((f"group {label!r}: {runs[0].folder} and {run.folder} differ in {', '.join(diffs)}",
+                              "a group pools seeds of one setting", any(d.startswith("budget.") for d in diffs)))
+    labels = list(settings)
+    for label in labels[1:]:
+        a, b = settings[labels[0]][0], settings[label][0]
+        diffs = _differences(a, b, task=False, budget=generation is None)
+        if diffs:
+            what = "container" if generation is not None else "container and budget"
+            found.append((f"groups {labels[0]!r} and {label!r}: {a.folder} and {b.folder} differ in {', '.join(diffs)}",
+                          f"groups are compared on one {what}", any(d.startswith("budget.") for d in diffs)))
+    if found and not allow_mismatch:
+        line, rule, budget = found[0]
+        hint = f"{at} compares runs of different budgets at generation G; " if budget else ""
+        raise UserError(f"compare: {line}; {rule} ({hint}{allow} to compare anyway)")
+    return [line for line, _, _ in found]
 
 
 def _rows_to(folder: Path, rows: list[dict], generation: int | None) -> list[dict]:
@@ -176,18 +319,22 @@ def group_curve(folders: list[Path], key: str, statistic: str, generation: int |
     return evaluations, centre, low, high
 
 
-def summarise(groups: dict[str, list[Path]], generation: int | None = None) -> dict:
+def summarise(groups: dict[str, list[Path]], generation: int | None = None, allow_mismatch: bool = False,
+              flags: tuple[str, str] = CLI_FLAGS) -> dict:
     """The final figures of groups of runs, as plain data (JSON-ready):
 
     {"metrics": [key, ...], "generation": generation, "shared_cells": how many (None: not given),
-    "groups": {label: {"runs": [folder, ...], "values": {key: [per run]},
-    "summary": {key: interval(...) or None}}}, "tests": [{"a": label, "b": label, key: rank_test
-    or None, ...}]}; a summary or test is None where a value is not finite (reach fill of a
-    container that is not a grid, or a run read before its end). Tests: each pair of groups with
-    at least two runs each."""
+    "mismatch": [what differs, one line each: only with allow_mismatch], "warnings": [the table's
+    warning lines], "groups": {label: {"runs": [folder, ...], "values": {key: [per run]},
+    "summary": {key: interval(...) or None}}}, "tests": [{"a": label, "b": label, "p_floor":
+    p_floor(n_a, n_b), key: rank_test or None, ...}]}; a summary or test is None where a value is
+    not finite (reach fill of a container that is not a grid, or a run read before its end).
+    Tests: each pair of groups with at least two runs each. Groups that would mislead are refused
+    first (``check_groups``)."""
     for folders in groups.values():
         for folder in folders:
             RunDir(folder).read_status()  # a clear error for a folder that is not a run
+    mismatch = check_groups(groups, generation, allow_mismatch, flags)
     values = {label: finals(folders, generation) for label, folders in groups.items()}
     cells, fitness = shared_cells([f for folders in groups.values() for f in folders], generation)
     first = 0  # the group's first run in fitness
@@ -197,15 +344,20 @@ def summarise(groups: dict[str, list[Path]], generation: int | None = None) -> d
             for i in range(len(folders))])
         first += len(folders)
     finite = lambda v: bool(np.isfinite(v).all())  # noqa: E731
+    warnings = [f"Warning: {line} (compared anyway, as asked)." for line in mismatch]
+    if cells is not None and 0 < len(cells) < FEW_SHARED_CELLS:
+        warnings.append(f"Warning: only {len(cells):,} cells are filled by every run; a mean over so few "
+                        "cells is noisy.")
     out = {"metrics": list(METRICS), "generation": generation,
-           "shared_cells": None if cells is None else len(cells), "groups": {}, "tests": []}
+           "shared_cells": None if cells is None else len(cells), "mismatch": mismatch,
+           "warnings": warnings, "groups": {}, "tests": []}
     for label, v in values.items():
         out["groups"][label] = {"runs": [str(f) for f in groups[label]],
                                 "values": {k: v[k].tolist() for k in METRICS},
                                 "summary": {k: interval(v[k]) if finite(v[k]) else None for k in METRICS}}
     for a, b in combinations(values, 2):
         if len(groups[a]) > 1 and len(groups[b]) > 1:
-            out["tests"].append({"a": a, "b": b, **{
+            out["tests"].append({"a": a, "b": b, "p_floor": p_floor(len(groups[a]), len(groups[b])), **{
                 k: rank_test(values[a][k], values[b][k]) if finite(values[a][k]) and finite(values[b][k])
                 else None for k in METRICS}})
     return out
@@ -237,9 +389,12 @@ def rank_cell(test: dict | None) -> str:
 
 
 def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: str = "median",
-                   generation: int | None = None) -> tuple[str, list[Path]]:
+                   generation: int | None = None, allow_mismatch: bool = False,
+                   flags: tuple[str, str] = CLI_FLAGS) -> tuple[str, list[Path]]:
     """(Markdown: the final figures per group, or at ``generation``, and the rank tests between
-    groups, the figures); also out/comparison.md and out/comparison.json (``summarise``)."""
+    groups, the figures); also out/comparison.md and out/comparison.json (``summarise``). Groups
+    that differ where they should not are refused (``check_groups``), or with ``allow_mismatch``
+    compared with a warning line saying what differs; ``flags`` as there."""
     from .report import _figure, _save
 
     if statistic not in ("median", "mean"):
@@ -247,10 +402,11 @@ def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: st
     if generation is not None and generation < 0:
         raise UserError(f"compare: the generation must be a whole number >= 0, got {generation}")
     out = Path(out)
-    summary = summarise(groups, generation)
+    summary = summarise(groups, generation, allow_mismatch, flags)
     when = "Final figures" if generation is None else f"Figures at generation {generation:,}"
+    first = len(summary["mismatch"])  # the warnings of what differs come first, the rest below
     lines = [f"{when} per group: median [inter-quartile range]; mean (95 % t-interval), "
-             "over the group's runs.", "",
+             "over the group's runs.", "", *[line for w in summary["warnings"][:first] for line in (w, "")],
              "| group | runs | " + " | ".join(m[0] for m in METRICS.values()) + " |",
              "|" + "|".join(["---", "---:"] + ["---:"] * len(METRICS)) + "|"]
     for label, g in summary["groups"].items():
@@ -261,13 +417,24 @@ def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: st
         "n/a (given where every run is a grid run of one shape and bounds, read at its end)." if shared is None
         else "n/a (no cell is filled by every run)." if shared == 0
         else f"each run's mean over the {shared:,} cells every run fills.")]
+    lines += [line for w in summary["warnings"][first:] for line in ("", w)]
     if summary["tests"]:
         lines += ["", "Two-sided Mann-Whitney U test between groups: U of the first group, p-value, "
-                  "A12 (the chance that a run of the first scores higher; 0.5: no difference).", "",
-                  "| groups | " + " | ".join(m[0] for m in METRICS.values()) + " |",
-                  "|" + "|".join(["---"] + ["---:"] * len(METRICS)) + "|"]
+                  "A12 (the chance that a run of the first scores higher; 0.5: no difference), and the "
+                  "smallest p the exact test can give at the two groups' sizes, 2 / C(n1 + n2, n1), reached "
+                  "only when every run of one group is above every run of the other (values with ties are "
+                  "tested by scipy's normal approximation instead, which that bound does not limit).", "",
+                  "| groups | " + " | ".join(m[0] for m in METRICS.values()) + " | smallest p possible |",
+                  "|" + "|".join(["---"] + ["---:"] * len(METRICS) + ["---"]) + "|"]
         for t in summary["tests"]:
-            lines.append(f"| {t['a']} vs {t['b']} | " + " | ".join(rank_cell(t[k]) for k in METRICS) + " |")
+            floor = f"{t['p_floor']:.2g} ({len(groups[t['a']])} against {len(groups[t['b']])} runs)"
+            lines.append(f"| {t['a']} vs {t['b']} | " + " | ".join(rank_cell(t[k]) for k in METRICS)
+                         + f" | {floor} |")
+        floors = sorted({(len(groups[t['a']]), len(groups[t['b']]), t["p_floor"]) for t in summary["tests"]})
+        weak = [(n1, n2, f) for n1, n2, f in floors if f >= 0.05]
+        if weak:
+            lines += ["", "; ".join(f"p cannot go below {f:.2g} with {n1} against {n2} runs" for n1, n2, f in weak)
+                      + ": no difference between such groups can reach p < 0.05, however large."]
     (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))
     table = "\n".join(lines) + "\n"
     (out / "comparison.md").write_text(table)

@@ -109,7 +109,7 @@ stages:
           "container.bounds=[[-1.15, 1.15], [-0.8, 0.75]]"]
   - name: compare_fitted  # beside the main arms on the shared grid, read at generation 1,000
     stage: compare
-    params: {generation: 1000}
+    params: {allow_mismatch: true, generation: 1000}  # the fitted grids differ from the shared one, by design
     inputs: {hierarchical: layer2_fitted, single_layer: single_fitted, hierarchical_shared_grid: layer2,
              single_layer_shared_grid: single_layer}
   # the baseline's bounds

@@ -4,6 +4,7 @@ reach fill from scipy's ConvexHull facets), its reuse and its bad input."""
 
 import csv
 import json
+import math
 import subprocess
 import sys
 from pathlib import Path
@@ -13,6 +14,7 @@ import pytest
 from scipy.spatial import ConvexHull
 from scipy.stats import mannwhitneyu, t
 
+from qdframe.cli import main
 from qdframe.errors import RecipeError
 from qdframe.pipeline import run_pipeline
 from qdframe.results import load_archive
@@ -136,3 +138,92 @@ def test_a_compare_stage_at_a_generation_reads_the_runs_there(study):
     r = subprocess.run([sys.executable, "-m", "qdframe.cli", "validate", str(root / "bad.yaml")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "generation must be >= 0" in r.stderr and "Traceback" not in r.stderr, r.stderr
+
+
+def test_the_table_states_the_smallest_p_the_group_sizes_allow(study):
+    """4 runs against 3: 2 / C(7, 4), which is also scipy's exact p for separated samples."""
+    _, out, _ = study
+    test = json.loads((out / "arms" / "comparison.json").read_text())["tests"][0]
+    separated = mannwhitneyu([10.0, 11.0, 12.0, 13.0], [1.0, 2.0, 3.0], alternative="two-sided", method="exact").pvalue
+    assert test["p_floor"] == pytest.approx(2 / math.comb(7, 4), rel=1e-12) == pytest.approx(separated, rel=1e-12)
+    table = (out / "arms" / "comparison.md").read_text()
+    row = next(l for l in table.splitlines() if l.startswith("| narrow vs wide |"))
+    assert row.endswith(" | 0.057 (4 against 3 runs) |")
+    assert "p cannot go below 0.057 with 4 against 3 runs" in table
+
+
+TINY = "[budget.generations=2, batch_size=20, init_size=20]"
+GRIDS = f"""
+name: grids
+stages:
+  - name: wide_grid
+    recipe: {QUICK}
+    foreach: {{seed: [1, 2]}}
+    set: {TINY}
+  - name: small_grid
+    recipe: {QUICK}
+    foreach: {{seed: [1, 2]}}
+    set: {TINY[:-1]}, "container.shape=[10, 10]"]
+  - name: budgets
+    recipe: {QUICK}
+    foreach: {{budget.generations: [2, 3]}}
+    set: [batch_size=20, init_size=20]
+  - name: grids
+    stage: compare
+    inputs: {{wide: wide_grid, small: small_grid}}
+"""
+
+
+def _one_line_refusal(tmp_path, name: str, text: str, capsys) -> str:
+    """The message of `qdframe run` on a pipeline refused at its compare stage: one line, exit 2."""
+    (tmp_path / name).write_text(text)
+    code = main(["run", str(tmp_path / name), "--out", str(tmp_path / "out"), "--quiet"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "Traceback" not in err, err
+    return err
+
+
+def test_a_compare_stage_refuses_what_would_mislead_unless_allowed(tmp_path, capsys):
+    """Groups on other grids, a group of two budgets: refused naming the runs and the stage's
+    params that let them through; allow_mismatch: true compares them with a warning. A stage
+    given twice is refused even so."""
+    err = _one_line_refusal(tmp_path, "p.yaml", GRIDS, capsys)
+    out = (tmp_path / "out").resolve()
+    assert (f"compare: groups 'wide' and 'small': {out / 'wide_grid' / 'seed1'} and {out / 'small_grid' / 'seed1'} "
+            "differ in container.shape ([20, 20] against [10, 10]); groups are compared on one container and "
+            "budget (params: {allow_mismatch: true} to compare anyway)") in err
+    assert not (out / "grids" / "comparison.md").exists()
+    one, two = sorted((out / "budgets").iterdir())
+    mixed = GRIDS.replace("{wide: wide_grid, small: small_grid}", "{mixed: budgets}")
+    err = _one_line_refusal(tmp_path, "b.yaml", mixed, capsys)
+    assert (f"compare: group 'mixed': {one} and {two} differ in budget.generations (2 against 3); a group pools "
+            "seeds of one setting (params: {generation: G} compares runs of different budgets at generation G; "
+            "params: {allow_mismatch: true} to compare anyway)") in err
+    twice = GRIDS.replace("{wide: wide_grid, small: small_grid}", "{x: wide_grid, y: wide_grid}")
+    err = _one_line_refusal(tmp_path, "t.yaml", twice.replace("    stage: compare\n", "    stage: compare\n"
+                                                              "    params: {allow_mismatch: true}\n"), capsys)
+    # refused before any stage runs, from the pipeline's inputs alone
+    assert err.endswith("t.yaml: grids.inputs: x and y both name 'wide_grid'; a run counts once over all groups"), err
+
+    allowed = GRIDS.replace("    stage: compare\n", "    stage: compare\n    params: {allow_mismatch: true}\n")
+    (tmp_path / "ok.yaml").write_text(allowed)
+    run_pipeline(tmp_path / "ok.yaml", out, progress=False, log=lambda s: None)
+    what = (f"groups 'wide' and 'small': {out / 'wide_grid' / 'seed1'} and {out / 'small_grid' / 'seed1'} differ in "
+            "container.shape ([20, 20] against [10, 10])")
+    summary = json.loads((out / "grids" / "comparison.json").read_text())
+    assert summary["mismatch"] == [what] and f"Warning: {what} (compared anyway, as asked)." in summary["warnings"]
+    assert f"Warning: {what} (compared anyway, as asked)." in (out / "grids" / "comparison.md").read_text()
+
+
+def test_allow_mismatch_is_a_documented_boolean_of_the_stage():
+    from qdframe.reference import recipe_reference
+    from qdframe.schema import check_params
+    from qdframe.stages import Compare
+
+    assert check_params(Compare, {}, "c.params")["allow_mismatch"] is False
+    with pytest.raises(RecipeError, match="c.params.allow_mismatch"):
+        check_params(Compare, {"allow_mismatch": "sometimes"}, "c.params")
+    reference = recipe_reference()
+    assert "| `allow_mismatch` | true or false | `False` |" in reference
+    assert "are refused unless ``allow_mismatch``; a run given twice always is." in reference
+    assert "allow_mismatch: compare runs that differ" in " ".join(Compare.__init__.__doc__.split())

@@ -263,7 +263,8 @@ class DllmReport:
         """The layer-2 section over seeds: group table, rank tests, group curves, versatility."""
         folder = out / "layer2" / "compare"
         folder.mkdir(parents=True, exist_ok=True)
-        _, figures = compare_groups(groups, folder)
+        # the arms may differ in budget (a refined arm): compared anyway, what differs said below
+        _, figures = compare_groups(groups, folder, allow_mismatch=True)
         summary = json.loads((folder / "comparison.json").read_text())
         columns = (("size", ",.0f", 1.0), ("reach_fill", ".1f", 100.0), ("mean_fitness", ".3f", 1.0),
                    ("qd_score", ",.0f", 1.0), ("shared_fitness", ".3f", 1.0))
@@ -287,14 +288,19 @@ class DllmReport:
                    f"Mean fitness on shared cells: over the {shared:,} cells that every run of both arms "
                    "fills, so the arms compare cell for cell (a mean over the whole repertoire also "
                    "weighs where each arm reaches)."))
+        if summary["warnings"]:
+            page.text(" ".join(summary["warnings"]))
         if summary["tests"]:
             page.table(["arms (first vs second)", "controllers", "reach fill", "mean fitness", "QD score",
-                        "mean fitness on shared cells"],
+                        "mean fitness on shared cells", "smallest p possible"],
                        [[f"{t['a']} vs {t['b']}"] + [rank_cell(t[k]) for k, _, _ in columns]
+                        + [f"{t['p_floor']:.2g} ({len(groups[t['a']])} against {len(groups[t['b']])} seeds)"]
                         for t in summary["tests"]])
             page.text("Two-sided Mann-Whitney U test over the seeds: U of the first arm, p-value and A12 "
                       "(the chance that a seed of the first arm scores higher than one of the second; 0.5: no "
-                      f"difference). The thesis (one run per arm): hierarchical {THESIS['layer2_size']} "
+                      "difference); the smallest p the exact test can give at those numbers of seeds is "
+                      "2 / C(n1 + n2, n1), reached when every seed of one arm is above every seed of the "
+                      f"other, so small arms cannot reach p < 0.05 however large the difference. The thesis (one run per arm): hierarchical {THESIS['layer2_size']} "
                       f"controllers against {THESIS['single_size']}, mean fitness {THESIS['layer2_fitness']} "
                       f"against {THESIS['single_fitness']}: fewer controllers, better ones.")
         names = {"size": "controllers (thesis figure 4.5a)", "coverage": "coverage of the grid",

@@ -125,10 +125,11 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     import yaml
 
     text = (RECIPES / "dllm-study-mujoco.yaml").read_text()
-    assert text.count("params: {generation: 1000}") == 3 and text.count("params: {generation: 250}") == 1
+    assert text.count("generation: 1000}") == 3 and text.count("params: {generation: 250}") == 1
+    assert text.count("params: {allow_mismatch: true, generation: 1000}") == 1  # the fitted grids only
     engines = next(s for s in yaml.safe_load(text)["stages"] if s["name"] == "compare_engines")
     assert engines["params"] == {"generation": 250}  # the tie-back, read where its runs end
-    raw = yaml.safe_load(text.replace("params: {generation: 1000}", "params: {generation: 1}")
+    raw = yaml.safe_load(text.replace("generation: 1000}", "generation: 1}")
                          .replace("params: {generation: 250}", "params: {generation: 1}"))
     for stage in raw["stages"]:
         if "recipe" in stage:
