@@ -15,7 +15,10 @@ finished. ``OutputFolder(path, kind, ...)`` is a context manager around the comm
   nor one that holds an input of the command;
 - with ``--overwrite`` the old folder is moved aside and deleted only once the command has
   produced something (``produced()``, or a clean exit): a command that fails before that
-  leaves the old folder as it was, and a new folder it created is removed.
+  leaves the old folder as it was, and a new folder it created is removed;
+- the command is the folder's only writer while it holds the claim (``lock.FolderLock``): a
+  second command writing the same folder is refused, naming the process that holds it;
+- a folder that cannot be written (read-only, or its parent) is refused before any work.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from pathlib import Path
 
 from .checkpoint import atomic_write_text
 from .errors import UserError
+from .lock import FolderLock
 
 MARKER = "qdframe-output.json"
 NAMES = {"run": "a qdframe run", "pipeline": "a pipeline's output", "stage": "a pipeline stage's output"}
@@ -88,19 +92,32 @@ class OutputFolder:
         self.created = self.reused = False
         self._backup: Path | None = None
         self._produced = False
+        self._lock = FolderLock(self.path)
 
     # -- claiming ----------------------------------------------------------------------------
     def __enter__(self) -> "OutputFolder":
         path = self.path
         if path.exists() and not path.is_dir():
             raise UserError(f"{path}: exists and is not a folder; choose another output folder")
-        if path.is_dir() and any(path.iterdir()):
-            self._existing(path)
-        if not self.reused:
-            path.mkdir(parents=True, exist_ok=True)
-            self.created = True
-            if self.marker:
-                self._write_marker(complete=False)
+        self._lock.acquire()  # from here on, the only writer: the checks below cannot race
+        try:
+            if path.is_dir() and not os.access(path, os.W_OK | os.X_OK):
+                raise UserError(f"{path}: cannot be written (no permission, or a read-only file "
+                                f"system); choose another output folder")
+            if path.is_dir() and any(path.iterdir()):
+                self._existing(path)
+            if not self.reused:
+                try:
+                    path.mkdir(parents=True, exist_ok=True)
+                except OSError as exc:
+                    raise UserError(f"{path}: cannot be made ({exc.strerror}); choose another "
+                                    f"output folder") from None
+                self.created = True
+                if self.marker:
+                    self._write_marker(complete=False)
+        except BaseException:
+            self._lock.release()
+            raise
         return self
 
     def _existing(self, path: Path) -> None:
@@ -127,7 +144,8 @@ class OutputFolder:
         path.rename(self._backup)
 
     def _write_marker(self, complete: bool) -> None:
-        atomic_write_text(self.path / MARKER, json.dumps({"kind": self.kind, "complete": complete}))
+        atomic_write_text(self.path / MARKER, json.dumps({"kind": self.kind, "complete": complete}),
+                          durable=False)
 
     # -- finishing ---------------------------------------------------------------------------
     def produced(self) -> None:
@@ -139,7 +157,13 @@ class OutputFolder:
             self._backup = None
 
     def __exit__(self, exc_type, exc, tb) -> None:
-        if exc_type is None:
+        try:
+            self._finish(exc_type is None)
+        finally:
+            self._lock.release()
+
+    def _finish(self, ok: bool) -> None:
+        if ok:
             if self.marker:
                 self._write_marker(complete=True)
             self.produced()

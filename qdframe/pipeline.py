@@ -15,8 +15,8 @@ may name, with ``digest_files() -> list[Path]``, files whose contents decide its
 file, an arena): they count too, by their contents and their paths relative to the pipeline
 file. A plugin stage listing ``base_dir`` in its ``context_params`` is given the pipeline
 file's folder, to resolve the relative paths in its params against (as recipe stages'
-``recipe:`` paths are). A plugin stage class with ``check_inputs(names, where)`` has its
-input names checked before any stage runs (RecipeError). Every stage folder's run.json records the ``stage_hash`` that
+``recipe:`` paths are). A plugin stage class with ``check_inputs(inputs, where)`` has its
+inputs (name -> source stage) checked before any stage runs (RecipeError). Every stage folder's run.json records the ``stage_hash`` that
 makes this decision.
 """
 
@@ -33,7 +33,8 @@ from typing import Any
 
 from .checkpoint import atomic_write_text
 from .errors import RecipeError, UserError
-from .outputs import OutputFolder
+from .names import check_folder_names
+from .outputs import MARKER, OutputFolder
 from .recipe import apply_override, parse_override, read_yaml, recipe_hash, resolve
 from .results import RunDir
 from .schema import check, check_params
@@ -60,8 +61,12 @@ class Stage:
     def folders(self, out: Path) -> list[Path]:
         if self.foreach is None:
             return [out / self.name]
+        return [out / self.name / name for name in self.folder_names()]
+
+    def folder_names(self) -> list[str]:
+        """The foreach runs' folder names: the first key's last part and each of its values."""
         key, values = next(iter(self.foreach.items()))
-        return [out / self.name / f"{key.split('.')[-1]}{v}" for v in values]
+        return [f"{key.split('.')[-1]}{v}" for v in values]
 
     def items(self) -> list[dict | None]:
         """The overrides of each run: one KEY.PATH -> value mapping per foreach position."""
@@ -89,8 +94,6 @@ def load_pipeline(path: str | Path) -> tuple[str, list[Stage]]:
         if bad:
             raise RecipeError(f"{where}: unknown key {bad[0]!r} (keys: {', '.join(sorted(STAGE_KEYS))})")
         name = check(st.get("name"), str, f"{where}.name")
-        if any(s.name == name for s in stages):
-            raise RecipeError(f"{where}.name: stage {name!r} defined twice")
         if ("recipe" in st) == ("stage" in st):
             raise RecipeError(f"{where}: give exactly one of 'recipe' or 'stage'")
         inputs = check(st.get("inputs", {}), dict[str, str], f"{where}.inputs")
@@ -104,16 +107,27 @@ def load_pipeline(path: str | Path) -> tuple[str, list[Stage]]:
                 raise RecipeError(f"{where}.recipe: {recipe} does not exist")
         foreach = None
         if "foreach" in st:
-            foreach = check(st["foreach"], dict[str, list], f"{where}.foreach")
+            foreach = check(st["foreach"], dict[str, list[Any]], f"{where}.foreach")
             lengths = {len(v) for v in foreach.values()}
             if not foreach or len(lengths) != 1 or 0 in lengths:
                 raise RecipeError(f"{where}.foreach: expected KEY.PATH: [values] entries, "
                                   f"non-empty and of one length (they are zipped)")
-        stages.append(Stage(
+        parallel = check(st.get("parallel", 1), int, f"{where}.parallel")
+        if parallel < 1:
+            raise RecipeError(f"{where}.parallel: must be >= 1 (runs at a time), got {parallel}")
+        stage = Stage(
             name=name, recipe=recipe, component=st.get("stage"),
             overrides=check(st.get("set", []), list[str], f"{where}.set"), foreach=foreach,
             inputs=inputs, params=check(st.get("params", {}), dict[str, Any], f"{where}.params"),
-            parallel=check(st.get("parallel", 1), int, f"{where}.parallel")))
+            parallel=parallel)
+        if foreach is not None:  # each run's folder: one plain name, each its own
+            key = next(iter(foreach))
+            check_folder_names((f"{where}.foreach.{key}[{j}] (folder {n!r})", n)
+                               for j, n in enumerate(stage.folder_names()))
+        stages.append(stage)
+    # each stage's folder: one plain name inside the output, its own, beside the pipeline's files
+    check_folder_names(((f"{path}: stages[{i}].name", s.name) for i, s in enumerate(stages)),
+                       reserved=(PLAN_FILE, MARKER))
     return check(raw.get("name", path.stem), str, f"{path}: name"), stages
 
 
@@ -203,7 +217,7 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
             log(f"{name}: {' '.join(str(description).split())}")
         atomic_write_text(out / PLAN_FILE, json.dumps({"name": name, "stages": [
             {"name": s.name, "folders": [str(f.relative_to(out)) for f in s.folders(out)]} for s in stages]},
-            indent=1))
+            indent=1), durable=False)
         _run_stages(path, name, run, out, overrides, progress, log, claim)
     return out
 
@@ -280,7 +294,7 @@ def check_stage_inputs(path, stages: list[Stage]) -> None:
             registry = registry or load_registry()
             cls = registry.get("stage", stage.component, where=f"{path}: {stage.name}.stage")
             if hasattr(cls, "check_inputs"):
-                cls.check_inputs(list(stage.inputs), f"{path}: {stage.name}.inputs")
+                cls.check_inputs(dict(stage.inputs), f"{path}: {stage.name}.inputs")
 
 
 def make_stage(cls: type, params: dict, pipeline_file: Path, name: str):

@@ -243,3 +243,19 @@ def test_ctrl_c_in_a_pipeline_says_to_run_it_again(pipe, tmp_path, monkeypatch, 
     monkeypatch.setattr(Runner, "metrics_row", original)
     assert main(args) == 0
     assert "first: first/seed1 reused, first/seed2 reused" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("stages, message", [
+    ("  - {name: a, recipe: first.yaml, foreach: {seed: 3}}\n",
+     "stages[0].foreach.seed: expected a list of any value, got 3"),
+    ("  - {name: a, recipe: first.yaml}\n  - {name: b, stage: compare, inputs: {x: a, y: a}}\n",
+     "b.inputs: x and y both name 'a'; a run counts once over all groups"),
+])
+def test_pipelines_that_cannot_run_are_refused_before_any_stage(pipe, tmp_path, stages, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text("name: bad\nstages:\n" + stages)
+    for call in (lambda: validate_pipeline(path), lambda: run_pipeline(path, tmp_path / "o", progress=False)):
+        with pytest.raises(RecipeError) as err:
+            call()
+        assert str(err.value) == f"{path}: {message}"
+    assert not (tmp_path / "o").exists()
