@@ -74,6 +74,7 @@ def build(recipe: dict, check_offset: bool = True) -> Built:
     spec = TaskSpec(task_conf["type"], {k: v for k, v in task_conf.items() if k != "type"},
                     tuple(recipe["plugins"]))
     task = make(registry, "task", task_conf, "task")
+    make(registry, "executor", recipe["executor"], "executor")  # its parameters checked up front
     ctx = task_context(task)
     container = _container(registry, recipe, "container", task, ctx)
     population = None

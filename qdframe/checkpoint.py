@@ -3,7 +3,9 @@
 A file is written beside its destination and moved over it with ``os.replace`` after fsync, so
 a crash never leaves a half-written file in place of a good one. A checkpoint is a pair
 NAME.npz + NAME.json; the JSON (written last) records the npz's sha256, so a damaged or
-mismatched pair is detected and refused.
+mismatched pair is detected and refused; the JSON also records the sha256 of its own content
+(``meta_sha256``), so metadata edited by hand (a generation moved, a counter changed) is refused
+too, rather than resumed into a run that differs from the one that was saved.
 """
 
 from __future__ import annotations
@@ -22,23 +24,34 @@ FORMAT = "qdframe-checkpoint"
 VERSION = 1
 
 
-def atomic_write_bytes(path: Path, data: bytes) -> None:
+def atomic_write_bytes(path: Path, data: bytes, *, durable: bool = True) -> None:
+    """Write data to path through a temporary file moved over it: another process (or one that
+    reads after a crash of this one) sees the old file or the new, never a part. ``durable``:
+    fsync the file and its folder first, so the new file also survives a power loss (for
+    checkpoints; a status file is written without, since a fsync can stall for seconds on a
+    busy disk, and one must not delay the answer to a Ctrl-C)."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with open(tmp, "wb") as f:
-        f.write(data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-    dir_fd = os.open(path.parent, os.O_RDONLY)
     try:
-        os.fsync(dir_fd)
-    finally:
-        os.close(dir_fd)
+        with open(tmp, "wb") as f:
+            f.write(data)
+            if durable:
+                f.flush()
+                os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    if durable:
+        dir_fd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(dir_fd)
+        finally:
+            os.close(dir_fd)
 
 
-def atomic_write_text(path: Path, text: str) -> None:
-    atomic_write_bytes(path, text.encode())
+def atomic_write_text(path: Path, text: str, *, durable: bool = True) -> None:
+    atomic_write_bytes(path, text.encode(), durable=durable)
 
 
 def save(stem: Path, meta: dict, arrays: dict[str, np.ndarray]) -> None:
@@ -47,9 +60,16 @@ def save(stem: Path, meta: dict, arrays: dict[str, np.ndarray]) -> None:
     np.savez(buf, **{k: np.asarray(v) for k, v in arrays.items()})
     data = buf.getvalue()
     atomic_write_bytes(stem.with_suffix(".npz"), data)
-    doc = {"format": FORMAT, "version": VERSION, "npz_sha256": hashlib.sha256(data).hexdigest(),
-           **meta}
+    doc = json.loads(json.dumps({"format": FORMAT, "version": VERSION,
+                                 "npz_sha256": hashlib.sha256(data).hexdigest(), **meta}))
+    doc["meta_sha256"] = _meta_digest(doc)
     atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))
+
+
+def _meta_digest(doc: dict) -> str:
+    """sha256 of a checkpoint's metadata as JSON reads it back, its own digest left out."""
+    body = {k: v for k, v in doc.items() if k != "meta_sha256"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
 
 
 def load(stem: Path) -> tuple[dict, dict[str, np.ndarray]]:
@@ -66,6 +86,10 @@ def load(stem: Path) -> tuple[dict, dict[str, np.ndarray]]:
     if meta.get("version") != VERSION:
         raise CheckpointError(f"{jpath}: format version {meta.get('version')}, this qdframe "
                               f"reads version {VERSION}")
+    if "meta_sha256" in meta and meta["meta_sha256"] != _meta_digest(meta):  # older ones have none
+        raise CheckpointError(f"{jpath}: edited after it was written (its checksum does not match "
+                              f"its content); a checkpoint cannot be changed by hand: resume from "
+                              f"an earlier one (delete this pair) or start the run again")
     try:
         data = npath.read_bytes()
     except FileNotFoundError:

@@ -1,13 +1,16 @@
 """The ``qdframe`` command line: subcommands come from the registry (kind ``command``).
 
-User errors (a bad recipe, a missing file, a corrupt checkpoint) print one line and exit 2.
+User errors (a bad recipe, a missing file, a corrupt checkpoint) print one line and exit 2; a
+write the machine refuses (no permission, a full or read-only disk) one line and exit 1.
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
 import sys
 
+from . import interrupts
 from .errors import Interrupted, UserError
 
 
@@ -33,11 +36,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 2
+    interrupts.install()
     try:
         return int(commands[args.command].run(args) or 0)
     except UserError as exc:
         print(f"qdframe: error: {one_line(str(exc))}", file=sys.stderr)
         return 2
+    except OSError as exc:  # the machine refused a write mid-run: say which file and why
+        if not (isinstance(exc, PermissionError) or exc.errno in (errno.ENOSPC, errno.EROFS, errno.EDQUOT)):
+            raise
+        print(f"qdframe: error: {exc.filename or 'a file'}: cannot be written ({exc.strerror})", file=sys.stderr)
+        return 1
     except KeyboardInterrupt as exc:  # a command that leaves something to continue says how
         hint = exc.hint if isinstance(exc, Interrupted) else ""
         print(f"qdframe: interrupted{'; ' + hint if hint else ''}", file=sys.stderr)

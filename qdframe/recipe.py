@@ -18,7 +18,9 @@ from typing import Any, Literal
 import numpy as np
 import yaml
 
+from . import yamlfile
 from .errors import RecipeError, UserError
+from .names import check_folder_name
 from .plugins import Registry, load_registry
 from .schema import check, check_params, non_finite, params_of
 
@@ -155,7 +157,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
         raise RecipeError(f"--set {text!r}: expected KEY.PATH=VALUE")
     key, raw = text.split("=", 1)
     try:
-        value = yaml.safe_load(raw)
+        value = yamlfile.load(raw)
     except yaml.YAMLError as exc:
         raise RecipeError(f"--set {text!r}: value is not valid YAML ({exc.problem})") from None
     parts = [p for p in key.strip().split(".") if p]
@@ -227,7 +229,7 @@ def read_yaml(path: Path) -> dict:
     except OSError as exc:
         raise UserError(f"{path}: cannot read ({exc.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        data = yamlfile.load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -334,9 +336,10 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
     budget = out["budget"]
     if (budget["generations"] is None) == (budget["evaluations"] is None):
         raise RecipeError("budget: give exactly one of 'generations' or 'evaluations'")
-    for key in ("generations", "evaluations"):
-        if budget[key] is not None and budget[key] < 0:
-            raise RecipeError(f"budget.{key}: must be >= 0, got {budget[key]}")
+    if budget["generations"] is not None and budget["generations"] < 0:
+        raise RecipeError(f"budget.generations: must be >= 0, got {budget['generations']}")
+    if budget["evaluations"] is not None and budget["evaluations"] < 1:  # 0 would evaluate nothing
+        raise RecipeError(f"budget.evaluations: must be >= 1, got {budget['evaluations']}")
     if out["batch_size"] < 1:
         raise RecipeError(f"batch_size: must be >= 1, got {out['batch_size']}")
     if out["init_size"] is None:
@@ -349,10 +352,8 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
         value = out[section_name][field_name] if section_name else out[key]
         if value < low:
             raise RecipeError(f"{key}: must be >= {low}, got {value}")
-    name = out["name"]
-    if name is not None and (not name.strip() or name in (".", "..") or any(c in name for c in "/\\\0")):
-        raise RecipeError(f"name: {name!r} cannot name a folder (runs/NAME): use letters, digits, "
-                          f"'-', '_' or '.', without '/'")
+    if out["name"] is not None:  # the default run folder is runs/NAME
+        check_folder_name(out["name"], "name")
     return plain(out)
 
 
@@ -378,8 +379,10 @@ def emitter_entry(registry: Registry, value: Any, where: str) -> dict:
         raise RecipeError(f"{where}: expected a mapping with 'type', got {value!r}")
     share = check(value.get("share", 1.0), float, f"{where}.share")
     batch = check(value.get("batch"), int | None, f"{where}.batch")
-    if share <= 0 or (batch is not None and batch < 1):
-        raise RecipeError(f"{where}: share must be > 0 and batch >= 1")
+    if share <= 0:
+        raise RecipeError(f"{where}.share: must be > 0 (a weight of the batch), got {share:g}")
+    if batch is not None and batch < 1:
+        raise RecipeError(f"{where}.batch: must be >= 1 (genomes per generation), got {batch}")
     out = component(registry, "emitter", {k: v for k, v in value.items()
                                           if k not in ("share", "batch")}, where)
     for name, kind in getattr(registry.get("emitter", out["type"]), "component_params", {}).items():

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from . import checkpoint
+from . import checkpoint, yamlfile
 from .errors import CheckpointError, UserError
 
 
@@ -54,7 +54,7 @@ class RunDir:
 
     def read_recipe(self) -> dict:
         try:
-            return yaml.safe_load(self.recipe.read_text())
+            return yamlfile.load(self.recipe.read_text())
         except FileNotFoundError:
             raise UserError(f"{self.path}: no recipe.yaml in the run folder") from None
         except yaml.YAMLError as exc:

@@ -13,22 +13,24 @@ import shutil
 import socket
 import sys
 import time
+from collections import Counter
 from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from . import __version__, checkpoint
+from . import __version__, checkpoint, interrupts
 from .build import Built, build, make_executor, task_context
 from .individuals import IMPROVED, NEW, AddResult, Individuals
 from .task import Status
 from .checkpoint import atomic_write_text
 from .errors import CheckpointError, UserError
+from .lock import FolderLock
 from .metrics import MetricsFile, measure
 from .outputs import OutputFolder
-from .recipe import plain, recipe_hash
-from .results import RunDir, load_archive, process_alive
+from .recipe import plain, recipe_hash, resolve
+from .results import RunDir, load_archive, process_alive, read_metrics
 from .status import budget_progress, format_duration
 
 
@@ -81,7 +83,9 @@ class Runner:
                **self.extra_status, **extra}
         if status == "running":  # so that `qdframe status` can tell a run whose process is gone
             doc.update(pid=os.getpid(), host=socket.gethostname())
-        atomic_write_text(self.run.status, json.dumps(doc, indent=1))
+        # written on the way out of a Ctrl-C or an error without a fsync, which can stall on a busy disk
+        atomic_write_text(self.run.status, json.dumps(doc, indent=1),
+                          durable=status not in ("interrupted", "failed"))
 
     def save_checkpoint(self) -> None:
         t0 = time.perf_counter()
@@ -98,19 +102,65 @@ class Runner:
         self.checkpoint_seconds += time.perf_counter() - t0
 
     def restore(self, stem: Path) -> None:
+        """Load the checkpoint at stem, once it agrees with its file name, the recipe's budget and
+        the metrics the run recorded (CheckpointError naming what disagrees otherwise)."""
         meta, arrays = checkpoint.load(stem)
         if meta.get("recipe_hash") != self.hash:
             raise CheckpointError(f"{stem}.json: made by a different recipe than "
                                   f"{self.run.recipe} (recipe hash mismatch); refusing to resume")
+        row = self._check_checkpoint(stem, meta)
         try:
             self.algo.load_state(meta, arrays)
         except (KeyError, ValueError) as exc:
             raise CheckpointError(f"{stem}.npz: does not fit this recipe's containers ({exc})") from None
+        if len(self.algo.container) != int(row["size"]):
+            raise CheckpointError(f"{stem}.npz: holds {len(self.algo.container):,} members where "
+                                  f"{self.metrics.path.name} recorded {int(row['size']):,} at generation "
+                                  f"{int(row['generation'])}; the checkpoint and the metrics disagree, "
+                                  f"so the run cannot be resumed: start it again")
         self.failed, self.invalid = int(meta["failed"]), int(meta["invalid"])
         self.elapsed_before = float(meta["elapsed_s"])
         self.checkpoint_seconds = float(meta.get("checkpoint_s", 0.0))
         self.session_start = time.perf_counter()
         self.metrics.truncate(self.algo.generation - 1)
+
+    def _check_checkpoint(self, stem: Path, meta: dict) -> dict:
+        """The metrics row of the generation the checkpoint meta holds, once the two agree and
+        the checkpoint is within the recipe's budget."""
+        where = f"{stem}.json"
+        try:
+            generation, evaluations, next_id = (int(meta[k]) for k in ("generation", "evaluations", "next_id"))
+        except (KeyError, TypeError, ValueError):
+            raise CheckpointError(f"{where}: lacks its generation and evaluation counts") from None
+        named = stem.name.removeprefix("checkpoint-")
+        if not named.isdigit() or int(named) != generation or next_id != evaluations or generation < 1:
+            raise CheckpointError(f"{where}: says generation {generation:,} and {evaluations:,} "
+                                  f"evaluations (ids to {next_id:,}), which its name and counts do not "
+                                  f"bear out; resume from an earlier checkpoint (delete this pair)")
+        done = generation - 1  # the newest generation the checkpoint holds (0: the initial batch)
+        budget = self.recipe["budget"]
+        if budget["generations"] is not None and done > budget["generations"]:
+            raise CheckpointError(
+                f"{where}: holds generation {done:,}, past the budget of {budget['generations']:,} "
+                f"generations in {self.run.recipe} (lowered after the run was checkpointed); raise "
+                f"budget.generations to at least {done:,} there, or start a new run")
+        if budget["evaluations"] is not None and evaluations > budget["evaluations"]:
+            raise CheckpointError(
+                f"{where}: holds {evaluations:,} evaluations, past the budget of "
+                f"{budget['evaluations']:,} in {self.run.recipe} (lowered after the run was "
+                f"checkpointed); raise budget.evaluations to at least {evaluations:,} there, or start a new run")
+        try:
+            rows = read_metrics(self.run.path)
+        except UserError:
+            raise CheckpointError(f"{self.metrics.path}: missing; the run's metrics cannot be "
+                                  f"continued from {stem.name}: start the run again") from None
+        row = next((r for r in rows if int(r["generation"]) == done), None)
+        if row is None or int(row["evaluations"]) != evaluations:
+            recorded = "no row" if row is None else f"{int(row['evaluations']):,} evaluations"
+            raise CheckpointError(f"{where}: holds generation {done:,} with {evaluations:,} evaluations, "
+                                  f"where {self.metrics.path.name} has {recorded} for it; the checkpoint "
+                                  f"and the metrics disagree, so the run cannot be resumed: start it again")
+        return row
 
     # -- loop --------------------------------------------------------------------------------
     def loop(self, progress: bool = True) -> None:
@@ -139,10 +189,13 @@ class Runner:
         try:
             executor.start(self.built.spec)
             while not self.done():
+                interrupts.check()  # a Ctrl-C that Python lost on the way
                 t0 = time.perf_counter()
                 genomes = self.algo.ask(self.limit())
                 evaluation, status = executor.evaluate(genomes, self.algo.seeds)
                 result = self.algo.tell(evaluation, status)
+                if self.algo.generation == 1:
+                    self.check_first_batch(evaluation, status, executor.last_failures)
                 dt = time.perf_counter() - t0
                 self.failed += int((status == Status.FAILED).sum())
                 self.invalid += int((status == Status.INVALID).sum())
@@ -165,6 +218,29 @@ class Runner:
         meta, arrays = self.algo.state()
         checkpoint.save(self.run.final, {**meta, "recipe_hash": self.hash}, arrays)
         self.write_status("complete", finished=_now())
+
+    def check_first_batch(self, evaluation, status: np.ndarray, failures: dict[int, str]) -> None:
+        """Stop (UserError) when no individual of the first batch is usable: a task whose
+        settings cannot give a result would otherwise run its whole budget to an empty one.
+        Before the batch is recorded, so a new run folder is not kept."""
+        usable = (status == Status.OK) & evaluation.valid
+        n = len(status)
+        if n == 0 or usable.any():
+            return
+        failed = int((status == Status.FAILED).sum())
+        if failed:
+            last = Counter(m.strip().splitlines()[-1] for m in failures.values() if m.strip())
+            common = last.most_common(1)[0][0] if last else "no message"
+            reason = f"{failed:,} failed, the commonest error: {common}"
+        else:
+            flags = {k: int(v[status == Status.INVALID].sum()) for k, v in evaluation.extras.items()
+                     if v.dtype == bool and v.ndim == 1}
+            top = max(flags, key=flags.get) if flags and max(flags.values()) else None
+            reason = f"the commonest reason: {top}, {flags[top]:,} of {n:,}" if top else \
+                "the task gives no reason"
+        raise UserError(f"{self.run.path}: none of the {n:,} individuals of the first batch gave a "
+                        f"usable result ({reason}); the task's settings ({self.recipe['task']['type']}) "
+                        f"cannot give one, so the run stops here and keeps nothing")
 
     def metrics_row(self, result, status: np.ndarray, n: int, dt: float) -> dict:
         """The metrics of the generation just told (``result``: its AddResult)."""
@@ -340,11 +416,14 @@ def start_run(recipe: dict, out: str | Path, *, overwrite: bool = False, progres
 
 def resume_run(out: str | Path, *, progress: bool = True) -> RunDir:
     """Continue the run folder ``out`` from its newest checkpoint (or from scratch if none)."""
-    from .recipe import resolve
-
     run = RunDir(out)
     if not run.path.is_dir():
         raise UserError(f"{run.path}: no such run folder")
+    with FolderLock(run.path):  # one writer: a second resume (or a run into it) is refused
+        return _resume(run, progress)
+
+
+def _resume(run: RunDir, progress: bool) -> RunDir:
     status = run.read_status()
     if "recipe_hash" not in status:
         raise UserError(f"{run.path}: not a qdframe run folder (its run.json is a pipeline stage's)")

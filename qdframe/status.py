@@ -69,7 +69,12 @@ def describe(folder: Path, now: float | None = None) -> str:
     rechecked = run.recheck_report.exists() and len(rows) > 1  # its last row is the re-check's
     done, total, key = budget_progress(rows[-2] if rechecked else last, budget)
     unit = "generations" if key == "generation" else "evaluations"
-    text = (f"{state}, {unit} {done:,}/{total:,}" + (f" ({done / total:.0%})" if total else "")
+    if total and done > total:  # a budget lowered in recipe.yaml after the run went past it
+        reached = (f"{unit} {done:,}, past its budget of {total:,} (lowered in recipe.yaml after the "
+                   f"run went past it)")
+    else:
+        reached = f"{unit} {done:,}/{total:,}" + (f" ({done / total:.0%})" if total else "")
+    text = (f"{state}, {reached}"
             + f", {int(last['evaluations']):,} evaluations, {int(last['size']):,} members"
             + (" after the re-check" if rechecked else "") + f", coverage {last['coverage']:.1%}"
             + task_params(recipe))
@@ -81,7 +86,7 @@ def describe(folder: Path, now: float | None = None) -> str:
     if pace is not None:
         evals_per_s, seconds_per_step = pace
         text += f", {evals_per_s:,.1f} evals/s"
-        if not finished and not rechecking and total and seconds_per_step > 0:
+        if not finished and not rechecking and total and seconds_per_step > 0 and done <= total:
             text += f", about {format_duration((total - done) * seconds_per_step)} left at this pace"
     if rechecking:
         text += f", re-checking its {int(last['size']):,} members (recheck.task)"

@@ -5,6 +5,7 @@ results, a component's type replaced by --set)."""
 
 import gzip
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -179,3 +180,71 @@ def test_a_damaged_run_folder_is_one_line(tmp_path):
     (tmp_path / "r" / "run.json").write_text("{")
     assert "run.json: unreadable or corrupt" in error_line(qdframe("status", tmp_path / "r"))
     assert error_line(qdframe("status", QUICK)) == f"{QUICK}: not a folder"
+
+
+def test_a_first_batch_with_no_usable_result_stops_the_run_and_keeps_nothing(tmp_path):
+    """A task whose settings cannot give a result (every walk falls over, say) stops after its first
+    batch with one line saying how many and the commonest reason, rather than running its budget
+    to an empty archive; the new folder is not kept, so the same command can be tried again."""
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text("plugins: [qdtest_tasks]\ntask: {type: fragile, stands_below: -2}\n"
+                      "container: {type: grid, shape: [4, 4]}\nselector: {type: uniform}\n"
+                      "variation: [{type: gaussian, sigma: 0.1}]\nbatch_size: 10\nbudget: {generations: 50}\n")
+    line = error_line(qdframe("run", recipe, "--out", tmp_path / "o", "--quiet", "--set", "init_size=40"))
+    # flipped is true for all 40, slipped for those with x1 > 0: the commonest reason is flipped
+    assert line == (f"{tmp_path / 'o'}: none of the 40 individuals of the first batch gave a usable result "
+                    f"(the commonest reason: flipped, 40 of 40); the task's settings (fragile) cannot give "
+                    f"one, so the run stops here and keeps nothing"), line
+    assert not (tmp_path / "o").exists()
+    r = qdframe("run", recipe, "--out", tmp_path / "o", "--quiet", "--set", "task.stands_below=0.5")
+    assert r.returncode == 0, r.stderr  # some stand: the run goes on, the fallen ones counted invalid
+    from qdframe.results import read_metrics
+
+    assert read_metrics(tmp_path / "o")[0]["invalid"] > 0
+    line = error_line(qdframe("run", recipe, "--out", tmp_path / "f", "--quiet", "--set", "task.type=faulty",
+                              "--set", "task.infinite=10", "--set", "executor={type: serial, retries: 0}"))
+    assert "none of the 10 individuals of the first batch gave a usable result (10 failed, the commonest " \
+           "error: " in line and not (tmp_path / "f").exists()
+
+
+def test_numbers_with_an_exponent_and_no_dot_are_numbers(tmp_path):
+    """YAML 1.1 reads 1e-3 as a string; users write numbers that way, in files and in --set."""
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text(QUICK.read_text().replace("sigma: 0.05", "sigma: 5e-2"))
+    assert qdframe("validate", recipe).returncode == 0
+    from qdframe.recipe import load_recipe
+
+    assert load_recipe(recipe)["variation"][0]["sigma"] == 0.05
+    assert load_recipe(QUICK, ["variation.0.sigma=1E-3", "outputs.qd_offset=-1e+2"])["variation"][0]["sigma"] == 0.001
+    assert load_recipe(QUICK, ["outputs.qd_offset=-1e+2"])["outputs"]["qd_offset"] == -100.0
+    assert error_line(qdframe("validate", QUICK, "--set", "batch_size=1e2")) == \
+        f"{QUICK}: batch_size: expected an integer, got 100.0"  # a number now, if not a whole one
+
+
+def test_an_unwritable_destination_is_one_line_before_any_work(tmp_path):
+    """--out in (or at) a folder that cannot be written: refused in one line, nothing run. Root may
+    write anywhere, so as root the commands run with the file-permission capabilities dropped."""
+    import shutil
+
+    drop = []
+    if os.geteuid() == 0:
+        if shutil.which("capsh") is None:
+            pytest.skip("running as root without capsh: permissions cannot be made to bind")
+        drop = ["capsh", "--drop=cap_dac_override,cap_dac_read_search,cap_fowner", "--", "-c", 'exec "$@"', "sh"]
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    os.chmod(locked, 0o555)
+    try:
+        for out in (locked / "new", locked):
+            r = subprocess.run(drop + [sys.executable, "-m", "qdframe.cli", "run", str(QUICK), "--quiet", "--out",
+                                       str(out)], capture_output=True, text=True, cwd=tmp_path)
+            line = error_line(r)
+            assert line.startswith(f"{out}: cannot ") and "choose" in line, line
+        run = tmp_path / "run"
+        assert qdframe("run", QUICK, "--set", "budget.generations=1", "--out", run, "--quiet").returncode == 0
+        r = subprocess.run(drop + [sys.executable, "-m", "qdframe.cli", "compare", str(run), "--out",
+                                   str(locked / "cmp")], capture_output=True, text=True, cwd=tmp_path)
+        assert error_line(r).startswith(f"{locked / 'cmp'}: cannot "), r.stderr
+        assert list(locked.iterdir()) == []
+    finally:
+        os.chmod(locked, 0o755)

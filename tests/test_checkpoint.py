@@ -1,3 +1,4 @@
+import re
 """Checkpoint files: the pair NAME.npz + NAME.json, checked against what the module docstring
 promises (numpy's own reader, hashlib and json as the oracles), and every refusal's message."""
 
@@ -22,8 +23,10 @@ def test_the_pair_on_disk_is_plain_npz_and_json(tmp_path):
     stem, arrays = saved(tmp_path)
     doc = json.loads((tmp_path / "c.json").read_text())
     data = (tmp_path / "c.npz").read_bytes()
-    assert doc == {"format": "qdframe-checkpoint", "version": 1, "npz_sha256": hashlib.sha256(data).hexdigest(),
-                   "generation": 3, "note": "é"}
+    body = {"format": "qdframe-checkpoint", "version": 1, "npz_sha256": hashlib.sha256(data).hexdigest(),
+            "generation": 3, "note": "é"}
+    # the metadata's own digest: sha256 of the rest as sorted-key JSON
+    assert doc == {**body, "meta_sha256": hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()}
     with np.load(io.BytesIO(data), allow_pickle=False) as z:
         assert sorted(z.files) == ["b", "f", "x"]
         for k, v in arrays.items():
@@ -41,6 +44,12 @@ def test_atomic_writes_replace_the_whole_file(tmp_path):
     assert path.read_text() == "short"
     checkpoint.atomic_write_bytes(path, b"\x00\x01")
     assert path.read_bytes() == b"\x00\x01" and [p.name for p in tmp_path.iterdir()] == ["t.txt"]
+
+
+def signed(doc: dict) -> str:
+    """doc as a checkpoint's JSON with its own digest made again (as a checkpoint writer would)."""
+    body = {k: v for k, v in doc.items() if k != "meta_sha256"}
+    return json.dumps({**body, "meta_sha256": hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()})
 
 
 def test_every_damaged_or_foreign_pair_is_refused(tmp_path):
@@ -69,7 +78,7 @@ def test_every_damaged_or_foreign_pair_is_refused(tmp_path):
     refused(rf"^{npath}: corrupt \(checksum does not match c.json\)$")
     junk = b"not an npz at all"
     npath.write_bytes(junk)
-    jpath.write_text(json.dumps({**json.loads(good_json), "npz_sha256": hashlib.sha256(junk).hexdigest()}))
+    jpath.write_text(signed({**json.loads(good_json), "npz_sha256": hashlib.sha256(junk).hexdigest()}))
     refused(rf"^{npath}: unreadable \(")
 
 
@@ -81,6 +90,19 @@ def test_a_pickled_array_is_refused_even_with_a_valid_checksum(tmp_path):
     data = buf.getvalue()
     (tmp_path / "c.npz").write_bytes(data)
     doc = json.loads((tmp_path / "c.json").read_text())
-    (tmp_path / "c.json").write_text(json.dumps({**doc, "npz_sha256": hashlib.sha256(data).hexdigest()}))
+    (tmp_path / "c.json").write_text(signed({**doc, "npz_sha256": hashlib.sha256(data).hexdigest()}))
     with pytest.raises(CheckpointError, match=r"c.npz: unreadable \(.*pickle"):
         checkpoint.load(stem)
+
+
+def test_edited_metadata_is_refused_and_older_checkpoints_without_a_digest_still_load(tmp_path):
+    stem, _ = saved(tmp_path)
+    jpath = stem.with_suffix(".json")
+    doc = json.loads(jpath.read_text())
+    for key, value in (("generation", 4), ("generation", 2), ("note", "e")):
+        jpath.write_text(json.dumps({**doc, key: value}))
+        with pytest.raises(CheckpointError, match=f"^{re.escape(str(jpath))}: edited after it was written"):
+            checkpoint.load(stem)
+    older = {k: v for k, v in doc.items() if k != "meta_sha256"}  # written before the digest existed
+    jpath.write_text(json.dumps(older))
+    assert checkpoint.load(stem)[0] == older

@@ -331,7 +331,7 @@ def test_defaults_of_new_container_options_stay_out_of_the_recipe_hash():
     ({"emitters": []}, "at least one"),
     ({"emitters": [{"type": "cma_mee"}]}, "did you mean 'cma_me'"),
     ({"emitters": [{"type": "cma_me", "ranker": "best"}]}, r"emitters\[0\].ranker"),
-    ({"emitters": [{"type": "cma_me", "share": 0}]}, "share must be > 0"),
+    ({"emitters": [{"type": "cma_me", "share": 0}]}, r"emitters\[0\]\.share: must be > 0"),
     ({"emitters": [{"type": "cma_mae"}]}, "cma_mae needs a soft_archive"),
     ({"emitters": [{"type": "selection", "selector": {"type": "tournament", "score": "novelty"}}]},
      "novelty"),

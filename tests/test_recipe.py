@@ -345,7 +345,8 @@ def test_section_rules_and_their_messages():
     refused("soft_archive: only with 'emitters' (the emitters read it)", soft_archive={"type": "grid", "shape": [2, 2]})
     refused("budget: give exactly one of 'generations' or 'evaluations'", budget={})
     refused("budget.generations: must be >= 0, got -1", budget={"generations": -1})
-    refused("budget.evaluations: must be >= 0, got -5", budget={"evaluations": -5})
+    refused("budget.evaluations: must be >= 1, got -5", budget={"evaluations": -5})
+    refused("budget.evaluations: must be >= 1, got 0", budget={"evaluations": 0})
     refused("batch_size: must be >= 1, got 0", batch_size=0)
     refused("init_size: must be >= 0, got -1", init_size=-1)
     for key, value, low in (("seed", -1, 0), ("checkpoint.every", -1, 0), ("checkpoint.keep", 0, 1),
@@ -354,9 +355,12 @@ def test_section_rules_and_their_messages():
         change = {section: {field: value}} if section else {key: value}
         shown = float(value) if key in ("checkpoint.min_seconds", "outputs.progress_every") else value
         refused(f"{key}: must be >= {low}, got {shown}", **change)
-    for name in ("", "  ", ".", "..", "a/b", "a\\b", "a\0b"):
-        refused(f"name: {name!r} cannot name a folder (runs/NAME): use letters, digits, '-', '_' or '.', "
-                f"without '/'", name=name)
+    for name, why in (("", "must not be empty"), ("  ", "must not be empty"), (".", "must not be '.' or '..'"),
+                      ("..", "must not be '.' or '..'"), ("a/b", "must not contain '/' or '\\'"),
+                      ("a\\b", "must not contain '/' or '\\'"), (".hidden", "must not start with '.'"),
+                      ("a\0b", "must not contain control characters (found '\\x00')"),
+                      ("a\nb", "must not contain control characters (found '\\n')"), ("x" * 256, "must be at most 255 bytes long")):
+        refused(f"name: {name!r} cannot name a folder: it {why}", name=name)
     refused("scheduler.type: unknown scheduler 'bandt'; did you mean 'bandit'? (known: bandit, fixed)",
             selector=None, emitters=[{"type": "cma_me"}], scheduler={"type": "bandt"})
 
@@ -382,8 +386,12 @@ def test_emitter_entries():
     bad("emitters[1]: expected a mapping with 'type', got 'cma_me'", {"type": "cma_me"}, "cma_me")
     bad("emitters[0].share: expected a number, got 'x'", {"type": "cma_me", "share": "x"})
     bad("emitters[0].batch: expected an integer or null, got 'x'", {"type": "cma_me", "batch": "x"})
-    for extra in ({"share": 0}, {"share": -1}, {"batch": 0}, {"share": 0, "batch": 3}, {"share": 2, "batch": 0}):
-        bad("emitters[0]: share must be > 0 and batch >= 1", {"type": "cma_me", **extra})
+    for extra, message in (({"share": 0}, "share: must be > 0 (a weight of the batch), got 0"),
+                           ({"share": -1}, "share: must be > 0 (a weight of the batch), got -1"),
+                           ({"share": 0, "batch": 3}, "share: must be > 0 (a weight of the batch), got 0"),
+                           ({"batch": 0}, "batch: must be >= 1 (genomes per generation), got 0"),
+                           ({"share": 2, "batch": -2}, "batch: must be >= 1 (genomes per generation), got -2")):
+        bad(f"emitters[0].{message}", {"type": "cma_me", **extra})
     bad("emitters[0].variation[0].rate: expected a number, got 'high'",
         {"type": "selection", "selector": {"type": "uniform"}, "variation": [{"type": "polynomial", "rate": "high"}]})
     with pytest.raises(RecipeError, match=r"^emitters\[0\]\.selector\.type: unknown selector 'unifrom'; did you mean"):

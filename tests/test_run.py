@@ -310,3 +310,80 @@ def test_a_budget_of_no_generations_runs_the_initial_batch_and_says_so(tmp_path)
     assert r.returncode == 0, r.stderr
     assert "r: generation 0/0 (100%), 20 evaluations, " in r.stderr and r.stderr.count("0 s left") == 2
     assert [row["generation"] for row in read_metrics(tmp_path / "a")] == [0]
+
+
+def interrupted_at(tmp_path, stop: int, gens: int = 12):
+    """A run of SLOW (a checkpoint every 3 generations, the newest 2 kept) stopped by a Ctrl-C
+    once generation ``stop`` - 1 is recorded; its folder."""
+    from qdframe.run import Runner
+
+    original = Runner.metrics_row
+
+    def stop_there(self, *args):
+        if self.algo.generation > stop:
+            raise KeyboardInterrupt
+        return original(self, *args)
+
+    Runner.metrics_row = stop_there
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            start_run(load_recipe(slow(tmp_path, gens=gens)), tmp_path / "out", progress=False)
+    finally:
+        Runner.metrics_row = original
+    return tmp_path / "out"
+
+
+def files(folder: Path) -> dict:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def test_a_checkpoint_edited_out_of_step_with_its_run_is_refused_and_nothing_changes(tmp_path):
+    """Metadata edited by hand, renamed, or made by an older qdframe without its digest and then
+    edited: each disagreement with the checkpoint's name, its counts or the metrics is refused
+    in one line saying what disagrees, before anything is touched (the metrics not cut)."""
+    out = interrupted_at(tmp_path, stop=8)  # checkpoints at generations 3 and 6; metrics rows 0-7
+    stems = RunDir(out).checkpoint_stems()
+    assert [s.name for s in stems] == ["checkpoint-000003", "checkpoint-000006"]
+    newest = stems[-1].with_suffix(".json")
+    doc = json.loads(newest.read_text())
+    assert [int(r["generation"]) for r in read_metrics(out)] == list(range(8))
+
+    def refused(pattern):
+        before = files(out)
+        with pytest.raises(CheckpointError, match=pattern):
+            resume_run(out, progress=False)
+        assert files(out) == before
+
+    for generation in (9, 4):  # moved up or down, the digest left as it was
+        newest.write_text(json.dumps({**doc, "generation": generation}))
+        refused(r"checkpoint-000006.json: edited after it was written")
+    bare = {k: v for k, v in doc.items() if k != "meta_sha256"}  # an older checkpoint: no digest
+    newest.write_text(json.dumps({**bare, "generation": 9}))
+    refused(r"checkpoint-000006.json: says generation 9 and 120 evaluations .* its name and counts do not bear out")
+    newest.write_text(json.dumps({**bare, "evaluations": 140}))
+    refused(r"checkpoint-000006.json: says generation 6 and 140 evaluations \(ids to 120\)")
+    # renamed with its generation, so name and counts agree: the metrics' row 4 has 100 evaluations
+    stems[-1].with_suffix(".npz").rename(out / "checkpoints" / "checkpoint-000005.npz")
+    newest.unlink()
+    (out / "checkpoints" / "checkpoint-000005.json").write_text(json.dumps({**bare, "generation": 5}))
+    refused(r"checkpoint-000005.json: holds generation 4 with 120 evaluations, where metrics.csv has 100 "
+            r"evaluations for it; the checkpoint and the metrics disagree")
+
+
+def test_a_budget_lowered_below_the_newest_checkpoint_is_refused_and_status_stays_within_it(tmp_path):
+    from qdframe.status import describe
+
+    out = interrupted_at(tmp_path, stop=8)
+    recipe = (out / "recipe.yaml").read_text()
+    (out / "recipe.yaml").write_text(recipe.replace("generations: 12", "generations: 3"))
+    before = files(out)
+    with pytest.raises(CheckpointError, match=r"checkpoint-000006.json: holds generation 5, past the budget of 3 "
+                                              r"generations in .*recipe.yaml .*raise budget.generations to at least 5"):
+        resume_run(out, progress=False)
+    assert files(out) == before
+    line = describe(out)
+    assert "generations 7, past its budget of 3" in line and "%" not in line.split("past its budget")[0], line
+    (out / "recipe.yaml").write_text(recipe.replace("generations: 12", "generations: 5"))
+    resume_run(out, progress=False)  # the budget at what the checkpoint holds: it finishes there
+    assert [int(r["generation"]) for r in read_metrics(out)] == list(range(6))
+    assert "generations 5/5 (100%)" in describe(out)

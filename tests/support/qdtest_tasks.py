@@ -77,9 +77,27 @@ class Unbounded(Faulty):
         del self.fitness_low
 
 
+class Fragile(Task):
+    """The 2-D sphere whose individuals with x0 above ``stands_below`` fall over: invalid, with the
+    boolean extras flipped (x0 > stands_below) and slipped (also x1 > 0), as a robot's task gives."""
+
+    def __init__(self, *, stands_below: float = 0.0):
+        self.stands_below = stands_below
+        self.genome_dim = self.descriptor_dim = 2
+        self.genome_low = self.descriptor_low = np.full(2, -1.0)
+        self.genome_high = self.descriptor_high = np.full(2, 1.0)
+        self.fitness_low = -2.0
+
+    def evaluate(self, genomes, seeds):
+        flipped = genomes[:, 0] > self.stands_below
+        return Evaluation(-np.sum(genomes ** 2, axis=1), genomes.copy(), valid=~flipped,
+                          extras={"flipped": flipped, "slipped": flipped & (genomes[:, 1] > 0)})
+
+
 @hookimpl
 def qdframe_register(registry):
     registry.add("task", "slow_sphere", SlowSphere)
     registry.add("task", "cube", Cube)
     registry.add("task", "faulty", Faulty)
     registry.add("task", "unbounded", Unbounded)
+    registry.add("task", "fragile", Fragile)
