@@ -34,6 +34,25 @@ from .robot import LeggedSpec
 
 Engine = Literal["pybullet", "mujoco"]
 ENGINES: tuple[str, ...] = ("pybullet", "mujoco")
+# s: the largest timestep each engine integrates stably, measured by benchmarks/timestep_bound.py
+# (32 walking controllers against a 1 kHz run, validity flags agreeing on all 32): pybullet at
+# 40 Hz (4.4 cm median error), every walk invalid at 36 Hz; MuJoCo at 80 Hz (10.6 cm), 1 of 32
+# valid at 70 Hz. Stable is not faithful: the faithful timesteps are 1/240 and 1/300 s.
+MAX_TIMESTEP = {"pybullet": 1 / 40, "mujoco": 1 / 80}
+
+
+def check_timestep(timestep: float, engine: str) -> float:
+    """timestep (s) as a float, if it is > 0 and within what ``engine`` integrates stably
+    (MAX_TIMESTEP); ValueError saying which bound it breaks otherwise."""
+    timestep = float(timestep)
+    if not timestep > 0:
+        raise ValueError(f"timestep must be > 0 s, got {timestep:g}")
+    bound = MAX_TIMESTEP.get(engine)
+    if bound is not None and timestep > bound * (1 + 1e-9):
+        raise ValueError(f"timestep {timestep:g} s is above the {bound:g} s ({1 / bound:g} Hz) that {engine} "
+                         f"integrates stably (at coarser steps its walks fall over or fly off); use a "
+                         f"smaller one, such as 1/240 (pybullet) or 1/300 (MuJoCo)")
+    return timestep
 
 
 @dataclass(frozen=True)

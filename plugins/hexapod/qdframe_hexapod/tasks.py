@@ -21,7 +21,7 @@ from qdframe.task import Evaluation, Task
 
 from . import baseline, fitness, gait, primitives
 from .robot import PEXOD, LeggedSpec
-from .simulator import Engine
+from .simulator import Engine, check_timestep
 
 Orientation = Literal["direction", "unwrapped", "axis"]  # fitness.ORIENTATIONS
 
@@ -81,7 +81,7 @@ class _PhysicsTask(Task):
             raise ValueError(f"orientation must be one of {', '.join(fitness.ORIENTATIONS)}, got {orientation!r}")
         self.engine = engine
         self.orientation = orientation
-        self.timestep = timestep
+        self.timestep = check_timestep(timestep, engine)
         self.self_collision = self_collision
         self.servo_tau = servo_tau
         self.min_distance = min_distance
@@ -210,6 +210,8 @@ class WalkTask(_PhysicsTask):
             load_repertoire(s, f"repertoires[{leg}]") for leg, s in enumerate(repertoires)]
         self.swing_height = swing_height
         self.coupling = coupling
+        if cycles < 1:
+            raise ValueError(f"cycles must be >= 1 (gait cycles a controller walks), got {cycles}")
         self.cycles = cycles
         self.genome_dim = 2 * n_legs
         self.genome_low = np.zeros(2 * n_legs)

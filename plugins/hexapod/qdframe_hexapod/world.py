@@ -64,7 +64,7 @@ from qdframe.robot import BoxSpec, Robot, Step
 
 from . import gait, primitives
 from .robot import JOINTS_PER_LEG, PEXOD, LeggedSpec
-from .simulator import Engine
+from .simulator import Engine, check_timestep
 
 DEFAULT_TIMESTEP = 1 / 240
 DAMAGE_KINDS = {"removed": set(), "stuck": {"angles"}, "shortened": {"factor"}}  # kind -> its optional keys
@@ -105,6 +105,9 @@ def damaged_spec(spec: LeggedSpec, damage: Sequence[dict]) -> tuple[LeggedSpec, 
                 raise UserError(f"{where}.angles: must be [yaw, elevation, extension] rad within the joint "
                                 f"limits {[round(x, 3) for x in limits]}, got {angles!r}")
             stuck[leg] = np.asarray(angles, dtype=float)
+    if len(removed) + len(stuck) == spec.n_legs:
+        raise UserError(f"damage: every one of the {spec.n_legs} legs is removed or stuck, so the robot "
+                        f"cannot move; leave at least one leg that can")
     spec = dataclasses.replace(spec, removed_legs=tuple(sorted(removed)),
                                tibia_scales=tuple(scales) if any(f != 1.0 for f in scales) else ())
     return spec, stuck
@@ -182,11 +185,14 @@ class WalkingRobot(Robot):
         self.repertoire_sources = repertoires if repertoires is not None else settings.get("repertoires")
         if self.repertoire_sources is not None and len(self.repertoire_sources) != n_legs:
             raise UserError(f"repertoires: expected {n_legs} layer-1 run folders, got {len(self.repertoire_sources)}")
-        self.timestep = float(timestep if timestep is not None else settings.get("timestep", DEFAULT_TIMESTEP))
-        primitives.steps_per(0.5, self.timestep)
         self.coupling = coupling if coupling is not None else settings.get("coupling", "swing_only")
         self.engine = engine if engine is not None else settings.get("engine", "pybullet")
+        self.timestep = check_timestep(timestep if timestep is not None else settings.get("timestep", DEFAULT_TIMESTEP),
+                                       self.engine)
+        primitives.steps_per(0.5, self.timestep)
         self.radius = float(radius) if radius is not None else footprint_radius(self.spec) + margin
+        if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
+            raise UserError(f"cycles: must be a whole number >= 1 (gait cycles a controller walks), got {cycles!r}")
         self.cycles = cycles
         self.spawn_clearance = spawn_clearance
         self.side_normal = side_normal

@@ -230,3 +230,43 @@ def test_importing_the_simulator_prints_nothing():
     r = subprocess.run([sys.executable, "-c", "import qdframe_hexapod.pybullet_sim, qdframe_hexapod.mujoco_sim"],
                        capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout == "" and r.stderr == ""  # pybullet's banner is silenced
+
+
+# where each engine stops integrating a walk stably (benchmarks/timestep_bound.py): the last
+# timestep measured stable, and the next one measured, at which walks fall over or fly off
+STABLE_EDGE = {"pybullet": (1 / 40, 1 / 36), "mujoco": (1 / 80, 1 / 70)}
+
+
+@engines
+def test_the_timestep_bound_is_where_walks_stop_being_stable(engine):
+    """At MAX_TIMESTEP the straight and turning walks stay valid; one measured step coarser, none
+    does (the bound is not arbitrary); the tasks and the planning robot refuse what is above it."""
+    from qdframe_hexapod.simulator import MAX_TIMESTEP, check_timestep
+    from qdframe_hexapod.tasks import WalkTask
+    from qdframe_hexapod.world import HexapodRobot
+
+    stable, unstable = STABLE_EDGE[engine]
+    assert MAX_TIMESTEP[engine] == stable
+    genomes = np.array([FORWARD, BACKWARD, TURN_LEFT])
+    for timestep, valid in ((stable, True), (unstable, False)):
+        with make_simulator(engine, timestep=timestep) as s:
+            results = [s.run(t) for t in walk_trajectories(genomes, timestep)]
+        assert [r.valid for r in results] == [valid] * len(genomes), (timestep, results)
+    assert check_timestep(stable, engine) == stable
+    for bad, message in ((0, "timestep must be > 0 s, got 0"), (-0.01, "timestep must be > 0 s, got -0.01"),
+                         (1.0, f"timestep 1 s is above the {stable:g} s ({1 / stable:g} Hz) that {engine} integrates stably")):
+        for make in (lambda: WalkTask(timestep=bad, engine=engine), lambda: HexapodRobot(timestep=bad, engine=engine)):
+            with pytest.raises(ValueError, match=f"^{message.replace('(', '[(]').replace(')', '[)]')}"):
+                make()
+
+
+def test_a_timestep_that_cannot_run_is_one_line_from_validate_and_run(tmp_path):
+    recipe = Path(__file__).resolve().parents[3] / "recipes" / "hexapod-single-layer-quick.yaml"
+    for value, message in (("0", "timestep must be > 0 s, got 0"), ("-1e-3", "timestep must be > 0 s, got -0.001"),
+                           ("1.0", "timestep 1 s is above the 0.025 s (40 Hz) that pybullet integrates stably")):
+        for command in (["validate", recipe], ["run", recipe, "--out", tmp_path / "o", "--quiet"]):
+            r = subprocess.run([sys.executable, "-m", "qdframe.cli", *map(str, command), "--set", f"task.timestep={value}"],
+                               capture_output=True, text=True)
+            assert r.returncode == 2 and "Traceback" not in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
+            assert message in r.stderr, r.stderr
+    assert not (tmp_path / "o").exists()

@@ -48,6 +48,7 @@ from typing import Any
 import numpy as np
 import yaml
 
+from qdframe import yamlfile
 from qdframe.errors import UserError
 
 from .geometry import boxes_overlap, points_in_boxes
@@ -158,7 +159,7 @@ def load_arena(path: str | Path) -> Arena:
     except OSError as exc:
         raise ArenaError(f"{path}: cannot read arena file: {exc.strerror}") from None
     try:
-        data = yaml.safe_load(text)
+        data = yamlfile.load(text)
     except yaml.YAMLError as exc:
         raise ArenaError(f"{path}: not valid YAML: {exc}") from None
     return arena_from_dict(data, source=str(path), base_dir=path.parent)
@@ -169,7 +170,7 @@ def map_file(path: str | Path) -> Path | None:
     (or the arena file cannot be read: load_arena reports that)."""
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yamlfile.load(path.read_text())
     except (OSError, yaml.YAMLError):
         return None
     m = data.get("map") if isinstance(data, dict) else None

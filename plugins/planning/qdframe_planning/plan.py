@@ -45,7 +45,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+from qdframe import yamlfile
 from qdframe.errors import UserError
+from qdframe.names import check_folder_names
 
 from .arena import Arena, Validator, load_arena
 
@@ -53,6 +55,10 @@ PLAN_KEYS = {"name", "description", "plugins", "arena", "repertoire", "robot", "
              "swing", "goals", "goal_radius", "max_steps", "seed", "seeds", "grid", "border_walls", "from_start",
              "min_distance", "bo_figures", "variants"}
 VARIANT_KEYS = {"name", "planner", "mcts", "adaptation", "swing", "max_steps", "seed", "seeds", "goals"}
+MAX_GRID_CELLS = 4_000_000  # A*'s occupancy grid: 2,000 x 2,000 cells (a Moving AI map is at most 1,024^2)
+# the files a plan run writes beside its variants' folders (outputs.py, runner.py)
+PLAN_OUTPUT_FILES = ("plan.yaml", "summary.json", "summary.md", "progress.png", "prediction.png",
+                     "qdframe-output.json")
 SWING_POLICIES = {"bo": "gp_ucb", "min_swing": "min_swing", "max_swing": "max_swing", "fixed": "fixed"}
 
 
@@ -135,13 +141,12 @@ class _Check(Validator):
         if not isinstance(value, list) or not value:
             self.fail(key, f"must be 'arena' or a non-empty list of [x, y], got {value!r}")
         out = []
-        x0, y0, x1, y1 = arena.bounds
+        self.bounds = arena.bounds
         for i, g in enumerate(value):
             if not isinstance(g, list) or len(g) != 2:
                 self.fail(f"{key}[{i}]", f"must be [x, y], got {g!r}")
             x, y = (self.number(f"{key}[{i}]", v) for v in g)
-            if not (x0 < x < x1 and y0 < y < y1):
-                self.fail(f"{key}[{i}]", f"({x}, {y}) is outside the arena x in [{x0}, {x1}], y in [{y0}, {y1}]")
+            self.free_point(f"{key}[{i}]", (x, y), arena.walls)  # inside the arena, in no wall
             out.append((x, y))
         return np.array(out, dtype=float)
 
@@ -219,7 +224,7 @@ def read_plan_dict(path: str | Path, overrides: list[str] = ()) -> dict:
     """The plan file's mapping with --set overrides (KEY.PATH=YAML) applied."""
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yamlfile.load(path.read_text())
     except FileNotFoundError:
         raise PlanError(f"{path}: no such plan file") from None
     except OSError as exc:
@@ -302,6 +307,9 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
     if not isinstance(grid, list) or len(grid) != 2:
         v.fail("grid", f"must be [nx, ny], got {grid!r}")
     grid = tuple(v.number("grid", g, integer=True, low=1) for g in grid)
+    if grid[0] * grid[1] > MAX_GRID_CELLS:
+        v.fail("grid", f"{grid[0]} x {grid[1]} cells is more than the {MAX_GRID_CELLS:,} A* is given "
+                       f"(its occupancy and costs would not fit in memory); give a coarser grid")
     border = data.get("border_walls", True)
     if not isinstance(border, bool):
         v.fail("border_walls", f"must be true or false, got {border!r}")
@@ -331,27 +339,24 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
     raw_variants = data.get("variants") or [{"name": "main"}]
     if not isinstance(raw_variants, list):
         v.fail("variants", f"must be a list of mappings with a name, got {raw_variants!r}")
-    variants, names = [], set()
+    variants, folders = [], []
     for i, rv in enumerate(raw_variants):
         key = f"variants[{i}]"
         v.keys(key, rv, VARIANT_KEYS, required={"name"})
         vname = rv["name"]
-        if not isinstance(vname, str) or not vname or "/" in vname:
-            v.fail(f"{key}.name", f"must be a non-empty string without '/', got {vname!r}")
-        if vname in names:
-            v.fail(f"{key}.name", f"variant {vname!r} defined twice")
-        names.add(vname)
         steps = v.number(f"{key}.max_steps", rv["max_steps"], integer=True, low=1) if "max_steps" in rv else base_steps
         seeds = v.seeds(f"{key}.", rv, base_seeds)
         goals = v.goals(f"{key}.goals", rv["goals"], arena) if "goals" in rv else base_goals
         run_planner, run_adaptation = planner(rv, f"{key}.", base_planner), adaptation(rv, f"{key}.", base_adaptation)
         several = rv.get("seeds") is not None or (data.get("seeds") is not None and rv.get("seed") is None)
         for seed in seeds:
-            run_name = f"{vname}-seed{seed}" if several else vname
-            if run_name in names and run_name != vname:
-                v.fail(f"{key}.name", f"variant {run_name!r} (of seeds) is defined twice")
-            names.add(run_name)
+            run_name = f"{vname}-seed{seed}" if several and isinstance(vname, str) else vname
+            folders.append((f"{key}.name" + (f" (seed {seed}: folder {run_name!r})" if several else ""), run_name))
             variants.append(Variant(run_name, run_planner, run_adaptation, steps, seed, goals, group=vname))
+    try:  # each run's folder: one plain name, its own, beside the plan's own files
+        check_folder_names(folders, reserved=PLAN_OUTPUT_FILES)
+    except UserError as exc:
+        raise PlanError(f"{source}: {exc}") from None
     try:  # a repertoire that cannot be planned with is refused before anything runs
         load_repertoire(repertoire, min_distance)
     except UserError as exc:

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from qdframe import interrupts
 from qdframe.errors import UserError
 
 from .arena import Arena
@@ -134,6 +135,7 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
             state = {"pose": arena.start.astype(float).copy()}
 
             def execute(i: int, x: float, _records=records, _state=state):
+                interrupts.check()  # a Ctrl-C that Python lost on the way
                 t0 = time.perf_counter()
                 step = robot.execute(genomes[i], _state["pose"], **({adapted: x} if adapted else {}))
                 _state["pose"] = np.asarray(step.pose, dtype=float)

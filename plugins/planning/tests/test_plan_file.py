@@ -115,3 +115,28 @@ def test_older_and_newer_keys_run_the_same(tmp_path, run):
         docs.append([{k: s[k] for k in ("action", "pose", "predicted_pose", "swing_x")}
                      for s in traj["goals"][0]["steps"]])
     assert docs[0] == docs[1] and len(docs[0]) >= 3
+
+
+@pytest.mark.parametrize("keys, where, why", [
+    ({"variants": [{"name": "../up"}]}, "variants[0].name: '../up'", "'/'"),
+    ({"variants": [{"name": ""}]}, "variants[0].name: ''", "empty"),
+    ({"variants": [{"name": ".."}]}, "variants[0].name: '..'", "'.' or '..'"),
+    ({"variants": [{"name": ".hidden"}]}, "variants[0].name: '.hidden'", "start with '.'"),
+    ({"variants": [{"name": "summary.json"}]}, "variants[0].name: 'summary.json'", "a file the command writes"),
+    ({"variants": [{"name": 7}]}, "variants[0].name: 7", "must be a string"),
+    ({"variants": [{"name": "a"}, {"name": "A"}]}, "variants[1].name: 'A'", "differ only in case"),
+    # a variant over seeds runs as NAME-seedK: a variant of that name would share its folder
+    ({"variants": [{"name": "a", "seeds": [0, 1]}, {"name": "a-seed1"}]}, "variants[1].name: 'a-seed1'",
+     "given twice"),
+])
+def test_variant_names_and_seeds_name_folders_inside_the_plans(tmp_path, run, capsys, keys, where, why):
+    """Each run of a plan writes OUT/VARIANT (or OUT/VARIANT-seedK): the name must be one plain folder
+    name, its own, and none of the plan's own files; refused by --check and by a run, nothing written."""
+    from qdframe.cli import main
+
+    path = plan_file(tmp_path, run, **keys)
+    for args in (["--check"], ["--out", str(tmp_path / "out")]):
+        assert main(["plan", str(path), *args]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith(f"qdframe: error: {path}: {where}") and why in err and "\n" not in err, err
+    assert not (tmp_path / "out").exists()

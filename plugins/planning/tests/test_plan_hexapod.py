@@ -171,8 +171,31 @@ def test_plan_errors_name_file_and_key(tmp_path, repertoire):
         load_plan(_plan_file(tmp_path, repertoire), ["goals=[[9, 9]]"])
     with pytest.raises(UserError, match=r"plan.yaml: repertoire"):
         load_plan(_plan_file(tmp_path, repertoire), [f"repertoire={tmp_path / 'nothing'}"])
-    with pytest.raises(UserError, match=r"variants\[1\].name: variant 'a' defined twice"):
+    with pytest.raises(UserError, match=r"variants\[1\].name: 'a' is given twice"):
         load_plan(_plan_file(tmp_path, repertoire), ["variants=[{name: a}, {name: a}]"])
+
+
+def test_plans_that_cannot_run_are_refused_before_they_run(tmp_path, repertoire, capsys):
+    """An impossible goal (inside a wall), an A* grid too large to hold, a robot with no leg that can
+    move, a controller of no cycles: each one line from --check (and validate), exit code 2."""
+    from qdframe.cli import main as cli_main
+
+    path = _plan_file(tmp_path, repertoire)
+    arena = yaml.safe_load((tmp_path / "arena.yaml").read_text())
+    (tmp_path / "arena.yaml").write_text(yaml.safe_dump({**arena, "walls": [{"min": [1.0, 0.0], "max": [1.2, 1.5],
+                                                                              "height": 0.5}]}))
+    every_leg = [{"leg": leg, "kind": "removed" if leg % 2 else "stuck"} for leg in range(6)]
+    for override, message in (
+            ("goals=[[1.1, 0.5]]", "goals[0]: (1.1, 0.5) is inside walls[0]"),
+            ("variants=[{name: a, goals: [[1.1, 1.0]]}]", "variants[0].goals[0]: (1.1, 1.0) is inside walls[0]"),
+            ("grid=[3000, 2000]", "grid: 3000 x 2000 cells is more than the 4,000,000 A* is given"),
+            (f"robot.damage={json.dumps(every_leg)}", "robot: damage: every one of the 6 legs is removed or stuck"),
+            ("robot.cycles=0", "robot: cycles: must be a whole number >= 1")):
+        for command in (["plan", str(path), "--check"], ["validate", str(path)]):
+            assert cli_main([*command, "--set", override]) == 2
+            err = capsys.readouterr().err
+            assert f"plan.yaml: {message}" in err and len(err.strip().splitlines()) == 1, err
+    assert cli_main(["plan", str(path), "--check", "--set", "goals=[[1.6, 1.7]]"]) == 0  # beside the wall: fine
 
 
 def test_plan_stage_takes_the_repertoire_from_its_input(tmp_path, repertoire):
@@ -194,9 +217,13 @@ def test_check_validates_robot_parameters_without_running(tmp_path, repertoire, 
     plan = _plan_file(tmp_path, repertoire)
     assert cli_main(["plan", str(plan), "--check"]) == 0
     assert "ok (1 variant(s)" in capsys.readouterr().out
-    assert cli_main(["plan", str(plan), "--check", "--set", "robot.timestep=0.3"]) == 2
+    assert cli_main(["plan", str(plan), "--check", "--set", "robot.timestep=0.015"]) == 2
     err = capsys.readouterr().err
-    assert "plan.yaml: robot: hexapod refused its parameters: timestep 0.3 s must divide" in err
+    assert "plan.yaml: robot: hexapod refused its parameters: timestep 0.015 s must divide" in err
+    for value, message in (("0", "timestep must be > 0 s, got 0"),
+                           ("0.3", "timestep 0.3 s is above the 0.025 s (40 Hz) that pybullet integrates stably")):
+        assert cli_main(["plan", str(plan), "--check", "--set", f"robot.timestep={value}"]) == 2
+        assert f"plan.yaml: robot: hexapod refused its parameters: {message}" in capsys.readouterr().err
     assert cli_main(["plan", str(plan)]) == 2
     assert "--out DIR is required" in capsys.readouterr().err
 
