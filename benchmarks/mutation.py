@@ -1,22 +1,31 @@
 """Mutation score of the core's concept modules and the plugins' algorithms (mutmut).
 
-    .venv/bin/python benchmarks/mutation.py                 # every module (long: tens of minutes)
+    .venv/bin/python benchmarks/mutation.py                 # every module (long: hours)
     .venv/bin/python benchmarks/mutation.py scores grid     # some modules, by the names below
     .venv/bin/python benchmarks/mutation.py --list          # the modules and their test files
+    .venv/bin/python benchmarks/mutation.py groups --record # measure, and write the scores table
+    .venv/bin/python benchmarks/mutation.py --check         # measure, and fail on a fall (below)
 
 Each module is mutated alone in a scratch copy of the repository (``--work``, a temporary folder
 by default), and each mutant is run against that module's fast targeted test files only (below),
 never the whole suite; mutmut further runs only the tests that call the mutated function. Needs
 the mutation extra (``pip install -e ".[mutation]"``). Prints killed / total and the score per
 module, then every surviving mutant (file:line and the change). Mutants listed in
-``benchmarks/mutation_equivalent.yaml`` (keyed by file, function and change, with the reason they
-cannot change behaviour) are left out of the score and shown apart. Not part of CI.
+``benchmarks/mutation_equivalent/*.yaml`` (keyed by file, function and change, with the reason
+they cannot change behaviour) are left out of the score and shown apart. Not part of CI.
+
+Kept that way: ``benchmarks/mutation_scores.json`` holds each module's last recorded score
+(``--record`` writes the modules just measured). ``--check`` measures the modules given (all by
+default) and exits 1 if any falls below 90 % or below its recorded score by more than one mutant,
+if a measured module has no recorded score, or if a module of the core or the plugins is neither
+in MODULES nor in LEFT_OUT (a new module shows up, with the reason to leave it out or its tests).
 """
 
 from __future__ import annotations
 
 import argparse
 import ast
+import json
 import os
 import re
 import shutil
@@ -28,7 +37,9 @@ from pathlib import Path
 import yaml
 
 REPO = Path(__file__).resolve().parents[1]
-EQUIVALENT = Path(__file__).with_name("mutation_equivalent.yaml")
+EQUIVALENT = Path(__file__).with_name("mutation_equivalent")  # one YAML file per area
+SCORES = Path(__file__).with_name("mutation_scores.json")
+FLOOR = 0.90  # every module's score, at least
 PLANNING, HEXAPOD = "plugins/planning", "plugins/hexapod"
 
 
@@ -83,19 +94,107 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
                 + props("arrival_orientation_fitness_is_the_arc_tangent_error")),
     "gait": (f"{HEXAPOD}/qdframe_hexapod/gait.py", HEXAPOD, [f"{HEXAPOD}/tests/test_gait.py"]),
     "primitives": (f"{HEXAPOD}/qdframe_hexapod/primitives.py", HEXAPOD, [f"{HEXAPOD}/tests/test_primitives.py"]),
+    # -- emitters and schedulers --------------------------------------------------------------
+    "selection": ("qdframe/emitters/selection.py", ".", ["tests/test_emitters.py", "tests/test_selectors.py", "tests/test_emitter_oracles.py"]),
+    "cma": ("qdframe/emitters/cma.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py"]),
+    "cmaes": ("qdframe/emitters/cmaes.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py"]),
+    "schedulers": ("qdframe/emitters/schedulers.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py"]),
+    # -- statistics and reports ---------------------------------------------------------------
+    "groups": ("qdframe/groups.py", ".", ["tests/test_groups.py", "tests/test_compare_stage.py", "tests/test_statistics_oracles.py"]),
+    "report": ("qdframe/report.py", ".", ["tests/test_report.py", "tests/test_statistics_oracles.py"]),
+    "metrics": ("qdframe/metrics.py", ".", ["tests/test_metrics.py", "tests/test_statistics_oracles.py"]),
+    # -- run machinery ------------------------------------------------------------------------
+    "outputs": ("qdframe/outputs.py", ".", ["tests/test_outputs.py", "tests/test_lock.py", "tests/test_run_machinery_cases.py"]),
+    "lock": ("qdframe/lock.py", ".", ["tests/test_lock.py", "tests/test_run_machinery_cases.py"]),
+    "names": ("qdframe/names.py", ".", ["tests/test_names.py", "tests/test_run_machinery_cases.py"]),
+    "pipeline": ("qdframe/pipeline.py", ".", ["tests/test_pipeline.py", "tests/test_names.py", "tests/test_run_machinery_cases.py"]),
+    "stages": ("qdframe/stages.py", ".", ["tests/test_compare_stage.py", "tests/test_run_machinery_cases.py"]),
+    "run": ("qdframe/run.py", ".", ["tests/test_run.py", "tests/test_interrupts.py", "tests/test_run_machinery_cases.py"] + LOOP_TESTS[-4:]),
+    "status": ("qdframe/status.py", ".", ["tests/test_cli.py", "tests/test_outputs.py", "tests/test_run_machinery_cases.py"]),
+    "results": ("qdframe/results.py", ".", ["tests/test_run.py", "tests/test_report.py", "tests/test_run_machinery_cases.py"]),
+    "interrupts": ("qdframe/interrupts.py", ".", ["tests/test_interrupts.py", "tests/test_run_machinery_cases.py"]),
+    "yamlfile": ("qdframe/yamlfile.py", ".", ["tests/test_bad_inputs.py::test_numbers_with_an_exponent_and_no_dot_are_numbers", "tests/test_core_oracles.py"]),
+    # -- executors ----------------------------------------------------------------------------
+    "executor_base": ("qdframe/executors/base.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
+    "serial": ("qdframe/executors/serial.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
+    "process": ("qdframe/executors/process.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
+    "dask": ("qdframe/executors/dask.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
+    # -- the hexapod plugin ---------------------------------------------------------------------
+    "world": (f"{HEXAPOD}/qdframe_hexapod/world.py", HEXAPOD, [f"{HEXAPOD}/tests/test_world.py", f"{HEXAPOD}/tests/test_damage.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "simulator": (f"{HEXAPOD}/qdframe_hexapod/simulator.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "pybullet_sim": (f"{HEXAPOD}/qdframe_hexapod/pybullet_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "mujoco_sim": (f"{HEXAPOD}/qdframe_hexapod/mujoco_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "tasks": (f"{HEXAPOD}/qdframe_hexapod/tasks.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "baseline": (f"{HEXAPOD}/qdframe_hexapod/baseline.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_gait.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "dllm_report": (f"{HEXAPOD}/qdframe_hexapod/dllm_report.py", HEXAPOD, [f"{HEXAPOD}/tests/test_dllm_report_groups.py"]),
+    # -- the planning plugin ------------------------------------------------------------------
+    "mboa": (f"{PLANNING}/qdframe_planning/mboa.py", PLANNING, [f"{PLANNING}/tests/test_damage_recovery.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "rte": (f"{PLANNING}/qdframe_planning/rte.py", PLANNING, [f"{PLANNING}/tests/test_damage_recovery.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "guide": (f"{PLANNING}/qdframe_planning/guide.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py", f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "mpc": (f"{PLANNING}/qdframe_planning/mpc.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "runner": (f"{PLANNING}/qdframe_planning/runner.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "arena": (f"{PLANNING}/qdframe_planning/arena.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "gridmap": (f"{PLANNING}/qdframe_planning/gridmap.py", PLANNING, [f"{PLANNING}/tests/test_gridmap.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "adaptations": (f"{PLANNING}/qdframe_planning/adaptations.py", PLANNING, [f"{PLANNING}/tests/test_bo.py", f"{PLANNING}/tests/test_plugin_components.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "plan": (f"{PLANNING}/qdframe_planning/plan.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "geometry": (f"{PLANNING}/qdframe_planning/geometry.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "occupancy": (f"{PLANNING}/qdframe_planning/grid.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "plan_outputs": (f"{PLANNING}/qdframe_planning/outputs.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "planners": (f"{PLANNING}/qdframe_planning/planners.py", PLANNING, [f"{PLANNING}/tests/test_plugin_components.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "repertoire": (f"{PLANNING}/qdframe_planning/repertoire.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "synthetic": (f"{PLANNING}/qdframe_planning/synthetic.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "plan_stage": (f"{PLANNING}/qdframe_planning/commands.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_plan_hexapod.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    # -- the rest of the core and the plugins -----------------------------------------------------
+    "build": ("qdframe/build.py", ".", ["tests/test_recipe.py", "tests/test_algorithm.py", "tests/test_core_oracles.py"]),
+    "registry": ("qdframe/plugins.py", ".", ["tests/test_plugins.py", "tests/test_core_oracles.py"]),
+    "task": ("qdframe/task.py", ".", ["tests/test_executors.py", "tests/test_algorithm.py", "tests/test_core_oracles.py"]),
+    "core_robot": ("qdframe/robot.py", ".", [f"{PLANNING}/tests/test_plugin_components.py", "tests/test_core_oracles.py"]),
+    "neighbours": ("qdframe/neighbours.py", ".", ["tests/test_scores.py", "tests/test_containers.py", "tests/test_core_oracles.py"]),
+    "functions": ("qdframe/tasks/functions.py", ".", ["tests/test_reference.py", "tests/test_algorithm.py", "tests/test_core_oracles.py"]),
+    "arm": ("qdframe/tasks/arm.py", ".", ["tests/test_algorithm.py", "tests/test_tutorials.py", "tests/test_core_oracles.py"]),
+    "hexapod_robot": (f"{HEXAPOD}/qdframe_hexapod/robot.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_damage.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "layer1_study": (f"{HEXAPOD}/qdframe_hexapod/layer1_study.py", HEXAPOD, [f"{HEXAPOD}/tests/test_layer1_study.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "versatility": (f"{HEXAPOD}/qdframe_hexapod/versatility.py", HEXAPOD, [f"{HEXAPOD}/tests/test_layer1_study.py", f"{HEXAPOD}/tests/test_end_to_end.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "quadruped_tasks": ("plugins/quadruped/qdframe_quadruped/tasks.py", "plugins/quadruped", ["plugins/quadruped/tests/test_quadruped.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
 }
-COPY = ["qdframe", "tests/conftest.py", "tests/support", "recipes", f"{HEXAPOD}/tests/hexapod_cases.py"]  # + tests
+# Modules left out, each with its reason: printing and plain data, or no logic of their own.
+LEFT_OUT = {
+    "qdframe/cli.py": "argument parsing and printing of one line per error; its exits are checked end to end",
+    "qdframe/commands.py": "argparse wiring of the commands to the modules above",
+    "qdframe/reference.py": "prints the schema as Markdown; tests/test_docs.py compares it with docs/recipes.md",
+    "qdframe/errors.py": "exception classes only",
+    "qdframe/individuals.py": "a plain data class of arrays",
+    "qdframe/builtin.py": "the registration list of the built-in components (tests/test_plugins.py lists them)",
+    "qdframe/emitters/base.py": "the emitter interface: methods that raise NotImplementedError",
+    "plugins/hexapod/qdframe_hexapod/plugin.py": "the plugin's registration list",
+    "plugins/planning/qdframe_planning/plugin.py": "the plugin's registration list",
+    "plugins/quadruped/qdframe_quadruped/plugin.py": "the plugin's registration list",
+    "plugins/quadruped/qdframe_quadruped/robot.py": "the quadruped's LeggedSpec: numbers, no logic",
+    "plugins/hexapod/qdframe_hexapod/replay.py": "opens a GUI window or renders frames; its refusals run in test_end_to_end.py",
+    "plugins/planning/qdframe_planning/plot.py": "matplotlib drawing; test_plot.py checks what is drawn, not the mutants' pixels",
+    "plugins/planning/qdframe_planning/reference.py": "prints the plan keys as Markdown (tests/test_docs.py)",
+}
+LEFT_OUT.update(dict.fromkeys((
+    "qdframe/__init__.py", "qdframe/containers/__init__.py", "qdframe/emitters/__init__.py",
+    "qdframe/executors/__init__.py", "qdframe/tasks/__init__.py", "plugins/hexapod/qdframe_hexapod/__init__.py",
+    "plugins/planning/qdframe_planning/__init__.py", "plugins/quadruped/qdframe_quadruped/__init__.py"),
+    "a package's __init__: imports and names only"))
+# what a module's tests may read: the core, every test folder (helpers beside the tests), the
+# recipes and the docs (the rover tutorial's plugin)
+COPY = ["qdframe", "tests", "recipes", "docs", f"{HEXAPOD}/tests", f"{PLANNING}/tests", "plugins/quadruped/tests",
+        "plugins/quadruped/recipes", f"{PLANNING}/arenas"]
 
 
 def scratch_copy(name: str, work: Path) -> tuple[Path, str]:
     """A copy of what the module's tests need, the module's package at the top (mutmut imports
     mutated code from the project's root, so a plugin's package moves up from plugins/X/)."""
     source, root, tests = MODULES[name]
+    tests = [t for t in tests if (REPO / t.split("::")[0]).exists()]  # a test file not written yet
     dest = work / name
     if dest.exists():
         shutil.rmtree(dest)
     dest.mkdir(parents=True)
-    for rel in COPY + [t.split("::")[0] for t in tests]:
+    for rel in COPY:
         src = REPO / rel
         (dest / rel).parent.mkdir(parents=True, exist_ok=True)
         if src.is_dir():
@@ -107,7 +206,7 @@ def scratch_copy(name: str, work: Path) -> tuple[Path, str]:
         shutil.copytree(REPO / root / package, dest / package, ignore=shutil.ignore_patterns("__pycache__"))
     mutated = str(Path(source).relative_to(root))
     lines = ["[mutmut]", f"source_paths={package}/", f"only_mutate={mutated}",
-             "also_copy=", "    recipes", *[f"    {d}" for d in sorted({str(Path(t.split("::")[0]).parent) for t in tests} - {"tests"})],
+             "also_copy=", *[f"    {d}" for d in COPY if d not in ("qdframe", "tests")],
              "pytest_add_cli_args_test_selection=", *[f"    {t}" for t in tests],
              "pytest_add_cli_args=", "    -p", "    no:cacheprovider", "    -q",
              "timeout_multiplier=5.0", ""]  # 15 by default: minutes for a mutant that loops forever
@@ -183,6 +282,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--children", type=int, default=1, help="parallel mutants (default 1: shared cores)")
     p.add_argument("--list", action="store_true")
     p.add_argument("--report", action="store_true", help="only read the results already in --work")
+    p.add_argument("--extra-tests", nargs="+", default=[], metavar="TEST",
+                   help="more test files (or FILE::TEST) for the modules given, this run only")
+    p.add_argument("--record", action="store_true", help=f"write the scores measured into {SCORES.name}")
+    p.add_argument("--check", action="store_true", help=f"exit 1 on a score below {FLOOR:.0%} or below "
+                   f"{SCORES.name}'s, or on a module neither measured nor left out")
     args = p.parse_args(argv)
     if args.list:
         for name, (source, _, tests) in MODULES.items():
@@ -191,10 +295,20 @@ def main(argv: list[str] | None = None) -> int:
     unknown = [m for m in args.modules if m not in MODULES]
     if unknown:
         p.error(f"unknown module(s) {unknown}; choose among {', '.join(MODULES)}")
+    for name in args.modules if args.extra_tests else ():
+        source, root, tests = MODULES[name]
+        MODULES[name] = (source, root, tests + [t for t in args.extra_tests if t not in tests])
     mutmut = [str(Path(sys.executable).with_name("mutmut"))]
     if not Path(mutmut[0]).exists():
         p.error(f"mutmut is not installed beside {sys.executable}: pip install -e \".[mutation]\"")
-    equivalent = yaml.safe_load(EQUIVALENT.read_text()) or {} if EQUIVALENT.exists() else {}
+    equivalent = {}
+    for path in sorted(EQUIVALENT.glob("*.yaml")):
+        equivalent.update(yaml.safe_load(path.read_text()) or {})
+    unlisted = unlisted_modules()
+    if args.check and unlisted:
+        print("Modules neither measured (MODULES) nor left out with a reason (LEFT_OUT):\n  "
+              + "\n  ".join(unlisted))
+        return 1
     work = args.work or Path(tempfile.mkdtemp(prefix="qdframe-mutation-"))
     rows, survivors, excluded = [], [], []
     for name in args.modules or list(MODULES):
@@ -202,8 +316,11 @@ def main(argv: list[str] | None = None) -> int:
             continue
         result = run_module(name, work, args.children, mutmut, args.report)
         status = result["status"]
-        killed = sum(s == "killed" for s in status.values())
-        bad = {m: s for m, s in status.items() if s not in ("killed",)}
+        # a mutant that makes a test raise KeyboardInterrupt (qdframe/interrupts.py's) is reported
+        # "interrupted by user": its tests did not pass, so it is killed
+        killed_statuses = ("killed", "check was interrupted by user")
+        killed = sum(s in killed_statuses for s in status.values())
+        bad = {m: s for m, s in status.items() if s not in killed_statuses}
         equiv, live = 0, []
         for mutant, s in sorted(bad.items()):
             d = result["describe"](mutant)
@@ -228,11 +345,45 @@ def main(argv: list[str] | None = None) -> int:
     print(f"\nSurviving mutants ({len(survivors)}):")
     for d in sorted(survivors, key=lambda d: (d["file"], d["line"] or 0)):
         print(f"  {d['file']}:{d['line']} [{d['status']}] {d['function']}: {d['change']}")
-    print(f"\nEquivalent mutants, excluded ({len(excluded)}; reasons from {EQUIVALENT.name}):")
+    print(f"\nEquivalent mutants, excluded ({len(excluded)}; reasons from {EQUIVALENT.name}/):")
     for d, reason in excluded:
         print(f"  {d['file']}:{d['line']} {d['function']}: {d['change']}\n      {reason}")
     print(f"\nScratch copies in {work}")
+    recorded = json.loads(SCORES.read_text()) if SCORES.exists() else {}
+    if args.record:
+        for name, killed, total, equiv, timeouts, score in rows:
+            recorded[name] = {"killed": killed, "total": total, "equivalent": equiv, "score": round(score, 4)}
+        SCORES.write_text(json.dumps(dict(sorted(recorded.items())), indent=1) + "\n")
+        print(f"Recorded {len(rows)} module(s) in {SCORES}")
+    if args.check:
+        falls = check_scores(rows, recorded)
+        print("\n" + ("\n".join(falls) if falls else f"check: {len(rows)} module(s) at or above {FLOOR:.0%} "
+                                                      f"and their recorded scores"))
+        return 1 if falls else 0
     return 0
+
+
+def check_scores(rows: list[tuple], recorded: dict) -> list[str]:
+    """One line per module measured below FLOOR, below its recorded score by more than one
+    mutant, or with no recorded score."""
+    out = []
+    for name, killed, total, _equiv, _timeouts, score in rows:
+        before = recorded.get(name)
+        if score < FLOOR:
+            out.append(f"{name}: {100 * score:.1f} %, below {FLOOR:.0%}")
+        elif before is None:
+            out.append(f"{name}: no recorded score (run it with --record once its tests are in)")
+        elif killed < round(before["score"] * total) - 1:
+            out.append(f"{name}: {100 * score:.1f} %, below its recorded {100 * before['score']:.1f} %")
+    return out
+
+
+def unlisted_modules() -> list[str]:
+    """The core's and the plugins' modules that are neither in MODULES nor in LEFT_OUT."""
+    listed = {source for source, _, _ in MODULES.values()} | set(LEFT_OUT)
+    found = [p.relative_to(REPO).as_posix() for p in sorted(REPO.glob("qdframe/**/*.py"))
+             + sorted(REPO.glob("plugins/*/qdframe_*/**/*.py"))]
+    return [f for f in found if f not in listed]
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ ignore it), and none may be one of the files the command writes there (``reserve
 
 from __future__ import annotations
 
+import unicodedata
 from collections.abc import Iterable
 
 from .errors import RecipeError
@@ -28,7 +29,7 @@ def folder_name_problem(name: object) -> str | None:
         return "must not contain '/' or '\\'"
     if name.startswith("."):
         return "must not start with '.'"
-    bad = next((c for c in name if ord(c) < 32 or ord(c) == 127), None)
+    bad = next((c for c in name if unicodedata.category(c) == "Cc"), None)  # C0, DEL and C1
     if bad is not None:
         return f"must not contain control characters (found {bad!r})"
     if name != name.strip():

@@ -69,3 +69,13 @@ def test_an_ignored_sigint_stays_ignored(installed):
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     interrupts.install()
     assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+
+
+def test_install_forgets_an_earlier_request_and_check_forgets_what_it_raised(installed):
+    swallowed_ctrl_c()
+    interrupts.install()  # a new command: an old Ctrl-C is not its business
+    interrupts.check()
+    swallowed_ctrl_c()
+    with pytest.raises(KeyboardInterrupt):
+        interrupts.check()
+    interrupts.check()  # raised once, then forgotten

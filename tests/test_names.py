@@ -61,6 +61,19 @@ def test_what_is_not_one_plain_folder_name(name, why):
     assert why in folder_name_problem(name)
 
 
+def test_each_refusal_says_exactly_why():
+    assert folder_name_problem(3) == "must be a string, got int"
+    assert folder_name_problem("") == folder_name_problem(" ") == "must not be empty"
+    assert folder_name_problem("..") == "must not be '.' or '..'"
+    assert folder_name_problem("a/b") == folder_name_problem("a\\b") == "must not contain '/' or '\\'"
+    assert folder_name_problem(".x") == "must not start with '.'"
+    assert folder_name_problem("a\x7fb") == "must not contain control characters (found '\\x7f')"  # DEL
+    assert folder_name_problem("a\x9fb") == "must not contain control characters (found '\\x9f')"  # C1
+    assert folder_name_problem("a\xa0b") is None  # no-break space: printable
+    assert folder_name_problem("a ") == "must not start or end with spaces"
+    assert folder_name_problem("x" * 255) is None and folder_name_problem("x" * 256) == "must be at most 255 bytes long"
+
+
 @pytest.mark.parametrize("name", GOOD)
 def test_plain_folder_names_are_taken(name):
     assert folder_name_problem(name) is None
