@@ -19,6 +19,7 @@ from __future__ import annotations
 import html
 import json
 import shutil
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -29,29 +30,33 @@ from qdframe.metrics import reach_fill
 from qdframe.results import RunDir, load_archive
 
 from .layer1_study import write_study
+from .thesis import CLAIMS, THESIS
+from .verdicts import (ANCHORS, layer1_verdicts, layer2_verdicts, planning_verdicts, read_studies,
+                       versatility_verdict, what_was_run)
 from .versatility import versatility
 
-THESIS = {
-    "layer1_size": "about 70,000", "layer1_coverage": "88 % (grid not stated)",
-    "population_coverage": "55 %", "random_coverage": "50 %", "versatility": "33 %",
-    "layer2_size": "5,347", "layer2_fitness": "-0.13", "single_size": "5,762",
-    "single_fitness": "-0.26", "goals": "8 of 8", "wall_astar": "reached, close to the A* path",
-    "wall_mcts": "reached (10,000 iterations), off the optimum, one wall contact",
-    "swing": "adaptive about as fast as max height; energy about 0.78 per step",
-}
 PLAN_SCENARIOS = (("goals", "eight goals"), ("wall", "wall"), ("uneven", "uneven terrain"),
                   ("changing", "changing terrain"))
 DAMAGE_SCENARIOS = (("damage_goal", "one goal"), ("damage_goals", "eight goals"))
 
 
+@dataclass(frozen=True)
+class Link:
+    """A table cell that links to a heading of the page (its anchor)."""
+
+    text: str
+    anchor: str
+
+
 class Page:
-    """Blocks written both as Markdown and as HTML."""
+    """Blocks written both as Markdown and as HTML; a heading may carry an anchor, and a table
+    cell may be a Link to one."""
 
     def __init__(self, title: str):
         self.title, self.blocks = title, []
 
-    def heading(self, text: str):
-        self.blocks.append(("h2", text))
+    def heading(self, text: str, anchor: str | None = None):
+        self.blocks.append(("h2", text, anchor))
 
     def text(self, text: str):
         self.blocks.append(("p", text))
@@ -63,15 +68,18 @@ class Page:
         self.blocks.append(("img", path, caption))
 
     def markdown(self) -> str:
+        def md(c):
+            return f"[{c.text}](#{c.anchor})" if isinstance(c, Link) else c
+
         out = [f"# {self.title}", ""]
         for b in self.blocks:
             if b[0] == "h2":
-                out += [f"## {b[1]}", ""]
+                out += ([f'<a id="{b[2]}"></a>', ""] if b[2] else []) + [f"## {b[1]}", ""]
             elif b[0] == "p":
                 out += [b[1], ""]
             elif b[0] == "table":
                 out += ["| " + " | ".join(b[1]) + " |", "|" + "---|" * len(b[1])]
-                out += ["| " + " | ".join(r) + " |" for r in b[2]] + [""]
+                out += ["| " + " | ".join(md(c) for c in r) + " |" for r in b[2]] + [""]
             else:
                 out += [f"![{b[2]}]({b[1]})", f"*{b[2]}*", ""]
         return "\n".join(out)
@@ -82,14 +90,17 @@ class Page:
                "<style>body{font-family:sans-serif;max-width:70em;margin:auto}table{border-collapse:"
                "collapse}td,th{border:1px solid #ccc;padding:2px 8px}img{max-width:100%}</style>"
                "</head><body>", f"<h1>{e(self.title)}</h1>"]
+        def td(c):
+            return f"<a href='#{e(c.anchor)}'>{e(c.text)}</a>" if isinstance(c, Link) else e(c)
+
         for b in self.blocks:
             if b[0] == "h2":
-                out.append(f"<h2>{e(b[1])}</h2>")
+                out.append(f"<h2 id='{e(b[2])}'>{e(b[1])}</h2>" if b[2] else f"<h2>{e(b[1])}</h2>")
             elif b[0] == "p":
                 out.append(f"<p>{e(b[1])}</p>")
             elif b[0] == "table":
                 out.append("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in b[1]) + "</tr>")
-                out += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in b[2]]
+                out += ["<tr>" + "".join(f"<td>{td(c)}</td>" for c in r) + "</tr>" for r in b[2]]
                 out.append("</table>")
             else:
                 out.append(f"<figure><img src='{e(b[1])}'><figcaption>{e(b[2])}</figcaption></figure>")
@@ -174,11 +185,46 @@ class DllmReport:
         self._layer2(page, get.get("layer2"), get.get("single_layer"), out, get.get("refined"))
         self._planning(page, get, out)
         self._damage(page, get, out)
+        sections, page.blocks = page.blocks, []
+        self._first_screen(page, get, out)  # what was run and the verdicts, read before the details
+        page.blocks += sections
         (out / "report.md").write_text(page.markdown())
         (out / "report.html").write_text(page.html())
 
+    def _first_screen(self, page: Page, get: dict, out: Path) -> None:
+        """What was run (engine, timestep, budget, seeds per arm) and the verdict on each thesis
+        claim the inputs cover, each linked to its section (verdicts.py)."""
+        layer1 = _runs(get.get("layer1"))
+        arms = {"layer 2 (hierarchical)": _runs(get.get("layer2")), "layer 2, refined": _runs(get.get("refined")),
+                "single layer (the baseline)": _runs(get.get("single_layer"))}
+        page.heading("What was run, and what it found", "summary")
+        page.table(["arm", "runs (seeds)", "physics", "budget a run", "the thesis's"], what_was_run(arms, layer1))
+        hierarchical, single = arms["layer 2 (hierarchical)"], arms["single layer (the baseline)"]
+        found = []
+        if layer1:
+            studies = read_studies(out, len(layer1))
+            if studies:
+                found += layer1_verdicts(studies, RunDir(layer1[0]).read_recipe()["budget"]["generations"])
+        if hierarchical:
+            found.append(versatility_verdict([versatility(f)["mean"] for f in hierarchical]))
+        if hierarchical and single:
+            found += layer2_verdicts(hierarchical, single)
+        found += planning_verdicts({k: _plan_summary(get.get(k)) for k in ("goals", "wall")})
+        if not found:
+            page.text("The inputs cover none of the thesis's claims.")
+            return
+        order = list(CLAIMS)
+        page.table(["thesis", "claim", "the thesis", "ours", "verdict", "details"],
+                   [[v.claim.section, v.claim.claim, v.claim.thesis, v.ours, v.verdict,
+                     Link("section", ANCHORS[v.key])] for v in sorted(found, key=lambda v: order.index(v.key))])
+        page.text("Verdicts: a direction agrees when the medians over the seeds are ordered as the thesis "
+                  "says (the rank test's p beside it, with the smallest p the seed counts allow); a size of "
+                  "effect agrees when the thesis's value lies in our 95 % interval; a count that grows with "
+                  "the budget is compared only at the thesis's budget. Below: the sections, with the thesis's "
+                  "headings.")
+
     def _layer1(self, page: Page, legs: list[Path] | None, out: Path) -> None:
-        page.heading("Layer 1: primitive repertoires (Novelty Search, one per leg)")
+        page.heading("Layer 1: primitive repertoires (Novelty Search, one per leg)", "layer1")
         if not legs:
             page.text("No layer-1 runs were given.")
             return
@@ -198,7 +244,7 @@ class DllmReport:
             page.image(fig, "Layer 1, leg 0: archive size and coverage over generations (thesis figure 4.2)")
 
     def _layer2(self, page: Page, layer2, single, out: Path, refined=None) -> None:
-        page.heading("Layer 2: walking controllers, hierarchical and single-layer (MAP-Elites)")
+        page.heading("Layer 2: walking controllers, hierarchical and single-layer (MAP-Elites)", "layer2")
         arms = {name: _runs(p) for name, p in (("hierarchical", layer2), ("hierarchical, refined", refined),
                                                ("single layer", single))}
         if any(len(folders) > 1 for folders in arms.values()):
@@ -328,7 +374,8 @@ class DllmReport:
     def _planning(self, page: Page, get: dict, out: Path) -> None:
         """The four scenarios: one row per run, or per variant group where a plan ran over seeds
         or repertoires (mean ± 95 % t-interval per run); each group's first run's figures."""
-        page.heading("Layer 3: planning (MCTS + A*, model predictive control) and swing-height adaptation")
+        page.heading("Layer 3: planning (MCTS + A*, model predictive control) and swing-height adaptation",
+                     "planning")
         summaries = {key: _plan_summary(get.get(key)) for key, _ in PLAN_SCENARIOS}
         rows, pooled = [], False
         for key, label in PLAN_SCENARIOS:
