@@ -1,8 +1,8 @@
 # The hierarchical-against-single-layer study (thesis 4.2.2) at full fidelity over seeds: one layer 1
 # (the controlled factor: both arms are compared given the same primitives), then layer 2 and the
 # single-layer baseline at the thesis's budgets (180,100 walks each) on MuJoCo at its faithful
-# timestep (1/300 s, no fast mode, no re-check), 5 seeds per arm. About 50 minutes per run on two
-# idle cores, so about 8.5 hours to the main comparison (stages compare and report; between them
+# timestep (1/300 s, no fast mode, no re-check), 5 seeds per arm. About 52 minutes per run on two
+# idle cores, so about 9 hours to the main comparison (11.8 hours as the study ran, sharing the cores) (stages compare and report; between them
 # the four planning scenarios on the 5 hierarchical repertoires, about 15 minutes); an
 # interrupted study resumes where it stopped (run the same command again).
 # Then the ablations that could explain where we differ from the thesis (the size of the quality
@@ -41,7 +41,7 @@
 name: dllm-study-mujoco
 description: >
   Layer 2 against the single-layer baseline, 5 seeds each at the thesis's budgets on MuJoCo at
-  1/300 s (about 8.5 hours on 2 cores) and the planning scenarios on each repertoire, then 27 ablation runs at 1,000 generations (about 12
+  1/300 s (about 9 hours on 2 idle cores) and the planning scenarios on each repertoire, then 27 ablation runs at 1,000 generations (about 12
   hours more), then one seed per arm in pybullet at 1/240 s for 250 generations (1.5 to 2.5 hours more); it resumes
   where it stopped when run again.
 stages:

@@ -1,7 +1,7 @@
 # Do stateful emitters help a 12-gene walking controller? Layer 2 by MAP-Elites
 # (hexapod-layer2.yaml), by CMA-ME (hexapod-layer2-cma-me.yaml) and by Multi-Emitter MAP-Elites
 # (hexapod-layer2-me-map-elites.yaml) at equal evaluations (the medium budget: 100 random walks
-# and 9,000 more), three seeds each, on MuJoCo at its faithful timestep, from one set of layer-1
+# and 9,000 more), three seeds each, on MuJoCo at 1/240 s (not its faithful 1/300 s), from one set of layer-1
 # repertoires (the thesis's budget). Then, from the repository root:
 #   qdframe compare runs/hexapod-emitters/map_elites runs/hexapod-emitters/cma_me runs/hexapod-emitters/me_map_elites
 name: hexapod-emitters

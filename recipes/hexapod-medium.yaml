@@ -1,6 +1,6 @@
 # Layers 1 and 2 of DLLM and the single-layer baseline: layer 1 at the thesis's budget, layer 2
 # and the baseline cut to 100 generations (about 25 minutes in all on 2 cores instead of hours): the
-# medium comparison of docs/reproduction.md. Then:
+# medium comparison of docs/beyond-the-thesis.md. Then:
 #   qdframe compare runs/hexapod-medium/layer2 runs/hexapod-medium/single_layer
 name: hexapod-medium
 description: >

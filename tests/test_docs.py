@@ -47,6 +47,9 @@ DOCS = {
                                         REPO / "docs" / "tutorials" / "rover"],
                                        ["qdframe_quadruped", "qdframe_hexapod"]),
     "benchmarks/README.md": ([REPO, REPO / "benchmarks"], ["qdframe"]),
+    **dict.fromkeys(("docs/reproduction-details.md", "docs/beyond-the-thesis.md"), (
+        [REPO, REPO / "recipes", HEXAPOD, HEXAPOD / "qdframe_hexapod", HEXAPOD / "benchmarks", PLANNING,
+         PLANNING / "qdframe_planning", PLANNING / "benchmarks"], ["qdframe_hexapod", "qdframe_planning", "qdframe"])),
 }
 SCANNED = {"README.md", "benchmarks/README.md"} | {
     str(p.relative_to(REPO)) for p in (REPO / "docs").rglob("*.md")} - {"docs/recipes.md", "docs/reproduction.md"}
