@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import time
 from pathlib import Path
 from typing import Sequence
@@ -240,15 +241,31 @@ class MujocoSimulator(RunRules):
         return [(link, box, normal_z) for (link, box), (_, normal_z) in self._held.items()]
 
     def play(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0)) -> RunResult:
-        """Run in MuJoCo's viewer (passive: our loop steps, the viewer shows) in real time."""
+        """Run in MuJoCo's viewer (passive: our loop steps, the viewer shows) in real time, its camera
+        following the body and its panels hidden."""
         import mujoco.viewer
 
-        with mujoco.viewer.launch_passive(self.model, self.data) as viewer:
-            def show(k: int) -> None:
-                viewer.sync()
-                time.sleep(self.timestep)
+        light = self.model.vis.headlight  # the model has no lights: a brighter headlight, visual only
+        light.ambient[:], light.diffuse[:] = 0.4, 0.7
+        before = set(threading.enumerate())
+        viewer = mujoco.viewer.launch_passive(self.model, self.data, show_left_ui=False, show_right_ui=False)
+        ui = set(threading.enumerate()) - before  # the viewer's thread: closing only asks it to end
+        with viewer:
+            viewer.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING  # follow the body, as pybullet's does
+            viewer.cam.trackbodyid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "body")
+            viewer.cam.distance, viewer.cam.azimuth, viewer.cam.elevation = 1.0, 120.0, -30.0
 
-            return self.run(trajectory, start_pose=start_pose, on_step=show)
+            every, start = max(1, round(1 / (60 * self.timestep))), time.perf_counter()
+
+            def show(k: int) -> None:  # about 60 frames a second, in real time (no later than it)
+                if k % every == 0:
+                    viewer.sync()
+                time.sleep(max(0.0, (k + 1) * self.timestep - (time.perf_counter() - start)))
+
+            result = self.run(trajectory, start_pose=start_pose, on_step=show)
+        for thread in ui:  # else the process can end while the window is torn down (a segfault)
+            thread.join(10)
+        return result
 
     def render(self, trajectory: np.ndarray, out_dir: str | Path, *, every: int = 8,
                width: int = 480, height: int = 360, start_pose: Sequence[float] = (0.0, 0.0, 0.0),

@@ -207,9 +207,22 @@ class PybulletSimulator(RunRules):
         boxes = self.obstacle_ids | self.wall_ids
         return [(c[3], c[2], c[7][2]) for c in self._contacts() if c[2] in boxes]
 
-    def play(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0)) -> RunResult:
-        """Run in the GUI window (made with gui=True) in real time."""
-        return self.run(trajectory, start_pose=start_pose, on_step=lambda k: time.sleep(self.timestep))
+    def play(self, trajectory: np.ndarray, *, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
+             distance: float = 1.0) -> RunResult:
+        """Run in the GUI window (made with gui=True) in real time, the camera following the body
+        from ``distance`` m (the window's side panels hidden: the robot fills the view)."""
+        p = self._p
+        p.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
+
+        start = time.perf_counter()
+
+        def show(k: int) -> None:  # in real time (no later than it)
+            if k % 8 == 0:
+                pos, _ = p.getBasePositionAndOrientation(self.robot)
+                p.resetDebugVisualizerCamera(distance, 30, -30, pos)
+            time.sleep(max(0.0, (k + 1) * self.timestep - (time.perf_counter() - start)))
+
+        return self.run(trajectory, start_pose=start_pose, on_step=show)
 
     def render(self, trajectory: np.ndarray, out_dir: str | Path, *, every: int = 8,
                width: int = 480, height: int = 360, start_pose: Sequence[float] = (0.0, 0.0, 0.0),
