@@ -30,8 +30,8 @@ from qdframe.metrics import reach_fill
 from qdframe.results import RunDir, load_archive
 
 from .layer1_study import write_study
-from .thesis import CLAIMS, THESIS
-from .verdicts import (ANCHORS, layer1_verdicts, layer2_verdicts, planning_verdicts, read_studies,
+from .thesis import CLAIMS, LAYER2_GENERATIONS, THESIS
+from .verdicts import (ANCHORS, budget, layer1_verdicts, layer2_verdicts, planning_verdicts, read_studies,
                        versatility_verdict, what_was_run)
 from .versatility import versatility
 
@@ -87,7 +87,7 @@ class Page:
     def html(self) -> str:
         e = html.escape
         out = [f"<!doctype html><html><head><meta charset='utf-8'><title>{e(self.title)}</title>",
-               "<style>body{font-family:sans-serif;max-width:70em;margin:auto}table{border-collapse:"
+               "<style>body{font-family:sans-serif;max-width:70em;margin:auto}table{margin:1em 0;border-collapse:"
                "collapse}td,th{border:1px solid #ccc;padding:2px 8px}img{max-width:100%}</style>"
                "</head><body>", f"<h1>{e(self.title)}</h1>"]
         def td(c):
@@ -206,7 +206,10 @@ class DllmReport:
             if studies:
                 found += layer1_verdicts(studies, RunDir(layer1[0]).read_recipe()["budget"]["generations"])
         if hierarchical:
-            found.append(versatility_verdict([versatility(f)["mean"] for f in hierarchical]))
+            budgets = {budget(f)["generations"] for f in hierarchical} | \
+                {RunDir(f).read_recipe()["budget"]["generations"] for f in layer1}
+            found.append(versatility_verdict([versatility(f)["mean"] for f in hierarchical],
+                                             budgets == {LAYER2_GENERATIONS}))
         if hierarchical and single:
             found += layer2_verdicts(hierarchical, single)
         found += planning_verdicts({k: _plan_summary(get.get(k)) for k in ("goals", "wall")})

@@ -99,8 +99,9 @@ def layer1_verdicts(studies: list[dict], generations: int) -> list[Verdict]:
                    f"not comparable: {generations:,} of the thesis's {LAYER1_GENERATIONS:,} generations")]
     med = {k: float(np.median(v)) for k, v in cov.items()}
     ordered = bool(np.all(cov["archive"] > cov["population"]) and np.all(cov["population"] > cov["random"]))
-    out.append(Verdict("layer1_order", f"{med['archive']:.0%} > {med['population']:.0%} > {med['random']:.0%} "
-                       f"(median over the legs, 10^3 grid)",
+    at = "" if same else f", at {generations:,} of {LAYER1_GENERATIONS:,} generations"
+    out.append(Verdict("layer1_order", f"{med['archive']:.0%}, {med['population']:.0%}, {med['random']:.0%} "
+                       f"(median over the legs, 10^3 grid){at}",
                        "agrees (on every leg)" if ordered else "differs (not on every leg)"))
     return out
 
@@ -125,20 +126,25 @@ def arm_verdicts(h: dict[str, np.ndarray], s: dict[str, np.ndarray], gens: set) 
     gap = h["mean_fitness"].mean() - s["mean_fitness"].mean()
     if len(h["mean_fitness"]) < 2 or len(s["mean_fitness"]) < 2:
         out.append(Verdict("layer2_gap", f"{gap:.3f} rad{at}", "not comparable: one seed an arm gives no interval"))
-    else:
-        low, high = stats.ttest_ind(h["mean_fitness"], s["mean_fitness"], equal_var=False).confidence_interval()
-        inside = low <= THESIS_NUMBERS["layer2_gap"] <= high
-        out.append(Verdict("layer2_gap", f"{gap:.3f} rad (95 % interval {low:.3f} to {high:.3f}){at}",
-                           "agrees (the thesis's value in our interval)" if inside else
-                           "differs (the thesis's value outside our interval)"))
+        return out
+    low, high = stats.ttest_ind(h["mean_fitness"], s["mean_fitness"], equal_var=False).confidence_interval()
+    inside = low <= THESIS_NUMBERS["layer2_gap"] <= high
+    verdict = ("agrees (the thesis's value in our interval)" if inside else
+               "differs (the thesis's value outside our interval)")
+    if gens != {LAYER2_GENERATIONS}:  # the gap moves as the repertoires fill: the thesis's is at 2,000
+        verdict = f"not comparable: a gap at another budget ({verdict.split(' (')[0]} as it stands)"
+    out.append(Verdict("layer2_gap", f"{gap:.3f} rad (95 % interval {low:.3f} to {high:.3f}){at}", verdict))
     return out
 
 
-def versatility_verdict(means: list[float]) -> Verdict:
+def versatility_verdict(means: list[float], at_thesis_budget: bool = True) -> Verdict:
+    """means: each seed's mean versatility over its legs; at_thesis_budget: layer 1 and layer 2 both
+    ran the thesis's generations (the share falls as layer 1's archive grows, and rises as layer 2 fills)."""
     v = np.array(means)
     close = abs(np.median(v) - THESIS_NUMBERS["versatility"]) <= 0.05
+    verdict = ("agrees" if close else "differs") + " (rule: within 5 points)"
     return Verdict("versatility", f"{_spread(v, '.0%')} over {len(v)} seed(s)",
-                   ("agrees" if close else "differs") + " (rule: within 5 points)")
+                   verdict if at_thesis_budget else "not comparable: layer 1 or layer 2 at another budget")
 
 
 def planning_verdicts(summaries: dict[str, dict | None]) -> list[Verdict]:

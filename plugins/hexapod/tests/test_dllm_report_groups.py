@@ -4,6 +4,7 @@ archives and metric files, numpy percentiles, scipy's Mann-Whitney U and a reach
 scipy's ConvexHull facets."""
 
 import csv
+import json
 import re
 from pathlib import Path
 
@@ -109,3 +110,25 @@ def test_single_runs_keep_the_per_run_report(study, tmp_path):
     a = load_archive(study / "layer2" / "seed0")
     assert f"| hierarchical | mujoco, 300 Hz | {len(a['fitness']):,} | " in md
     assert "Mann-Whitney" not in md and "| seeds |" not in md
+
+
+def test_the_report_opens_with_what_was_run_and_its_verdicts(study):
+    """The first screen: what was run (arms, seeds, engine and rate, walks and generations beside the
+    thesis's) and one verdict row per claim covered, linked to its section; the details after."""
+    from qdframe_hexapod.thesis import CLAIMS, LAYER2_WALKS
+
+    md = (study / "report" / "report.md").read_text()
+    html = (study / "report" / "report.html").read_text()
+    headings = re.findall(r"^## (.+)$", md, re.M)
+    assert headings[0] == "What was run, and what it found" and headings[1].startswith("Layer 1")
+    first = md[:md.index("## Layer 1")]
+    sizes = {arm: json.loads((study / arm / "seed0" / "run.json").read_text())["evaluations"]
+             for arm in ("layer2", "single_layer")}
+    assert f"| layer 2 (hierarchical) | 2 | mujoco, 300 Hz | {sizes['layer2']:,} walks (" in first
+    assert f"| {LAYER2_WALKS:,} walks (2,000 generations) |" in first
+    for key in ("layer2_count", "layer2_quality", "layer2_gap"):
+        claim = CLAIMS[key]
+        row = next(line for line in first.splitlines() if line.startswith(f"| {claim.section} | {claim.claim} |"))
+        assert f"| {claim.thesis} |" in row and row.endswith("| [section](#layer2) |"), row
+    assert "no p below 0.33 with 2 against 2 seeds" in first  # 2 / C(4, 2)
+    assert "<h2 id='layer2'>" in html and "<a href='#layer2'>section</a>" in html

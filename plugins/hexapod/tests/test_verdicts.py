@@ -40,6 +40,8 @@ def test_the_layer2_claims_follow_the_medians_and_the_gap_interval():
     reversed_ = by_key(arm_verdicts(s, h, {100}))
     assert reversed_["layer2_count"].verdict == reversed_["layer2_quality"].verdict == "differs"
     assert reversed_["layer2_count"].ours.endswith(", at 100 of 2,000 generations")
+    # a gap at another budget is shown, not judged: the repertoires' quality moves as they fill
+    assert reversed_["layer2_gap"].verdict == "not comparable: a gap at another budget (differs as it stands)"
     one = by_key(arm_verdicts({k: x[:1] for k, x in h.items()}, {k: x[:1] for k, x in s.items()}, {2000}))
     assert one["layer2_gap"].verdict.startswith("not comparable") and "no test" in one["layer2_count"].ours
 
@@ -53,7 +55,8 @@ def test_layer1_is_compared_at_the_thesis_budget_and_by_its_ordering():
         "layer1_size"].verdict.startswith("differs")
     assert by_key(layer1_verdicts([leg] * 6, 100))["layer1_size"].verdict == \
         "not comparable: 100 of the thesis's 2,000 generations"
-    assert v["layer1_order"].verdict == "agrees (on every leg)" and v["layer1_order"].ours.startswith("99% > 60% > 55%")
+    assert v["layer1_order"].verdict == "agrees (on every leg)" and v["layer1_order"].ours == "99%, 60%, 55% (median over the legs, 10^3 grid)"
+    assert by_key(layer1_verdicts([leg] * 6, 100))["layer1_order"].ours.endswith(", at 100 of 2,000 generations")
     bad = {**leg, "random": {"coverage_10": 0.65}}
     assert by_key(layer1_verdicts([leg] * 5 + [bad], 2000))["layer1_order"].verdict == "differs (not on every leg)"
 
@@ -61,6 +64,7 @@ def test_layer1_is_compared_at_the_thesis_budget_and_by_its_ordering():
 def test_versatility_and_planning():
     assert versatility_verdict([0.30, 0.36]).verdict == "agrees (rule: within 5 points)"
     assert versatility_verdict([0.40, 0.41]).verdict == "differs (rule: within 5 points)"
+    assert versatility_verdict([0.33], at_thesis_budget=False).verdict.startswith("not comparable")
     goals = {"rows": [{"status": "reached"}] * 7 + [{"status": "step_cap"}]}
     wall = {"rows": [{"status": "reached", "expansion": "astar"}, {"status": "step_cap", "expansion": "uniform"}]}
     v = by_key(planning_verdicts({"goals": goals, "wall": wall}))
