@@ -100,7 +100,10 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "cmaes": ("qdframe/emitters/cmaes.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py", "tests/test_cma_oracles.py"]),
     "schedulers": ("qdframe/emitters/schedulers.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py"]),
     # -- statistics and reports ---------------------------------------------------------------
-    "groups": ("qdframe/groups.py", ".", ["tests/test_groups.py", "tests/test_compare_stage.py", "tests/test_statistics_oracles.py"]),
+    # groups: its oracle files only, on run folders written in the test; tests/test_groups.py and
+    # test_compare_stage.py run recipes in their fixtures (25 s a mutant: hours), so the score is
+    # a lower bound of the suite's
+    "groups": ("qdframe/groups.py", ".", ["tests/test_statistics_oracles.py", "tests/test_stages_oracles.py"]),
     "report": ("qdframe/report.py", ".", ["tests/test_report.py", "tests/test_statistics_oracles.py"]),
     "metrics": ("qdframe/metrics.py", ".", ["tests/test_metrics.py", "tests/test_statistics_oracles.py", "tests/test_metrics_oracles.py"]),
     # -- run machinery ------------------------------------------------------------------------
@@ -108,7 +111,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "lock": ("qdframe/lock.py", ".", ["tests/test_lock.py", "tests/test_run_machinery_cases.py", "tests/test_lock_oracles.py"]),
     "names": ("qdframe/names.py", ".", ["tests/test_names.py", "tests/test_run_machinery_cases.py"]),
     "pipeline": ("qdframe/pipeline.py", ".", ["tests/test_pipeline.py", "tests/test_names.py", "tests/test_run_machinery_cases.py"]),
-    "stages": ("qdframe/stages.py", ".", ["tests/test_compare_stage.py", "tests/test_run_machinery_cases.py"]),
+    "stages": ("qdframe/stages.py", ".", ["tests/test_compare_stage.py", "tests/test_run_machinery_cases.py", "tests/test_stages_oracles.py"]),
     "run": ("qdframe/run.py", ".", ["tests/test_run.py", "tests/test_interrupts.py", "tests/test_run_machinery_cases.py"] + LOOP_TESTS[-4:]),
     "status": ("qdframe/status.py", ".", ["tests/test_cli.py", "tests/test_outputs.py", "tests/test_run_machinery_cases.py"]),
     "results": ("qdframe/results.py", ".", ["tests/test_run.py", "tests/test_report.py", "tests/test_run_machinery_cases.py"]),
@@ -124,8 +127,8 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "simulator": (f"{HEXAPOD}/qdframe_hexapod/simulator.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
     "pybullet_sim": (f"{HEXAPOD}/qdframe_hexapod/pybullet_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
     "mujoco_sim": (f"{HEXAPOD}/qdframe_hexapod/mujoco_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
-    "tasks": (f"{HEXAPOD}/qdframe_hexapod/tasks.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
-    "baseline": (f"{HEXAPOD}/qdframe_hexapod/baseline.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_gait.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "tasks": (f"{HEXAPOD}/qdframe_hexapod/tasks.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "baseline": (f"{HEXAPOD}/qdframe_hexapod/baseline.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_gait.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
     "dllm_report": (f"{HEXAPOD}/qdframe_hexapod/dllm_report.py", HEXAPOD, [f"{HEXAPOD}/tests/test_dllm_report_groups.py"]),
     # -- the planning plugin ------------------------------------------------------------------
     "mboa": (f"{PLANNING}/qdframe_planning/mboa.py", PLANNING, [f"{PLANNING}/tests/test_damage_recovery.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_mboa_defaults.py"]),
@@ -290,7 +293,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--deselect", nargs="+", default=[], metavar="FILE::TEST",
                    help="tests left out of this run (ones a change in progress breaks); say so with the scores")
     p.add_argument("--record", action="store_true", help=f"write the scores measured into {SCORES.name}")
-    p.add_argument("--check", action="store_true", help=f"exit 1 on a score below {FLOOR:.0%} or below "
+    p.add_argument("--check", action="store_true", help=f"exit 1 on a score below {FLOOR * 100:.0f}%% or below "
                    f"{SCORES.name}'s, or on a module neither measured nor left out")
     args = p.parse_args(argv)
     if args.list:

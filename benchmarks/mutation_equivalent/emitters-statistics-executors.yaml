@@ -114,3 +114,29 @@ qdframe/neighbours.py | knn | extra = 0 if self_index is None else 1  ->  extra 
 qdframe/tasks/functions.py | _Projected.evaluate | x = np.asarray(genomes, dtype=float)  ->  x = np.asarray(genomes, ): 'integer genomes give the same floats: every use goes through float arithmetic (x - shift, np.where with float branches, bound / x)'
 ? qdframe/tasks/functions.py | _Projected.evaluate | clipped = np.where(np.abs(x) <= self.bound, x, self.bound / np.where(x == 0.0, 1.0, x))  ->  clipped = np.where(np.abs(x) <= self.bound, x, self.bound / np.where(x == 0.0, 2.0, x))
 : 'the guard''s value only replaces x = 0 in the branch np.where drops (|x| <= bound holds at 0): any non-zero stand-in (1.0 or 2.0) avoids the division by zero and is never used'
+? qdframe/emitters/schedulers.py | Fixed.__init__ | self.fixed = np.asarray(given, dtype=np.int64) if given else None  ->  self.fixed = np.asarray(given, dtype=None) if given else None
+: 'the batches come from a recipe through the schema, which checks each is a whole number (int): np.asarray of a list of Python ints is int64 without the dtype'
+? qdframe/emitters/schedulers.py | Fixed.__init__ | self.fixed = np.asarray(given, dtype=np.int64) if given else None  ->  self.fixed = np.asarray(given, ) if given else None
+: 'the batches come from a recipe through the schema, which checks each is a whole number (int): np.asarray of a list of Python ints is int64 without the dtype'
+? qdframe/emitters/schedulers.py | Fixed.chosen | return np.full(self.shares.size, self._generations, dtype=np.int64)  ->  return np.full(self.shares.size, self._generations, dtype=None)
+: np.full infers int64 from the fill value, a Python int (self._generations)
+? qdframe/emitters/schedulers.py | Fixed.chosen | return np.full(self.shares.size, self._generations, dtype=np.int64)  ->  return np.full(self.shares.size, self._generations, )
+: np.full infers int64 from the fill value, a Python int (self._generations)
+? qdframe/emitters/schedulers.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size // active, dtype=None)
+: np.full infers int64 from the fill value batch_size // active, a Python int
+? qdframe/emitters/schedulers.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size // active, )
+: np.full infers int64 from the fill value batch_size // active, a Python int
+? qdframe/emitters/schedulers.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size / active, dtype=np.int64)
+: 'np.full casts the fill value to the int64 dtype, which truncates toward zero: for positive batch_size and active that is batch_size // active'
+? 'qdframe/emitters/schedulers.py | Bandit.counts | chosen = np.argsort(-self.scores(), kind="stable")[: self.active]  ->  chosen = np.argsort(-self.scores(), kind="STABLE")[: self.active]'
+: 'numpy reads the sort kind by its first letter, case-insensitively: ''STABLE'' is ''stable'''
+? qdframe/emitters/schedulers.py | Bandit.counts | out[chosen] = self.batch_size // self.active  ->  out[chosen] = self.batch_size / self.active
+: 'out is an int64 array: assigning batch_size / active truncates toward zero, which for positive integers is batch_size // active'
+? qdframe/emitters/schedulers.py | Bandit.load_state | self.selections = np.array(state["selections"], dtype=np.int64)  ->  self.selections = np.array(state["selections"], dtype=None)
+: 'the state comes back from the checkpoint''s npz as the int64 array state() saved (self.selections, made int64): np.array without the dtype keeps int64'
+? qdframe/emitters/schedulers.py | Bandit.load_state | self.selections = np.array(state["selections"], dtype=np.int64)  ->  self.selections = np.array(state["selections"], )
+: 'the state comes back from the checkpoint''s npz as the int64 array state() saved (self.selections, made int64): np.array without the dtype keeps int64'
+? qdframe/emitters/schedulers.py | Bandit.load_state | self.rewards = np.array(state["rewards"], dtype=float)  ->  self.rewards = np.array(state["rewards"], dtype=None)
+: 'the state comes back from the checkpoint''s npz as the float64 array state() saved (self.rewards, np.zeros): np.array without the dtype keeps float64'
+? qdframe/emitters/schedulers.py | Bandit.load_state | self.rewards = np.array(state["rewards"], dtype=float)  ->  self.rewards = np.array(state["rewards"], )
+: 'the state comes back from the checkpoint''s npz as the float64 array state() saved (self.rewards, np.zeros): np.array without the dtype keeps float64'
