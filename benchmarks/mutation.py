@@ -134,7 +134,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "mboa": (f"{PLANNING}/qdframe_planning/mboa.py", PLANNING, [f"{PLANNING}/tests/test_damage_recovery.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_mboa_defaults.py"]),
     "rte": (f"{PLANNING}/qdframe_planning/rte.py", PLANNING, [f"{PLANNING}/tests/test_damage_recovery.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "guide": (f"{PLANNING}/qdframe_planning/guide.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py", f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_guide_window.py"]),
-    "mpc": (f"{PLANNING}/qdframe_planning/mpc.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "mpc": (f"{PLANNING}/qdframe_planning/mpc.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_mpc_oracles.py"]),
     "runner": (f"{PLANNING}/qdframe_planning/runner.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "arena": (f"{PLANNING}/qdframe_planning/arena.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "gridmap": (f"{PLANNING}/qdframe_planning/gridmap.py", PLANNING, [f"{PLANNING}/tests/test_gridmap.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
