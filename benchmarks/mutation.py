@@ -103,7 +103,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     # groups: its oracle files only, on run folders written in the test; tests/test_groups.py and
     # test_compare_stage.py run recipes in their fixtures (25 s a mutant: hours), so the score is
     # a lower bound of the suite's
-    "groups": ("qdframe/groups.py", ".", ["tests/test_statistics_oracles.py", "tests/test_stages_oracles.py"]),
+    "groups": ("qdframe/groups.py", ".", ["tests/test_statistics_oracles.py", "tests/test_stages_oracles.py", "tests/test_groups_oracles.py"]),
     "report": ("qdframe/report.py", ".", ["tests/test_report.py", "tests/test_statistics_oracles.py"]),
     "metrics": ("qdframe/metrics.py", ".", ["tests/test_metrics.py", "tests/test_statistics_oracles.py", "tests/test_metrics_oracles.py"]),
     # -- run machinery ------------------------------------------------------------------------
@@ -118,9 +118,33 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "interrupts": ("qdframe/interrupts.py", ".", ["tests/test_interrupts.py", "tests/test_run_machinery_cases.py"]),
     "yamlfile": ("qdframe/yamlfile.py", ".", ["tests/test_bad_inputs.py::test_numbers_with_an_exponent_and_no_dot_are_numbers", "tests/test_core_oracles.py"]),
     # -- executors ----------------------------------------------------------------------------
-    "executor_base": ("qdframe/executors/base.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
-    "serial": ("qdframe/executors/serial.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
-    "process": ("qdframe/executors/process.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
+    # executor_base, serial, process: in-process and small-pool oracle tests only (test_executors.py and the
+    # pool and Dask tests of test_executor_oracles.py start pools and sleep: 66 min for serial alone),
+    # so their scores are lower bounds of the suite's
+    "executor_base": ("qdframe/executors/base.py", ".", IN_PROCESS_EXECUTOR_TESTS := [f"tests/test_executor_oracles.py::test_{n}" for n in (
+        "a_clean_batch_is_the_formula_in_genome_order_and_counted", "chunks_split_as_documented",
+        "an_empty_batch_calls_no_task_and_counts_nothing", "a_job_that_always_raises_is_split_then_its_culprit_tried_1_plus_retries_times",
+        "an_individual_that_fails_twice_needs_two_retries", "non_finite_results_charge_their_individual_only",
+        "a_malformed_result_is_an_error_with_its_reason", "failed_individuals_get_placeholder_extras_of_the_right_kind",
+        "all_failed_batch_is_all_nan", "options_and_inputs_are_checked_with_exact_messages",
+        "start_fails_on_a_bad_task_name_before_any_worker", "a_failure_is_a_frozen_record",
+        "serial_setup_and_close_run_once_in_this_process", "serial_timeout_is_per_individual_and_recorded_as_a_timeout",
+        "serial_timeout_needs_the_main_thread")] + ["tests/test_executor_base_oracles.py"]),
+    "serial": ("qdframe/executors/serial.py", ".", IN_PROCESS_EXECUTOR_TESTS + ["tests/test_serial_oracles.py"]),
+    # process: its oracle file's tests with stand-in workers, the worker loop run in-process and three that
+    # start workers of their own (the shared real pool's tests spawn replacements: 50 s a mutant under load)
+    "process": ("qdframe/executors/process.py", ".", [f"tests/test_process_oracles.py::test_{n}" for n in (
+        "close_ends_every_worker_cleanly_and_closes_its_task", "a_setup_that_ends_its_process_fails_start_with_the_exit_code",
+        "a_worker_objects_pipe_ends_with_its_process", "worker_loop_sets_up_says_ready_answers_each_job_and_closes",
+        "worker_loop_sends_an_error_for_a_result_that_cannot_be_pickled", "worker_loop_ends_at_end_of_file_and_still_closes_its_task",
+        "worker_loop_reports_a_failed_setup_and_builds_nothing_more", "wait_is_given_every_pipe_and_process_and_the_nearest_deadline",
+        "a_deadline_reached_kills_that_worker_only_and_fails_its_job_as_a_timeout", "each_message_is_handled_by_its_own_worker_in_one_wait",
+        "a_setup_error_in_a_replacement_is_raised", "a_pipe_that_closes_mid_job_is_a_death_of_that_job",
+        "a_worker_that_died_without_a_job_is_counted_and_replaced", "a_death_seen_by_the_sentinel_fails_the_job_it_had",
+        "a_replacement_that_dies_before_it_is_ready_ends_the_batch", "send_gives_the_job_its_genomes_seeds_and_deadline",
+        "run_gives_jobs_only_to_idle_ready_live_workers_until_all_are_settled",
+        "close_asks_each_worker_to_stop_and_kills_it_after_a_five_second_grace", "options_defaults_and_pids")]
+                + ["tests/test_executor_oracles.py::test_process_options_are_checked_with_exact_messages"]),
     "dask": ("qdframe/executors/dask.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
     # -- the hexapod plugin ---------------------------------------------------------------------
     "world": (f"{HEXAPOD}/qdframe_hexapod/world.py", HEXAPOD, [f"{HEXAPOD}/tests/test_world.py", f"{HEXAPOD}/tests/test_damage.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
@@ -136,7 +160,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "guide": (f"{PLANNING}/qdframe_planning/guide.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py", f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_guide_window.py"]),
     "mpc": (f"{PLANNING}/qdframe_planning/mpc.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_mpc_oracles.py"]),
     "runner": (f"{PLANNING}/qdframe_planning/runner.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
-    "arena": (f"{PLANNING}/qdframe_planning/arena.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "arena": (f"{PLANNING}/qdframe_planning/arena.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_arena_oracles.py"]),
     "gridmap": (f"{PLANNING}/qdframe_planning/gridmap.py", PLANNING, [f"{PLANNING}/tests/test_gridmap.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "adaptations": (f"{PLANNING}/qdframe_planning/adaptations.py", PLANNING, [f"{PLANNING}/tests/test_bo.py", f"{PLANNING}/tests/test_plugin_components.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "plan": (f"{PLANNING}/qdframe_planning/plan.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),

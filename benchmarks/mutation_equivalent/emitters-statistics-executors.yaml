@@ -140,3 +140,35 @@ qdframe/tasks/functions.py | _Projected.evaluate | x = np.asarray(genomes, dtype
 : 'the state comes back from the checkpoint''s npz as the float64 array state() saved (self.rewards, np.zeros): np.array without the dtype keeps float64'
 ? qdframe/emitters/schedulers.py | Bandit.load_state | self.rewards = np.array(state["rewards"], dtype=float)  ->  self.rewards = np.array(state["rewards"], )
 : 'the state comes back from the checkpoint''s npz as the float64 array state() saved (self.rewards, np.zeros): np.array without the dtype keeps float64'
+qdframe/groups.py | interval | v = np.asarray(values, dtype=float)  ->  v = np.asarray(values, dtype=None): 'integer values give the same figures: np.percentile, mean and std of an int array return float64, and the t half-width is computed from them'
+qdframe/groups.py | interval | v = np.asarray(values, dtype=float)  ->  v = np.asarray(values, ): 'integer values give the same figures: np.percentile, mean and std of an int array return float64, and the t half-width is computed from them'
+? qdframe/groups.py | rank_test | result = stats.mannwhitneyu(a, b, alternative="two-sided")  ->  result = stats.mannwhitneyu(a, b, )
+: scipy.stats.mannwhitneyu's default alternative is 'two-sided'
+? qdframe/groups.py | rank_test | result = stats.mannwhitneyu(a, b, alternative="two-sided")  ->  result = stats.mannwhitneyu(a, b, alternative="TWO-SIDED")
+: scipy.stats.mannwhitneyu lower-cases the alternative before checking it ('TWO-SIDED' is 'two-sided')
+? 'qdframe/groups.py | _differences | if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) \ / and not (ca["bounds"] is None and cb["bounds"] is None and a.task == b.task):  ->  if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) or not (ca["bounds"] is None and cb["bounds"] is None and a.task == b.task):'
+: 'the mutant also fills in the bounds where the original leaves them: _Setting.bounds() returns given bounds unchanged, and both null of one task give that task''s one range, so _diff sees the same values; where the types differ _diff reports the type alone'
+? qdframe/groups.py | _differences | if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) \  ->  if ca["type"] == cb["type"] or (ca["bounds"] is None or cb["bounds"] is None) \
+: 'the mutant also fills in the bounds where the types differ or both are given: _diff reports only the type where the types differ, and _Setting.bounds() returns given bounds unchanged'
+? qdframe/groups.py | check_groups | diffs = _differences(a, b, task=False, budget=generation is None)  ->  diffs = _differences(a, b, task=None, budget=generation is None)
+: 'task=None is falsy like False: _differences only tests `if task`'
+? qdframe/groups.py | group_curve | values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=float)  ->  values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=None)
+: 'integer metric values (sizes) give the same curves: np.percentile, mean and std of an int array return float64'
+? qdframe/groups.py | group_curve | values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=float)  ->  values = np.array([[row[key] for row in r[:length]] for r in runs], )
+: 'integer metric values (sizes) give the same curves: np.percentile, mean and std of an int array return float64'
+? qdframe/groups.py | group_curve | evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=float)  ->  evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=None)
+: 'evaluation counts are whole numbers: an int array holds the same values, and group_curve''s callers plot them or compare them by value'
+? qdframe/groups.py | group_curve | evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=float)  ->  evaluations = np.array([row["evaluations"] for row in runs[0][:length]], )
+: 'evaluation counts are whole numbers: an int array holds the same values, and group_curve''s callers plot them or compare them by value'
+? qdframe/groups.py | compare_groups | weak = [(n1, n2, f) for n1, n2, f in floors if f >= 0.05]  ->  weak = [(n1, n2, f) for n1, n2, f in floors if f > 0.05]
+: 'p_floor = 2 / C(n1 + n2, n1) equals 0.05 only for C = 40, which is C(40, 1): a group of one run, which gets no rank test (tests need two runs in each group), so no floor is exactly 0.05'
+? qdframe/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=None))
+: '_plain(summary) turns every nan into None (null) before json.dumps, so allow_nan never sees a nan: the flag is a guard only'
+? qdframe/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, ))
+: '_plain(summary) turns every nan into None (null) before json.dumps, so allow_nan never sees a nan: the flag is a guard only'
+? qdframe/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=True))
+: '_plain(summary) turns every nan into None (null) before json.dumps, so allow_nan never sees a nan: the flag is a guard only'
+? qdframe/groups.py | compare_groups | ax.fill_between(x, low * scale, high * scale, color=line.get_color(), alpha=0.2, lw=0)  ->  ax.fill_between(x, low * scale, high * scale, color=None, alpha=0.2, lw=0)
+: 'fill_between without a colour takes the next colour of the axes'' patch cycle, which starts at C0 like the line cycle and advances once per group as the line cycle does (one line and one band per group, nothing else drawn): each band gets its line''s colour either way'
+? qdframe/groups.py | compare_groups | ax.fill_between(x, low * scale, high * scale, color=line.get_color(), alpha=0.2, lw=0)  ->  ax.fill_between(x, low * scale, high * scale, alpha=0.2, lw=0)
+: 'fill_between without a colour takes the next colour of the axes'' patch cycle, which starts at C0 like the line cycle and advances once per group as the line cycle does (one line and one band per group, nothing else drawn): each band gets its line''s colour either way'
