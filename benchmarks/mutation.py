@@ -147,7 +147,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
                 + ["tests/test_executor_oracles.py::test_process_options_are_checked_with_exact_messages"]),
     "dask": ("qdframe/executors/dask.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
     # -- the hexapod plugin ---------------------------------------------------------------------
-    "world": (f"{HEXAPOD}/qdframe_hexapod/world.py", HEXAPOD, [f"{HEXAPOD}/tests/test_world.py", f"{HEXAPOD}/tests/test_damage.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "world": (f"{HEXAPOD}/qdframe_hexapod/world.py", HEXAPOD, [f"{HEXAPOD}/tests/test_world.py", f"{HEXAPOD}/tests/test_damage.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_world_oracles.py"]),
     "simulator": (f"{HEXAPOD}/qdframe_hexapod/simulator.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_simulator_oracles.py"]),
     "pybullet_sim": (f"{HEXAPOD}/qdframe_hexapod/pybullet_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
     "mujoco_sim": (f"{HEXAPOD}/qdframe_hexapod/mujoco_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),

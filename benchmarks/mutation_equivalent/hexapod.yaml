@@ -28,3 +28,38 @@
   matplotlib's backend names are case-insensitive: the same Agg backend.
 "plugins/hexapod/qdframe_hexapod/layer1_study.py | write_study | matplotlib.use(\"Agg\")  ->  matplotlib.use(\"AGG\")": >-
   matplotlib's backend names are case-insensitive: the same Agg backend.
+"plugins/hexapod/qdframe_hexapod/world.py | damaged_spec | f\"(keys: leg, kind{''.join(', ' + k for k in sorted(DAMAGE_KINDS[kind]))})\")  ->  f\"(keys: leg, kind{'XXXX'.join(', ' + k for k in sorted(DAMAGE_KINDS[kind]))})\")": >-
+  each damage kind has at most one optional key (DAMAGE_KINDS: none, angles, factor), so the join
+  sees at most one item and its separator never appears.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.__init__ | self._last_pose: np.ndarray | None = None  # the world pose the last valid controller ended at  ->  self._last_pose: np.ndarray | None = \"\"  # the world pose the last valid controller ended at": >-
+  _last_pose is read only in execute's goes_on: with "" instead of None the 'is not None' test
+  passes but np.array_equal(the (3,) pose, "") is False (shapes differ), so goes_on is False as
+  with None.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.build | self._last_pose = None  ->  self._last_pose = \"\"": >-
+  as in __init__: np.array_equal(the (3,) pose, "") is False, so the next controller is placed and
+  settled as with None.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.trajectory | traj = gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * self.spec.n_legs),  ->  traj = gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(2 * self.spec.n_legs),": >-
+  gait.primitive_queries reshapes the genomes to (-1, n_genes) itself: a flat genome is the same
+  single row.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.trajectory | traj = gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * self.spec.n_legs),  ->  traj = gait.walk_trajectories(np.asarray(genome, dtype=None).reshape(1, 2 * self.spec.n_legs),": >-
+  gait.primitive_queries converts the genomes with dtype=float itself.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.trajectory | traj = gait.walk_trajectories(np.asarray(genome, dtype=float).reshape(1, 2 * self.spec.n_legs),  ->  traj = gait.walk_trajectories(np.asarray(genome, ).reshape(1, 2 * self.spec.n_legs),": >-
+  gait.primitive_queries converts the genomes with dtype=float itself.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.execute | np.asarray(pose, dtype=float), self._last_pose)  ->  np.asarray(pose, dtype=None), self._last_pose)": >-
+  the array only goes to np.array_equal against the last float pose, which compares values: int or
+  float poses give the same answer.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.execute | np.asarray(pose, dtype=float), self._last_pose)  ->  np.asarray(pose, ), self._last_pose)": >-
+  the array only goes to np.array_equal against the last float pose, which compares values: int or
+  float poses give the same answer.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.execute | state = {\"obst\": set(), \"trips\": 0, \"other\": 0}  ->  state = {\"XXobstXX\": set(), \"trips\": 0, \"other\": 0}": >-
+  state['obst'] is read only at k > 0 and written at the end of every on_step call, the first of
+  which both engines make with k = 0 (their loops start there): the initial entry is never read.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.execute | state = {\"obst\": set(), \"trips\": 0, \"other\": 0}  ->  state = {\"OBST\": set(), \"trips\": 0, \"other\": 0}": >-
+  state['obst'] is read only at k > 0 and written at the end of every on_step call, the first of
+  which both engines make with k = 0: the initial entry is never read.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.execute | pose_after = np.asarray(result.world_pose, dtype=float)  ->  pose_after = np.asarray(result.world_pose, dtype=None)": >-
+  result.world_pose is simulator.planar_pose's float64 array in both engines: asarray without a
+  dtype returns the same array.
+"plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.execute | pose_after = np.asarray(result.world_pose, dtype=float)  ->  pose_after = np.asarray(result.world_pose, )": >-
+  result.world_pose is simulator.planar_pose's float64 array in both engines: asarray without a
+  dtype returns the same array.
