@@ -2356,8 +2356,9 @@ def test_write_figures_draws_each_variant_and_its_gp_models(tmp_path, rover_run,
     ((_, args, _, _),) = [c for c in calls if c[0] == "plot_prediction"]
     assert args == (episodes, {"adapt": "adapt", "steady": "steady"})
     assert plt.get_fignums() == []  # every figure closed
-    unreached = {"adapt": [episodes["adapt"][0], runner.run_mpc.__globals__["Episode"](
-        "unreachable", "no path", np.zeros(3), np.ones(2), None)]}
+    from qdframe_planning.mpc import Episode  # not run_mpc.__globals__: mutmut's trampoline has other globals
+
+    unreached = {"adapt": [episodes["adapt"][0], Episode("unreachable", "no path", np.zeros(3), np.ones(2), None)]}
     calls.clear()
     plan.bo_figures = []
     outputs.write_figures(plan, unreached, recorders, out)
