@@ -228,6 +228,8 @@ class MujocoSimulator(RunRules):
             if z > ceiling or k - last_contact >= self.airborne_steps:
                 launched = True
                 break
+        # a reset-free run counts its steps from 0 again: the held contacts' last sightings in its steps
+        self._held = {pair: (seen - (k + 1), normal_z) for pair, (seen, normal_z) in self._held.items()}
         world = planar_pose(x, y, qw, qx, qy, qz)
         return RunResult(
             pose=in_frame(world, start), world_pose=world, start_world_pose=start, flipped=flipped,
