@@ -143,9 +143,15 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
         "a_worker_that_died_without_a_job_is_counted_and_replaced", "a_death_seen_by_the_sentinel_fails_the_job_it_had",
         "a_replacement_that_dies_before_it_is_ready_ends_the_batch", "send_gives_the_job_its_genomes_seeds_and_deadline",
         "run_gives_jobs_only_to_idle_ready_live_workers_until_all_are_settled",
-        "close_asks_each_worker_to_stop_and_kills_it_after_a_five_second_grace", "options_defaults_and_pids")]
+        "close_asks_each_worker_to_stop_and_kills_it_after_a_five_second_grace", "options_defaults_and_pids",
+        "a_worker_whose_pipe_closed_but_which_lingers_is_killed_as_dead", "one_worker_when_the_number_of_cores_is_unknown",
+        "start_makes_the_workers_in_the_chosen_context_and_replacements_the_same")]
                 + ["tests/test_executor_oracles.py::test_process_options_are_checked_with_exact_messages"]),
-    "dask": ("qdframe/executors/dask.py", ".", ["tests/test_executors.py", "tests/test_executor_oracles.py"]),
+    # dask: its stand-in client and clock tests and the worker- and scheduler-side functions run in-process
+    # (a LocalCluster a mutant, tests/test_executors.py's, takes 10-20 s to start under load)
+    "dask": ("qdframe/executors/dask.py", ".", ["tests/test_dask_oracles.py"] + [f"tests/test_executor_oracles.py::test_dask_{n}" for n in (
+        "documented_defaults_and_bounds", "worker_keeps_one_task_per_token", "teardown_waits_a_second_for_a_setup_then_closes_anyway",
+        "scheduler_side_lookups", "nanny_kills_its_worker_process_outright")]),
     # -- the hexapod plugin ---------------------------------------------------------------------
     "world": (f"{HEXAPOD}/qdframe_hexapod/world.py", HEXAPOD, [f"{HEXAPOD}/tests/test_world.py", f"{HEXAPOD}/tests/test_damage.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_world_oracles.py"]),
     "simulator": (f"{HEXAPOD}/qdframe_hexapod/simulator.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_simulator_oracles.py"]),
