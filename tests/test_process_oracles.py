@@ -157,7 +157,6 @@ def test_a_worker_that_dies_is_replaced_and_its_jobs_retried_alone(options):
     base = 2300
     genomes, seeds = population(6, base, i1=(DIE, 0, 1), i3=(DIE, 0, ALWAYS))
     before = ex.counters.as_dict()
-    first = set(ex.pids)
     ev, status = ex.evaluate(genomes, seeds)
     assert same_bits(status, np.array([0, 0, 0, 2, 0, 0], np.int8))
     assert same_bits(np.delete(ev.fitness, 3), np.delete(fitness_of(6), 3)) and np.isnan(ev.fitness[3])
@@ -170,7 +169,7 @@ def test_a_worker_that_dies_is_replaced_and_its_jobs_retried_alone(options):
     assert delta == counters(evaluated=6, ok=5, failed=1, retried=4, worker_deaths=3)
     ev2, status2 = ex.evaluate(*population(4, 2350))  # the replaced pool goes on
     assert same_bits(status2, np.zeros(4, np.int8)) and not set(ev2.extras["pid"]) & dead
-    assert len(ex.pids) == 2 and not set(ex.pids) & dead and set(ex.pids) != first
+    assert len(ex.pids) == 2 and not set(ex.pids) & dead
 
 
 def test_a_worker_past_its_deadline_is_killed_and_the_job_failed_as_a_timeout(options):
