@@ -153,6 +153,10 @@ def test_mujoco_play_paces_the_run_in_real_time_and_follows_the_body(monkeypatch
     np.testing.assert_allclose(clock.slept, real_time_sleeps(21, DT, 4, 3 * DT), rtol=0, atol=1e-12)
     assert clock.now == pytest.approx(1000.0 + 23 * DT, abs=1e-9)  # the last frame (step 20's, 3 dt) runs late
     assert not v.thread.is_alive()
+    # 60 frames a second at 152 Hz: a frame every round(152 / 60) = 3 steps (steps 0, 3, 6 of 7)
+    with make_simulator("mujoco", timestep=1 / 152, settle_time=0.0) as s:
+        s.play(np.zeros((7, 18)))
+    assert len(opened[1].synced) == 3
 
 
 def test_mujoco_render_grabs_every_nth_step_with_the_camera_on_the_body(monkeypatch, tmp_path):
@@ -227,3 +231,30 @@ def test_mujoco_offscreen_renderer_failure_is_one_line_naming_the_backend(monkey
     with pytest.raises(RuntimeError, match=r"^MuJoCo cannot render offscreen here \(MUJOCO_GL=unset \(glfw: needs a "
                                            r"display\)\): no display;"):
         offscreen_renderer(model, 64, 48)
+
+
+def test_mujoco_world_geoms_as_built():
+    """build_model's world: an infinite floor plane (size 0 0: infinite to the renderer too) at the
+    origin, level, light grey; obstacle boxes brown, walls grey-blue; the world's geoms collide
+    with nothing by their own type bits (contype 0) and with every robot geom; its default is no
+    self-collision (robot geoms' conaffinity 0)."""
+    from qdframe_hexapod.mujoco_sim import build_model
+
+    box = Box((1.0, 0.0, 0.05), (0.05, 0.05, 0.05))
+    model, obstacles, walls = build_model(obstacles=[box], walls=[box])
+    floor = 0
+    assert model.geom_bodyid[floor] == 0 and model.geom_type[floor] == 0  # mjGEOM_PLANE
+    np.testing.assert_array_equal(model.geom_size[floor], [0.0, 0.0, 0.05])
+    np.testing.assert_array_equal(model.geom_pos[floor], [0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(model.geom_quat[floor], [1.0, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(model.geom_rgba[floor], [0.8, 0.8, 0.8, 1], rtol=1e-6)
+    np.testing.assert_allclose(model.geom_rgba[obstacles[0]], [0.6, 0.4, 0.3, 1], rtol=1e-6)
+    np.testing.assert_allclose(model.geom_rgba[walls[0]], [0.5, 0.5, 0.55, 1], rtol=1e-6)
+    world = [floor, *obstacles, *walls]
+    robot = [g for g in range(model.ngeom) if model.geom_bodyid[g] > 0]
+    assert all(model.geom_contype[g] == 0 for g in world)
+    assert all(model.geom_conaffinity[g] & model.geom_contype[r] for g in world for r in robot)
+    assert all(model.geom_conaffinity[r] == 0 for r in robot)
+    with make_simulator("mujoco") as s:  # the simulator's default too
+        m = s.model
+        assert all(m.geom_conaffinity[g] == 0 for g in range(m.ngeom) if m.geom_bodyid[g] > 0)
