@@ -200,7 +200,7 @@ class MujocoSimulator(RunRules):
         touching: set = set(self._held)  # empty after a reset; the held contacts when going on
         last_contact = 0
         flipped = launched = False
-        k = 0
+        k = -1  # no step run (an empty trajectory, reset-free): steps 0
         for k in range(len(traj)):
             ctrl[:] = traj[k]
             step(m, d)

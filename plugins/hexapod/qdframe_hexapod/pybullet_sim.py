@@ -167,7 +167,7 @@ class PybulletSimulator(RunRules):
         last_contact = 0
         flipped = launched = False
         targets = traj.tolist()
-        k = 0
+        k = -1  # no step run (an empty trajectory, reset-free): steps 0
         for k, target in enumerate(targets):
             motors(targetPositions=target)
             step()

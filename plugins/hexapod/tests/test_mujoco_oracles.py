@@ -29,14 +29,17 @@ def contacts_each_step(sim, traj, **kw):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
-def test_box_contacts_name_the_touching_link_and_box(engine):
-    """Dropped 1 cm above a platform (an obstacle): after settling, the six feet touch it, the
-    contact normals vertical, one onset per foot at the run's first step. Dropped 1 cm onto a
-    pillar (a wall) narrower than its body, its legs hanging in the air: the body touches it."""
-    with make_simulator(engine, obstacles=[PLATFORM], spawn_clearance=0.03) as s:
+@pytest.mark.parametrize("kind", ["obstacles", "walls"])
+def test_box_contacts_name_the_touching_link_and_box(engine, kind):
+    """Dropped 1 cm above a platform (an obstacle, or a wall): after settling, the six feet touch
+    it, the contact normals vertical, one onset per foot at the run's first step (6 collisions, or
+    6 wall contacts). Dropped 1 cm onto a pillar (a wall) narrower than its body, its legs hanging
+    in the air: the body touches it."""
+    with make_simulator(engine, spawn_clearance=0.03, **{kind: [PLATFORM]}) as s:
         r, seen = contacts_each_step(s, np.zeros((12, 18)))
-        assert r.valid and r.collisions == 6 and r.wall_contacts == 0
-        (platform,) = s.obstacle_ids
+        onsets = (6, 0) if kind == "obstacles" else (0, 6)
+        assert r.valid and (r.collisions, r.wall_contacts) == onsets
+        (platform,) = s.obstacle_ids | s.wall_ids
         for now in seen:
             assert [(link, box) for link, box, _ in now] == [(t, platform) for t in TIBIAS]
             assert all(abs(nz) > 0.99 for _, _, nz in now)
@@ -258,3 +261,27 @@ def test_mujoco_world_geoms_as_built():
     with make_simulator("mujoco") as s:  # the simulator's default too
         m = s.model
         assert all(m.geom_conaffinity[g] == 0 for g in range(m.ngeom) if m.geom_bodyid[g] > 0)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_run_edges_shape_empty_continuation_and_contact_checks(engine):
+    """A trajectory of 17 joints (or one row) is refused naming its shape; an empty reset-free run
+    runs no step; the flags are False (not just falsy) on a plain run; a reset-free run going on
+    on the platform counts no onset for the feet already on it; a robot standing on the ground,
+    its contacts checked every step, is never airborne even if airborne_time is one step."""
+    with make_simulator(engine, obstacles=[PLATFORM], spawn_clearance=0.03) as s:
+        for bad in (np.zeros((5, 17)), np.zeros(18)):
+            with pytest.raises(ValueError) as err:
+                s.run(bad)
+            assert str(err.value) == f"trajectory must be (steps, 18), got {bad.shape}"
+        first = s.run(np.zeros((12, 18)))
+        assert first.flipped is False and first.launched is False and first.collisions == 6
+        on = s.run(np.zeros((12, 18)), reset=False)
+        assert on.valid and on.collisions == 0 and on.steps == 12
+        empty = s.run(np.zeros((0, 18)), reset=False)
+        assert empty.steps == 0 and empty.collisions == 0
+        np.testing.assert_allclose(empty.pose, [0, 0, 0], atol=1e-12)
+    with make_simulator(engine, airborne_time=DT, contact_check_every=1) as s:
+        assert s.airborne_steps == 1
+        r = s.run(np.zeros((30, 18)))
+        assert r.valid and r.steps == 30

@@ -231,3 +231,12 @@ def test_render_puts_the_camera_on_the_body_and_saves_what_it_sees(tmp_path):
     assert [c[1][:2] for c in rec.calls if c[0] == "getCameraImage"] == [(480, 360)] * 3
     assert [c[1][1] for c in rec.calls if c[0] == "computeViewMatrixFromYawPitchRoll"] == [1.0] * 3
     assert Image.open(default_frames[0]).size == (480, 360)
+
+
+def test_close_disconnects_once():
+    s = make_simulator("pybullet")
+    client = s.client.id
+    assert pbs.pybullet.isConnected(physicsClientId=client)
+    s.close()
+    assert not pbs.pybullet.isConnected(physicsClientId=client)
+    s.close()  # a second close does nothing
