@@ -303,7 +303,8 @@ class KillClient(Client):
 
     def run_on_scheduler(self, fn, *args, callback_timeout=None):
         self.log.append(("has_worker", args, callback_timeout))
-        return self.clock.t - self.start < self.listed_for
+        listed = self.clock.t - self.start < self.listed_for
+        return fn(*args, dask_scheduler=SimpleNamespace(workers=set(args) if listed else set()))
 
 
 def test_kill_goes_through_the_nanny_and_waits_until_the_scheduler_drops_the_worker(monkeypatch):
@@ -359,12 +360,12 @@ def test_a_job_that_keeps_a_worker_setting_up_past_the_setup_limit_raises(monkey
     on = {}
     ex._client.scheduler = SimpleNamespace(tasks=on)
     fa, fb, fgone = Future(key="fa"), Future(key="fb"), Future(key="fg")
-    inflight = {fa: (np.array([0]), "tcp://a", None), fb: (np.array([1]), "tcp://b", None),
-                fgone: (np.array([2]), "tcp://gone", None)}
+    inflight = {fa: (np.array([0]), "tcp://a", None), fgone: (np.array([2]), "tcp://gone", None),
+                fb: (np.array([1]), "tcp://b", None)}
     on.update(fb=SimpleNamespace(processing_on=SimpleNamespace(address="tcp://b")),
               fg=SimpleNamespace(processing_on=SimpleNamespace(address="tcp://a")))
     ex._check_setups(inflight)
-    assert ex._client.log == [("run_on_scheduler", "_processing_on", (["fb", "fg"],), 60.0)]
+    assert ex._client.log == [("run_on_scheduler", "_processing_on", (["fg", "fb"],), 60.0)]
     assert ex._setting_up == {"fb": ("tcp://b", 100.0)}  # fg runs on a set-up worker
     ex.clock.t = 110.0
     ex._check_setups(inflight)  # 10 s: not past the limit
@@ -738,3 +739,291 @@ def test_options_and_defaults():
     assert (ex.workers, ex._requested, ex.chunk_size, ex.timeout, ex.retries) == (3, 3, 4, 0.5, 1)
     assert (ex._cluster, ex._client, ex._token) == (None, None, None)
     assert DaskExecutor(workers=1).workers == 1
+
+
+# -- what a request that times out names ---------------------------------------------------------------
+
+
+class SilentClient(Client):
+    """Answers what ``answers`` lists (by method name), times out on every other request."""
+
+    def __init__(self, answers=(), **kwargs):
+        super().__init__(**kwargs)
+        self.answers = set(answers)
+
+    def nthreads(self, callback_timeout=None):
+        if "nthreads" not in self.answers:
+            raise TimeoutError
+        return super().nthreads(callback_timeout)
+
+    def run_on_scheduler(self, fn, *args, callback_timeout=None):
+        if fn.__name__ not in self.answers:
+            raise TimeoutError
+        return super().run_on_scheduler(fn, *args, callback_timeout=callback_timeout)
+
+    def run(self, fn, *args, **kwargs):
+        if fn.__name__ not in self.answers:
+            raise TimeoutError
+        return {"tcp://a": None}
+
+
+def timed_out(call) -> str:
+    with pytest.raises(RuntimeError) as info:
+        call()
+    text = str(info.value)
+    assert text.startswith("the dask scheduler of the local cluster did not answer a request for ")
+    assert text.endswith(" in 60 s; it is overloaded or gone")
+    return text[len("the dask scheduler of the local cluster did not answer a request for "):-len(" in 60 s; it is overloaded or gone")]
+
+
+def test_a_request_that_times_out_says_what_it_asked_for(monkeypatch):
+    ex = executor(monkeypatch, workers={"tcp://a": 1}, ready={"tcp://a"}, timeout=0.5)
+    f = Future(key="k")
+    ex._client = SilentClient()
+    ex._workers_at = -math.inf
+    assert timed_out(ex._current_workers) == "its workers"
+    ex._workers_at = ex.clock.t
+    batch = batch_of(2, timeout=0.5)
+    assert timed_out(lambda: ex._requeue_stranded(batch, {f: (np.array([0]), "tcp://gone", None)})) == "jobs' states"
+    assert timed_out(lambda: ex._check_setups({f: (np.array([0]), "tcp://new", None)})) == "jobs' states"
+    assert timed_out(lambda: ex._expire(batch, {f: (np.array([0]), "tcp://a", 99.0)})) == "jobs' states"
+    assert timed_out(lambda: ex._kill("tcp://a")) == "killing worker tcp://a"
+    ex._client = SilentClient(answers={"_kill_worker_process"})
+    assert timed_out(lambda: ex._kill("tcp://a")) == "its workers"
+    ex._client = SilentClient(answers={"nthreads"})
+    ex._client.on_submit = lambda fn, args, kwargs: Future(key="setup")
+    monkeypatch.setattr(distributed, "wait", lambda fs, timeout=None, return_when=None: SimpleNamespace(done=set()))
+    ex._workers_at = -math.inf
+    assert timed_out(lambda: ex._setup_workers({"tcp://left": 1})) == "jobs' states"
+
+
+def test_a_start_whose_scheduler_does_not_answer_says_what_it_asked_for(monkeypatch):
+    client = SilentClient()
+    ex, *_ = start_rig(monkeypatch, client)
+    ex.address = None
+    ex._connect = lambda where: client
+    ex._start = DaskExecutor._start.__get__(ex)
+    monkeypatch.setattr(distributed, "LocalCluster", lambda **kwargs: SimpleNamespace(scale=lambda n: None))
+    client.wait_for_workers = lambda n, timeout=None: None
+    assert timed_out(lambda: ex._start(TaskSpec("sphere", {}, ()))) == "its workers"
+    ex.address = "tcp://s:1"
+    with pytest.raises(RuntimeError) as info:
+        ex._start(TaskSpec("sphere", {}, ()))
+    assert str(info.value) == ("the dask scheduler at tcp://s:1 did not answer a request for its settings in 60 s; "
+                               "it is overloaded or gone")
+    client.answers = {"_allowed_failures"}
+    client.scheduler = SimpleNamespace(allowed_failures=0)
+    with pytest.raises(RuntimeError) as info:
+        ex._start(TaskSpec("sphere", {}, ()))
+    assert str(info.value) == ("the dask scheduler at tcp://s:1 did not answer a request for its workers in 60 s; "
+                               "it is overloaded or gone")
+
+
+def test_kill_asks_no_more_once_the_kill_limit_is_reached(monkeypatch):
+    """The scheduler is asked until 10 s after the kill, not at 10 s."""
+    ex = executor(monkeypatch)
+    ex._client = KillClient({"tcp://a": None}, listed_for=math.inf, clock=ex.clock)
+    ex.clock.sleep = lambda s: setattr(ex.clock, "t", 110.0)  # the first pause lasts until the limit
+    monkeypatch.setattr(dx, "time", SimpleNamespace(monotonic=ex.clock.monotonic, sleep=ex.clock.sleep))
+    with pytest.warns(UserWarning):
+        ex._kill("tcp://a")
+    assert [e[0] for e in ex._client.log] == ["run", "has_worker"]
+
+
+# -- setups at start: one wait per first finished setup, no lookups while they finish -----------------
+
+
+def test_setups_wait_for_the_first_to_finish_and_look_for_gone_workers_only_when_none_did(monkeypatch):
+    ex = executor(monkeypatch, workers={"tcp://a": 1, "tcp://b": 1})
+    futures = {"tcp://a": Future(key="sa"), "tcp://b": Future(key="sb")}
+    ex._client.on_submit = lambda fn, args, kwargs: futures[kwargs["workers"][0]]
+    waits = []
+
+    def wait(fs, timeout=None, return_when=None):
+        waits.append((sorted(f.key for f in fs), timeout, return_when))
+        for f in futures.values():  # one more finishes each wait: a, then b
+            if f.status == "pending":
+                f.status, f._result = "finished", "tcp://" + f.key[1]
+                break
+        return SimpleNamespace(done={f for f in fs if f.status != "pending"})
+
+    monkeypatch.setattr(distributed, "wait", wait)
+    ex._workers_at = -math.inf
+    ex._setup_workers({"tcp://a": 1, "tcp://b": 1})
+    assert waits == [(["sa", "sb"], 1.0, "FIRST_COMPLETED"), (["sb"], 1.0, "FIRST_COMPLETED")]
+    assert ex._ready == {"tcp://a", "tcp://b"} and ex._client.log == []  # no lookup: each wait had a result
+
+
+# -- the batch loop: deadlines, stranded jobs, setup checks, no workers ----------------------------
+
+
+def scripted_wait(ex, events, step=0.5):
+    """A distributed.wait that advances the clock ``step`` s and then runs events[i](futures) on call i."""
+    calls = []
+
+    def wait(futures, timeout=None, return_when=None):
+        calls.append(round(timeout, 6))
+        assert len(calls) <= len(events), "the loop waited more often than scripted"
+        ex.clock.t += step
+        events[len(calls) - 1](futures)
+        return SimpleNamespace(done={f for f in futures if f.status != "pending"})
+
+    return wait, calls
+
+
+def finish(*which):
+    """An event: the futures of these jobs (by first index) finish with the formula."""
+    def event(futures):
+        for f in futures:
+            if f.first in which:
+                f.status, f._result = "finished", (f.address, result_of(f.job))
+    return event
+
+
+def submit_recorder(ex, submitted):
+    def on_submit(fn, args, kwargs):
+        f = Future()
+        f.job = ((args[3] - 500).astype(int)).tolist()
+        f.first, f.address = f.job[0], kwargs["workers"][0]
+        submitted.append((f.job, f.address))
+        return f
+    return on_submit
+
+
+def test_the_loop_kills_a_job_past_its_deadline_and_retries_it_elsewhere(monkeypatch):
+    """Timeout 1 s, workers a and b: job 1 finishes at 100.5; job 0, running on a, is late at
+    101.0: a is killed, job 0 fails as a timeout and is retried on b (a has left)."""
+    ex = executor(monkeypatch, workers={"tcp://a": 1, "tcp://b": 1}, ready={"tcp://a", "tcp://b"}, timeout=1.0,
+                  retries=1)
+    ex._setting_up = {"stale": ("tcp://x", 0.0)}
+    submitted, killed = [], []
+    ex._client.on_submit = submit_recorder(ex, submitted)
+    ex._client.scheduler = SimpleNamespace(tasks={})
+
+    def kill(address):
+        killed.append(address)
+        ex._client.workers = {"tcp://b": 1}
+
+    ex._kill = kill
+
+    def late(futures):
+        for f in futures:
+            ex._client.scheduler.tasks[f.key] = SimpleNamespace(processing_on=SimpleNamespace(address=f.address))
+
+    wait, waits = scripted_wait(ex, [finish(1), late, finish(0)])
+    monkeypatch.setattr(distributed, "wait", wait)
+    batch = batch_of(2, timeout=1.0, retries=1)
+    ex._run(batch)
+    assert submitted == [([0], "tcp://a"), ([1], "tcp://b"), ([0], "tcp://b")] and killed == ["tcp://a"]
+    assert waits == [1.0, 0.5, 1.0]
+    ev, status = batch.result()
+    assert same_bits(status, np.zeros(2, np.int8)) and same_bits(ev.fitness, -(np.arange(2) / 8) ** 2)
+    assert (batch.counters.timeouts, batch.counters.retried) == (1, 1)
+    assert ex._setting_up == {}  # looked at setups once jobs were in flight: nothing setting up
+
+
+def test_the_loop_hands_out_again_a_job_stranded_on_a_worker_that_left(monkeypatch):
+    ex = executor(monkeypatch, workers={"tcp://a": 1}, ready={"tcp://a", "tcp://b"})
+    submitted = []
+    ex._client.on_submit = submit_recorder(ex, submitted)
+    ex._client.scheduler = SimpleNamespace(tasks={})
+
+    def leave(futures):
+        ex._client.workers = {"tcp://b": 1}
+        for f in futures:
+            ex._client.scheduler.tasks[f.key] = SimpleNamespace(state="no-worker", processing_on=None)
+
+    wait, waits = scripted_wait(ex, [leave, finish(0)], step=0.6)  # past the 0.5 s between lookups
+    monkeypatch.setattr(distributed, "wait", wait)
+    batch = batch_of(1)
+    ex._run(batch)
+    assert submitted == [([0], "tcp://a"), ([0], "tcp://b")]
+    assert same_bits(batch.result()[1], np.zeros(1, np.int8)) and batch.counters.retried == 0
+
+
+def test_the_loop_looks_at_setups_once_a_second_while_jobs_run(monkeypatch):
+    """Waits end at 100.5, 101.0, 101.5, 102.0, 102.5 (the job done): setups looked at after the
+    first and once 1 s had passed (101.5), not after the job was done."""
+    ex = executor(monkeypatch, workers={"tcp://a": 1}, ready={"tcp://a"})
+    submitted, checks = [], []
+    ex._client.on_submit = submit_recorder(ex, submitted)
+    ex._setting_up = {"other": ("tcp://a", 1.0)}
+    ex._check_setups = lambda inflight: checks.append((ex.clock.t, [f.job for f in inflight]))
+    ex._requeue_stranded = lambda batch, inflight: None
+    nothing = lambda futures: None  # noqa: E731
+
+    def done_and_seen(futures):
+        for f in futures:
+            ex._setting_up[f.key] = ("tcp://a", 100.0)
+        finish(0)(futures)
+
+    wait, waits = scripted_wait(ex, [nothing, nothing, nothing, nothing, done_and_seen])
+    monkeypatch.setattr(distributed, "wait", wait)
+    ex._run(batch_of(1))
+    assert checks == [(100.5, [[0]]), (101.5, [[0]])]
+    assert ex._setting_up == {"other": ("tcp://a", 1.0)}  # the finished job's entry is dropped
+
+
+def test_the_loop_starts_a_new_idle_period_after_jobs_ran(monkeypatch):
+    """No worker at first (idle from None), then one runs job 0 and dies with it; with no worker
+    again, the idle period starts afresh (None), not where the first one was."""
+    ex = executor(monkeypatch, workers={}, retries=1)
+    ex._client.workers = {}
+    submitted, idles = [], []
+    ex._client.on_submit = submit_recorder(ex, submitted)
+    real = ex._no_workers
+
+    def no_workers(idle):
+        idles.append(idle)
+        if len(idles) == 2:
+            ex._client.workers = {"tcp://a": 1}
+        if len(idles) == 4:
+            ex._client.workers = {"tcp://a": 1}
+        return real(idle)
+
+    ex._no_workers = no_workers
+
+    def dies(futures):
+        for f in futures:
+            f.status, f._exc = "error", KilledWorker("k", SimpleNamespace(address="tcp://a"), 0)
+        ex._client.workers = {}
+
+    wait, waits = scripted_wait(ex, [dies, finish(0)])
+    monkeypatch.setattr(distributed, "wait", wait)
+    batch = batch_of(1, retries=1)
+    ex._run(batch)
+    assert idles[0] is None and idles[1] == (100.0, 100.0, 0)
+    assert idles[2] is None and len(idles) == 4 and idles[3] == (idles[3][0], idles[3][0], 0)
+    assert submitted == [([0], "tcp://a"), ([0], "tcp://a")] and same_bits(batch.result()[1], np.zeros(1, np.int8))
+
+
+def test_a_job_that_failed_for_good_says_how(monkeypatch):
+    """No retries: an error and a worker's death, each in dask's words; after a failed job the
+    workers are looked up again at once."""
+    ex = executor(monkeypatch, workers={"tcp://a": 1})
+    killed = KilledWorker("k", SimpleNamespace(address="tcp://a"), 0)
+    outcomes = deque([Future("error", exc=ValueError("bad")), Future("error", exc=killed)])
+    ex._client.on_submit = lambda fn, args, kwargs: outcomes.popleft()
+    monkeypatch.setattr(distributed, "wait", lambda fs, timeout=None, return_when=None: SimpleNamespace(
+        done={f for f in fs if f.status != "pending"}))
+    batch = batch_of(2)
+    ex._run(batch)
+    assert batch.failures == {0: "dask job error: ValueError('bad')", 1: f"dask job error: {killed!r}"}
+    assert (batch.counters.errors, batch.counters.worker_deaths) == (1, 1)
+    assert [e for e in ex._client.log if e[0] == "nthreads"] == [("nthreads", 60.0)]  # before job 1, at once
+
+
+def test_setups_that_all_finish_in_the_last_wait_before_the_limit_are_not_late(monkeypatch):
+    """Both setups finish in one wait that ends as setup_limit runs out: every one is taken, no error."""
+    ex = executor(monkeypatch, workers={"tcp://a": 1, "tcp://b": 1})
+    ex.setup_limit = 1.0
+    futures = {"tcp://a": Future("finished", "tcp://a"), "tcp://b": Future("finished", "tcp://b")}
+    ex._client.on_submit = lambda fn, args, kwargs: futures[kwargs["workers"][0]]
+
+    def wait(fs, timeout=None, return_when=None):
+        ex.clock.t += timeout  # the limit's end
+        return SimpleNamespace(done=set(fs))
+
+    monkeypatch.setattr(distributed, "wait", wait)
+    ex._setup_workers({"tcp://a": 1, "tcp://b": 1})
+    assert ex._ready == {"tcp://a", "tcp://b"}
