@@ -42,6 +42,7 @@ def test_box_contacts_name_the_touching_link_and_box(engine, kind):
         (platform,) = s.obstacle_ids | s.wall_ids
         for now in seen:
             assert [(link, box) for link, box, _ in now] == [(t, platform) for t in TIBIAS]
+            assert all(type(link) is int and type(box) is int for link, box, _ in now)  # indices
             assert all(abs(nz) > 0.99 for _, _, nz in now)
     with make_simulator(engine, walls=[PILLAR], spawn_clearance=0.07) as s:
         r, seen = contacts_each_step(s, np.zeros((12, 18)))
@@ -285,3 +286,30 @@ def test_run_edges_shape_empty_continuation_and_contact_checks(engine):
         assert s.airborne_steps == 1
         r = s.run(np.zeros((30, 18)))
         assert r.valid and r.steps == 30
+
+
+def test_mujoco_defaults_its_servo_settings_and_its_joint_order_check(monkeypatch):
+    """The run rules' defaults (0.5 s settling, 0.3 m launch height, 0.25 s airborne, contacts every
+    10 steps); servo_damping and armature reach the model (bias -kv on the velocity, the joints'
+    armature); a URDF whose legs 0 and 1 MuJoCo would order the other way round is refused naming
+    both orders; close() lets the model and its data go."""
+    import qdframe_hexapod.mujoco_sim as ms
+    from qdframe_hexapod.robot import PEXOD, urdf_text
+
+    with make_simulator("mujoco", servo_damping=2.0, armature=0.002, servo_tau=0.05) as s:
+        assert (s.settle_steps, s.launch_height, s.airborne_steps, s.contact_check_every) == (120, 0.3, 60, 10)
+        m = s.model
+        np.testing.assert_allclose(m.actuator_gainprm[:, 0], 2.0 / 0.05)
+        np.testing.assert_allclose(m.actuator_biasprm[:, :3], np.tile([0.0, -2.0 / 0.05, -2.0], (18, 1)))
+        np.testing.assert_allclose(m.dof_armature[6:], 0.002)
+    assert s.model is None and s.data is None
+
+    def swapped(spec=PEXOD):
+        return urdf_text(spec).replace("leg0_", "legX_").replace("leg1_", "leg0_").replace("legX_", "leg1_")
+
+    monkeypatch.setattr(ms, "urdf_text", swapped)
+    expected = [f"leg{i}_{j}" for i in range(6) for j in ("yaw", "elevation", "extension")]
+    names = expected[3:6] + expected[:3] + expected[6:]
+    with pytest.raises(RuntimeError) as err:
+        make_simulator("mujoco")
+    assert str(err.value) == f"MuJoCo ordered the joints {names}, expected {expected}"
