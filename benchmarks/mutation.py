@@ -157,7 +157,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "simulator": (f"{HEXAPOD}/qdframe_hexapod/simulator.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_simulator_oracles.py"]),
     "pybullet_sim": (f"{HEXAPOD}/qdframe_hexapod/pybullet_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_mujoco_oracles.py", f"{HEXAPOD}/tests/test_pybullet_oracles.py"]),
     "mujoco_sim": (f"{HEXAPOD}/qdframe_hexapod/mujoco_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_mujoco_oracles.py"]),
-    "tasks": (f"{HEXAPOD}/qdframe_hexapod/tasks.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "tasks": (f"{HEXAPOD}/qdframe_hexapod/tasks.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_tasks_oracles.py"]),
     "baseline": (f"{HEXAPOD}/qdframe_hexapod/baseline.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_gait.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
     "dllm_report": (f"{HEXAPOD}/qdframe_hexapod/dllm_report.py", HEXAPOD, [f"{HEXAPOD}/tests/test_dllm_report_groups.py"]),
     # -- the planning plugin ------------------------------------------------------------------

@@ -63,3 +63,49 @@
 "plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.execute | pose_after = np.asarray(result.world_pose, dtype=float)  ->  pose_after = np.asarray(result.world_pose, )": >-
   result.world_pose is simulator.planar_pose's float64 array in both engines: asarray without a
   dtype returns the same array.
+"plugins/hexapod/qdframe_hexapod/tasks.py | load_repertoire | genome, descriptor = (np.asarray(source.get(k, np.zeros((0, 0)))) for k in (\"genome\", \"descriptor\"))  ->  genome, descriptor = (np.asarray(source.get(k, np.zeros((1, 0)))) for k in (\"genome\", \"descriptor\"))": >-
+  a missing array becomes zeros((1, 0)) instead of zeros((0, 0)): both are 2-D with 0 columns, so
+  the same refusal with the same message ('its genomes have 0 values').
+"plugins/hexapod/qdframe_hexapod/tasks.py | load_repertoire | if genome.ndim != 2 or descriptor.ndim != 2 or genome.shape[1:] != (3,) or descriptor.shape[1:] != (3,):  ->  if genome.ndim != 2 and descriptor.ndim != 2 or genome.shape[1:] != (3,) or descriptor.shape[1:] != (3,):": >-
+  shape[1:] == (3,) holds only for a 2-D array, so the shape tests alone refuse every array the
+  ndim tests refuse; the message's ndim test is unchanged.
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | g = np.asarray(genomes, dtype=float).reshape(-1, self.genome_dim)  ->  g = np.asarray(genomes, dtype=float).reshape(-2, self.genome_dim)": >-
+  numpy (the installed 2.x) takes any negative size as the one unknown dimension: reshape(-2, k)
+  is reshape(-1, k).
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | g = np.asarray(genomes, dtype=float).reshape(-1, self.genome_dim)  ->  g = np.asarray(genomes, dtype=None).reshape(-1, self.genome_dim)": >-
+  the next line clips g against the float64 genome bounds, which returns float64 whatever g's
+  dtype.
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | g = np.asarray(genomes, dtype=float).reshape(-1, self.genome_dim)  ->  g = np.asarray(genomes, ).reshape(-1, self.genome_dim)": >-
+  the next line clips g against the float64 genome bounds, which returns float64 whatever g's
+  dtype.
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | pose = np.array([r.pose for r in results]).reshape(-1, 3)  ->  pose = np.array([r.pose for r in results]).reshape(-2, 3)": >-
+  numpy takes any negative size as the unknown dimension: reshape(-2, 3) is reshape(-1, 3).
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | valid = np.array([r.valid for r in results], dtype=bool)  ->  valid = np.array([r.valid for r in results], dtype=None)": >-
+  RunResult.valid is a Python bool (not (flipped or launched)): an array of them is bool without
+  the dtype.
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | valid = np.array([r.valid for r in results], dtype=bool)  ->  valid = np.array([r.valid for r in results], )": >-
+  RunResult.valid is a Python bool (not (flipped or launched)): an array of them is bool without
+  the dtype.
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | \"flipped\": np.array([r.flipped for r in results], dtype=bool),  ->  \"flipped\": np.array([r.flipped for r in results], dtype=None),": >-
+  both engines set flipped to the Python bools False / True: an array of them is bool without the
+  dtype.
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | \"flipped\": np.array([r.flipped for r in results], dtype=bool),  ->  \"flipped\": np.array([r.flipped for r in results], ),": >-
+  both engines set flipped to the Python bools False / True: an array of them is bool without the
+  dtype.
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | \"launched\": np.array([r.launched for r in results], dtype=bool),  ->  \"launched\": np.array([r.launched for r in results], dtype=None),": >-
+  both engines set launched to the Python bools False / True: an array of them is bool without the
+  dtype.
+"plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | \"launched\": np.array([r.launched for r in results], dtype=bool),  ->  \"launched\": np.array([r.launched for r in results], ),": >-
+  both engines set launched to the Python bools False / True: an array of them is bool without the
+  dtype.
+"plugins/hexapod/qdframe_hexapod/tasks.py | PrimitiveTask.evaluate | g = np.asarray(genomes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genomes, dtype=float).reshape(-2, 3)": >-
+  numpy takes any negative size as the unknown dimension: reshape(-2, 3) is reshape(-1, 3).
+"plugins/hexapod/qdframe_hexapod/tasks.py | PrimitiveTask.evaluate | g = np.asarray(genomes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genomes, dtype=None).reshape(-1, 3)": >-
+  g only goes to primitives.descriptors and primitives.is_valid, which convert it with dtype=float
+  themselves.
+"plugins/hexapod/qdframe_hexapod/tasks.py | PrimitiveTask.evaluate | g = np.asarray(genomes, dtype=float).reshape(-1, 3)  ->  g = np.asarray(genomes, ).reshape(-1, 3)": >-
+  g only goes to primitives.descriptors and primitives.is_valid, which convert it with dtype=float
+  themselves.
+"plugins/hexapod/qdframe_hexapod/tasks.py | WalkTask.__init__ | gait.primitive_queries(np.zeros((1, 2 * n_legs)), swing_height, coupling)  # validates both  ->  gait.primitive_queries(np.zeros((2, 2 * n_legs)), swing_height, coupling)  # validates both": >-
+  the call only validates swing_height and coupling (its result is discarded); how many zero
+  genomes it is given does not matter.
