@@ -172,7 +172,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "plan": (f"{PLANNING}/qdframe_planning/plan.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "geometry": (f"{PLANNING}/qdframe_planning/geometry.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "occupancy": (f"{PLANNING}/qdframe_planning/grid.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
-    "plan_outputs": (f"{PLANNING}/qdframe_planning/outputs.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "plan_outputs": (f"{PLANNING}/qdframe_planning/outputs.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_plan_outputs_oracles.py"]),
     "planners": (f"{PLANNING}/qdframe_planning/planners.py", PLANNING, [f"{PLANNING}/tests/test_plugin_components.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "repertoire": (f"{PLANNING}/qdframe_planning/repertoire.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "synthetic": (f"{PLANNING}/qdframe_planning/synthetic.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_synthetic_oracles.py"]),

@@ -48,3 +48,7 @@
 : 'segment_box_entry returns t in [0, 1] or inf (enter is clipped to leave <= 1, else inf): t <= 2 and t <= 1 select the same entries'
 ? plugins/planning/qdframe_planning/synthetic.py | KinematicExecutor.__call__ | hit = ((t > 0) & (t <= 1)).any() or (segment_box_entry(start[None], end[None], self.raw_boxes) <= 1).any()  ->  hit = ((t > 0) & (t <= 1)).any() or (segment_box_entry(start[None], end[None], self.raw_boxes) <= 2).any()
 : 'segment_box_entry returns t in [0, 1] or inf (enter is clipped to leave <= 1, else inf): t <= 2 and t <= 1 select the same entries'
+? plugins/planning/qdframe_planning/outputs.py | group_table | f"| {_ci(g['controllers'], '{:.1f}')} | {_ci(g['sim_seconds'], '{:.0f}')} "  ->  f"| {_ci(g['controllers'], '{:.1F}')} | {_ci(g['sim_seconds'], '{:.0f}')} "
+: the f and F formats differ only for inf and nan (inf / INF); controllers are sums of whole step counts (trajectory_doc's len(episode.steps)), and group_stats keeps groups of 2 runs or more, so the mean and the t half width are always finite
+? plugins/planning/qdframe_planning/outputs.py | _between_table | f"{_ci(g['controllers'], '{:.1f}')} | {_ci(g['path_ratio'])} | {_ci(g['energy'], '{:.1f}')} "  ->  f"{_ci(g['controllers'], '{:.1F}')} | {_ci(g['path_ratio'])} | {_ci(g['energy'], '{:.1f}')} "
+: 'the f and F formats differ only for inf and nan (inf / INF); this cell is the mean and t half width over 2 or more repertoires (between_repertoires) of group_stats'' controllers means, themselves means of sums of whole step counts: always finite'
