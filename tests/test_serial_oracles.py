@@ -10,6 +10,7 @@ from __future__ import annotations
 import signal
 
 import numpy as np
+import pytest
 
 from qdframe.executors import SerialExecutor
 from qdframe.task import TaskSpec
@@ -34,3 +35,16 @@ def test_the_alarm_is_cancelled_and_the_previous_handler_given_back(tmp_path):
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+
+
+def test_an_executor_started_again_after_close_reports_its_own_setup_failure(tmp_path):
+    """start, close, start again with a setup that now raises: that error, not one from closing
+    the task of the first start a second time."""
+    spec = TaskSpec("scripted", {"log_dir": str(tmp_path), "setups_ok": 1, "setup_raises": True}, ("qdtest_tasks",))
+    ex = SerialExecutor()
+    ex.start(spec)
+    ex.close()
+    with pytest.raises(RuntimeError, match="^scripted setup failure$"):
+        ex.start(spec)
+    log = (tmp_path / "calls.log").read_text().split()
+    assert log[0::2] == ["setup", "close", "setup"]  # the first task closed once
