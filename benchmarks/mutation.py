@@ -169,7 +169,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "arena": (f"{PLANNING}/qdframe_planning/arena.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_arena_oracles.py"]),
     "gridmap": (f"{PLANNING}/qdframe_planning/gridmap.py", PLANNING, [f"{PLANNING}/tests/test_gridmap.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "adaptations": (f"{PLANNING}/qdframe_planning/adaptations.py", PLANNING, [f"{PLANNING}/tests/test_bo.py", f"{PLANNING}/tests/test_plugin_components.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
-    "plan": (f"{PLANNING}/qdframe_planning/plan.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
+    "plan": (f"{PLANNING}/qdframe_planning/plan.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_plan_oracles.py"]),
     "geometry": (f"{PLANNING}/qdframe_planning/geometry.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "occupancy": (f"{PLANNING}/qdframe_planning/grid.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "plan_outputs": (f"{PLANNING}/qdframe_planning/outputs.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_plan_outputs_oracles.py"]),
