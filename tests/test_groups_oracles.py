@@ -186,6 +186,10 @@ def test_the_comparisons_text_json_and_figures_as_written(tmp_path, monkeypatch)
     # the mean of group A's sizes at generations 0 and 1 only (generation 1 asked): 3 and 6
     np.testing.assert_allclose(ax.lines[0].get_xdata(), [10, 20])
     np.testing.assert_allclose(ax.lines[0].get_ydata(), [3.0, 6.0])
+    figures.clear()
+    gr.compare_groups({"A": a, "B": b}, out, generation=1)  # the median by default: 2 and 4
+    ax = next(fig for fig, p in figures if p.name == "compare-size.png").axes[0]
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), [2.0, 4.0])
 
 
 def test_runs_that_share_no_cell_say_so_in_the_table(tmp_path):
