@@ -90,6 +90,10 @@ def test_stops_at_the_first_pose_within_the_goal_radius_boundary_included():
     for c in planner.calls:
         np.testing.assert_array_equal(c.goal, (5.0, 5.0))
         assert c.radius == 0.5
+        # the A* guide towards this goal on this grid, and one generator for the whole episode
+        assert c.guide.grid is OPEN and c.rng is planner.calls[0].rng
+        np.testing.assert_array_equal(c.guide.goal, (5.0, 5.0))
+        np.testing.assert_array_equal(c.guide.waypoint((4.5, 5.5)), (5.0, 5.0))  # one cell from the goal's
 
 
 def test_a_start_within_the_radius_runs_no_controller():
