@@ -109,3 +109,49 @@
 "plugins/hexapod/qdframe_hexapod/tasks.py | WalkTask.__init__ | gait.primitive_queries(np.zeros((1, 2 * n_legs)), swing_height, coupling)  # validates both  ->  gait.primitive_queries(np.zeros((2, 2 * n_legs)), swing_height, coupling)  # validates both": >-
   the call only validates swing_height and coupling (its result is discarded); how many zero
   genomes it is given does not matter.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | _import_pybullet_quietly | if \"pybullet\" in sys.modules:  ->  if \"XXpybulletXX\" in sys.modules:": >-
+  only a later call differs (pybullet already imported): it redirects fd 2 and runs 'import
+  pybullet' again, which returns sys.modules['pybullet'] without running the extension's init
+  (nothing printed): the same module.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | _import_pybullet_quietly | if \"pybullet\" in sys.modules:  ->  if \"PYBULLET\" in sys.modules:": >-
+  only a later call differs (pybullet already imported): it redirects fd 2 and runs 'import
+  pybullet' again, which returns sys.modules['pybullet'] without running the extension's init
+  (nothing printed): the same module.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | p.setPhysicsEngineParameter(fixedTimeStep=self.timestep, deterministicOverlappingPairs=1)  ->  p.setPhysicsEngineParameter(fixedTimeStep=self.timestep, deterministicOverlappingPairs=2)": >-
+  pybullet reads deterministicOverlappingPairs as a switch (nonzero: on); measured: the same
+  poses, bit for bit, for walks among boxes and walls (where leaving it out changes them).
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | str(urdf_path(spec)), [0, 0, self.spawn_height], flags=flags if self_collision else 0  ->  str(urdf_path(spec)), [0, 0, self.spawn_height], flags=flags if self_collision else 1": >-
+  pybullet defines no loadURDF flag of value 1 (URDF_USE_INERTIA_FROM_FILE is 2, the self-
+  collision flags 8, 16, 32); measured: the same poses, bit for bit, for walks among boxes and
+  walls.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction, frictionAnchor=1)  ->  p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction, frictionAnchor=2)": >-
+  pybullet turns the friction anchor on for any frictionAnchor > 0 (off for 0): 2 is 1; measured:
+  the same poses, bit for bit, for walks among boxes and walls (reset and reset-free).
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0)  ->  p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, )": >-
+  every stepSimulation is preceded by setJointMotorControlArray(POSITION_CONTROL) on all joints
+  (in _reset before settling, in run before each step), which replaces the joint motor's mode,
+  gains and force; measured: the same poses, bit for bit.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0)  ->  p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=1)": >-
+  every stepSimulation is preceded by setJointMotorControlArray(POSITION_CONTROL) on all joints
+  (in _reset before settling, in run before each step), which replaces the joint motor's mode,
+  gains and force; measured: the same poses, bit for bit.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | velocityGains=[1.0] * spec.n_joints,  ->  ": >-
+  pybullet's default velocity gain of setJointMotorControlArray is 1.0, the value given; measured:
+  the same poses, bit for bit.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator._reset | p.resetJointState(self.robot, j, float(q), 0.0)  ->  p.resetJointState(self.robot, j, float(q), )": >-
+  resetJointState's targetVelocity defaults to 0.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.run | traj = np.asarray(trajectory, dtype=float)  ->  traj = np.asarray(trajectory, dtype=None)": >-
+  the targets reach pybullet as Python numbers (traj.tolist(), float(q) in _reset), which it reads
+  as doubles: int and float targets set the same motors.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.run | traj = np.asarray(trajectory, dtype=float)  ->  traj = np.asarray(trajectory, )": >-
+  the targets reach pybullet as Python numbers (traj.tolist(), float(q) in _reset), which it reads
+  as doubles: int and float targets set the same motors.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.run | min_up, max_z, collisions, wall_contacts = 1.0, pos[2], 0, 0  ->  min_up, max_z, collisions, wall_contacts = 2.0, pos[2], 0, 0": >-
+  min_up is min'ed with up (<= 1) at every step before it is read, and with no step tilt() clips
+  its argument to [-1, 1]: tilt(2.0) = tilt(1.0) = 0.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.render | Image.fromarray(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]).save(path)  ->  Image.fromarray(np.asarray(rgba, dtype=None).reshape(height, width, 4)[:, :, :3]).save(path)": >-
+  the installed pybullet is built with numpy (isNumpyEnabled): getCameraImage returns the pixels
+  as a uint8 array already.
+"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.render | Image.fromarray(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]).save(path)  ->  Image.fromarray(np.asarray(rgba, ).reshape(height, width, 4)[:, :, :3]).save(path)": >-
+  the installed pybullet is built with numpy (isNumpyEnabled): getCameraImage returns the pixels
+  as a uint8 array already.
