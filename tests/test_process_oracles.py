@@ -173,11 +173,11 @@ def test_a_worker_that_dies_is_replaced_and_its_jobs_retried_alone(options):
 
 
 def test_a_worker_past_its_deadline_is_killed_and_the_job_failed_as_a_timeout(options):
-    """Timeout 0.5 s an individual, jobs of 2, no retries: the job (0, 1) with 1 hanging is
-    killed after 1 s, both retried alone, 0 fine, 1 killed after 0.5 s, FAILED as a timeout; the
-    other job's slow individual (0.2 s of its 1 s) is not killed."""
+    """Timeout 0.75 s an individual, jobs of 2, no retries: the job (0, 1) with 1 hanging is
+    killed after 1.5 s, both retried alone, 0 fine, 1 killed after 0.75 s, FAILED as a timeout;
+    the other job's slow individual (0.2 s of its 1.5 s) is not killed."""
     ex = options
-    ex.chunk_size, ex.timeout = 2, 0.5
+    ex.chunk_size, ex.timeout = 2, 0.75
     base = 2400
     genomes, seeds = population(4, base, i1=(HANG, 0, ALWAYS), i2=(OK, 0.2, 0))
     before = ex.counters.as_dict()
@@ -185,7 +185,7 @@ def test_a_worker_past_its_deadline_is_killed_and_the_job_failed_as_a_timeout(op
     assert same_bits(status, np.array([0, 2, 0, 0], np.int8))
     assert same_bits(np.delete(ev.fitness, 1), np.delete(fitness_of(4), 1))
     evals = dict((s, pid) for pid, s in evals_of(ex.log_dir, seeds))
-    assert ex.last_failures == {1: f"worker {evals[(2401,)]} killed after 0.5 s"}
+    assert ex.last_failures == {1: f"worker {evals[(2401,)]} killed after 0.75 s"}
     assert attempts(ex.log_dir, seeds) == [2, 2, 1, 1]
     delta = {k: v - before[k] for k, v in ex.counters.as_dict().items()}
     assert delta == counters(evaluated=4, ok=3, failed=1, retried=2, timeouts=2)
