@@ -144,6 +144,7 @@ def test_mujoco_play_paces_the_run_in_real_time_and_follows_the_body(monkeypatch
     with make_simulator("mujoco") as s:
         traj = np.zeros((21, 18))
         r = s.play(traj, start_pose=(0.5, -0.4, 1.0))
+        assert opened[0].model is s.model and opened[0].data is s.data
         light = s.model.vis.headlight
         np.testing.assert_allclose(light.ambient, 0.4)
         np.testing.assert_allclose(light.diffuse, 0.7)
@@ -161,6 +162,10 @@ def test_mujoco_play_paces_the_run_in_real_time_and_follows_the_body(monkeypatch
     with make_simulator("mujoco", timestep=1 / 152, settle_time=0.0) as s:
         s.play(np.zeros((7, 18)))
     assert len(opened[1].synced) == 3
+    # at 80 Hz a frame every round(80 / 60) = 1 step
+    with make_simulator("mujoco", timestep=1 / 80, settle_time=0.0) as s:
+        s.play(np.zeros((3, 18)))
+    assert len(opened[2].synced) == 3
 
 
 def test_mujoco_render_grabs_every_nth_step_with_the_camera_on_the_body(monkeypatch, tmp_path):
@@ -302,6 +307,9 @@ def test_mujoco_defaults_its_servo_settings_and_its_joint_order_check(monkeypatc
         np.testing.assert_allclose(m.actuator_gainprm[:, 0], 2.0 / 0.05)
         np.testing.assert_allclose(m.actuator_biasprm[:, :3], np.tile([0.0, -2.0 / 0.05, -2.0], (18, 1)))
         np.testing.assert_allclose(m.dof_armature[6:], 0.002)
+        joints = [f"leg{i}_{j}" for i in range(6) for j in ("yaw", "elevation", "extension")]
+        assert [m.actuator(a).name for a in range(m.nu)] == joints  # one servo per joint, named after it
+        assert [m.joint(int(m.actuator_trnid[a, 0])).name for a in range(m.nu)] == joints
     assert s.model is None and s.data is None
 
     def swapped(spec=PEXOD):
