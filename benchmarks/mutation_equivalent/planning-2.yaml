@@ -19,7 +19,7 @@
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
 'plugins/planning/qdframe_planning/synthetic.py | arc_repertoire | while len(out) < n:  ->  while len(out) <= n:': 'only out[:n] is returned and np.vstack appends each new batch after the rows already kept: an extra batch when exactly n are kept changes rows beyond the n-th only (the generator is local to the call)'
 ? plugins/planning/qdframe_planning/synthetic.py | arc_repertoire | p = rng.uniform(-1.0, 1.0, size=(2 * n, 2)) * np.asarray(reach)  ->  p = rng.uniform(-1.0, size=(2 * n, 2)) * np.asarray(reach)
-: '''the same call: Generator.uniform(low, high=1.0, size): high defaults to 1.0, so the draws are identical'''
+: 'the same call: Generator.uniform(low, high=1.0, size): high defaults to 1.0, so the draws are identical'
 ? plugins/planning/qdframe_planning/synthetic.py | arc_repertoire | p = rng.uniform(-1.0, 1.0, size=(2 * n, 2)) * np.asarray(reach)  ->  p = rng.uniform(-1.0, 1.0, size=(3 * n, 2)) * np.asarray(reach)
 : Generator.uniform fills the array from one stream in order, so batches of 3n pairs are the same pairs in the same order as batches of 2n (the loop draws the next batch from where the last ended); the kept pairs are the stream's accepted pairs in order and the first n are returned either way (test_synthetic_oracles.py checks them against pairs drawn one by one)
 ? plugins/planning/qdframe_planning/synthetic.py | KinematicExecutor.__init__ | self.actions = np.asarray(actions, dtype=float)  ->  self.actions = np.asarray(actions, )
@@ -52,3 +52,9 @@
 : the f and F formats differ only for inf and nan (inf / INF); controllers are sums of whole step counts (trajectory_doc's len(episode.steps)), and group_stats keeps groups of 2 runs or more, so the mean and the t half width are always finite
 ? plugins/planning/qdframe_planning/outputs.py | _between_table | f"{_ci(g['controllers'], '{:.1f}')} | {_ci(g['path_ratio'])} | {_ci(g['energy'], '{:.1f}')} "  ->  f"{_ci(g['controllers'], '{:.1F}')} | {_ci(g['path_ratio'])} | {_ci(g['energy'], '{:.1f}')} "
 : 'the f and F formats differ only for inf and nan (inf / INF); this cell is the mean and t half width over 2 or more repertoires (between_repertoires) of group_stats'' controllers means, themselves means of sums of whole step counts: always finite'
+? plugins/planning/qdframe_planning/commands.py | PlanStage.run | (out / "summary.json").write_text(json.dumps(plain(pooled), indent=1))  ->  (out / "summary.json").write_text(json.dumps(plain(pooled), indent=None))
+: 'only the JSON''s layout (indent): every variant parses to the same document'
+? plugins/planning/qdframe_planning/commands.py | PlanStage.run | (out / "summary.json").write_text(json.dumps(plain(pooled), indent=1))  ->  (out / "summary.json").write_text(json.dumps(plain(pooled), ))
+: 'only the JSON''s layout (indent): every variant parses to the same document'
+? plugins/planning/qdframe_planning/commands.py | PlanStage.run | (out / "summary.json").write_text(json.dumps(plain(pooled), indent=1))  ->  (out / "summary.json").write_text(json.dumps(plain(pooled), indent=2))
+: 'only the JSON''s layout (indent): every variant parses to the same document'

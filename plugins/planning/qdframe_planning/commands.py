@@ -115,10 +115,14 @@ class PlanStage:
 
         if isinstance(self.plan, dict):
             data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")
-            files = [resolve_arena_path(data.get("arena", ""), self.base_dir)]
+            files, base = [], self.base_dir
         else:
             data = read_plan_dict(self.plan, self.overrides)
-            files = [Path(self.plan), resolve_arena_path(data.get("arena", ""), Path(self.plan).parent)]
+            files, base = [Path(self.plan)], Path(self.plan).parent
+        arena = data.get("arena")
+        if not isinstance(arena, str) or not arena:
+            return files  # no arena file named (not its folder: a folder has no contents to digest); the run says so
+        files.append(resolve_arena_path(arena, base))
         extra = map_file(files[-1])
         return files + ([extra] if extra is not None and extra.exists() else [])  # a missing one: load_arena says so
 
