@@ -115,3 +115,15 @@ def test_a_box_exactly_foot_reach_from_the_path_is_not_within_it():
         return robot(0, 0.0)[1]
 
     assert hits(0.25) == 0 and hits(0.2500001) == 1
+
+
+@pytest.mark.xfail(strict=True, reason="known: _terrain_hits measures the distance from 20 evenly spaced points of "
+                                      "the move, not from the path, so a box within foot_reach of the path between "
+                                      "two of them is missed")
+def test_a_box_within_foot_reach_of_the_path_between_two_samples_is_hit():
+    # a 1 m move along y = 1; a 2 mm box 0.045 m beside its middle, within the 0.05 m reach of the path,
+    # but 0.052 m from the nearest of the points at x = 1 + k / 19
+    actions = np.array([[1.0, 0.0, 0.0]])
+    robot = KinematicExecutor(actions, np.zeros((0, 4)), [1.0, 1.0, 0.0], noise=(0.0, 0.0),
+                              terrain=terrain((1.5, 1.046, 0.001, 0.001, 1.0)))
+    assert robot(0, 0.0)[1] == 1
