@@ -58,3 +58,5 @@
 : 'only the JSON''s layout (indent): every variant parses to the same document'
 ? plugins/planning/qdframe_planning/commands.py | PlanStage.run | (out / "summary.json").write_text(json.dumps(plain(pooled), indent=1))  ->  (out / "summary.json").write_text(json.dumps(plain(pooled), indent=2))
 : 'only the JSON''s layout (indent): every variant parses to the same document'
+? plugins/planning/qdframe_planning/commands.py | _is_arena | return ({"start", "goals"} <= set(raw) and bool(set(raw) & {"size", "map"})  ->  return ({"start", "goals"} < set(raw) and bool(set(raw) & {"size", "map"})
+: a subset and a proper subset differ only when the keys are exactly start and goals, and then the next condition (size or map among the keys) is false either way

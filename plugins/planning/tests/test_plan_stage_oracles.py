@@ -121,3 +121,11 @@ def test_the_plan_command_never_replaces_a_folder_holding_its_repertoire(tmp_pat
         PlanCommand().run(args)
     assert str(err.value) == f"{out}: holds this command's input {run.resolve()}; choose another output folder"
     assert (run / "run.json").exists()
+
+
+def test_check_file_reports_an_arena_s_width_and_height(tmp_path):
+    # centred, so the bounds are (-3, -1.5, 3, 1.5): width xmax - xmin, height ymax - ymin
+    path = tmp_path / "arena.yaml"
+    path.write_text(yaml.safe_dump({"size": [6, 3], "origin": "centre", "start": [0, 0, 0], "goals": [[2, 1]],
+                                    "walls": [{"min": [-1, -1], "max": [-0.5, 1]}]}))
+    assert PlanCommand().check_file(str(path), []) == f"{path}: ok (arena 6 x 3 m, 1 wall(s), 1 goal(s))"
