@@ -86,7 +86,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_checkpoint.py"]),
     "recipe": ("qdframe/recipe.py", ".", ["tests/test_recipe.py"]),
     "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py"]),
-    "astar": (f"{PLANNING}/qdframe_planning/astar.py", PLANNING, [f"{PLANNING}/tests/test_astar.py"]),
+    "astar": (f"{PLANNING}/qdframe_planning/astar.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_astar_oracles2.py"]),
     "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py"]),
     "bo": (f"{PLANNING}/qdframe_planning/bo.py", PLANNING, [f"{PLANNING}/tests/test_bo.py"]),
     "fitness": (f"{HEXAPOD}/qdframe_hexapod/fitness.py", HEXAPOD,
