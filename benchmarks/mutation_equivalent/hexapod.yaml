@@ -155,3 +155,24 @@
 "plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.render | Image.fromarray(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]).save(path)  ->  Image.fromarray(np.asarray(rgba, ).reshape(height, width, 4)[:, :, :3]).save(path)": >-
   the installed pybullet is built with numpy (isNumpyEnabled): getCameraImage returns the pixels
   as a uint8 array already.
+"plugins/hexapod/qdframe_hexapod/robot.py | _num | return f\"{v:.15f}\".rstrip(\"0\").rstrip(\".\") or \"0\"  ->  return f\"{v:.15f}\".rstrip(\"XX0XX\").rstrip(\".\") or \"0\"": >-
+  str.rstrip takes a set of characters: 'XX0XX' is {X, 0}, and a formatted number has no X: the
+  same as rstrip('0').
+"plugins/hexapod/qdframe_hexapod/robot.py | _num | return f\"{v:.15f}\".rstrip(\"0\").rstrip(\".\") or \"0\"  ->  return f\"{v:.15f}\".rstrip(\"0\").rstrip(\"XX.XX\") or \"0\"": >-
+  str.rstrip takes a set of characters: 'XX.XX' is {X, .}, and a formatted number has no X: the
+  same as rstrip('.').
+"plugins/hexapod/qdframe_hexapod/robot.py | _num | return f\"{v:.15f}\".rstrip(\"0\").rstrip(\".\") or \"0\"  ->  return f\"{v:.15f}\".rstrip(\"0\").rstrip(\".\") or \"XX0XX\"": >-
+  f'{v:.15f}' always has digits before its point: rstrip('0') stops at the point and rstrip('.')
+  removes only the point, so the result is never empty and the 'or' fallback is never taken.
+"plugins/hexapod/qdframe_hexapod/robot.py | _link | collides: bool = True) -> str:  ->  collides: bool = False) -> str:": >-
+  every call of _link (coxa, femur and tibia in urdf_text) passes collides; the default is never
+  used.
+"plugins/hexapod/qdframe_hexapod/robot.py | urdf_text | _link(tibia, m * spec.tibia_mass, \"z\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),  ->  _link(tibia, m * spec.tibia_mass, None, spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),": >-
+  _link tests axis == "x" only; any other value (None, 'XXzXX', 'Z') takes the same -z branch as
+  'z'.
+"plugins/hexapod/qdframe_hexapod/robot.py | urdf_text | _link(tibia, m * spec.tibia_mass, \"z\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),  ->  _link(tibia, m * spec.tibia_mass, \"XXzXX\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),": >-
+  _link tests axis == "x" only; any other value (None, 'XXzXX', 'Z') takes the same -z branch as
+  'z'.
+"plugins/hexapod/qdframe_hexapod/robot.py | urdf_text | _link(tibia, m * spec.tibia_mass, \"z\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),  ->  _link(tibia, m * spec.tibia_mass, \"Z\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),": >-
+  _link tests axis == "x" only; any other value (None, 'XXzXX', 'Z') takes the same -z branch as
+  'z'.

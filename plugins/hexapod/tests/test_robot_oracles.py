@@ -27,3 +27,14 @@ def test_the_urdf_cache_is_a_folder_of_the_temp_dir_keyed_by_the_spec(tmp_path, 
     assert re.fullmatch(r"crab_[0-9a-f]{12}\.urdf", path.name), path.name
     assert path.read_text() == urdf_text(spec)
     assert urdf_path(replace(spec, body_mass=1.6)).name != path.name
+
+
+def test_a_hip_on_the_body_axis_is_a_right_leg():
+    """'a leg with hip y > 0 is a left leg': y = 0 is not, and points to -y."""
+    import math
+
+    from qdframe_hexapod.robot import LeggedSpec
+
+    spec = LeggedSpec(hips=((0.1, 0.0), (0.0, 1e-9)), splays=(0.0, 0.0))
+    assert not spec.is_left(0) and spec.is_left(1)
+    assert spec.leg_direction(0) == -math.pi / 2 and spec.leg_direction(1) == math.pi / 2
