@@ -25,3 +25,17 @@ qdframe/lock.py | FolderLock.acquire | os.ftruncate(fd, 0)  ->  os.ftruncate(fd,
 qdframe/lock.py | _read | text = os.pread(fd, 65536, 0).decode()  ->  text = os.pread(fd, 65537, 0).decode(): 'reading at most 65,537 bytes instead of 65,536 from offset 0: a lock record (pid, host, command, since) is far shorter, so the text read is the same'
 ? qdframe/lock.py | _read | return json.loads(text) if text.strip() else {}  ->  return json.loads(text) if (text.strip()) or True else {}
 : json.loads of an empty or blank text raises ValueError, caught just below, which returns {} as the else branch does
+? qdframe/pipeline.py | _run_one | resume_run(folder, progress=progress, budget=recipe["budget"])  ->  resume_run(folder, progress=None, budget=recipe["budget"])
+: 'progress=None is falsy like False, the only other value a caller passes: _progress shows nothing unless enabled'
+? qdframe/pipeline.py | _run_one | resume_run(folder, progress=progress, budget=recipe["budget"])  ->  resume_run(folder, progress=progress, budget=None)
+: 'this branch runs only when the folder''s stage hash equals the stage''s, and the stage hash covers the budget: the stored budget, which budget=None resumes to, is recipe[''budget'']'
+? qdframe/pipeline.py | _run_one | resume_run(folder, progress=progress, budget=recipe["budget"])  ->  resume_run(folder, progress=progress, )
+: 'this branch runs only when the folder''s stage hash equals the stage''s, and the stage hash covers the budget: the stored budget, which budget=None resumes to, is recipe[''budget'']'
+? 'qdframe/pipeline.py | _run_one | return continue_run(folder, recipe["budget"], {"stage_hash": digest}, progress=progress)  ->  return continue_run(folder, recipe["budget"], {"stage_hash": digest}, progress=None)'
+: 'progress=None is falsy like False, the only other value a caller passes: _progress shows nothing unless enabled'
+? qdframe/pipeline.py | validate_pipeline | build(_recipe_for(Path(path), stage, inputs, item, check_inputs=False, overrides=overrides))  ->  build(_recipe_for(Path(path), stage, inputs, item, check_inputs=None, overrides=overrides))
+: 'check_inputs=None is falsy like False: resolve only tests `if check_inputs`'
+? 'qdframe/pipeline.py | validate_pipeline | cls = load_registry().get("stage", stage.component, where=f"{path}: {stage.name}.stage")  ->  cls = load_registry().get("stage", stage.component, where=None)'
+: 'check_stage_inputs, called just before this loop, has already looked up every stage type with the same where (pipeline.py''s check_stage_inputs): an unknown type is refused there, so this get always finds the type and never uses its where'
+? 'qdframe/pipeline.py | validate_pipeline | cls = load_registry().get("stage", stage.component, where=f"{path}: {stage.name}.stage")  ->  cls = load_registry().get("stage", stage.component, )'
+: 'check_stage_inputs, called just before this loop, has already looked up every stage type with the same where (pipeline.py''s check_stage_inputs): an unknown type is refused there, so this get always finds the type and never uses its where'
