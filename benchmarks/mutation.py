@@ -110,7 +110,9 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "outputs": ("qdframe/outputs.py", ".", ["tests/test_outputs.py", "tests/test_lock.py", "tests/test_run_machinery_cases.py", "tests/test_outputs_oracles.py"]),
     "lock": ("qdframe/lock.py", ".", ["tests/test_lock.py", "tests/test_run_machinery_cases.py", "tests/test_lock_oracles.py"]),
     "names": ("qdframe/names.py", ".", ["tests/test_names.py", "tests/test_run_machinery_cases.py"]),
-    "pipeline": ("qdframe/pipeline.py", ".", ["tests/test_pipeline.py", "tests/test_names.py", "tests/test_run_machinery_cases.py"]),
+    "pipeline": ("qdframe/pipeline.py", ".", ["tests/test_pipeline.py", "tests/test_names.py", "tests/test_run_machinery_cases.py",
+                                              "tests/test_pipeline_oracles.py", f"{PLANNING}/tests/test_plan_stage_validation.py",
+                                              "tests/test_run_extension.py::test_a_pipeline_extends_a_stage_whose_budget_grew_and_reruns_any_other_change"]),
     "stages": ("qdframe/stages.py", ".", ["tests/test_compare_stage.py", "tests/test_run_machinery_cases.py", "tests/test_stages_oracles.py"]),
     "run": ("qdframe/run.py", ".", ["tests/test_run.py", "tests/test_interrupts.py", "tests/test_run_machinery_cases.py"] + LOOP_TESTS[-4:]),
     "status": ("qdframe/status.py", ".", ["tests/test_cli.py", "tests/test_outputs.py", "tests/test_run_machinery_cases.py"]),
@@ -180,11 +182,16 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     # -- the rest of the core and the plugins -----------------------------------------------------
     "build": ("qdframe/build.py", ".", ["tests/test_recipe.py", "tests/test_algorithm.py", "tests/test_core_oracles.py"]),
     "registry": ("qdframe/plugins.py", ".", ["tests/test_plugins.py", "tests/test_core_oracles.py"]),
-    "task": ("qdframe/task.py", ".", ["tests/test_executors.py", "tests/test_algorithm.py", "tests/test_core_oracles.py"]),
+    # task: without tests/test_executors.py, whose pools and sleeps make each mutant a minute or
+    # two (every executor test calls Task.evaluate); the score is a lower bound of the suite's
+    "task": ("qdframe/task.py", ".", ["tests/test_algorithm.py", "tests/test_core_oracles.py",
+                                      "tests/test_executor_base_oracles.py", "tests/test_serial_oracles.py"]),
     "core_robot": ("qdframe/robot.py", ".", [f"{PLANNING}/tests/test_plugin_components.py", "tests/test_core_oracles.py"]),
     "neighbours": ("qdframe/neighbours.py", ".", ["tests/test_scores.py", "tests/test_containers.py", "tests/test_core_oracles.py"]),
     "functions": ("qdframe/tasks/functions.py", ".", ["tests/test_reference.py", "tests/test_algorithm.py", "tests/test_core_oracles.py", "tests/test_functions_oracles.py"]),
-    "arm": ("qdframe/tasks/arm.py", ".", ["tests/test_algorithm.py", "tests/test_tutorials.py", "tests/test_core_oracles.py"]),
+    # arm: not tests/test_tutorials.py, which runs whole tutorials (minutes a mutant) and reads the
+    # plugin packages the scratch copy leaves out; the score is a lower bound of the suite's
+    "arm": ("qdframe/tasks/arm.py", ".", ["tests/test_algorithm.py", "tests/test_core_oracles.py"]),
     "hexapod_robot": (f"{HEXAPOD}/qdframe_hexapod/robot.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_damage.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_robot_oracles.py"]),
     "layer1_study": (f"{HEXAPOD}/qdframe_hexapod/layer1_study.py", HEXAPOD, [f"{HEXAPOD}/tests/test_layer1_study.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
     "versatility": (f"{HEXAPOD}/qdframe_hexapod/versatility.py", HEXAPOD, [f"{HEXAPOD}/tests/test_layer1_study.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
@@ -349,7 +356,7 @@ def main(argv: list[str] | None = None) -> int:
               + "\n  ".join(unlisted))
         return 1
     work = args.work or Path(tempfile.mkdtemp(prefix="qdframe-mutation-"))
-    rows, survivors, excluded, broken = [], [], [], []
+    rows, survivors, excluded, broken, partial = [], [], [], [], []
     for name in args.modules or list(MODULES):
         if args.report and not (work / name / "mutants").exists():
             continue
@@ -362,6 +369,12 @@ def main(argv: list[str] | None = None) -> int:
                   f"not scored", flush=True)
             broken.append(name)
             continue
+        # a run stopped part-way (--report on it): the mutants not run yet are left out of the
+        # score and counted apart; such a module is never recorded
+        not_run = sum(s == "not checked" for s in status.values())
+        status = {m: s for m, s in status.items() if s != "not checked"}
+        if not_run:
+            partial.append(name)
         # a mutant that makes a test raise KeyboardInterrupt (qdframe/interrupts.py's) is reported
         # "interrupted by user": its tests did not pass, so it is killed
         killed_statuses = ("killed", "check was interrupted by user")
@@ -384,7 +397,8 @@ def main(argv: list[str] | None = None) -> int:
         total = len(status) - equiv
         rows.append((name, killed, total, equiv, timeouts, killed / total if total else float("nan")))
         survivors += live
-        print(f"{name}: {killed} / {total} killed, {equiv} equivalent excluded", flush=True)
+        print(f"{name}: {killed} / {total} killed, {equiv} equivalent excluded"
+              + (f" (partial: {not_run} more mutants not run)" if not_run else ""), flush=True)
     print(f"\n| module | killed / total | score | of which timeouts | equivalent (excluded) |\n|---|---:|---:|---:|---:|")
     for name, killed, total, equiv, timeouts, score in rows:
         print(f"| {name} | {killed} / {total} | {100 * score:.1f} % | {timeouts} | {equiv} |")
@@ -398,6 +412,9 @@ def main(argv: list[str] | None = None) -> int:
     recorded = json.loads(SCORES.read_text()) if SCORES.exists() else {}
     if args.record:
         for name, killed, total, equiv, timeouts, score in rows:
+            if name in partial:
+                print(f"{name}: not recorded, its run is partial")
+                continue
             recorded[name] = {"killed": killed, "total": total, "equivalent": equiv, "score": round(score, 4)}
         SCORES.write_text(json.dumps(dict(sorted(recorded.items())), indent=1) + "\n")
         print(f"Recorded {len(rows)} module(s) in {SCORES}")
