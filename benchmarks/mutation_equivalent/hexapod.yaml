@@ -176,3 +176,71 @@
 "plugins/hexapod/qdframe_hexapod/robot.py | urdf_text | _link(tibia, m * spec.tibia_mass, \"z\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),  ->  _link(tibia, m * spec.tibia_mass, \"Z\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),": >-
   _link tests axis == "x" only; any other value (None, 'XXzXX', 'Z') takes the same -z branch as
   'z'.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | s.compiler.fusestatic = False  ->  s.compiler.fusestatic = None": >-
+  the model has no static body to fuse (every link has a joint, the body the free joint added
+  before compiling); measured: the same bodies, geoms, masses, inertias and positions with
+  fusestatic on.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | s.compiler.fusestatic = False  ->  s.compiler.fusestatic = True": >-
+  the model has no static body to fuse (every link has a joint, the body the free joint added
+  before compiling); measured: the same bodies, geoms, masses, inertias and positions with
+  fusestatic on.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (1 >> (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body": >-
+  all_legs becomes -2 (every bit but bit 0): robot geoms' contype bits are 0..n_legs, so the
+  world's conaffinity (-1) and a leg's (-2 & ~its bit) meet the same robot geoms as bits 0..n_legs
+  and 1..n_legs minus its own do.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (1 << (spec.n_legs + 2)) - 2  # bits 1..n_legs; bit 0 is the body": >-
+  all_legs gains bit n_legs + 1, which is no robot geom's contype (bits 0..n_legs): the same pairs
+  collide.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | leg = int(name[3:name.index(\"_\")]) if name.startswith(\"leg\") else -1  ->  leg = int(name[3:name.rindex(\"_\")]) if name.startswith(\"leg\") else -1": >-
+  the geoms' parent names are 'leg{i}_{segment}' with one underscore: index and rindex find the
+  same one.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | g.friction = [spec.foot_friction, 0.0, 0.0]  ->  g.friction = [spec.foot_friction, 0.0, 1.0]": >-
+  every geom has MuJoCo's default condim 3: only the sliding coefficient (index 0) enters a
+  contact; the torsional and rolling ones (1, 2) are read with condim 4 and 6 only.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=2, friction=[friction, 0.0, 0.0], rgba=rgba)": >-
+  the world geoms' priority only has to exceed the robot geoms' 0 for their friction to be the
+  contact's: 2 does as 1.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=1, friction=[friction, 1.0, 0.0], rgba=rgba)": >-
+  every geom has MuJoCo's default condim 3: only the sliding coefficient (index 0) enters a
+  contact; the torsional and rolling ones (1, 2) are read with condim 4 and 6 only.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=1, friction=[friction, 0.0, 1.0], rgba=rgba)": >-
+  every geom has MuJoCo's default condim 3: only the sliding coefficient (index 0) enters a
+  contact; the torsional and rolling ones (1, 2) are read with condim 4 and 6 only.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], None, [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
+  add_geom(pos=None) leaves MjSpec's default position, the origin: the compiled floor's geom_pos
+  is (0, 0, 0) (test_mujoco_oracles reads it).
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], [0, 0, 0], None, spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
+  add_geom(quat=None) leaves MjSpec's default orientation, the identity: the compiled floor's
+  geom_quat is (1, 0, 0, 0) (test_mujoco_oracles reads it).
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], [0, 0, 0], [2, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
+  MuJoCo normalises quaternions when compiling: (2, 0, 0, 0) is (1, 0, 0, 0).
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator.__init__ | gui: bool = False,  ->  gui: bool = True,": >-
+  MujocoSimulator never reads gui (taken for the contract; play() opens the viewer whatever it
+  is).
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator.__init__ | self._box = np.full(m.ngeom, -1)  ->  self._box = np.full(m.ngeom, -2)": >-
+  the non-box entries of _box are only ever compared with >= 0 (on_box, second), which -1 and -2
+  both fail, and are never returned (which is taken where on_box).
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 0) | (box[:, 1] > 0)": >-
+  box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
+  before the boxes), and _box is -1 for every other geom.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 0) | (box[:, 1] >= 1)": >-
+  box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
+  before the boxes), and _box is -1 for every other geom.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] > 0) | (box[:, 1] >= 0)": >-
+  box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
+  before the boxes), and _box is -1 for every other geom.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 1) | (box[:, 1] >= 0)": >-
+  box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
+  before the boxes), and _box is -1 for every other geom.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | second = box[:, 1] >= 0  # the box is geom 2, the robot link geom 1  ->  second = box[:, 1] > 0  # the box is geom 2, the robot link geom 1": >-
+  box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
+  before the boxes), and _box is -1 for every other geom.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | second = box[:, 1] >= 0  # the box is geom 2, the robot link geom 1  ->  second = box[:, 1] >= 1  # the box is geom 2, the robot link geom 1": >-
+  box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
+  before the boxes), and _box is -1 for every other geom.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (2 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body": >-
+  all_legs gains bit n_legs + 1, which is no robot geom's contype (bits 0..n_legs): the same pairs
+  collide.
+"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | g.friction = [spec.foot_friction, 0.0, 0.0]  ->  g.friction = [spec.foot_friction, 1.0, 0.0]": >-
+  every geom has MuJoCo's default condim 3: only the sliding coefficient (index 0) enters a
+  contact; the torsional and rolling ones (1, 2) are read with condim 4 and 6 only.

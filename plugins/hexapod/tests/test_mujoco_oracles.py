@@ -264,6 +264,10 @@ def test_mujoco_world_geoms_as_built():
     assert all(model.geom_contype[g] == 0 for g in world)
     assert all(model.geom_conaffinity[g] & model.geom_contype[r] for g in world for r in robot)
     assert all(model.geom_conaffinity[r] == 0 for r in robot)
+    # its servo defaults: tau 0.03 s, kv 1, at 240 Hz: gain kv / tau on the target
+    np.testing.assert_allclose(model.actuator_gainprm[:, 0], 1.0 / 0.03)
+    np.testing.assert_allclose(model.actuator_biasprm[:, :3], np.tile([0.0, -1.0 / 0.03, -1.0], (18, 1)))
+    assert model.opt.timestep == 1 / 240
     with make_simulator("mujoco") as s:  # the simulator's default too
         m = s.model
         assert all(m.geom_conaffinity[g] == 0 for g in range(m.ngeom) if m.geom_bodyid[g] > 0)
