@@ -185,7 +185,8 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     # task: without tests/test_executors.py, whose pools and sleeps make each mutant a minute or
     # two (every executor test calls Task.evaluate); the score is a lower bound of the suite's
     "task": ("qdframe/task.py", ".", ["tests/test_algorithm.py", "tests/test_core_oracles.py",
-                                      "tests/test_executor_base_oracles.py", "tests/test_serial_oracles.py"]),
+                                      "tests/test_executor_base_oracles.py", "tests/test_serial_oracles.py",
+                                      "tests/test_evaluation_oracles.py"]),
     "core_robot": ("qdframe/robot.py", ".", [f"{PLANNING}/tests/test_plugin_components.py", "tests/test_core_oracles.py"]),
     "neighbours": ("qdframe/neighbours.py", ".", ["tests/test_scores.py", "tests/test_containers.py", "tests/test_core_oracles.py"]),
     "functions": ("qdframe/tasks/functions.py", ".", ["tests/test_reference.py", "tests/test_algorithm.py", "tests/test_core_oracles.py", "tests/test_functions_oracles.py"]),

@@ -446,3 +446,11 @@ qdframe/variation.py | _mates | return (np.arange(n) + offset) % n  ->  return (
 'qdframe/variation.py | SBX.__call__ | with np.errstate(divide="ignore"):  ->  with np.errstate(divide=None):': 'nothing in it divides by zero: au = alpha u is in [0, 2) (alpha in [1, 2], u in [0, 1)), so 2 - au > 0, and 1 / e has e = eta + 1 >= 1: no warning to silence'
 ? qdframe/variation.py | SBX.__call__ | beta = np.where(au <= 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))  ->  beta = np.where(au < 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))
 : 'at au == 1 both branches give beta = 1: 1 ** (1 / e) and (1 / (2 - 1)) ** (1 / e)'
+? qdframe/task.py | Evaluation.__post_init__ | self.fitness = np.asarray(self.fitness, dtype=float).reshape(-1)  ->  self.fitness = np.asarray(self.fitness, dtype=float).reshape(-2)
+: 'numpy 2 reads any negative size in reshape as the one to infer: reshape(-2) is reshape(-1)'
+? qdframe/task.py | Evaluation.__post_init__ | width = descriptors.shape[-1] if n == 0 and descriptors.ndim == 2 else -1  ->  width = descriptors.shape[+1] if n == 0 and descriptors.ndim == 2 else -1
+: the index is used only where descriptors.ndim == 2, where shape[1] is shape[-1]
+? qdframe/task.py | Evaluation.__post_init__ | width = descriptors.shape[-1] if n == 0 and descriptors.ndim == 2 else -1  ->  width = descriptors.shape[-1] if n == 0 and descriptors.ndim == 2 else -2
+: 'numpy 2 reads any negative size in reshape as the one to infer: reshape(n, -2) is reshape(n, -1)'
+qdframe/task.py | Evaluation.__post_init__ | self.valid = np.ones(n, dtype=bool)  ->  self.valid = np.ones(n, dtype=None): 'the next line converts valid with np.asarray(..., dtype=bool): float ones become True'
+qdframe/task.py | Evaluation.__post_init__ | self.valid = np.ones(n, dtype=bool)  ->  self.valid = np.ones(n, ): 'the next line converts valid with np.asarray(..., dtype=bool): float ones become True'
