@@ -12,15 +12,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from inprocess import cli  # tests/support
 
 REPO = Path(__file__).resolve().parents[1]
 QUICK = REPO / "recipes" / "quick-sphere.yaml"
 ARM = REPO / "recipes" / "ns-arm.yaml"
 
 
-def qdframe(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "qdframe.cli", *map(str, args)], capture_output=True,
-                          text=True, cwd=cwd)
+def qdframe(*args, cwd=None) -> subprocess.CompletedProcess:
+    """``qdframe ARGS`` in this process (tests/support/inprocess.py); the tests of unwritable
+    folders below start a real process, to drop its capabilities."""
+    return cli(*args, cwd=cwd)
 
 
 def error_line(r) -> str:

@@ -5,13 +5,12 @@ metric files read with the csv module)."""
 import csv
 import json
 import math
-import subprocess
-import sys
 from itertools import combinations
 from pathlib import Path
 
 import numpy as np
 import pytest
+from inprocess import cli  # tests/support
 
 from scipy.stats import mannwhitneyu
 
@@ -58,9 +57,9 @@ def seeds(tmp_path_factory):
     root = tmp_path_factory.mktemp("groups")
     for group, sigma in (("narrow", 0.05), ("wide", 0.2)):
         for seed in (1, 2, 3):
-            r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(QUICK), "--set", f"seed={seed}",
+            r = cli("run", str(QUICK), "--set", f"seed={seed}",
                                 "--set", "budget.generations=6", "--set", f"variation.0.sigma={sigma}",
-                                "--out", str(root / group / f"seed{seed}"), "--quiet"], capture_output=True, text=True)
+                                "--out", str(root / group / f"seed{seed}"), "--quiet")
             assert r.returncode == 0, r.stderr
     return root
 
@@ -91,8 +90,8 @@ def test_group_curves_are_the_percentiles_of_the_runs(seeds):
 
 
 def test_compare_command_with_groups(seeds, tmp_path):
-    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), str(seeds / "wide"),
-                        "--out", str(tmp_path / "cmp")], capture_output=True, text=True)
+    r = cli("compare", str(seeds / "narrow"), str(seeds / "wide"),
+                        "--out", str(tmp_path / "cmp"))
     assert r.returncode == 0, r.stderr
     table = (tmp_path / "cmp" / "comparison.md").read_text()
     sizes = {}
@@ -119,18 +118,17 @@ def test_compare_at_a_generation_reads_the_runs_there(seeds, tmp_path):
     6-generation run of the same seed is at generation 3, and compare --generation 3 reads the
     longer runs there (their metric rows, read here with the csv module)."""
     short = tmp_path / "short"
-    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(QUICK), "--set", "seed=1",
+    r = cli("run", str(QUICK), "--set", "seed=1",
                         "--set", "budget.generations=3", "--set", "variation.0.sigma=0.05",
-                        "--out", str(short), "--quiet"], capture_output=True, text=True)
+                        "--out", str(short), "--quiet")
     assert r.returncode == 0, r.stderr
     with open(short / "metrics.csv", newline="") as fh:
         last = list(csv.DictReader(fh))[-1]
     at3 = _row(seeds / "narrow" / "seed1", 3)
     assert {k: last[k] for k in ("size", "qd_score", "mean_fitness")} == \
         {k: at3[k] for k in ("size", "qd_score", "mean_fitness")}
-    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), str(seeds / "wide"),
-                        f"short={short}", "--generation", "3", "--out", str(tmp_path / "cmp")],
-                       capture_output=True, text=True)
+    r = cli("compare", str(seeds / "narrow"), str(seeds / "wide"),
+                        f"short={short}", "--generation", "3", "--out", str(tmp_path / "cmp"))
     assert r.returncode == 0, r.stderr
     table = (tmp_path / "cmp" / "comparison.md").read_text()
     assert table.startswith("Figures at generation 3 per group")
@@ -150,21 +148,21 @@ def test_compare_at_a_generation_reads_the_runs_there(seeds, tmp_path):
 
 
 def test_compare_at_a_generation_a_run_has_not_reached(seeds, tmp_path):
-    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), "--generation", "9",
-                        "--out", str(tmp_path / "cmp")], capture_output=True, text=True)
+    r = cli("compare", str(seeds / "narrow"), "--generation", "9",
+                        "--out", str(tmp_path / "cmp"))
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "has no generation 9 (it ran generations 0-6)" in r.stderr, r.stderr
     assert not (tmp_path / "cmp").exists()
-    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), "--generation", "-1",
-                        "--out", str(tmp_path / "cmp")], capture_output=True, text=True)
+    r = cli("compare", str(seeds / "narrow"), "--generation", "-1",
+                        "--out", str(tmp_path / "cmp"))
     assert r.returncode == 2 and "whole number >= 0, got -1" in r.stderr, r.stderr
 
 
 def test_mean_fitness_on_shared_cells_against_the_container_files(seeds, tmp_path):
     """Each run's mean fitness over the cells every run fills, from the container files read here
     with numpy (occupied masks intersected); the rank test on those; n/a where cells differ."""
-    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", str(seeds / "narrow"), str(seeds / "wide"),
-                        "--out", str(tmp_path / "cmp")], capture_output=True, text=True)
+    r = cli("compare", str(seeds / "narrow"), str(seeds / "wide"),
+                        "--out", str(tmp_path / "cmp"))
     assert r.returncode == 0, r.stderr
     files = {g: [np.load(f / "container.npz") for f in sorted((seeds / g).iterdir())] for g in ("narrow", "wide")}
     every = np.logical_and.reduce([z["container/occupied"].astype(bool) for zs in files.values() for z in zs])
@@ -182,12 +180,12 @@ def test_mean_fitness_on_shared_cells_against_the_container_files(seeds, tmp_pat
     test_line = next(l for l in table.splitlines() if l.startswith("| narrow vs wide |"))
     assert test_line.split(" | ")[-2] == f"U {t['u']:.1f}, p {t['p']:.3g}, A12 {t['a12']:.2f}"  # then the p floor
     other = tmp_path / "other"  # another grid: its cells are other regions
-    r = subprocess.run([sys.executable, "-m", "qdframe.cli", "run", str(QUICK), "--set", "budget.generations=2",
-                        "--set", "container.shape=[10, 10]", "--out", str(other), "--quiet"], capture_output=True, text=True)
+    r = cli("run", str(QUICK), "--set", "budget.generations=2",
+                        "--set", "container.shape=[10, 10]", "--out", str(other), "--quiet")
     assert r.returncode == 0, r.stderr
     for args in ([str(seeds / "narrow"), str(other), "--allow-mismatch"], [str(seeds / "narrow"), "--generation", "3"]):
-        r = subprocess.run([sys.executable, "-m", "qdframe.cli", "compare", *args, "--out", str(tmp_path / "n"),
-                            "--overwrite"], capture_output=True, text=True)
+        r = cli("compare", *args, "--out", str(tmp_path / "n"),
+                            "--overwrite")
         assert r.returncode == 0, r.stderr
         table = (tmp_path / "n" / "comparison.md").read_text()
         assert "Mean fitness on shared cells: n/a (given where every run is a grid run of one shape" in table
