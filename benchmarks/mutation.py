@@ -87,7 +87,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "recipe": ("qdframe/recipe.py", ".", ["tests/test_recipe.py", "tests/test_recipe_oracles2.py"]),
     "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py"]),
     "astar": (f"{PLANNING}/qdframe_planning/astar.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_astar_oracles2.py"]),
-    "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py"]),
+    "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py", f"{PLANNING}/tests/test_mcts_oracles2.py"]),
     "bo": (f"{PLANNING}/qdframe_planning/bo.py", PLANNING, [f"{PLANNING}/tests/test_bo.py"]),
     "fitness": (f"{HEXAPOD}/qdframe_hexapod/fitness.py", HEXAPOD,
                 [f"{HEXAPOD}/tests/test_fitness.py", f"{HEXAPOD}/tests/test_ablations.py::test_the_three_readings_against_the_tangent"]
