@@ -61,3 +61,27 @@ def test_a_recipe_is_read_as_utf_8_whatever_the_locale(tmp_path):
                          encoding="utf-8")
     assert out.returncode == 0, out.stderr
     assert "'task'" in out.stdout
+
+
+def quick(**changes):
+    raw = yaml.safe_load((REPO / "recipes" / "quick-sphere.yaml").read_text())
+    return resolve({**raw, **changes})
+
+
+def test_the_smallest_budget_and_cache_are_one_and_zero_is_refused_with_its_value():
+    import pytest
+
+    from qdframe.errors import RecipeError
+
+    assert quick(budget={"evaluations": 1})["budget"]["evaluations"] == 1
+    with pytest.raises(RecipeError) as e:
+        quick(budget={"evaluations": 0})
+    assert str(e.value) == "budget.evaluations: must be >= 1, got 0"
+    assert quick(evaluation={"cache_size": 1})["evaluation"]["cache_size"] == 1
+    with pytest.raises(RecipeError) as e:
+        quick(evaluation={"cache_size": 0})
+    assert str(e.value) == "evaluation.cache_size: must be >= 1, got 0"
+    with pytest.raises(RecipeError) as e:
+        quick(evaluation={"budget_counts": "simulated"})  # quick-sphere's budget is in generations
+    assert str(e.value) == ("evaluation.budget_counts: 'simulated' counts toward budget.evaluations; "
+                            "this budget is in generations (leave it out, or give budget.evaluations)")
