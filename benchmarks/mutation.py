@@ -85,7 +85,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
                   + props("a_loop_restored_into_a_fresh_object_asks_the_same")),
     "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_checkpoint.py"]),
     "recipe": ("qdframe/recipe.py", ".", ["tests/test_recipe.py", "tests/test_recipe_oracles2.py"]),
-    "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py"]),
+    "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py", "tests/test_schema_oracles2.py"]),
     "astar": (f"{PLANNING}/qdframe_planning/astar.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_astar_oracles2.py"]),
     "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py", f"{PLANNING}/tests/test_mcts_oracles2.py"]),
     "bo": (f"{PLANNING}/qdframe_planning/bo.py", PLANNING, [f"{PLANNING}/tests/test_bo.py"]),

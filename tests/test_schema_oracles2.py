@@ -1,0 +1,9 @@
+"""schema.describe's plurals: a list of mappings, not 'a list of dict' (values written here)."""
+
+from qdframe.schema import describe
+
+
+def test_a_list_of_mappings_and_a_mapping_of_names_to_mappings():
+    assert describe(list[dict]) == "a list of mappings"
+    assert describe(tuple[dict, ...]) == "a list of mappings"
+    assert describe(dict[str, dict]) == "a mapping of names to mappings"
