@@ -5,11 +5,10 @@ a pipeline turns a string into a folder name (the recipe's ``name``, a stage's `
 and writes nothing. (A plan's variant names and seeds: plugins/planning/tests/test_plan_file.py.)"""
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from inprocess import cli  # tests/support
 
 from qdframe.names import folder_name_problem
 
@@ -24,8 +23,8 @@ GOOD = ["layer1", "seed0", "hexapod-quick", "a.b", "x_1", "with space", "é" * 1
 
 
 def qdframe(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "qdframe.cli", *map(str, args)], capture_output=True,
-                          text=True, cwd=cwd)
+    """``qdframe ARGS`` in this process (tests/support/inprocess.py)."""
+    return cli(*args, cwd=cwd)
 
 
 def error_line(r) -> str:

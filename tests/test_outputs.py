@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from inprocess import cli  # tests/support
 
 from qdframe.errors import UserError
 from qdframe.outputs import MARKER, OutputFolder, folder_kind
@@ -17,8 +18,13 @@ QUICK = REPO / "recipes" / "quick-sphere.yaml"
 
 
 def qdframe(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "qdframe.cli", *map(str, args)], capture_output=True,
-                          text=True, cwd=cwd)
+    """``qdframe ARGS`` in this process (tests/support/inprocess.py)."""
+    return cli(*args, cwd=cwd)
+
+
+def process(*args):
+    """``qdframe ARGS`` in a process of its own: for a run that crashes or ends its process."""
+    return subprocess.run([sys.executable, "-m", "qdframe.cli", *map(str, args)], capture_output=True, text=True)
 
 
 def one_line_error(r, *parts):
@@ -159,7 +165,7 @@ FAULTY = ("seed: 1\nplugins: [qdtest_tasks]\ntask: {type: faulty, %s}\n"
 def test_a_run_failing_at_executor_start_leaves_no_folder(tmp_path, executor):
     recipe = tmp_path / "r.yaml"
     recipe.write_text(FAULTY % "broken_setup: true" + f"executor: {{type: {executor}}}\n")
-    r = qdframe("run", recipe, "--out", tmp_path / "out", "--quiet")
+    r = process("run", recipe, "--out", tmp_path / "out", "--quiet")
     assert r.returncode != 0 and "this task cannot start" in r.stderr
     assert not (tmp_path / "out").exists()
     assert qdframe("run", QUICK, "--out", tmp_path / "out", "--quiet").returncode == 0  # not in the way
@@ -170,8 +176,8 @@ def test_a_run_ended_by_its_evaluation_is_resumable_and_says_so(tmp_path):
 
     recipe = tmp_path / "r.yaml"
     recipe.write_text(FAULTY % "exit_on: 3")  # the 4th batch of a process ends it
-    assert qdframe("run", recipe, "--out", tmp_path / "out", "--quiet").returncode == 3
-    status = qdframe("status", tmp_path / "out")
+    assert process("run", recipe, "--out", tmp_path / "out", "--quiet").returncode == 3
+    status = process("status", tmp_path / "out")
     assert status.returncode == 0 and "stopped (its process" in status.stdout, status.stdout
     assert f"`qdframe resume {tmp_path / 'out'}` continues it" in status.stdout
     # checkpointed after the 3rd batch: run.json's generation is the last metrics row's
@@ -179,7 +185,7 @@ def test_a_run_ended_by_its_evaluation_is_resumable_and_says_so(tmp_path):
 
     assert json.loads((tmp_path / "out" / "run.json").read_text())["generation"] == 2
     assert read_metrics(tmp_path / "out")[-1]["generation"] == 2
-    assert qdframe("resume", tmp_path / "out", "--quiet").returncode == 0  # 3 batches: 3, 4, 5
+    assert process("resume", tmp_path / "out", "--quiet").returncode == 0  # 3 batches: 3, 4, 5
     (tmp_path / "whole.yaml").write_text(FAULTY % "exit_on: -1")
     assert qdframe("run", tmp_path / "whole.yaml", "--out", tmp_path / "whole", "--quiet").returncode == 0
     a, b = load_archive(tmp_path / "out"), load_archive(tmp_path / "whole")
