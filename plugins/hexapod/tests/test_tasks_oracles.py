@@ -73,3 +73,10 @@ def test_min_distance_decides_where_the_tangent_is_read(orientation):
     tangent = 2 * math.atan2(0.3, 0.6)
     ev = task.evaluate(np.full((1, 12), 0.5))
     np.testing.assert_allclose(ev.extras["orientation_error"], [0.4 - tangent], atol=1e-12)
+
+
+def test_min_distance_zero_is_taken():
+    """min_distance >= 0 m: 0 (every walk scored against its arc's tangent) is a legal setting."""
+    assert HexapodWalkTask(min_distance=0.0).min_distance == 0.0
+    with pytest.raises(ValueError, match=r"^min_distance must be >= 0 m, got -0\.01$"):
+        HexapodWalkTask(min_distance=-0.01)
