@@ -7,3 +7,9 @@ def test_a_list_of_mappings_and_a_mapping_of_names_to_mappings():
     assert describe(list[dict]) == "a list of mappings"
     assert describe(tuple[dict, ...]) == "a list of mappings"
     assert describe(dict[str, dict]) == "a mapping of names to mappings"
+
+
+def test_the_bare_builtins_dict_and_list():
+    assert describe(dict) == "a mapping"
+    assert describe(list) == "a list"
+    assert describe(list | None) == "a list or null"
