@@ -93,7 +93,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
                 [f"{HEXAPOD}/tests/test_fitness.py", f"{HEXAPOD}/tests/test_ablations.py::test_the_three_readings_against_the_tangent"]
                 + props("arrival_orientation_fitness_is_the_arc_tangent_error")),
     "gait": (f"{HEXAPOD}/qdframe_hexapod/gait.py", HEXAPOD, [f"{HEXAPOD}/tests/test_gait.py"]),
-    "primitives": (f"{HEXAPOD}/qdframe_hexapod/primitives.py", HEXAPOD, [f"{HEXAPOD}/tests/test_primitives.py"]),
+    "primitives": (f"{HEXAPOD}/qdframe_hexapod/primitives.py", HEXAPOD, [f"{HEXAPOD}/tests/test_primitives.py", f"{HEXAPOD}/tests/test_primitives_oracles2.py"]),
     # -- emitters and schedulers --------------------------------------------------------------
     "selection": ("qdframe/emitters/selection.py", ".", ["tests/test_emitters.py", "tests/test_selectors.py", "tests/test_emitter_oracles.py"]),
     "cma": ("qdframe/emitters/cma.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py", "tests/test_cma_oracles.py"]),
