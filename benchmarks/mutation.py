@@ -83,7 +83,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py"] + VARIATION_PROPS),
     "algorithm": ("qdframe/algorithm.py", ".", ["tests/test_algorithm.py", "tests/test_algorithm_oracles2.py"] + LOOP_TESTS
                   + props("a_loop_restored_into_a_fresh_object_asks_the_same")),
-    "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_checkpoint.py"]),
+    "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_checkpoint.py", "tests/test_checkpoint_oracles2.py"]),
     "recipe": ("qdframe/recipe.py", ".", ["tests/test_recipe.py", "tests/test_recipe_oracles2.py"]),
     "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py", "tests/test_schema_oracles2.py"]),
     "astar": (f"{PLANNING}/qdframe_planning/astar.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_astar_oracles2.py"]),
