@@ -107,3 +107,54 @@ def test_a_quiet_pipeline_stays_quiet_when_it_resumes_an_interrupted_stage(tmp_p
     assert run_quietly(path, out, capfd) == ["p: stage first: first reused", "p: stage runs: runs resumed"]
     assert json.loads((out / "runs" / "run.json").read_text())["status"] == "complete"
     assert run_quietly(path, out, capfd)[1] == "p: stage runs: runs reused"
+
+
+def stage_recipe(out, stage: str) -> dict:
+    import yaml
+
+    return yaml.safe_load((out / stage / "recipe.yaml").read_text())
+
+
+def test_a_recipes_own_inputs_are_kept_beside_the_stages(tmp_path, capfd):
+    """The recipe file names an earlier run of its own (init_from), the stage gives another:
+    the run's recipe has both, as absolute folders."""
+    from qdframe.recipe import load_recipe
+    from qdframe.run import start_run
+
+    (tmp_path / "seedrun.yaml").write_text(RECIPE.replace("generations: 4", "generations: 1"))
+    seedrun = start_run(load_recipe(tmp_path / "seedrun.yaml"), tmp_path / "seedrun", progress=False).path
+    path = pipeline(tmp_path, "  - name: first\n    recipe: r.yaml\n    set: [budget.generations=1]\n"
+                              "  - name: second\n    recipe: r2.yaml\n    inputs: {prior: first}\n")
+    (tmp_path / "r2.yaml").write_text(RECIPE + f"inputs: {{seedrun: {seedrun}}}\ninit_from: ${{inputs.seedrun}}\n")
+    out = tmp_path / "out"
+    run_quietly(path, out, capfd)
+    inputs = stage_recipe(out, "second")["inputs"]
+    assert inputs == {"seedrun": str(seedrun), "prior": str(out / "first")}
+
+
+def test_a_missing_input_folder_of_a_recipe_stage_is_refused(tmp_path):
+    path = pipeline(tmp_path, "  - name: runs\n    recipe: r2.yaml\n")
+    (tmp_path / "r2.yaml").write_text(RECIPE + f"inputs: {{gone: {tmp_path / 'nowhere'}}}\n")
+    with pytest.raises(UserError, match="nowhere"):
+        run_pipeline(path, tmp_path / "out", progress=False, log=lambda s: None)
+
+
+def test_a_bad_value_from_the_stages_set_is_said_to_come_from_it(tmp_path, capfd):
+    """The file alone (with the stage's inputs, which it reads) is fine; the stage's set: makes
+    the budget negative: the message says the value comes from set:, foreach or --set."""
+    path = pipeline(tmp_path, "  - name: first\n    recipe: r.yaml\n    set: [budget.generations=1]\n"
+                              "  - name: second\n    recipe: r2.yaml\n    inputs: {prior: first}\n"
+                              "    set: [budget.generations=-1]\n")
+    (tmp_path / "r2.yaml").write_text(RECIPE + "init_from: ${inputs.prior}\n")
+    with pytest.raises(RecipeError) as e:
+        run_pipeline(path, tmp_path / "out", progress=False, log=lambda s: None)
+    assert (f"{path}: stage second: {tmp_path / 'r2.yaml'} (a value of the stage's set: or foreach, or of --set): "
+            "budget.generations: must be >= 0, got -1") in str(e.value), str(e.value)
+
+
+def test_each_foreach_run_gets_its_own_value(tmp_path, capfd):
+    path = pipeline(tmp_path, "  - name: runs\n    recipe: r.yaml\n    set: [budget.generations=1]\n"
+                              "    foreach: {seed: [3, 8]}\n")
+    out = tmp_path / "out"
+    run_quietly(path, out, capfd)
+    assert [stage_recipe(out, f"runs/seed{s}")["seed"] for s in (3, 8)] == [3, 8]
