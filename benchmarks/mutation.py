@@ -80,7 +80,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "population": ("qdframe/containers/population.py", ".", CONTAINER_TESTS),
     "scores": ("qdframe/scores.py", ".", ["tests/test_scores.py"]),
     "selectors": ("qdframe/selectors.py", ".", ["tests/test_selectors.py"]),
-    "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py"] + VARIATION_PROPS),
+    "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py", "tests/test_variation_oracles2.py"] + VARIATION_PROPS),
     "algorithm": ("qdframe/algorithm.py", ".", ["tests/test_algorithm.py", "tests/test_algorithm_oracles2.py"] + LOOP_TESTS
                   + props("a_loop_restored_into_a_fresh_object_asks_the_same")),
     "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_checkpoint.py", "tests/test_checkpoint_oracles2.py"]),
