@@ -7,3 +7,19 @@ plugins/planning/qdframe_planning/astar.py | astar | nr, nc = r + dr, c + dc  ->
 : 'numpy 2 (2.4 here) reads any negative size in reshape as the unknown dimension, -2 as -1: the same (n, 3) array, and the same ValueError for a size not a multiple of 3'
 ? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.__init__ | self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)  ->  self.actions = np.asarray(actions, dtype=float).reshape(-1, )
 : the flat (3n,) array is empty exactly when there are no actions (the len check that follows), and __init__ ends with set_actions(self.actions), which reshapes it to the same (n, 3) float array before any use; a size not a multiple of 3 fails there with the same ValueError ('cannot reshape array of size k into shape (3)')
+? qdframe/containers/grid.py | Grid.cell_coords | frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)  ->  frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=None, neginf=0.0), 0.0, 1.0)
+: 'np.nan_to_num''s own default maps +inf (-inf) to the largest (most negative) float, which the clip to [0, 1] that follows turns into 1.0 (0.0), the value given: frac is the same array'
+? qdframe/containers/grid.py | Grid.cell_coords | frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)  ->  frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=None), 0.0, 1.0)
+: 'np.nan_to_num''s own default maps +inf (-inf) to the largest (most negative) float, which the clip to [0, 1] that follows turns into 1.0 (0.0), the value given: frac is the same array'
+? qdframe/containers/grid.py | Grid.cell_coords | frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)  ->  frac = np.clip(np.nan_to_num(frac, posinf=1.0, neginf=0.0), 0.0, 1.0)
+: 'np.nan_to_num''s default for nan is 0.0, the value given: frac is the same array'
+? qdframe/containers/grid.py | Grid.cell_coords | frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)  ->  frac = np.clip(np.nan_to_num(frac, nan=0.0, neginf=0.0), 0.0, 1.0)
+: 'np.nan_to_num''s own default maps +inf (-inf) to the largest (most negative) float, which the clip to [0, 1] that follows turns into 1.0 (0.0), the value given: frac is the same array'
+? qdframe/containers/grid.py | Grid.cell_coords | frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)  ->  frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, ), 0.0, 1.0)
+: 'np.nan_to_num''s own default maps +inf (-inf) to the largest (most negative) float, which the clip to [0, 1] that follows turns into 1.0 (0.0), the value given: frac is the same array'
+? qdframe/containers/grid.py | Grid.cell_coords | frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)  ->  frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=2.0, neginf=0.0), 0.0, 1.0)
+: '+inf becomes 2.0 instead of 1.0, and the clip to [0, 1] that follows turns it into 1.0: frac is the same array'
+? qdframe/containers/grid.py | Grid.cell_coords | frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)  ->  frac = np.clip(np.nan_to_num(frac, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 2.0)
+: 'frac is clipped to [0, 2] instead of [0, 1]: a far-out descriptor gets floor(frac * dims) of up to 2 * dims instead of dims, and the return''s np.clip(coords, 0, dims - 1) gives dims - 1 either way (non-finite rows were already mapped into [0, 1]): the same coords'
+? qdframe/containers/grid.py | Grid.cell_coords | return np.clip(coords, 0, dims - 1), inside  ->  return np.clip(coords, None, dims - 1), inside
+: 'coords = floor(frac * dims + 1e-9) with frac already clipped to >= 0 is never negative, so the lower bound 0 of the final clip never acts: np.clip(coords, None, dims - 1) is the same array'
