@@ -180,7 +180,8 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "synthetic": (f"{PLANNING}/qdframe_planning/synthetic.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_synthetic_oracles.py"]),
     "plan_stage": (f"{PLANNING}/qdframe_planning/commands.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_plan_hexapod.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_plan_stage_oracles.py"]),
     # -- the rest of the core and the plugins -----------------------------------------------------
-    "build": ("qdframe/build.py", ".", ["tests/test_recipe.py", "tests/test_algorithm.py", "tests/test_core_oracles.py"]),
+    "build": ("qdframe/build.py", ".", ["tests/test_recipe.py", "tests/test_algorithm.py", "tests/test_core_oracles.py",
+                                        "tests/test_build_oracles.py"]),
     "registry": ("qdframe/plugins.py", ".", ["tests/test_plugins.py", "tests/test_core_oracles.py", "tests/test_registry_oracles.py"]),
     # task: without tests/test_executors.py, whose pools and sleeps make each mutant a minute or
     # two (every executor test calls Task.evaluate); the score is a lower bound of the suite's

@@ -464,3 +464,25 @@ qdframe/plugins.py | load_registry | pm.register(module, name=ep.name)  ->  pm.r
 : 'this Broken is a template whose error is never read: a hook that raises is recorded as Broken(broken.name, broken.distribution, _error_text(exc)), with the exception''s text'
 qdframe/plugins.py | load_registry | pm.register(module, name=module_name)  ->  pm.register(module, name=None): pluggy names a plugin registered without a name by its id; the name is used only to refuse a second registration under the same name, and load_registry registers each module once (pm.is_registered is checked first) on a fresh PluginManager
 qdframe/plugins.py | load_registry | pm.register(module, name=module_name)  ->  pm.register(module, ): pluggy names a plugin registered without a name by its id; the name is used only to refuse a second registration under the same name, and load_registry registers each module once (pm.is_registered is checked first) on a fresh PluginManager
+? 'qdframe/build.py | build | scores = {name: make(registry, "score", conf, f"scores.{name}", ctx)  ->  scores = {name: make(registry, "score", conf, f"scores.{name}", None)'
+: 'scores have no context_params (qdframe/scores.py): make passes no context to them'
+? 'qdframe/build.py | build | scores = {name: make(registry, "score", conf, f"scores.{name}", ctx)  ->  scores = {name: make(registry, "score", conf, f"scores.{name}", )'
+: 'scores have no context_params (qdframe/scores.py): make passes no context to them'
+? qdframe/build.py | build | parts["selector"] = make(registry, "selector", recipe["selector"], "selector", ctx)  ->  parts["selector"] = make(registry, "selector", recipe["selector"], "selector", None)
+: 'selectors have no context_params (qdframe/selectors.py): make passes no context to them'
+? qdframe/build.py | build | parts["selector"] = make(registry, "selector", recipe["selector"], "selector", ctx)  ->  parts["selector"] = make(registry, "selector", recipe["selector"], "selector", )
+: 'selectors have no context_params (qdframe/selectors.py): make passes no context to them'
+? qdframe/build.py | build | parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", ctx)  ->  parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", None)
+: 'variation operators have no context_params (qdframe/variation.py): make passes no context to them'
+? qdframe/build.py | build | parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", ctx)  ->  parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", )
+: 'variation operators have no context_params (qdframe/variation.py): make passes no context to them'
+? qdframe/build.py | qd_offset | given, low = recipe["outputs"]["qd_offset"], getattr(task, "fitness_low", None)  ->  given, low = recipe["outputs"]["qd_offset"], getattr(task, "fitness_low", )
+: qdframe.task.Task declares fitness_low = None as a class attribute, so every task has it and getattr needs no default
+? qdframe/build.py | make_emitter | conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", context) for i, c in enumerate(value)] \  ->  conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", None) for i, c in enumerate(value)] \
+: an emitter's component parameters are selectors and variation operators (component_params of the selection emitter; the CMA emitters have none), which have no context_params
+? qdframe/build.py | make_emitter | conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", context) for i, c in enumerate(value)] \  ->  conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", ) for i, c in enumerate(value)] \
+: an emitter's component parameters are selectors and variation operators (component_params of the selection emitter; the CMA emitters have none), which have no context_params
+? qdframe/build.py | make_emitter | if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", context)  ->  if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", None)
+: an emitter's component parameters are selectors and variation operators (component_params of the selection emitter; the CMA emitters have none), which have no context_params
+? qdframe/build.py | make_emitter | if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", context)  ->  if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", )
+: an emitter's component parameters are selectors and variation operators (component_params of the selection emitter; the CMA emitters have none), which have no context_params
