@@ -193,7 +193,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "functions": ("qdframe/tasks/functions.py", ".", ["tests/test_reference.py", "tests/test_algorithm.py", "tests/test_core_oracles.py", "tests/test_functions_oracles.py"]),
     # arm: not tests/test_tutorials.py, which runs whole tutorials (minutes a mutant) and reads the
     # plugin packages the scratch copy leaves out; the score is a lower bound of the suite's
-    "arm": ("qdframe/tasks/arm.py", ".", ["tests/test_algorithm.py", "tests/test_core_oracles.py"]),
+    "arm": ("qdframe/tasks/arm.py", ".", ["tests/test_algorithm.py", "tests/test_core_oracles.py", "tests/test_arm_oracles.py"]),
     "hexapod_robot": (f"{HEXAPOD}/qdframe_hexapod/robot.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_damage.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_robot_oracles.py"]),
     "layer1_study": (f"{HEXAPOD}/qdframe_hexapod/layer1_study.py", HEXAPOD, [f"{HEXAPOD}/tests/test_layer1_study.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
     "versatility": (f"{HEXAPOD}/qdframe_hexapod/versatility.py", HEXAPOD, [f"{HEXAPOD}/tests/test_layer1_study.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
