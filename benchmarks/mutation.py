@@ -74,7 +74,7 @@ LOOP_TESTS = [f"tests/test_emitters.py::test_{n}" for n in (
 MODULES: dict[str, tuple[str, str, list[str]]] = {
     "grid": ("qdframe/containers/grid.py", ".", CONTAINER_TESTS),
     "cvt": ("qdframe/containers/cvt.py", ".", CONTAINER_TESTS),
-    "archive": ("qdframe/containers/archive.py", ".", CONTAINER_TESTS + ["tests/test_scores.py"]),
+    "archive": ("qdframe/containers/archive.py", ".", CONTAINER_TESTS + ["tests/test_scores.py", "tests/test_archive_oracles2.py"]),
     "cells": ("qdframe/containers/cells.py", ".", CONTAINER_TESTS),
     "base": ("qdframe/containers/base.py", ".", CONTAINER_TESTS),
     "population": ("qdframe/containers/population.py", ".", CONTAINER_TESTS),
