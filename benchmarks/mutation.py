@@ -77,7 +77,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "archive": ("qdframe/containers/archive.py", ".", CONTAINER_TESTS + ["tests/test_scores.py", "tests/test_archive_oracles2.py"]),
     "cells": ("qdframe/containers/cells.py", ".", CONTAINER_TESTS),
     "base": ("qdframe/containers/base.py", ".", CONTAINER_TESTS),
-    "population": ("qdframe/containers/population.py", ".", CONTAINER_TESTS),
+    "population": ("qdframe/containers/population.py", ".", CONTAINER_TESTS + ["tests/test_population_oracles2.py"]),
     "scores": ("qdframe/scores.py", ".", ["tests/test_scores.py"]),
     "selectors": ("qdframe/selectors.py", ".", ["tests/test_selectors.py"]),
     "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py", "tests/test_variation_oracles2.py"] + VARIATION_PROPS),
