@@ -115,9 +115,11 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
                                               "tests/test_run_extension.py::test_a_pipeline_extends_a_stage_whose_budget_grew_and_reruns_any_other_change"]),
     "stages": ("qdframe/stages.py", ".", ["tests/test_compare_stage.py", "tests/test_run_machinery_cases.py", "tests/test_stages_oracles.py"]),
     "run": ("qdframe/run.py", ".", ["tests/test_run.py", "tests/test_interrupts.py", "tests/test_run_machinery_cases.py"] + LOOP_TESTS[-4:]),
-    "status": ("qdframe/status.py", ".", ["tests/test_cli.py", "tests/test_outputs.py", "tests/test_run_machinery_cases.py"]),
+    "status": ("qdframe/status.py", ".", ["tests/test_cli.py", "tests/test_outputs.py", "tests/test_run_machinery_cases.py",
+                                          "tests/test_status_oracles.py"]),
     "results": ("qdframe/results.py", ".", ["tests/test_run.py", "tests/test_report.py", "tests/test_run_machinery_cases.py"]),
     "interrupts": ("qdframe/interrupts.py", ".", ["tests/test_interrupts.py", "tests/test_run_machinery_cases.py"]),
+    "cache": ("qdframe/cache.py", ".", ["tests/test_cache.py"]),
     "yamlfile": ("qdframe/yamlfile.py", ".", ["tests/test_bad_inputs.py::test_numbers_with_an_exponent_and_no_dot_are_numbers", "tests/test_core_oracles.py"]),
     # -- executors ----------------------------------------------------------------------------
     # executor_base, serial, process: in-process and small-pool oracle tests only (test_executors.py and the
@@ -161,6 +163,8 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "mujoco_sim": (f"{HEXAPOD}/qdframe_hexapod/mujoco_sim.py", HEXAPOD, [f"{HEXAPOD}/tests/test_simulator.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_mujoco_oracles.py"]),
     "tasks": (f"{HEXAPOD}/qdframe_hexapod/tasks.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_tasks_oracles.py"]),
     "baseline": (f"{HEXAPOD}/qdframe_hexapod/baseline.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_gait.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
+    "thesis": (f"{HEXAPOD}/qdframe_hexapod/thesis.py", HEXAPOD, [f"{HEXAPOD}/tests/test_verdicts.py", f"{HEXAPOD}/tests/test_dllm_report_groups.py"]),
+    "verdicts": (f"{HEXAPOD}/qdframe_hexapod/verdicts.py", HEXAPOD, [f"{HEXAPOD}/tests/test_verdicts.py"]),
     "dllm_report": (f"{HEXAPOD}/qdframe_hexapod/dllm_report.py", HEXAPOD, [f"{HEXAPOD}/tests/test_dllm_report_groups.py"]),
     # -- the planning plugin ------------------------------------------------------------------
     "mboa": (f"{PLANNING}/qdframe_planning/mboa.py", PLANNING, [f"{PLANNING}/tests/test_damage_recovery.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_mboa_defaults.py"]),
@@ -175,7 +179,6 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "geometry": (f"{PLANNING}/qdframe_planning/geometry.py", PLANNING, [f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "occupancy": (f"{PLANNING}/qdframe_planning/grid.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_arena.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "plan_outputs": (f"{PLANNING}/qdframe_planning/outputs.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_plan_outputs_oracles.py"]),
-    "planners": (f"{PLANNING}/qdframe_planning/planners.py", PLANNING, [f"{PLANNING}/tests/test_plugin_components.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "repertoire": (f"{PLANNING}/qdframe_planning/repertoire.py", PLANNING, [f"{PLANNING}/tests/test_plan_file.py", f"{PLANNING}/tests/test_planning_oracles.py"]),
     "synthetic": (f"{PLANNING}/qdframe_planning/synthetic.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_synthetic_oracles.py"]),
     "plan_stage": (f"{PLANNING}/qdframe_planning/commands.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_plan_hexapod.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_plan_stage_oracles.py"]),
@@ -215,6 +218,7 @@ LEFT_OUT = {
     "plugins/hexapod/qdframe_hexapod/replay.py": "opens a GUI window or renders frames; its refusals run in test_end_to_end.py",
     "plugins/planning/qdframe_planning/plot.py": "matplotlib drawing; test_plot.py checks what is drawn, not the mutants' pixels",
     "plugins/planning/qdframe_planning/reference.py": "prints the plan keys as Markdown (tests/test_docs.py)",
+    "plugins/planning/qdframe_planning/planners.py": "typing Protocols of the planner interface only: mutmut finds nothing to mutate",
 }
 LEFT_OUT.update(dict.fromkeys((
     "qdframe/__init__.py", "qdframe/containers/__init__.py", "qdframe/emitters/__init__.py",
