@@ -158,3 +158,25 @@ def test_each_foreach_run_gets_its_own_value(tmp_path, capfd):
     out = tmp_path / "out"
     run_quietly(path, out, capfd)
     assert [stage_recipe(out, f"runs/seed{s}")["seed"] for s in (3, 8)] == [3, 8]
+
+
+def test_a_compare_stage_is_reused_and_run_again_exactly_when_its_params_or_inputs_change(tmp_path, capfd):
+    """Reused when nothing changed, also with its params written in another order; run again
+    when a param changes or when an input stage's result changes."""
+    out = tmp_path / "out"
+    stages = ("  - name: runs\n    recipe: r.yaml\n    set: [budget.generations=2]\n    foreach: {seed: [1, 2]}\n"
+              "  - name: arms\n    stage: compare\n    params: {statistic: mean, allow_mismatch: false}\n"
+              "    inputs: {all: runs}\n")
+    path = pipeline(tmp_path, stages)
+    assert run_quietly(path, out, capfd)[1] == "p: stage arms: arms ran"
+    assert run_quietly(path, out, capfd)[1] == "p: stage arms: arms reused"
+    path.write_text(path.read_text().replace("{statistic: mean, allow_mismatch: false}",
+                                             "{allow_mismatch: false, statistic: mean}"))
+    assert run_quietly(path, out, capfd)[1] == "p: stage arms: arms reused"
+    path.write_text(path.read_text().replace("statistic: mean", "statistic: median"))
+    assert run_quietly(path, out, capfd)[1] == "p: stage arms: arms ran"
+    path.write_text(path.read_text().replace("budget.generations=2", "budget.generations=3"))
+    log = run_quietly(path, out, capfd)
+    assert log == ["p: stage runs: runs/seed1 extended from generation 2 to 3, runs/seed2 extended from generation 2 to 3",
+                   "p: stage arms: arms ran"]
+    assert json.loads((out / "arms" / "run.json").read_text())["status"] == "complete"
