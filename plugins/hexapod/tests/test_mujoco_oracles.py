@@ -15,6 +15,7 @@ import pytest
 from PIL import Image
 
 from qdframe_hexapod.simulator import ENGINES, Box, make_simulator
+from stand_ins import Clock  # plugins/hexapod/tests
 
 DT = 1 / 240
 PLATFORM = Box((0.0, 0.0, 0.01), (0.5, 0.5, 0.01))  # top at 2 cm, wider than the robot's feet
@@ -76,20 +77,6 @@ def test_mujoco_holds_a_contact_for_the_release_time():
         _, seen = contacts_each_step(s, np.zeros((10, 18)), reset=False)
         assert [len(now) for now in seen] == [6] * 5 + [0] * 5
 
-
-class Clock:
-    """time.perf_counter and time.sleep: time passes only in sleep() and in ``cost`` (a frame's)."""
-
-    def __init__(self, start=1000.0):
-        self.now, self.slept = start, []
-
-    def perf_counter(self):
-        return self.now
-
-    def sleep(self, s):
-        assert s >= 0
-        self.slept.append(s)
-        self.now += s
 
 
 def real_time_sleeps(steps, dt, every, cost):

@@ -21,6 +21,7 @@ from PIL import Image
 import qdframe_hexapod.pybullet_sim as pbs
 from qdframe_hexapod.robot import PEXOD
 from qdframe_hexapod.simulator import Box, make_simulator
+from stand_ins import Clock  # plugins/hexapod/tests
 
 DT = 1 / 240
 
@@ -122,18 +123,6 @@ class Recorder:
             return out
         return record
 
-
-class Clock:
-    def __init__(self, start=1000.0):
-        self.now, self.slept = start, []
-
-    def perf_counter(self):
-        return self.now
-
-    def sleep(self, s):
-        assert s >= 0
-        self.slept.append(s)
-        self.now += s
 
 
 def test_play_paces_the_run_in_real_time_and_follows_the_body(monkeypatch):
