@@ -83,9 +83,10 @@ class Archive(Container):
         )
         self.threshold = float(threshold)
         self.k, self.mode, self.include_batch = int(k), mode, bool(include_batch)
-        if adapt_high < 0 or adapt_stall < 1:
-            key, value, low = ("adapt_high", adapt_high, 0) if adapt_high < 0 else ("adapt_stall", adapt_stall, 1)
-            raise ValueError(f"archive: {key} must be >= {low}, got {value}")
+        if adapt_high < 0:
+            raise ValueError(f"archive: adapt_high must be >= 0, got {adapt_high}")
+        if adapt_stall < 1:
+            raise ValueError(f"archive: adapt_stall must be >= 1, got {adapt_stall}")
         self.adapt, self.adapt_high, self.adapt_stall = adapt_threshold, adapt_high, adapt_stall
         self._stalled = 0
         self.store = Store(0, genome_dim, self.descriptor_dim, growable=True)

@@ -17,6 +17,7 @@ from scipy.spatial.transform import Rotation
 from qdframe_hexapod.gait import walk_trajectories
 from qdframe_hexapod.robot import PEXOD
 from qdframe_hexapod.simulator import ENGINES, Box, in_frame, make_simulator, planar_pose
+from stand_ins import ScriptedEngine  # plugins/hexapod/tests
 
 DT = 1 / 240
 YAW_SCALE, LIFT_SCALE = math.pi / 8, math.pi / 4  # the primitives' amplitudes (thesis section 3.2.1)
@@ -805,27 +806,6 @@ def test_layer1_study_of_a_run_made_here(tmp_path, capsys):
 # -- the planning robot over a scripted engine: trips, steps, reset-free runs ------------------------
 
 
-class ScriptedWorld:
-    """An engine stand-in for WalkingRobot.execute: contacts scripted per step, results in turn."""
-
-    def __init__(self, script, results):
-        self.script, self.results, self.calls, self.k = script, list(results), [], -1
-
-    def run(self, traj, *, start_pose, on_step, reset):
-        self.calls.append({"traj": np.array(traj), "start_pose": start_pose, "reset": reset})
-        for k in range(len(traj)):
-            self.k = k
-            on_step(k)
-        return self.results.pop(0)
-
-    def box_contacts(self):
-        return self.script.get(self.k, [])
-
-    def joint_angles(self):
-        return np.full(18, 0.05)
-
-    def close(self):
-        pass
 
 
 def world_result(pose, valid=True, walls=0):
@@ -848,7 +828,7 @@ def test_trips_are_swinging_legs_running_into_box_sides():
               40: [(5, 9, 0.0)], 70: [(4, 7, -0.2)], 80: [(-1, 7, 0.0)], 130: [(1, 7, 0.1)],
               131: [(1, 7, 0.1), (3, 7, 0.0)]}
     robot = HexapodRobot(timestep=1 / 120, cycles=2, transition=0.1)
-    robot.simulator, robot.obstacle_ids = ScriptedWorld(script, [world_result([1.0, 2.0, 0.5], walls=2)]), frozenset({7})
+    robot.simulator, robot.obstacle_ids = ScriptedEngine(script, [world_result([1.0, 2.0, 0.5], walls=2)]), frozenset({7})
     step = robot.execute(FORWARD, (0.0, 0.0, 0.0), 0.25)
     assert (step.collisions, robot.last_other_contacts, step.wall_contacts) == (3, 4, 2)
     assert step.valid and step.energy == 0.75 and step.seconds == 2.0
@@ -859,7 +839,7 @@ def test_trips_are_swinging_legs_running_into_box_sides():
     # swing half cycles now counted from the controller's own first step (12): by hand, step 5 (in the
     # ramp) and 80 (leg 0, whose stance half began at 72) are other contacts, 67 and 73 trips
     script2 = {5: [(1, 7, 0.1)], 67: [(0, 7, 0.1)], 73: [(4, 7, 0.1)], 80: [(2, 7, 0.1)]}
-    robot.simulator = ScriptedWorld(script2, [world_result([1.5, 2.0, 0.5], valid=False), world_result([0, 0, 0])])
+    robot.simulator = ScriptedEngine(script2, [world_result([1.5, 2.0, 0.5], valid=False), world_result([0, 0, 0])])
     step = robot.execute(FORWARD, step.pose, 0.0)
     assert (step.collisions, robot.last_other_contacts) == (2, 2) and not step.valid
     assert step.seconds == pytest.approx(252 / 120) and step.energy == 1.0

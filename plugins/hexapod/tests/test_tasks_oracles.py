@@ -9,6 +9,7 @@ import pytest
 from hexapod_cases import FORWARD
 
 from qdframe_hexapod.tasks import HexapodPrimitiveTask, HexapodWalkTask, _PhysicsTask
+from stand_ins import one_primitive_repertoires  # plugins/hexapod/tests
 
 
 def test_the_primitive_task_defaults_to_leg_0_and_its_unit_cube():
@@ -35,11 +36,7 @@ def test_walk_controllers_come_from_the_repertoires_given(tmp_path):
     """Each leg's repertoire holds one primitive, (a1, a2, phi) = (0, 0, phi_leg): whatever the
     genome asks, that leg's yaw holds -pi/8 phi_leg, its elevation and extension 0."""
     phis = [-0.6, -0.3, 0.0, 0.2, 0.5, 0.9]
-    sources = []
-    for leg, phi in enumerate(phis):
-        path = tmp_path / f"leg{leg}.npz"
-        np.savez(path, genome=np.array([[0.0, 0.0, phi]]), descriptor=np.array([[(1 - phi) / 2, (1 - phi) / 2, 0.5]]))
-        sources.append(str(path))
+    sources = one_primitive_repertoires(tmp_path, phis)
     task = HexapodWalkTask(repertoires=sources, timestep=1 / 120, cycles=1)
     traj = task.trajectories(np.stack([FORWARD, FORWARD[::-1]]))
     assert traj.shape == (2, 120, 18)

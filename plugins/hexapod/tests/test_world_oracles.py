@@ -16,32 +16,12 @@ from hexapod_cases import FORWARD
 from qdframe_hexapod.robot import PEXOD, LeggedSpec
 from qdframe_hexapod.simulator import RunResult
 from qdframe_hexapod.world import HexapodRobot, damaged_spec, footprint_radius
+from stand_ins import ScriptedEngine, one_primitive_repertoires  # plugins/hexapod/tests
 
 DT = 1 / 120  # half cycles of 60 steps
 LIFT = math.pi / 4
 
 
-class Scripted:
-    """An engine stand-in: box contacts scripted per step, then the given results in turn."""
-
-    def __init__(self, script, results):
-        self.script, self.results, self.calls, self.k = script, list(results), [], -1
-
-    def run(self, traj, *, start_pose, on_step, reset):
-        self.calls.append({"traj": np.array(traj), "reset": reset})
-        for k in range(len(traj)):
-            self.k = k
-            on_step(k)
-        return self.results.pop(0)
-
-    def box_contacts(self):
-        return self.script.get(self.k, [])
-
-    def joint_angles(self):
-        return np.zeros(18)
-
-    def close(self):
-        pass
 
 
 def ends_at(pose):
@@ -52,7 +32,7 @@ def ends_at(pose):
 
 def scripted(script, results, **kw):
     robot = HexapodRobot(timestep=DT, cycles=1, **kw)
-    robot.simulator, robot.obstacle_ids = Scripted(script, results), frozenset({7})
+    robot.simulator, robot.obstacle_ids = ScriptedEngine(script, results, joint_angle=0.0), frozenset({7})
     return robot
 
 
@@ -99,11 +79,7 @@ def test_controllers_come_from_the_repertoires_given(tmp_path):
     controller asks, that leg's yaw holds -pi/8 phi_leg and its elevation and extension 0
     (primitives' formula), where the exact inverse map would swing the legs."""
     phis = [-0.6, -0.3, 0.0, 0.2, 0.5, 0.9]
-    sources = []
-    for leg, phi in enumerate(phis):
-        path = tmp_path / f"leg{leg}.npz"
-        np.savez(path, genome=np.array([[0.0, 0.0, phi]]), descriptor=np.array([[(1 - phi) / 2, (1 - phi) / 2, 0.5]]))
-        sources.append(str(path))
+    sources = one_primitive_repertoires(tmp_path, phis)
     robot = HexapodRobot(repertoires=sources, engine="mujoco", timestep=DT, cycles=1)
     try:
         robot.build()
