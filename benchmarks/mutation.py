@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import ast
+import importlib.util
 import json
 import os
 import re
@@ -350,9 +351,11 @@ def main(argv: list[str] | None = None) -> int:
     for name in args.modules if args.extra_tests else ():
         source, root, tests = MODULES[name]
         MODULES[name] = (source, root, tests + [t for t in args.extra_tests if t not in tests])
-    mutmut = [str(Path(sys.executable).with_name("mutmut"))]
-    if not Path(mutmut[0]).exists():
+    if importlib.util.find_spec("mutmut") is None:
         p.error(f"mutmut is not installed beside {sys.executable}: pip install -e \".[mutation]\"")
+    # started with -c, not its script: a test's spawned worker re-imports the main script, and
+    # mutmut's, imported from the test's own folder, cannot find its config and takes the run down
+    mutmut = [sys.executable, "-c", "from mutmut.__main__ import cli; cli()"]
     equivalent = {}
     for path in sorted(EQUIVALENT.glob("*.yaml")):
         equivalent.update(yaml.safe_load(path.read_text()) or {})
