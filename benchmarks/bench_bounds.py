@@ -16,10 +16,10 @@ import time
 
 import numpy as np
 
-from qdframe.build import build
-from qdframe.metrics import measure
-from qdframe.recipe import load_recipe
-from qdframe.variation import GaussianMutation
+from qdframe.recipes.build import build
+from qdframe.runs.metrics import measure
+from qdframe.recipes.recipe import load_recipe
+from qdframe.operators.variation import GaussianMutation
 
 CASES = [  # recipe, overrides, operator index, rules
     ("recipes/quick-sphere.yaml", [], 0, ["clip", "reflect", "resample"]),

@@ -59,12 +59,13 @@ import numpy as np
 
 from qdframe.algorithm import QDAlgorithm
 from qdframe.containers import CVTGrid, Grid
-from qdframe.emitters import CMAME, Fixed
+from qdframe.emitters import CMAME
+from qdframe.schedulers import Fixed
 from qdframe.individuals import Individuals
-from qdframe.metrics import measure
-from qdframe.selectors import Uniform
+from qdframe.runs.metrics import measure
+from qdframe.operators.selectors import Uniform
 from qdframe.tasks.functions import Sphere
-from qdframe.variation import GaussianMutation, IsoLine
+from qdframe.operators.variation import GaussianMutation, IsoLine
 
 try:
     import ribs
@@ -185,8 +186,8 @@ def full_individuals(container):
 
 def run_qdframe_full_path(shape, operator, generations, seed, folder, every=10):
     """start_run on a recipe: recipe resolution, build, serial executor, metrics, checkpoints."""
-    from qdframe.recipe import resolve
-    from qdframe.run import start_run
+    from qdframe.recipes.recipe import resolve
+    from qdframe.runs.run import start_run
 
     variation = ({"type": "gaussian", "sigma": 0.5, "relative": False, "bounds": "clip"} if operator == "gaussian"
                  else {"type": "iso_line", "iso_sigma": 0.1, "line_sigma": 0.2, "bounds": "clip"})

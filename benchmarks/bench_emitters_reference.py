@@ -41,8 +41,8 @@ RECIPES = {"cma_me": "cma-me-sphere.yaml", "cma_mae": "cma-mae-sphere.yaml"}
 
 
 def run_qdframe(kind: str, seed: int, generations: int) -> tuple[float, float, float]:
-    from qdframe.build import build
-    from qdframe.recipe import load_recipe
+    from qdframe.recipes.build import build
+    from qdframe.recipes.recipe import load_recipe
     from qdframe.tasks.functions import Sphere
 
     task = Sphere(dim=DIM)

@@ -29,11 +29,11 @@ from pathlib import Path
 
 import numpy as np
 
-from qdframe.cache import EvaluationCache
+from qdframe.executors.cache import EvaluationCache
 from qdframe.executors import ProcessExecutor
-from qdframe.recipe import load_recipe
-from qdframe.results import RunDir, read_metrics
-from qdframe.run import start_run
+from qdframe.recipes.recipe import load_recipe
+from qdframe.storage.results import RunDir, read_metrics
+from qdframe.runs.run import start_run
 from qdframe.task import Evaluation
 
 REPO = Path(__file__).resolve().parents[1]

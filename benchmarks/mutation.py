@@ -79,14 +79,14 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "cells": ("qdframe/containers/cells.py", ".", CONTAINER_TESTS),
     "base": ("qdframe/containers/base.py", ".", CONTAINER_TESTS),
     "population": ("qdframe/containers/population.py", ".", CONTAINER_TESTS + ["tests/test_population_oracles2.py"]),
-    "scores": ("qdframe/scores.py", ".", ["tests/test_scores.py"]),
-    "selectors": ("qdframe/selectors.py", ".", ["tests/test_selectors.py"]),
-    "variation": ("qdframe/variation.py", ".", ["tests/test_variation.py", "tests/test_variation_oracles2.py"] + VARIATION_PROPS),
+    "scores": ("qdframe/operators/scores.py", ".", ["tests/test_scores.py"]),
+    "selectors": ("qdframe/operators/selectors.py", ".", ["tests/test_selectors.py"]),
+    "variation": ("qdframe/operators/variation.py", ".", ["tests/test_variation.py", "tests/test_variation_oracles2.py"] + VARIATION_PROPS),
     "algorithm": ("qdframe/algorithm.py", ".", ["tests/test_algorithm.py", "tests/test_algorithm_oracles2.py"] + LOOP_TESTS
                   + props("a_loop_restored_into_a_fresh_object_asks_the_same")),
-    "checkpoint": ("qdframe/checkpoint.py", ".", ["tests/test_checkpoint.py", "tests/test_checkpoint_oracles2.py"]),
-    "recipe": ("qdframe/recipe.py", ".", ["tests/test_recipe.py", "tests/test_recipe_oracles2.py"]),
-    "schema": ("qdframe/schema.py", ".", ["tests/test_recipe.py", "tests/test_schema_oracles2.py"]),
+    "checkpoint": ("qdframe/storage/checkpoint.py", ".", ["tests/test_checkpoint.py", "tests/test_checkpoint_oracles2.py"]),
+    "recipe": ("qdframe/recipes/recipe.py", ".", ["tests/test_recipe.py", "tests/test_recipe_oracles2.py"]),
+    "schema": ("qdframe/recipes/schema.py", ".", ["tests/test_recipe.py", "tests/test_schema_oracles2.py"]),
     "astar": (f"{PLANNING}/qdframe_planning/astar.py", PLANNING, [f"{PLANNING}/tests/test_astar.py", f"{PLANNING}/tests/test_astar_oracles2.py"]),
     "mcts": (f"{PLANNING}/qdframe_planning/mcts.py", PLANNING, [f"{PLANNING}/tests/test_mcts.py", f"{PLANNING}/tests/test_mcts_oracles2.py"]),
     "bo": (f"{PLANNING}/qdframe_planning/bo.py", PLANNING, [f"{PLANNING}/tests/test_bo.py"]),
@@ -99,28 +99,30 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "selection": ("qdframe/emitters/selection.py", ".", ["tests/test_emitters.py", "tests/test_selectors.py", "tests/test_emitter_oracles.py"]),
     "cma": ("qdframe/emitters/cma.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py", "tests/test_cma_oracles.py"]),
     "cmaes": ("qdframe/emitters/cmaes.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py", "tests/test_cma_oracles.py"]),
-    "schedulers": ("qdframe/emitters/schedulers.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py"]),
+    "schedulers": ("qdframe/schedulers/base.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py"]),
+    "fixed": ("qdframe/schedulers/fixed.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py"]),
+    "bandit": ("qdframe/schedulers/bandit.py", ".", ["tests/test_emitters.py", "tests/test_emitter_oracles.py"]),
     # -- statistics and reports ---------------------------------------------------------------
     # groups: its oracle files only, on run folders written in the test; tests/test_groups.py and
     # test_compare_stage.py run recipes in their fixtures (25 s a mutant: hours), so the score is
     # a lower bound of the suite's
-    "groups": ("qdframe/groups.py", ".", ["tests/test_statistics_oracles.py", "tests/test_stages_oracles.py", "tests/test_groups_oracles.py"]),
-    "report": ("qdframe/report.py", ".", ["tests/test_report.py", "tests/test_statistics_oracles.py"]),
-    "metrics": ("qdframe/metrics.py", ".", ["tests/test_metrics.py", "tests/test_statistics_oracles.py", "tests/test_metrics_oracles.py"]),
+    "groups": ("qdframe/analysis/groups.py", ".", ["tests/test_statistics_oracles.py", "tests/test_stages_oracles.py", "tests/test_groups_oracles.py"]),
+    "report": ("qdframe/analysis/report.py", ".", ["tests/test_report.py", "tests/test_statistics_oracles.py"]),
+    "metrics": ("qdframe/runs/metrics.py", ".", ["tests/test_metrics.py", "tests/test_statistics_oracles.py", "tests/test_metrics_oracles.py"]),
     # -- run machinery ------------------------------------------------------------------------
-    "outputs": ("qdframe/outputs.py", ".", ["tests/test_outputs.py", "tests/test_lock.py", "tests/test_run_machinery_cases.py", "tests/test_outputs_oracles.py"]),
-    "lock": ("qdframe/lock.py", ".", ["tests/test_lock.py", "tests/test_run_machinery_cases.py", "tests/test_lock_oracles.py"]),
-    "names": ("qdframe/names.py", ".", ["tests/test_names.py", "tests/test_run_machinery_cases.py"]),
-    "pipeline": ("qdframe/pipeline.py", ".", ["tests/test_pipeline.py", "tests/test_names.py", "tests/test_run_machinery_cases.py",
+    "outputs": ("qdframe/storage/outputs.py", ".", ["tests/test_outputs.py", "tests/test_lock.py", "tests/test_run_machinery_cases.py", "tests/test_outputs_oracles.py"]),
+    "lock": ("qdframe/storage/lock.py", ".", ["tests/test_lock.py", "tests/test_run_machinery_cases.py", "tests/test_lock_oracles.py"]),
+    "names": ("qdframe/storage/names.py", ".", ["tests/test_names.py", "tests/test_run_machinery_cases.py"]),
+    "pipeline": ("qdframe/runs/pipeline.py", ".", ["tests/test_pipeline.py", "tests/test_names.py", "tests/test_run_machinery_cases.py",
                                               "tests/test_pipeline_oracles.py", f"{PLANNING}/tests/test_plan_stage_validation.py",
                                               "tests/test_run_extension.py::test_a_pipeline_extends_a_stage_whose_budget_grew_and_reruns_any_other_change"]),
-    "stages": ("qdframe/stages.py", ".", ["tests/test_compare_stage.py", "tests/test_run_machinery_cases.py", "tests/test_stages_oracles.py"]),
-    "run": ("qdframe/run.py", ".", ["tests/test_run.py", "tests/test_interrupts.py", "tests/test_run_machinery_cases.py"] + LOOP_TESTS[-4:]),
-    "status": ("qdframe/status.py", ".", ["tests/test_cli.py", "tests/test_outputs.py", "tests/test_run_machinery_cases.py",
+    "stages": ("qdframe/analysis/compare.py", ".", ["tests/test_compare_stage.py", "tests/test_run_machinery_cases.py", "tests/test_stages_oracles.py"]),
+    "run": ("qdframe/runs/run.py", ".", ["tests/test_run.py", "tests/test_interrupts.py", "tests/test_run_machinery_cases.py"] + LOOP_TESTS[-4:]),
+    "status": ("qdframe/runs/status.py", ".", ["tests/test_cli.py", "tests/test_outputs.py", "tests/test_run_machinery_cases.py",
                                           "tests/test_status_oracles.py"]),
-    "results": ("qdframe/results.py", ".", ["tests/test_run.py", "tests/test_report.py", "tests/test_run_machinery_cases.py"]),
-    "interrupts": ("qdframe/interrupts.py", ".", ["tests/test_interrupts.py", "tests/test_run_machinery_cases.py"]),
-    "cache": ("qdframe/cache.py", ".", ["tests/test_cache.py"]),
+    "results": ("qdframe/storage/results.py", ".", ["tests/test_run.py", "tests/test_report.py", "tests/test_run_machinery_cases.py", "tests/test_results_oracles.py"]),
+    "interrupts": ("qdframe/runs/interrupts.py", ".", ["tests/test_interrupts.py", "tests/test_run_machinery_cases.py"]),
+    "cache": ("qdframe/executors/cache.py", ".", ["tests/test_cache.py"]),
     "yamlfile": ("qdframe/yamlfile.py", ".", ["tests/test_bad_inputs.py::test_numbers_with_an_exponent_and_no_dot_are_numbers", "tests/test_core_oracles.py"]),
     # -- executors ----------------------------------------------------------------------------
     # executor_base, serial, process: in-process and small-pool oracle tests only (test_executors.py and the
@@ -184,7 +186,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "synthetic": (f"{PLANNING}/qdframe_planning/synthetic.py", PLANNING, [f"{PLANNING}/tests/test_mpc.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_synthetic_oracles.py"]),
     "plan_stage": (f"{PLANNING}/qdframe_planning/commands.py", PLANNING, [f"{PLANNING}/tests/test_plan_summaries.py", f"{PLANNING}/tests/test_plan_hexapod.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_plan_stage_oracles.py"]),
     # -- the rest of the core and the plugins -----------------------------------------------------
-    "build": ("qdframe/build.py", ".", ["tests/test_recipe.py", "tests/test_algorithm.py", "tests/test_core_oracles.py",
+    "build": ("qdframe/recipes/build.py", ".", ["tests/test_recipe.py", "tests/test_algorithm.py", "tests/test_core_oracles.py",
                                         "tests/test_build_oracles.py"]),
     "registry": ("qdframe/plugins.py", ".", ["tests/test_plugins.py", "tests/test_core_oracles.py", "tests/test_registry_oracles.py"]),
     # task: without tests/test_executors.py, whose pools and sleeps make each mutant a minute or
@@ -206,8 +208,8 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
 # Modules left out, each with its reason: printing and plain data, or no logic of their own.
 LEFT_OUT = {
     "qdframe/cli.py": "argument parsing and printing of one line per error; its exits are checked end to end",
-    "qdframe/commands.py": "argparse wiring of the commands to the modules above",
-    "qdframe/reference.py": "prints the schema as Markdown; tests/test_docs.py compares it with docs/recipes.md",
+    "qdframe/cli/commands.py": "argparse wiring of the commands to the modules above",
+    "qdframe/cli/reference.py": "prints the schema as Markdown; tests/test_docs.py compares it with docs/recipes.md",
     "qdframe/errors.py": "exception classes only",
     "qdframe/individuals.py": "a plain data class of arrays",
     "qdframe/builtin.py": "the registration list of the built-in components (tests/test_plugins.py lists them)",
@@ -384,7 +386,7 @@ def main(argv: list[str] | None = None) -> int:
         status = {m: s for m, s in status.items() if s != "not checked"}
         if not_run:
             partial.append(name)
-        # a mutant that makes a test raise KeyboardInterrupt (qdframe/interrupts.py's) is reported
+        # a mutant that makes a test raise KeyboardInterrupt (qdframe/runs/interrupts.py's) is reported
         # "interrupted by user": its tests did not pass, so it is killed
         killed_statuses = ("killed", "check was interrupted by user")
         killed = sum(s in killed_statuses for s in status.values())

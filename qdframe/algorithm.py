@@ -15,13 +15,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .containers.base import Container
-from .emitters import Emitter, Fixed, Scheduler, Selection
-from .individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
-from .scores import Curiosity, Fitness, Score
-from .selectors import Selector
-from .task import Evaluation, Status
-from .variation import Variation
+from qdframe.containers.base import Container
+from qdframe.emitters import Emitter, Selection
+from qdframe.emitters.base import EMITTER_METRICS
+from qdframe.schedulers import Fixed, Scheduler
+from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
+from qdframe.operators.scores import Curiosity, Fitness, Score
+from qdframe.operators.selectors import Selector
+from qdframe.task import Evaluation, Status
+from qdframe.operators.variation import Variation
 
 
 class QDAlgorithm:
@@ -68,7 +70,7 @@ class QDAlgorithm:
         self.generation = 0
         self.evaluations = 0
         self.next_id = 0
-        self.cache = None  # an EvaluationCache (qdframe/cache.py) for a deterministic task, or None
+        self.cache = None  # an EvaluationCache (qdframe/executors/cache.py) for a deterministic task, or None
         self.reused = 0  # evaluations that took a cached result instead of running the task
         self.init_genomes: np.ndarray | None = None
         self._pending: tuple[np.ndarray, np.ndarray, np.ndarray | None] | None = None
@@ -189,8 +191,6 @@ class QDAlgorithm:
         """The per-emitter metric names (empty for a selector-and-variation loop)."""
         if self.selector is not None:
             return []
-        from .metrics import EMITTER_METRICS
-
         return [f"{name}_{m}" for name in self.emitter_names for m in EMITTER_METRICS]
 
     @property

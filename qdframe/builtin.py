@@ -1,14 +1,18 @@
 """Registers qdframe's built-in components through the same plugin hook as any third party."""
 
-from . import containers, emitters, executors, scores, selectors, stages, variation
-from .plugins import hookimpl
+from qdframe import containers, emitters, executors, schedulers
+from qdframe.operators import scores
+from qdframe.operators import selectors
+from qdframe.analysis import compare as stages
+from qdframe.operators import variation
+from qdframe.plugins import hookimpl
 
 
 @hookimpl
 def qdframe_register(registry):
     """Built-in containers, scores, selectors, variation operators, emitters, schedulers,
     executors, the compare stage and commands."""
-    from . import commands
+    from qdframe.cli import commands
 
     for name, cls in {"grid": containers.Grid, "cvt": containers.CVTGrid,
                       "archive": containers.Archive, "population": containers.Population}.items():
@@ -27,7 +31,7 @@ def qdframe_register(registry):
     for name, cls in {"selection": emitters.Selection, "cma_me": emitters.CMAME,
                       "cma_mae": emitters.CMAMAE}.items():
         registry.add("emitter", name, cls)
-    for name, cls in {"fixed": emitters.Fixed, "bandit": emitters.Bandit}.items():
+    for name, cls in {"fixed": schedulers.Fixed, "bandit": schedulers.Bandit}.items():
         registry.add("scheduler", name, cls)
     for name, cls in {"serial": executors.SerialExecutor, "process": executors.ProcessExecutor,
                       "dask": executors.DaskExecutor}.items():

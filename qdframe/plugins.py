@@ -26,7 +26,7 @@ from typing import Any
 
 import pluggy
 
-from .errors import RecipeError
+from qdframe.errors import RecipeError
 
 ENTRY_POINT_GROUP = "qdframe.plugins"
 KINDS = ("container", "score", "selector", "variation", "emitter", "scheduler", "task", "executor",

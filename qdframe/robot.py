@@ -32,7 +32,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .errors import UserError
+from qdframe.errors import UserError
+from qdframe.storage.results import RunDir, check_complete
 
 BoxSpec = tuple[Sequence[float], Sequence[float]]
 
@@ -73,8 +74,6 @@ def run_task(run_dir: str | Path, types: Sequence[str] = ()) -> dict:
     """The task section (``type`` and parameters) of the recipe a complete run folder was made
     with: what a robot needs to execute that run's controllers as they were evolved. ``types``:
     the task types the robot can execute (UserError naming the run otherwise)."""
-    from .results import RunDir, check_complete
-
     run = RunDir(check_complete(Path(run_dir), "walks"))
     recipe = run.read_recipe()
     task = recipe.get("task") if isinstance(recipe, dict) else None

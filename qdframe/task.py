@@ -14,6 +14,8 @@ from enum import IntEnum
 
 import numpy as np
 
+from qdframe.plugins import load_registry
+
 
 class Status(IntEnum):
     """Per-individual outcome of an evaluation (stored as int8)."""
@@ -85,7 +87,7 @@ class Task:
       deterministic: True when an individual's result (fitness, descriptors, valid, extras)
         depends on its genome alone: the seed is ignored, so a bitwise copy of a genome gets the
         same result bit for bit. The loop then takes a copy's result from its evaluation cache
-        instead of evaluating it again (``evaluation.cache``, qdframe/cache.py). Default False;
+        instead of evaluating it again (``evaluation.cache``, qdframe/executors/cache.py). Default False;
         a task whose result depends on the seed for some setting (noise, random terrain) must
         say False for that setting (a property, or set it in ``__init__``).
     """
@@ -124,7 +126,5 @@ class TaskSpec:
     plugins: tuple[str, ...] = ()
 
     def build(self) -> Task:
-        from .plugins import load_registry
-
         cls = load_registry(self.plugins).get("task", self.name)
         return cls(**self.params)

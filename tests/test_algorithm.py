@@ -6,12 +6,12 @@ import pytest
 
 from qdframe.algorithm import QDAlgorithm
 from qdframe.containers import Grid
-from qdframe.recipe import load_recipe
-from qdframe.results import load_archive, read_metrics
-from qdframe.run import start_run
-from qdframe.selectors import Random, Uniform
+from qdframe.recipes.recipe import load_recipe
+from qdframe.storage.results import load_archive, read_metrics
+from qdframe.runs.run import start_run
+from qdframe.operators.selectors import Random, Uniform
 from qdframe.tasks import PlanarArm, Sphere
-from qdframe.variation import GaussianMutation
+from qdframe.operators.variation import GaussianMutation
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -68,7 +68,7 @@ def test_nslc_and_curiosity_run_and_improve(tmp_path):
 
 
 def test_curiosity_scores_are_stored_and_nonzero(tmp_path):
-    from qdframe import checkpoint
+    from qdframe.storage import checkpoint
     path = run(tmp_path, "curiosity-arm", "budget.generations=5")
     _, arrays = checkpoint.load(path / "container")
     cur = arrays["container/score/curiosity"][arrays["container/occupied"]]
@@ -94,10 +94,11 @@ def test_random_selector_draws_fresh_genomes():
 
 # --- the loop's contract, by hand ---------------------------------------------------------------
 from qdframe.containers import Archive, Population  # noqa: E402
-from qdframe.emitters import Emitter, Fixed  # noqa: E402
+from qdframe.emitters import Emitter  # noqa: E402
+from qdframe.schedulers import Fixed  # noqa: E402
 from qdframe.individuals import IMPROVED, NEW, NOT_ADDED  # noqa: E402
-from qdframe.scores import Curiosity  # noqa: E402
-from qdframe.selectors import Tournament  # noqa: E402
+from qdframe.operators.scores import Curiosity  # noqa: E402
+from qdframe.operators.selectors import Tournament  # noqa: E402
 from qdframe.task import Evaluation, Status  # noqa: E402
 
 
@@ -345,8 +346,8 @@ def test_a_restored_emitter_loop_goes_on_as_the_original():
     """CMA-MAE (two emitters, a soft archive) and a bandit over a selection emitter and CMA-ME,
     restored into freshly built loops after 4 generations: the same asks, emitter metrics, soft
     archive and population as the loops that went on."""
-    from qdframe.build import build
-    from qdframe.recipe import resolve
+    from qdframe.recipes.build import build
+    from qdframe.recipes.recipe import resolve
 
     base = {"seed": 2, "task": {"type": "sphere", "dim": 4}, "container": {"type": "grid", "shape": [6, 6]},
             "batch_size": 8, "budget": {"generations": 10}}

@@ -9,11 +9,11 @@ from the loop's generator in [0, 2**63) after the genomes of the batch.
 import numpy as np
 
 from qdframe.algorithm import QDAlgorithm
-from qdframe.cache import EvaluationCache
+from qdframe.executors.cache import EvaluationCache
 from qdframe.containers import Grid
-from qdframe.selectors import Uniform
+from qdframe.operators.selectors import Uniform
 from qdframe.task import Evaluation, Status
-from qdframe.variation import GaussianMutation
+from qdframe.operators.variation import GaussianMutation
 
 
 def loop(seed=3, init_size=5):

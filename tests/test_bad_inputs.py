@@ -82,7 +82,7 @@ def test_replacing_a_components_type_keeps_only_the_keys_it_takes(tmp_path):
     assert "workers: 2" in arm.read_text()
     r = qdframe("validate", arm, "--set", "executor.type=serial")
     assert r.returncode == 0 and r.stdout.strip() == f"{arm}: ok", r.stderr
-    from qdframe.recipe import load_recipe
+    from qdframe.recipes.recipe import load_recipe
 
     recipe = load_recipe(arm, ["executor.type=serial"])
     assert recipe["executor"]["type"] == "serial" and recipe["executor"]["chunk_size"] == 8
@@ -117,7 +117,7 @@ def test_an_input_run_without_its_final_container(tmp_path):
 
 
 def test_infinite_results_are_failures_and_counted(tmp_path):
-    from qdframe.results import load_archive, read_metrics
+    from qdframe.storage.results import load_archive, read_metrics
 
     recipe = tmp_path / "r.yaml"
     recipe.write_text("seed: 1\nplugins: [qdtest_tasks]\ntask: {type: faulty, infinite: 2}\n"
@@ -134,7 +134,7 @@ def test_infinite_results_are_failures_and_counted(tmp_path):
 def test_the_qd_score_offset_is_the_tasks_lowest_fitness_and_is_checked(tmp_path):
     """The arm's fitness is -variance of angles in [-pi, pi], so at least -pi^2: with the
     default offset the QD score of MAP-Elites never falls; an offset above that is refused."""
-    from qdframe.results import read_metrics
+    from qdframe.storage.results import read_metrics
 
     arm = REPO / "recipes" / "map-elites-arm.yaml"
     r = qdframe("run", arm, "--set", "budget.generations=15", "--set", "executor.type=serial",
@@ -143,7 +143,7 @@ def test_the_qd_score_offset_is_the_tasks_lowest_fitness_and_is_checked(tmp_path
     rows = read_metrics(tmp_path / "o")
     qd = np.array([row["qd_score"] for row in rows])
     assert np.all(np.diff(qd) >= 0) and qd[-1] > qd[0] > 0
-    from qdframe.results import load_archive
+    from qdframe.storage.results import load_archive
 
     fitness = load_archive(tmp_path / "o")["fitness"]
     assert qd[-1] == pytest.approx(np.sum(fitness + np.pi ** 2))  # the offset is -pi^2
@@ -202,7 +202,7 @@ def test_a_first_batch_with_no_usable_result_stops_the_run_and_keeps_nothing(tmp
     assert not (tmp_path / "o").exists()
     r = qdframe("run", recipe, "--out", tmp_path / "o", "--quiet", "--set", "task.stands_below=0.5")
     assert r.returncode == 0, r.stderr  # some stand: the run goes on, the fallen ones counted invalid
-    from qdframe.results import read_metrics
+    from qdframe.storage.results import read_metrics
 
     assert read_metrics(tmp_path / "o")[0]["invalid"] > 0
     line = error_line(qdframe("run", recipe, "--out", tmp_path / "f", "--quiet", "--set", "task.type=faulty",
@@ -216,7 +216,7 @@ def test_numbers_with_an_exponent_and_no_dot_are_numbers(tmp_path):
     recipe = tmp_path / "r.yaml"
     recipe.write_text(QUICK.read_text().replace("sigma: 0.05", "sigma: 5e-2"))
     assert qdframe("validate", recipe).returncode == 0
-    from qdframe.recipe import load_recipe
+    from qdframe.recipes.recipe import load_recipe
 
     assert load_recipe(recipe)["variation"][0]["sigma"] == 0.05
     assert load_recipe(QUICK, ["variation.0.sigma=1E-3", "outputs.qd_offset=-1e+2"])["variation"][0]["sigma"] == 0.001

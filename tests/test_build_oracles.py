@@ -1,4 +1,4 @@
-"""The one factory (qdframe/build.py) as a recipe's user meets it: a constructor's refusal is one
+"""The one factory (qdframe/recipes/build.py) as a recipe's user meets it: a constructor's refusal is one
 line naming the recipe key of the component and its type (written out here for each kind), a
 recipe's plugin modules are loaded, the evaluation cache is on for a deterministic task, and the
 QD score's offset is the task's lowest fitness when the recipe gives none."""
@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 from inprocess import cli  # tests/support
 
-from qdframe.build import build, qd_offset
-from qdframe.recipe import load_recipe
+from qdframe.recipes.build import build, qd_offset
+from qdframe.recipes.recipe import load_recipe
 
 REPO = Path(__file__).resolve().parents[1]
 QUICK = REPO / "recipes" / "quick-sphere.yaml"

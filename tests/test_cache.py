@@ -1,4 +1,4 @@
-"""The evaluation cache (qdframe/cache.py) against oracles that do not use it: the same recipe run
+"""The evaluation cache (qdframe/executors/cache.py) against oracles that do not use it: the same recipe run
 with the cache off (container arrays equal with numpy), the exact copies among the offspring counted
 by np.unique and by a brute-force LRU written here, and a task that logs every genome it is given
 (tests/support/qdtest_cache.py), so what the cache reused is seen not to be simulated."""
@@ -14,13 +14,13 @@ import pytest
 import yaml
 
 import qdtest_cache
-from qdframe.cache import EvaluationCache
+from qdframe.executors.cache import EvaluationCache
 from qdframe.errors import RecipeError
 from qdframe.executors import SerialExecutor
 from qdframe.executors.base import Executor
-from qdframe.recipe import load_recipe, recipe_hash, resolve
-from qdframe.results import RunDir, read_metrics
-from qdframe.run import resume_run, start_run
+from qdframe.recipes.recipe import load_recipe, recipe_hash, resolve
+from qdframe.storage.results import RunDir, read_metrics
+from qdframe.runs.run import resume_run, start_run
 from qdframe.task import Status, TaskSpec
 
 REPO = Path(__file__).resolve().parents[1]
@@ -281,7 +281,7 @@ def test_a_resume_without_the_saved_cache_would_count_otherwise(tmp_path):
     ref = start_run(counted_recipe(tmp_path, "ref", **common), tmp_path / "ref", progress=False).path
     cut = interrupted_copy(ref, tmp_path / "cut", 12)
     stem = RunDir(cut).checkpoint_stems()[-1]
-    from qdframe import checkpoint
+    from qdframe.storage import checkpoint
 
     meta, arrays = checkpoint.load(stem)
     checkpoint.save(stem, {k: v for k, v in meta.items() if k not in ("format", "version", "npz_sha256", "meta_sha256")},
@@ -342,7 +342,7 @@ def test_a_deterministic_builtin_ignores_the_seed(name, params):
 
 
 def test_status_counts_a_simulated_budget_in_simulated_evaluations(tmp_path):
-    from qdframe.status import describe
+    from qdframe.runs.status import describe
 
     run = start_run(counted_recipe(tmp_path, "on", budget={"evaluations": 300},
                                    evaluation__budget_counts="simulated"), tmp_path / "on", progress=False).path
@@ -351,7 +351,7 @@ def test_status_counts_a_simulated_budget_in_simulated_evaluations(tmp_path):
 
 
 def test_a_simulated_budget_that_only_copies_stops_with_one_line(tmp_path):
-    from qdframe import cache
+    from qdframe.executors import cache
     from qdframe.errors import UserError
 
     recipe = counted_recipe(tmp_path, "on", budget={"evaluations": 10_000}, variation=[],

@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from qdframe import checkpoint
+from qdframe.storage import checkpoint
 from qdframe.errors import CheckpointError
 
 

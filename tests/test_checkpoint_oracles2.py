@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from qdframe import checkpoint
+from qdframe.storage import checkpoint
 
 
 @pytest.fixture

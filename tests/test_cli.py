@@ -36,7 +36,7 @@ def test_validate_ok_and_set(tmp_path):
 def test_status_pace_is_not_set_by_one_stall():
     """A running run's pace is the median interval of its last rows: 90 evaluations a second-long
     generation, with one 300 s stall (a suspended process) among 20 intervals."""
-    from qdframe.status import run_pace
+    from qdframe.runs.status import run_pace
 
     elapsed = np.cumsum([0.0] + [1.0] * 10 + [300.0] + [1.0] * 9)
     rows = [{"generation": g, "evaluations": 100 + 90 * g, "elapsed_s": t} for g, t in enumerate(elapsed)]
@@ -57,7 +57,7 @@ def test_run_then_report(tmp_path):
     assert figures.returncode == 0 and [p.name for p in shown] == ["archive.png", "metrics.png"]
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in shown)
     # the compare table's numbers are the archive's own, summed here from the final container
-    from qdframe.results import load_archive
+    from qdframe.storage.results import load_archive
 
     fitness = load_archive(tmp_path / "run")["fitness"]
     table = qdframe("compare", tmp_path / "run", "--out", tmp_path / "cmp").stdout.splitlines()
@@ -153,7 +153,7 @@ def test_ctrl_c_says_how_to_go_on(tmp_path, monkeypatch, capsys):
     assert json.loads((out / "run.json").read_text())["status"] == "interrupted"
 
     from qdframe.cli import main
-    from qdframe.run import Runner
+    from qdframe.runs.run import Runner
 
     def stop_at_once(self, *args):
         raise KeyboardInterrupt

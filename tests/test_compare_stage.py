@@ -16,8 +16,8 @@ from scipy.stats import mannwhitneyu, t
 
 from qdframe.cli import main
 from qdframe.errors import RecipeError
-from qdframe.pipeline import run_pipeline
-from qdframe.results import load_archive
+from qdframe.runs.pipeline import run_pipeline
+from qdframe.storage.results import load_archive
 
 REPO = Path(__file__).resolve().parents[1]
 QUICK = REPO / "recipes" / "quick-sphere.yaml"
@@ -216,9 +216,9 @@ def test_a_compare_stage_refuses_what_would_mislead_unless_allowed(tmp_path, cap
 
 
 def test_allow_mismatch_is_a_documented_boolean_of_the_stage():
-    from qdframe.reference import recipe_reference
-    from qdframe.schema import check_params
-    from qdframe.stages import Compare
+    from qdframe.cli.reference import recipe_reference
+    from qdframe.recipes.schema import check_params
+    from qdframe.analysis.compare import Compare
 
     assert check_params(Compare, {}, "c.params")["allow_mismatch"] is False
     with pytest.raises(RecipeError, match="c.params.allow_mismatch"):

@@ -19,11 +19,11 @@ import yaml
 from scipy import optimize
 
 from qdframe import plugins, yamlfile
-from qdframe.build import build, make, make_emitter, make_executor, qd_offset, task_context
+from qdframe.recipes.build import build, make, make_emitter, make_executor, qd_offset, task_context
 from qdframe.errors import RecipeError, UserError
 from qdframe.neighbours import build_tree, knn, knn_union, mean_knn_distance
 from qdframe.plugins import KINDS, Broken, Registry, hookimpl, load_registry
-from qdframe.recipe import load_recipe
+from qdframe.recipes.recipe import load_recipe
 from qdframe.task import Evaluation, Status, Task, TaskSpec
 from qdframe.tasks.arm import PlanarArm
 from qdframe.tasks.functions import Rastrigin, Sphere
@@ -299,7 +299,7 @@ def test_emitter_batches_reach_the_scheduler():
 
 
 def test_a_container_that_declares_no_dimension_is_taken_as_the_tasks():
-    from qdframe.build import _container
+    from qdframe.recipes.build import _container
 
     class Loose:
         def __init__(self, **kw):
@@ -671,8 +671,8 @@ def test_robot_contract_defaults_and_step():
 
 
 def test_run_task_reads_the_task_of_a_complete_run(tmp_path):
-    from qdframe import checkpoint
-    from qdframe.results import RunDir
+    from qdframe.storage import checkpoint
+    from qdframe.storage.results import RunDir
     from qdframe.robot import run_task
 
     def run(name, recipe, status="complete"):

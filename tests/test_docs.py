@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from qdframe.reference import recipe_reference
+from qdframe.cli.reference import recipe_reference
 
 REPO = Path(__file__).resolve().parents[1]
 HEXAPOD, PLANNING, QUADRUPED = (REPO / "plugins" / name for name in ("hexapod", "planning", "quadruped"))
@@ -166,7 +166,7 @@ def walking_repertoire(robot: str) -> Path:
 
     import numpy as np
 
-    from qdframe import checkpoint
+    from qdframe.storage import checkpoint
 
     legs, task = {"hexapod": (6, "hexapod_walk"), "quadruped": (4, "quadruped_walk")}[robot]
     root = Path(tempfile.mkdtemp(prefix=f"qdtest-{robot}-"))
@@ -282,7 +282,7 @@ def test_named_subcommands_and_options_are_real(sub, capsys):
 
 def test_set_examples_apply(tmp_path):
     """`--set` examples resolve against the recipes they are shown with."""
-    from qdframe.recipe import load_recipe
+    from qdframe.recipes.recipe import load_recipe
 
     me = re.search(r"```yaml\n(.*?)```", text("docs/tutorials/composing-algorithms.md"), re.S).group(1)
     (tmp_path / "me.yaml").write_text(me)
@@ -344,6 +344,8 @@ def namespace(packages: tuple[str, ...]) -> tuple[dict, dict]:
     for package in packages:
         root = importlib.import_module(package)
         for info in pkgutil.walk_packages(root.__path__, package + "."):
+            if info.name.endswith(".__main__"):  # running it would run the command
+                continue
             module = importlib.import_module(info.name)
             modules.setdefault(info.name.rsplit(".", 1)[1], module)
             for key, value in vars(module).items():

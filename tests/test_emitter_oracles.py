@@ -17,9 +17,10 @@ import numpy as np
 import pytest
 
 from qdframe.containers import Grid, Population
-from qdframe.emitters import CMAES, Bandit, Fixed
+from qdframe.emitters import CMAES
+from qdframe.schedulers import Bandit, Fixed
 from qdframe.emitters.cma import CMAMAE, CMAME
-from qdframe.emitters.schedulers import _split
+from qdframe.schedulers.base import split
 from qdframe.emitters.selection import Selection
 from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
 
@@ -668,12 +669,12 @@ def test_selection_setup_refuses_what_the_loop_lacks():
 # --- schedulers ------------------------------------------------------------------------------------
 def test_split_is_floors_then_the_remainder_round_robin():
     # 7 at 2:1:1 is 3.5, 1.75, 1.75: floors 3, 1, 1 and two left over
-    assert _split(7, np.array([2.0, 1.0, 1.0]), 0).tolist() == [4, 2, 1]
-    assert _split(7, np.array([2.0, 1.0, 1.0]), 1).tolist() == [3, 2, 2]
-    assert _split(7, np.array([2.0, 1.0, 1.0]), 2).tolist() == [4, 1, 2]
-    assert _split(7, np.array([2.0, 1.0, 1.0]), 5).tolist() == [4, 1, 2]  # from 5 % 3
-    assert _split(9, np.array([1.0, 2.0]), 0).tolist() == [3, 6]  # exact: nothing left over
-    assert _split(10, np.array([0.5, 0.25, 0.25]), 0).dtype == np.int64
+    assert split(7, np.array([2.0, 1.0, 1.0]), 0).tolist() == [4, 2, 1]
+    assert split(7, np.array([2.0, 1.0, 1.0]), 1).tolist() == [3, 2, 2]
+    assert split(7, np.array([2.0, 1.0, 1.0]), 2).tolist() == [4, 1, 2]
+    assert split(7, np.array([2.0, 1.0, 1.0]), 5).tolist() == [4, 1, 2]  # from 5 % 3
+    assert split(9, np.array([1.0, 2.0]), 0).tolist() == [3, 6]  # exact: nothing left over
+    assert split(10, np.array([0.5, 0.25, 0.25]), 0).dtype == np.int64
 
 
 def test_fixed_scheduler_counts_state_and_checks():
@@ -851,8 +852,8 @@ def test_bandit_with_the_whole_batch_taken_alternates():
 def bandit_over_two_cma_mae(seed, sigmas):
     """Chosen counts of a 1-active bandit over two CMA-MAE emitters (soft archive, learning
     rate 0.01) on the 10-D sphere, 60 generations of 16, and each emitter's new + improved."""
-    from qdframe.build import build
-    from qdframe.recipe import resolve
+    from qdframe.recipes.build import build
+    from qdframe.recipes.recipe import resolve
 
     recipe = resolve({"seed": seed, "task": {"type": "sphere", "dim": 10},
                       "container": {"type": "grid", "shape": [20, 20]},
@@ -888,7 +889,7 @@ def test_bandit_chooses_the_emitter_that_adds_to_the_result_archive(seed, good):
 
 
 def test_a_scheduler_without_state_saves_none():
-    from qdframe.emitters.schedulers import Scheduler
+    from qdframe.schedulers.base import Scheduler
 
     class Plain(Scheduler):  # a user's scheduler: counts and chosen only
         nominal = np.array([4])

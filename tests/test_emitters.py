@@ -11,14 +11,15 @@ import pytest
 import yaml
 
 from qdframe.containers import CVTGrid, Grid
-from qdframe.emitters import CMAES, Bandit, Fixed
+from qdframe.emitters import CMAES
+from qdframe.schedulers import Bandit, Fixed
 from qdframe.emitters.cma import CMAME
 from qdframe.errors import RecipeError
 from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
 from qdframe.plugins import load_registry
-from qdframe.recipe import load_recipe, recipe_hash, resolve
-from qdframe.results import load_archive, read_metrics
-from qdframe.run import Runner, resume_run, start_run
+from qdframe.recipes.recipe import load_recipe, recipe_hash, resolve
+from qdframe.storage.results import load_archive, read_metrics
+from qdframe.runs.run import Runner, resume_run, start_run
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -233,7 +234,7 @@ def small(tmp_path, kind, executor="serial", init=0):
 
 
 def final_state(run):
-    from qdframe import checkpoint
+    from qdframe.storage import checkpoint
 
     return checkpoint.load(run.final)
 
@@ -314,7 +315,7 @@ def test_selection_emitter_entry_is_todays_selector_and_variation(tmp_path):
 
 
 def test_defaults_of_new_container_options_stay_out_of_the_recipe_hash():
-    from qdframe.recipe import recipe_hash
+    from qdframe.recipes.recipe import recipe_hash
 
     r = load_recipe(REPO / "recipes" / "map-elites-sphere.yaml")
     assert r["container"]["learning_rate"] == 1.0 and r["emitters"] is None
@@ -345,7 +346,7 @@ def test_defaults_of_new_container_options_stay_out_of_the_recipe_hash():
                                                          "learning_rate": 0.1}}, "threshold_min"),
 ])
 def test_bad_emitter_recipes_get_one_clear_error(tmp_path, change, message):
-    from qdframe.build import build
+    from qdframe.recipes.build import build
 
     raw = {"task": {"type": "sphere", "dim": 4}, "container": {"type": "grid", "shape": [5, 5]},
            "emitters": [{"type": "cma_me"}], "batch_size": 8, "budget": {"generations": 1}, **change}
@@ -360,7 +361,7 @@ def test_registry_lists_emitters_and_schedulers():
 
 
 def test_report_draws_the_emitters(tmp_path):
-    from qdframe import report as rp
+    from qdframe.analysis import report as rp
 
     run = start_run(load_recipe(small(tmp_path, "bandit")), tmp_path / "r", progress=False)
     paths = rp.report(run.path)

@@ -16,9 +16,9 @@ from scipy.stats import mannwhitneyu
 
 from qdframe.cli import main
 from qdframe.errors import UserError
-from qdframe.groups import group_curve, interval, p_floor, parse_groups, rank_test
-from qdframe.recipe import load_recipe
-from qdframe.run import start_run
+from qdframe.analysis.groups import group_curve, interval, p_floor, parse_groups, rank_test
+from qdframe.recipes.recipe import load_recipe
+from qdframe.runs.run import start_run
 
 REPO = Path(__file__).resolve().parents[1]
 QUICK = REPO / "recipes" / "quick-sphere.yaml"
@@ -271,7 +271,7 @@ def test_a_group_of_runs_of_two_tasks_is_refused(small, tmp_path, capsys):
 
 def test_seeds_that_read_other_input_folders_are_one_setting(small, tmp_path, capsys):
     """cube1 reads [s1] and cube2 [s2, s3] as task.sources (their recipes' inputs): one setting."""
-    from qdframe.results import RunDir
+    from qdframe.storage.results import RunDir
 
     sources = [RunDir(small[c]).read_recipe()["task"]["sources"] for c in ("cube1", "cube2")]
     assert sources == [[str(small["s1"])], [str(small["s2"]), str(small["s3"])]]

@@ -1,4 +1,4 @@
-"""More of the group statistics (qdframe/groups.py) against oracles written here: each run's mean
+"""More of the group statistics (qdframe/analysis/groups.py) against oracles written here: each run's mean
 fitness on the shared cells of three groups of unequal sizes (a brute-force mean over a set
 intersection), which pairs get a rank test, the refusals' defaults and messages word for word,
 group labels and folders as the command line gives them, and the comparison's text, JSON and
@@ -17,7 +17,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent))
 from test_statistics_oracles import fake_run, final_rows  # noqa: E402
 
-from qdframe import groups as gr  # noqa: E402
+from qdframe.analysis import groups as gr  # noqa: E402
 from qdframe.errors import UserError  # noqa: E402
 
 CVT = {"type": "cvt", "cells": 16, "bounds": [[0.0, 1.0], [0.0, 1.0]]}
@@ -153,7 +153,7 @@ def test_the_comparisons_text_json_and_figures_as_written(tmp_path, monkeypatch)
     indented by one space, one axes per figure with a grid at alpha 0.3 and bands without edges
     in their line's colour, drawn with the statistic and generation asked for."""
     figures = []
-    monkeypatch.setattr("qdframe.report._save", lambda fig, path: figures.append((fig, path)) or path)
+    monkeypatch.setattr("qdframe.analysis.report._save", lambda fig, path: figures.append((fig, path)) or path)
     sizes = [(1, 2, 9), (2, 4, 9), (6, 12, 9)]  # generations 0-2 of A's runs: medians 2, 4; means 3, 6
     a = [fake_run(tmp_path / f"a{i}", [{"size": s0, "coverage": 0.1}, {"size": s1, "coverage": 0.2},
                                        {"size": s2, "coverage": 0.3}], slots=[0, 1])

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from qdframe import interrupts
-from qdframe.recipe import load_recipe
-from qdframe.run import start_run
+from qdframe.runs import interrupts
+from qdframe.recipes.recipe import load_recipe
+from qdframe.runs.run import start_run
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -43,7 +43,7 @@ def test_a_swallowed_ctrl_c_still_stops_the_run_at_its_next_generation(tmp_path,
         start_run(recipe, tmp_path / "run", progress=False)
     assert not (tmp_path / "run").exists()  # stopped before its first generation: nothing kept
     interrupts.check()  # the request is spent: no second interrupt
-    from qdframe.run import Runner
+    from qdframe.runs.run import Runner
 
     original, seen = Runner.metrics_row, []
 

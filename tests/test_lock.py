@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from qdframe.errors import UserError
-from qdframe.lock import FolderLock, lock_path
+from qdframe.storage.lock import FolderLock, lock_path
 from processes import reap  # tests/support
 
 REPO = Path(__file__).resolve().parents[1]
@@ -75,7 +75,7 @@ def test_of_two_runs_into_one_new_folder_exactly_one_goes_on(tmp_path):
 
 def test_of_two_resumes_of_one_run_exactly_one_goes_on(tmp_path):
     from qdframe.cli import main
-    from qdframe.run import Runner
+    from qdframe.runs.run import Runner
 
     for i in range(5):
         out = tmp_path / f"run{i}"
@@ -141,8 +141,8 @@ def test_a_running_pipeline_holds_its_folder_and_its_stages(tmp_path):
     folder are refused, naming the pipeline's process."""
     import time
 
-    from qdframe.pipeline import run_pipeline
-    from qdframe.run import resume_run
+    from qdframe.runs.pipeline import run_pipeline
+    from qdframe.runs.run import resume_run
 
     pipe = tmp_path / "pipe.yaml"
     (tmp_path / "r.yaml").write_text(Path(QUICK).read_text())

@@ -1,4 +1,4 @@
-"""qdframe/lock.py's edges that tests/test_lock.py and tests/test_run_machinery_cases.py leave
+"""qdframe/storage/lock.py's edges that tests/test_lock.py and tests/test_run_machinery_cases.py leave
 open, each against what the module's docstring promises, written out here: the take-over line
 goes to stderr by default, a lock two missing folders deep makes them, a release before any
 acquire does nothing, and a lock file removed under the taker is locked again (not held
@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import os
 
-from qdframe.lock import FolderLock, lock_path
+from qdframe.storage.lock import FolderLock, lock_path
 
 
 def test_the_take_over_line_goes_to_stderr_by_default(tmp_path, capsys):

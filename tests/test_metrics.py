@@ -1,8 +1,8 @@
-"""qdframe.metrics.reach_fill: the filled share of the region a grid run reached."""
+"""qdframe.runs.metrics.reach_fill: the filled share of the region a grid run reached."""
 
 import numpy as np
 
-from qdframe.metrics import reach_fill
+from qdframe.runs.metrics import reach_fill
 
 
 def disc(shape, radius):

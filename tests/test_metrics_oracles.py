@@ -11,7 +11,7 @@ import numpy as np
 
 from qdframe.containers import Grid
 from qdframe.individuals import Individuals
-from qdframe.metrics import MetricsFile, measure
+from qdframe.runs.metrics import MetricsFile, measure
 
 
 def test_one_member_has_its_own_figures():

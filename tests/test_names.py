@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from inprocess import cli  # tests/support
 
-from qdframe.names import folder_name_problem
+from qdframe.storage.names import folder_name_problem
 
 REPO = Path(__file__).resolve().parents[1]
 QUICK = REPO / "recipes" / "quick-sphere.yaml"

@@ -1,5 +1,5 @@
 """Output folders: no command damages or silently reuses a folder it did not make, and a failed
-attempt leaves nothing in the way of the next (qdframe/outputs.py, and each command using it)."""
+attempt leaves nothing in the way of the next (qdframe/storage/outputs.py, and each command using it)."""
 
 import json
 import os
@@ -11,7 +11,7 @@ import pytest
 from inprocess import cli  # tests/support
 
 from qdframe.errors import UserError
-from qdframe.outputs import MARKER, OutputFolder, folder_kind
+from qdframe.storage.outputs import MARKER, OutputFolder, folder_kind
 
 REPO = Path(__file__).resolve().parents[1]
 QUICK = REPO / "recipes" / "quick-sphere.yaml"
@@ -172,7 +172,7 @@ def test_a_run_failing_at_executor_start_leaves_no_folder(tmp_path, executor):
 
 
 def test_a_run_ended_by_its_evaluation_is_resumable_and_says_so(tmp_path):
-    from qdframe.results import load_archive
+    from qdframe.storage.results import load_archive
 
     recipe = tmp_path / "r.yaml"
     recipe.write_text(FAULTY % "exit_on: 3")  # the 4th batch of a process ends it
@@ -181,7 +181,7 @@ def test_a_run_ended_by_its_evaluation_is_resumable_and_says_so(tmp_path):
     assert status.returncode == 0 and "stopped (its process" in status.stdout, status.stdout
     assert f"`qdframe resume {tmp_path / 'out'}` continues it" in status.stdout
     # checkpointed after the 3rd batch: run.json's generation is the last metrics row's
-    from qdframe.results import read_metrics
+    from qdframe.storage.results import read_metrics
 
     assert json.loads((tmp_path / "out" / "run.json").read_text())["generation"] == 2
     assert read_metrics(tmp_path / "out")[-1]["generation"] == 2

@@ -8,7 +8,7 @@ import json
 import pytest
 
 from qdframe.errors import UserError
-from qdframe.outputs import MARKER, OutputFolder
+from qdframe.storage.outputs import MARKER, OutputFolder
 
 
 def marked(path, kind, complete):

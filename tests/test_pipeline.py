@@ -3,8 +3,8 @@ import json
 import pytest
 
 from qdframe.errors import RecipeError
-from qdframe.pipeline import load_pipeline, run_pipeline, validate_pipeline
-from qdframe.results import RunDir
+from qdframe.runs.pipeline import load_pipeline, run_pipeline, validate_pipeline
+from qdframe.storage.results import RunDir
 
 FIRST = """
 plugins: [qdtest_tasks]
@@ -234,7 +234,7 @@ def test_ctrl_c_in_a_pipeline_says_to_run_it_again(pipe, tmp_path, monkeypatch, 
     says to run the same command again (not `qdframe resume`, which takes one run); run again,
     it reuses the first stage."""
     from qdframe.cli import main
-    from qdframe.run import Runner
+    from qdframe.runs.run import Runner
 
     original = Runner.metrics_row
 

@@ -1,4 +1,4 @@
-"""The pipeline's validation messages and its quiet re-runs (qdframe/pipeline.py), each against
+"""The pipeline's validation messages and its quiet re-runs (qdframe/runs/pipeline.py), each against
 what the command promises: ``validate`` names the pipeline file and the stage key that is wrong,
 checks every foreach item and the command line's --set, and a pipeline run with progress off
 prints nothing, also where it resumes an interrupted stage or extends a finished one."""
@@ -10,8 +10,8 @@ import json
 import pytest
 
 from qdframe.errors import RecipeError, UserError
-from qdframe.pipeline import run_pipeline, validate_pipeline
-from qdframe.run import Runner
+from qdframe.runs.pipeline import run_pipeline, validate_pipeline
+from qdframe.runs.run import Runner
 
 RECIPE = """\
 seed: 4
@@ -118,8 +118,8 @@ def stage_recipe(out, stage: str) -> dict:
 def test_a_recipes_own_inputs_are_kept_beside_the_stages(tmp_path, capfd):
     """The recipe file names an earlier run of its own (init_from), the stage gives another:
     the run's recipe has both, as absolute folders."""
-    from qdframe.recipe import load_recipe
-    from qdframe.run import start_run
+    from qdframe.recipes.recipe import load_recipe
+    from qdframe.runs.run import start_run
 
     (tmp_path / "seedrun.yaml").write_text(RECIPE.replace("generations: 4", "generations: 1"))
     seedrun = start_run(load_recipe(tmp_path / "seedrun.yaml"), tmp_path / "seedrun", progress=False).path

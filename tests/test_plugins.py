@@ -9,7 +9,7 @@ from qdframe.plugins import load_registry
 PLUGIN = '''
 import numpy as np
 from qdframe.plugins import hookimpl
-from qdframe.selectors import Selector
+from qdframe.operators.selectors import Selector
 from qdframe.task import Evaluation, Task
 
 

@@ -16,7 +16,7 @@ from hypothesis.extra.numpy import arrays
 from qdframe.containers.cvt import CVTGrid
 from qdframe.containers.grid import Grid
 from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, Individuals
-from qdframe.variation import SBX, GaussianMutation, IsoLine, PolynomialMutation
+from qdframe.operators.variation import SBX, GaussianMutation, IsoLine, PolynomialMutation
 
 finite = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 
@@ -290,8 +290,8 @@ def test_arrival_orientation_fitness_is_the_arc_tangent_error(curvature, share, 
 @given(st.integers(0, 2 ** 31 - 1), st.integers(0, 6))
 def test_a_loop_restored_into_a_fresh_object_asks_the_same(seed, generations):
     """state() then load_state() into a newly built loop: the next ask() is identical."""
-    from qdframe.build import build
-    from qdframe.recipe import resolve
+    from qdframe.recipes.build import build
+    from qdframe.recipes.recipe import resolve
 
     raw = {"seed": seed, "task": {"type": "sphere", "dim": 6}, "container": {"type": "grid", "shape": [8, 8]},
            "selector": {"type": "uniform"}, "variation": [{"type": "polynomial", "eta": 10, "rate": 0.5}],

@@ -4,8 +4,8 @@ import pytest
 import yaml
 
 from qdframe.errors import RecipeError
-from qdframe.recipe import load_recipe, recipe_hash
-from qdframe.schema import check, describe
+from qdframe.recipes.recipe import load_recipe, recipe_hash
+from qdframe.recipes.schema import check, describe
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -50,7 +50,7 @@ def test_bad_recipes_are_refused_with_the_key_path(tmp_path, text, message):
 
 
 def test_constructor_errors_name_the_section(tmp_path):
-    from qdframe.build import build
+    from qdframe.recipes.build import build
 
     r = load_recipe(recipe(tmp_path, BASE.replace("[5, 5]", "[0, 5]")))
     with pytest.raises(RecipeError, match=r"container \(grid\): grid: every entry of shape"):
@@ -58,7 +58,7 @@ def test_constructor_errors_name_the_section(tmp_path):
 
 
 def test_selector_needing_an_unconfigured_score_is_refused(tmp_path):
-    from qdframe.build import build
+    from qdframe.recipes.build import build
 
     r = load_recipe(recipe(tmp_path, BASE.replace("{type: uniform}", "{type: tournament, score: novelty}")))
     with pytest.raises(RecipeError, match="novelty"):
@@ -115,9 +115,9 @@ SHIPPED = sorted(p for p in (REPO / "recipes").glob("*.yaml") if "arena" not in 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_every_shipped_recipe_validates(path):
-    from qdframe.build import build
-    from qdframe.pipeline import is_pipeline, validate_pipeline
-    from qdframe.recipe import read_yaml
+    from qdframe.recipes.build import build
+    from qdframe.runs.pipeline import is_pipeline, validate_pipeline
+    from qdframe.recipes.recipe import read_yaml
 
     raw = read_yaml(path)
     if is_pipeline(raw):
@@ -138,7 +138,7 @@ def test_recipe_fed_by_a_pipeline_names_its_missing_input(tmp_path):
 import sys  # noqa: E402
 
 from qdframe.errors import UserError  # noqa: E402
-from qdframe.recipe import TOP, apply_override, parse_override, read_yaml, resolve  # noqa: E402
+from qdframe.recipes.recipe import TOP, apply_override, parse_override, read_yaml, resolve  # noqa: E402
 
 RAW = {"task": {"type": "sphere", "dim": 4}, "container": {"type": "grid", "shape": [5, 5]},
        "selector": {"type": "uniform"}, "batch_size": 10, "budget": {"generations": 2}}
@@ -409,7 +409,7 @@ def test_recheck_checks_the_changed_task_parameters():
 
 @pytest.fixture(scope="module")
 def finished_run(tmp_path_factory):
-    from qdframe.run import start_run
+    from qdframe.runs.run import start_run
 
     out = tmp_path_factory.mktemp("inputs") / "done"
     start_run(resolve(raw(budget={"generations": 0}, batch_size=2, name="done")), out, progress=False)
@@ -452,7 +452,7 @@ def test_inputs_are_checked_and_substituted(finished_run, tmp_path, monkeypatch)
 import typing  # noqa: E402
 from typing import Any, Literal  # noqa: E402
 
-from qdframe.schema import Param, check_params, non_finite, params_of  # noqa: E402
+from qdframe.recipes.schema import Param, check_params, non_finite, params_of  # noqa: E402
 
 
 def test_describe_reads_every_annotation():

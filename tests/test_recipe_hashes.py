@@ -20,8 +20,8 @@ SOURCES = ("recipes", "plugins/quadruped/recipes")
 
 def shipped_hashes() -> dict[str, str]:
     """'FILE' (a recipe) or 'FILE: STAGE[i]' (a pipeline's recipe run i) -> its run hash."""
-    from qdframe.pipeline import _recipe_for, is_pipeline, load_pipeline, stage_inputs
-    from qdframe.recipe import load_recipe, read_yaml, recipe_hash
+    from qdframe.runs.pipeline import _recipe_for, is_pipeline, load_pipeline, stage_inputs
+    from qdframe.recipes.recipe import load_recipe, read_yaml, recipe_hash
 
     out = {}
     for folder in SOURCES:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import yaml
 
-from qdframe.recipe import recipe_hash, resolve
+from qdframe.recipes.recipe import recipe_hash, resolve
 
 REPO = Path(__file__).resolve().parents[1]
 PINNED_HASHES = {"offspring": "463117c602fa2731ee5ac9ce17376c0c052ee0a0ca3c72515efed5c98ab20601",
@@ -53,7 +53,7 @@ def test_the_hashes_do_not_move():
 def test_a_recipe_is_read_as_utf_8_whatever_the_locale(tmp_path):
     path = tmp_path / "r.yaml"
     path.write_text((REPO / "recipes" / "quick-sphere.yaml").read_text() + "# café, 5 µm\n", encoding="utf-8")
-    code = ("import sys; from pathlib import Path; from qdframe.recipe import read_yaml; "
+    code = ("import sys; from pathlib import Path; from qdframe.recipes.recipe import read_yaml; "
             "print(sorted(read_yaml(Path(sys.argv[1]))))")
     env = {**os.environ, "LC_ALL": "C", "LANG": "C", "PYTHONUTF8": "0", "PYTHONCOERCECLOCALE": "0",
            "PYTHONPATH": os.pathsep.join([str(REPO)] + sys.path)}

@@ -37,9 +37,9 @@ from ribs.schedulers import Scheduler  # noqa: E402
 
 from qdframe.algorithm import QDAlgorithm  # noqa: E402
 from qdframe.containers import CVTGrid, Grid  # noqa: E402
-from qdframe.selectors import Random, Uniform  # noqa: E402
+from qdframe.operators.selectors import Random, Uniform  # noqa: E402
 from qdframe.tasks.functions import Rastrigin, Sphere  # noqa: E402
-from qdframe.variation import GaussianMutation, IsoLine  # noqa: E402
+from qdframe.operators.variation import GaussianMutation, IsoLine  # noqa: E402
 
 DIM, BATCH, GENERATIONS = 10, 100, 30
 EMITTERS = 4  # x 25 = BATCH

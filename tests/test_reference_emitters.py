@@ -38,8 +38,8 @@ from ribs.archives import GridArchive  # noqa: E402
 from ribs.emitters import EvolutionStrategyEmitter  # noqa: E402
 from ribs.schedulers import Scheduler  # noqa: E402
 
-from qdframe.build import build  # noqa: E402
-from qdframe.recipe import load_recipe  # noqa: E402
+from qdframe.recipes.build import build  # noqa: E402
+from qdframe.recipes.recipe import load_recipe  # noqa: E402
 from qdframe.tasks.functions import Sphere  # noqa: E402
 from test_reference import Z_MAX, describe, z_scores  # noqa: E402
 

@@ -1,7 +1,7 @@
 """Every key a user writes has its meaning in docs/recipes.md, and the meanings stay true to the code.
 
 The meanings come from the components' docstrings (the ``Parameters:`` / ``Inputs:`` convention of
-qdframe/reference.py) and the pipeline keys from qdframe.pipeline.PIPELINE_KEYS. These tests fail
+qdframe/cli/reference.py) and the pipeline keys from qdframe.runs.pipeline.PIPELINE_KEYS. These tests fail
 when a registered component's parameter has no meaning, when a meaning names a parameter its class
 does not have, when PIPELINE_KEYS and what load_pipeline accepts differ (read from load_pipeline's
 own refusals, not from PIPELINE_KEYS), when a pipeline stage reads an input its ``Inputs:`` block
@@ -21,10 +21,10 @@ from pathlib import Path
 import pytest
 
 from qdframe.errors import RecipeError
-from qdframe.pipeline import PIPELINE_KEYS, STAGE_KEYS, load_pipeline
+from qdframe.runs.pipeline import PIPELINE_KEYS, STAGE_KEYS, load_pipeline
 from qdframe.plugins import load_registry
-from qdframe.reference import INPUTS, KIND_SECTIONS, doc_block, documenting, meanings, recipe_reference
-from qdframe.schema import params_of
+from qdframe.cli.reference import INPUTS, KIND_SECTIONS, doc_block, documenting, meanings, recipe_reference
+from qdframe.recipes.schema import params_of
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -1,4 +1,4 @@
-"""qdframe.report: figures of one run and the comparison of several."""
+"""qdframe.analysis.report: figures of one run and the comparison of several."""
 
 import json
 from pathlib import Path
@@ -9,13 +9,14 @@ import pytest
 import yaml
 from matplotlib.quiver import Quiver
 
-from qdframe import checkpoint, report as rp
+from qdframe.storage import checkpoint
+from qdframe.analysis import report as rp
 from qdframe.cli import main
 from qdframe.errors import UserError
-from qdframe.metrics import COLUMNS, MetricsFile
-from qdframe.recipe import load_recipe
-from qdframe.results import RunDir, read_metrics
-from qdframe.run import start_run
+from qdframe.runs.metrics import COLUMNS, MetricsFile
+from qdframe.recipes.recipe import load_recipe
+from qdframe.storage.results import RunDir, read_metrics
+from qdframe.runs.run import start_run
 
 QUICK = Path(__file__).resolve().parents[1] / "recipes" / "quick-sphere.yaml"
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -296,8 +297,8 @@ def test_user_errors(tmp_path):
 
 
 def test_axis_labels_come_from_the_task():
-    from qdframe.recipe import load_recipe
-    from qdframe.report import _names
+    from qdframe.recipes.recipe import load_recipe
+    from qdframe.analysis.report import _names
 
     arm = load_recipe(Path(__file__).resolve().parents[1] / "recipes" / "map-elites-arm.yaml")
     assert _names(arm, 2) == ["end-effector x (m)", "end-effector y (m)"]

@@ -9,11 +9,11 @@ import time
 import numpy as np
 import pytest
 
-from qdframe import checkpoint
+from qdframe.storage import checkpoint
 from qdframe.errors import CheckpointError, RecipeError, UserError
-from qdframe.recipe import load_recipe
-from qdframe.results import RunDir, load_archive, read_metrics
-from qdframe.run import resume_run, start_run
+from qdframe.recipes.recipe import load_recipe
+from qdframe.storage.results import RunDir, load_archive, read_metrics
+from qdframe.runs.run import resume_run, start_run
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -316,7 +316,7 @@ def test_a_budget_of_no_generations_runs_the_initial_batch_and_says_so(tmp_path)
 def interrupted_at(tmp_path, stop: int, gens: int = 12):
     """A run of SLOW (a checkpoint every 3 generations, the newest 2 kept) stopped by a Ctrl-C
     once generation ``stop`` - 1 is recorded; its folder."""
-    from qdframe.run import Runner
+    from qdframe.runs.run import Runner
 
     original = Runner.metrics_row
 
@@ -372,7 +372,7 @@ def test_a_checkpoint_edited_out_of_step_with_its_run_is_refused_and_nothing_cha
 
 
 def test_a_budget_lowered_below_the_newest_checkpoint_is_refused_and_status_stays_within_it(tmp_path):
-    from qdframe.status import describe
+    from qdframe.runs.status import describe
 
     out = interrupted_at(tmp_path, stop=8)
     recipe = (out / "recipe.yaml").read_text()

@@ -13,9 +13,9 @@ import json
 
 import pytest
 
-from qdframe.recipe import load_recipe
-from qdframe.results import read_metrics
-from qdframe.run import start_run
+from qdframe.recipes.recipe import load_recipe
+from qdframe.storage.results import read_metrics
+from qdframe.runs.run import start_run
 
 QUICK = """\
 seed: 4
@@ -50,7 +50,7 @@ def test_run_json_says_the_last_generation_recorded(tmp_path, generations):
 
 
 def test_status_says_what_run_json_and_the_metrics_say(tmp_path):
-    from qdframe.status import describe
+    from qdframe.runs.status import describe
 
     run = start_run(_recipe(tmp_path), tmp_path / "out", progress=False)
     assert describe(run.path).startswith("complete, generations 7/7 (100%), 96 evaluations")
@@ -64,9 +64,9 @@ import sys  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 
-from qdframe import checkpoint  # noqa: E402
+from qdframe.storage import checkpoint  # noqa: E402
 from qdframe.errors import CheckpointError, UserError  # noqa: E402
-from qdframe.run import Runner, resume_run  # noqa: E402
+from qdframe.runs.run import Runner, resume_run  # noqa: E402
 
 TIMING = ("evals_per_s", "elapsed_s", "checkpoint_s")  # wall-clock columns (tests/test_emitters.py)
 
@@ -169,7 +169,7 @@ def test_an_evaluation_budget_extends_and_a_cut_last_batch_is_refused(tmp_path):
 def test_an_extension_interrupted_resumes_to_the_same_end(tmp_path, monkeypatch):
     """Stopped twice: before any checkpoint of the extension (from the final state again), then
     after one (from it); and the status while it extends says running, to the new budget."""
-    from qdframe.status import describe
+    from qdframe.runs.status import describe
 
     text = setup_text("bandit_cma_me", "checkpoint: {every: 4, min_seconds: 0, keep: 1}\n")
     whole = start_run(_recipe(tmp_path, text, ["budget.generations=20"]), tmp_path / "whole", progress=False)
@@ -257,7 +257,7 @@ stages:
 
 
 def test_a_pipeline_extends_a_stage_whose_budget_grew_and_reruns_any_other_change(tmp_path):
-    from qdframe.pipeline import run_pipeline
+    from qdframe.runs.pipeline import run_pipeline
 
     (tmp_path / "r.yaml").write_text(QUICK)
     p = tmp_path / "p.yaml"
@@ -305,7 +305,7 @@ def test_a_pipeline_extends_a_stage_whose_budget_grew_and_reruns_any_other_chang
 
 
 def test_a_pipeline_runs_again_a_stage_whose_last_batch_was_cut_to_its_old_budget(tmp_path):
-    from qdframe.pipeline import run_pipeline
+    from qdframe.runs.pipeline import run_pipeline
 
     (tmp_path / "r.yaml").write_text(QUICK.replace("budget: {generations: 7}", "budget: {evaluations: 100}"))
     p = tmp_path / "p.yaml"

@@ -1,9 +1,9 @@
 """The run machinery against tables of cases written out here (issue 32): which output folder a
 command may create, reuse or replace and which it must refuse, and what a failure leaves
-(qdframe/outputs.py); one writer per folder (qdframe/lock.py); which change to a pipeline's
-stage re-runs it (qdframe/pipeline.py); checkpoints, resume and metrics rows (qdframe/run.py);
-`qdframe status` lines against run folders made by hand (qdframe/status.py); reading a run
-folder (qdframe/results.py).
+(qdframe/storage/outputs.py); one writer per folder (qdframe/storage/lock.py); which change to a pipeline's
+stage re-runs it (qdframe/runs/pipeline.py); checkpoints, resume and metrics rows (qdframe/runs/run.py);
+`qdframe status` lines against run folders made by hand (qdframe/runs/status.py); reading a run
+folder (qdframe/storage/results.py).
 
 The oracles are the tables themselves, values worked out by hand in the comments beside them,
 and plain re-readings of the files with json, csv and numpy; never the module under test."""
@@ -29,10 +29,12 @@ import numpy as np
 import pytest
 import yaml
 
-from qdframe import checkpoint, lock, outputs
+from qdframe.storage import checkpoint
+from qdframe.storage import lock
+from qdframe.storage import outputs
 from qdframe.errors import CheckpointError, RecipeError, UserError
-from qdframe.lock import FolderLock, lock_path
-from qdframe.outputs import MARKER, OutputFolder, folder_kind
+from qdframe.storage.lock import FolderLock, lock_path
+from qdframe.storage.outputs import MARKER, OutputFolder, folder_kind
 from processes import reap  # tests/support
 
 FORK = mp.get_context("fork")
@@ -685,7 +687,7 @@ def _did(logs: list[str]) -> dict:
 
 @pytest.mark.parametrize("change, overrides, ran", STAGE_CASES, ids=[c[0] for c in STAGE_CASES])
 def test_stage_reuse_against_the_table(tmp_path, note_stage, change, overrides, ran):
-    from qdframe.pipeline import run_pipeline
+    from qdframe.runs.pipeline import run_pipeline
 
     root = tmp_path / "p"
     root.mkdir()
@@ -738,7 +740,7 @@ TIMING = ("evals_per_s", "elapsed_s", "checkpoint_s")
 
 
 def _recipe(tmp_path, overrides=(), text=SLOW, name="r.yaml"):
-    from qdframe.recipe import load_recipe
+    from qdframe.recipes.recipe import load_recipe
 
     (tmp_path / name).write_text(text)
     return load_recipe(tmp_path / name, list(overrides))
@@ -777,7 +779,7 @@ CHECKPOINT_CASES = [
 
 @pytest.mark.parametrize("gens, every, keep, min_seconds, left", CHECKPOINT_CASES)
 def test_checkpoints_against_the_table(tmp_path, gens, every, keep, min_seconds, left):
-    from qdframe.run import start_run
+    from qdframe.runs.run import start_run
 
     recipe = _recipe(tmp_path, [f"budget.generations={gens}", f"checkpoint.every={every}",
                                 f"checkpoint.keep={keep}", f"checkpoint.min_seconds={min_seconds}"])
@@ -808,9 +810,9 @@ def test_run_json_through_a_run_and_its_ends(tmp_path, monkeypatch):
     (what `qdframe status` uses to tell a dead run); finished, stopped and the error at the end.
     Written on the way out of an error or a Ctrl-C without a fsync (that can stall on a busy
     disk), every other time durably."""
-    from qdframe import run as run_module
-    from qdframe.recipe import recipe_hash
-    from qdframe.run import Runner, start_run
+    from qdframe.runs import run as run_module
+    from qdframe.recipes.recipe import recipe_hash
+    from qdframe.runs.run import Runner, start_run
 
     writes = []
     real_write = run_module.atomic_write_text
@@ -870,7 +872,7 @@ def test_run_json_through_a_run_and_its_ends(tmp_path, monkeypatch):
 
 def _interrupted(tmp_path, stop: int, overrides=(), error=KeyboardInterrupt, name="out"):
     """A run of SLOW stopped once `stop` batches are told and `stop - 1` generations recorded."""
-    from qdframe.run import Runner, start_run
+    from qdframe.runs.run import Runner, start_run
 
     original = Runner.metrics_row
 
@@ -896,7 +898,7 @@ def _interrupted(tmp_path, stop: int, overrides=(), error=KeyboardInterrupt, nam
     (12, KeyboardInterrupt, False),  # the last batch told, not recorded: from checkpoint 12
 ])
 def test_a_resumed_run_ends_where_the_uninterrupted_one_does(tmp_path, stop, error, seeded):
-    from qdframe.run import resume_run, start_run
+    from qdframe.runs.run import resume_run, start_run
 
     more = []
     if seeded:
@@ -923,7 +925,7 @@ def test_a_resumed_run_ends_where_the_uninterrupted_one_does(tmp_path, stop, err
 def test_a_resume_carries_on_the_counters_and_times_of_its_checkpoint(tmp_path):
     """The checkpoint's failed / invalid counts and wall times are where the resumed run starts
     from (set here by hand in a checkpoint of the format before its metadata digest)."""
-    from qdframe.run import resume_run
+    from qdframe.runs.run import resume_run
 
     out = _interrupted(tmp_path, 8)
     meta_path = out / "checkpoints" / "checkpoint-000006.json"
@@ -947,7 +949,7 @@ def _checkpoint_meta(out: Path, name: str) -> tuple[Path, dict]:
 def test_checkpoint_cross_checks_refuse_before_anything_is_touched(tmp_path):
     """Each disagreement between the newest checkpoint and the run is one line naming it; the
     folder is left byte for byte as it was."""
-    from qdframe.run import resume_run
+    from qdframe.runs.run import resume_run
 
     out = _interrupted(tmp_path, 8)  # checkpoints 3 and 6, metrics rows 0-7
     pristine = tree(out)
@@ -1008,7 +1010,7 @@ def test_checkpoint_cross_checks_refuse_before_anything_is_touched(tmp_path):
 
 
 def test_a_budget_lowered_under_the_checkpoint_is_refused_in_evaluations_too(tmp_path):
-    from qdframe.run import resume_run
+    from qdframe.runs.run import resume_run
 
     out = _interrupted(tmp_path, 8, ["budget.generations=null", "budget.evaluations=240"])
     recipe = (out / "recipe.yaml").read_text()
@@ -1028,7 +1030,7 @@ def test_a_budget_lowered_under_the_checkpoint_is_refused_in_evaluations_too(tmp
 
 
 def test_resume_refusals(tmp_path):
-    from qdframe.run import resume_run, start_run
+    from qdframe.runs.run import resume_run, start_run
 
     with pytest.raises(UserError) as err:
         resume_run(tmp_path / "nowhere", progress=False)
@@ -1058,7 +1060,7 @@ def test_metrics_rows_against_the_container_and_the_failures(tmp_path):
     """Faulty gives +inf / -inf to the first 3 individuals of every batch: 3 failed a row. In a
     grid a member is never removed, so the size is the running sum of `new`; the last row's
     figures are the final container's, summed here with numpy."""
-    from qdframe.run import start_run
+    from qdframe.runs.run import start_run
 
     text = ("seed: 3\nplugins: [qdtest_tasks]\ntask: {type: faulty, infinite: 3}\n"
             "container: {type: grid, shape: [5, 5]}\nselector: {type: uniform}\n"
@@ -1096,7 +1098,7 @@ def test_metrics_rows_against_the_container_and_the_failures(tmp_path):
     (7, [7]),  # even the initial batch
 ])
 def test_an_evaluation_budget_is_spent_exactly(tmp_path, budget, evaluations):
-    from qdframe.run import start_run
+    from qdframe.runs.run import start_run
 
     out = start_run(_recipe(tmp_path, ["budget.generations=null", f"budget.evaluations={budget}"]),
                     tmp_path / "out", progress=False).path
@@ -1147,7 +1149,7 @@ def hopeless(monkeypatch):
     ("raise", "10 failed, the commonest error: is missing"),  # the last line of each message
 ])
 def test_a_first_batch_with_nothing_usable_stops_the_run_and_keeps_nothing(tmp_path, hopeless, mode, reason):
-    from qdframe.run import start_run
+    from qdframe.runs.run import start_run
 
     text = ("seed: 1\ntask: {type: hopeless, mode: %s}\ncontainer: {type: grid, shape: [4, 4]}\n"
             "selector: {type: uniform}\nvariation: [{type: gaussian, sigma: 0.1}]\nbatch_size: 10\n"
@@ -1162,7 +1164,7 @@ def test_a_first_batch_with_nothing_usable_stops_the_run_and_keeps_nothing(tmp_p
 
 
 def test_one_usable_individual_in_the_first_batch_is_enough(tmp_path):
-    from qdframe.run import start_run
+    from qdframe.runs.run import start_run
 
     text = SLOW.replace("slow_sphere, sleep: 0.0", "fragile, stands_below: -0.9").replace(
         "budget: {generations: 12}", "budget: {generations: 2}")
@@ -1178,7 +1180,7 @@ OFFSPRING = {"budget_counts": "offspring"}  # what budget.evaluations counts, as
 def test_progress_lines_say_the_share_done_and_the_time_left_at_this_sessions_pace(capsys):
     """One line: name, generations (or evaluations) done of the budget, the evaluations, size,
     coverage, pace and the time left, worked out by hand from the numbers below."""
-    from qdframe.run import _Lines
+    from qdframe.runs.run import _Lines
 
     row = {"generation": 6, "evaluations": 1400, "size": 1234, "coverage": 0.4251, "evals_per_s": 1234.56}
     lines = _Lines({"name": "r", "budget": {"generations": 10, "evaluations": None}, "evaluation": OFFSPRING}, 2, 600, 30.0)
@@ -1207,8 +1209,8 @@ def test_progress_lines_say_the_share_done_and_the_time_left_at_this_sessions_pa
 
 
 def test_progress_lines_come_at_most_every_interval_and_a_last_one_if_any_came(capsys, monkeypatch):
-    from qdframe import run as run_module
-    from qdframe.run import _Lines
+    from qdframe.runs import run as run_module
+    from qdframe.runs.run import _Lines
 
     clock = [1000.0]
     monkeypatch.setattr(run_module.time, "monotonic", lambda: clock[0])
@@ -1231,7 +1233,7 @@ def test_progress_lines_come_at_most_every_interval_and_a_last_one_if_any_came(c
 
 
 def test_the_progress_display_is_a_bar_on_a_terminal_lines_in_a_log_or_nothing(tmp_path, monkeypatch):
-    from qdframe.run import _Bar, _Lines, _progress
+    from qdframe.runs.run import _Bar, _Lines, _progress
 
     recipe = _recipe(tmp_path, ["budget.generations=12", "outputs.progress_every=7"])
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)
@@ -1255,9 +1257,9 @@ def test_the_progress_display_is_a_bar_on_a_terminal_lines_in_a_log_or_nothing(t
 
 
 def test_init_from_refusals_and_the_bounds_tolerance(tmp_path, monkeypatch):
-    from qdframe import run as run_module
-    from qdframe.build import build
-    from qdframe.run import seed_initial
+    from qdframe.runs import run as run_module
+    from qdframe.recipes.build import build
+    from qdframe.runs.run import seed_initial
 
     recipe = _recipe(tmp_path)
     recipe["init_from"] = "/runs/earlier"
@@ -1288,7 +1290,7 @@ def test_a_recheck_rebuilds_the_container_and_reports_against_a_hand_computed_gr
     shift 0.05 moves every member by (0.05, 0.05), a distance of 0.05 * sqrt(2). The 10 x 10 grid
     over [-1, 1]^2 has cells 0.2 wide: a member keeps its cell when neither coordinate crosses a
     cell edge (or it is pushed against the top edge)."""
-    from qdframe.run import start_run
+    from qdframe.runs.run import start_run
 
     text = SLOW + "recheck: {task: {shift: 0.05}}\n"
     out = start_run(_recipe(tmp_path, ["budget.generations=4"], text=text), tmp_path / "out", progress=False).path
@@ -1459,13 +1461,13 @@ def test_status_lines_against_the_table(tmp_path, engined, case, status, budget,
         (f / "container-unchecked.npz").write_bytes(b"")
     if more.get("report"):
         (f / "recheck.json").write_text("{}")
-    from qdframe.status import describe
+    from qdframe.runs.status import describe
 
     assert describe(f, now=1_700_000_125.0) == line.format(f=f, pid=pid)
 
 
 def test_a_task_names_each_of_its_status_params(tmp_path, engined):
-    from qdframe.status import describe
+    from qdframe.runs.status import describe
 
     f = _hand_run(tmp_path / "run", {"status": "complete"}, {"generations": 5}, SIX, task={"type": "engined"})
     assert describe(f) == f"complete, generations 5/5 (100%), {FIGURES}, engine pybullet, timestep 0.025, 10.0 evals/s"
@@ -1478,7 +1480,7 @@ def test_a_running_runs_pace_is_the_median_over_its_last_twenty_rows(tmp_path):
     evaluations each). The last 20 rows span the last 19 intervals (9 of 3 s, 10 of 1 s): their
     median is 1 s a generation and 20 evaluations a second. Over 20 intervals it would be 2 s,
     over 21, 3 s."""
-    from qdframe.status import PACE_ROWS, describe, run_pace
+    from qdframe.runs.status import PACE_ROWS, describe, run_pace
 
     assert PACE_ROWS == 20
     steps = [1000.0] * 5 + [3.0] * 9 + [1.0] * 10
@@ -1505,13 +1507,13 @@ def test_a_running_runs_pace_is_the_median_over_its_last_twenty_rows(tmp_path):
     (7325, "2 h 02 min"), (90061, "25 h 01 min"), (float("nan"), "?"),
 ])
 def test_durations_as_status_writes_them(seconds, text):
-    from qdframe.status import format_duration
+    from qdframe.runs.status import format_duration
 
     assert format_duration(seconds) == text
 
 
 def test_status_of_a_folder_lists_its_runs_in_pipeline_order_then_path_order(tmp_path):
-    from qdframe.status import run_folders, status_lines
+    from qdframe.runs.status import run_folders, status_lines
 
     root = tmp_path / "out"
     for rel in ("b", "a/seed2", "a/seed1", "x/y/z"):
@@ -1570,7 +1572,7 @@ def _container(folder: Path, stem: str = "container", **extra) -> dict:
 
 
 def test_load_archive_reads_the_members_of_a_hand_made_container(tmp_path):
-    from qdframe.results import load_archive
+    from qdframe.storage.results import load_archive
 
     run = tmp_path / "run"
     _json(run / "run.json", {"status": "complete"})
@@ -1595,7 +1597,7 @@ def test_load_archive_reads_the_members_of_a_hand_made_container(tmp_path):
 
 
 def test_check_complete_against_hand_made_folders(tmp_path, monkeypatch):
-    from qdframe.results import check_complete, load_archive
+    from qdframe.storage.results import check_complete, load_archive
 
     run = tmp_path / "run"
     with pytest.raises(UserError) as err:
@@ -1632,7 +1634,7 @@ def test_check_complete_against_hand_made_folders(tmp_path, monkeypatch):
 
 
 def test_a_run_folders_files_read_or_refused_in_one_line(tmp_path, monkeypatch):
-    from qdframe.results import RunDir, process_alive, read_metrics
+    from qdframe.storage.results import RunDir, process_alive, read_metrics
 
     run = RunDir(tmp_path / "r")
     assert (run.recipe, run.status, run.checkpoints, run.final, run.unchecked, run.recheck_report) == tuple(
@@ -1763,7 +1765,7 @@ PIPELINE_ERRORS = [
 
 @pytest.mark.parametrize("text, message", PIPELINE_ERRORS, ids=[m[:40] for _, m in PIPELINE_ERRORS])
 def test_pipeline_files_refused_against_the_table(tmp_path, text, message):
-    from qdframe.pipeline import load_pipeline
+    from qdframe.runs.pipeline import load_pipeline
 
     (tmp_path / "a.yaml").write_text(A_RECIPE)
     path = tmp_path / "p.yaml"
@@ -1774,7 +1776,7 @@ def test_pipeline_files_refused_against_the_table(tmp_path, text, message):
 
 
 def test_a_pipeline_file_read(tmp_path):
-    from qdframe.pipeline import is_pipeline, load_pipeline
+    from qdframe.runs.pipeline import is_pipeline, load_pipeline
 
     (tmp_path / "a.yaml").write_text(A_RECIPE)
     (tmp_path / "sub").mkdir()
@@ -1796,7 +1798,7 @@ def test_a_pipeline_file_read(tmp_path):
 
 
 def test_a_pipelines_folders_inputs_and_its_validation(tmp_path, note_stage):
-    from qdframe.pipeline import load_pipeline, run_pipeline, stage_inputs, validate_pipeline
+    from qdframe.runs.pipeline import load_pipeline, run_pipeline, stage_inputs, validate_pipeline
 
     root = tmp_path / "p"
     root.mkdir()
@@ -1841,7 +1843,7 @@ def test_a_pipelines_folders_inputs_and_its_validation(tmp_path, note_stage):
 
 
 def test_a_plugin_stage_refusing_its_params_names_them(tmp_path):
-    from qdframe.pipeline import run_pipeline, validate_pipeline
+    from qdframe.runs.pipeline import run_pipeline, validate_pipeline
 
     (tmp_path / "a.yaml").write_text(A_RECIPE)
     path = tmp_path / "p.yaml"
@@ -1860,8 +1862,8 @@ def test_a_stage_of_runs_in_parallel_hands_them_to_a_pool_of_at_most_one_process
     pool is one that runs them in this process in turn (a real pool's processes can outlive its
     `with` block on a busy machine, to be reaped by whoever waits for any child), so what is
     checked is what goes to it and what comes back."""
-    from qdframe import pipeline
-    from qdframe.pipeline import run_pipeline
+    from qdframe.runs import pipeline
+    from qdframe.runs.pipeline import run_pipeline
 
     pools = []
 
@@ -1913,7 +1915,7 @@ def test_the_first_batch_check_on_its_own(tmp_path):
     no message say so."""
     from types import SimpleNamespace
 
-    from qdframe.run import Runner
+    from qdframe.runs.run import Runner
     from qdframe.task import Evaluation, Status
 
     me = SimpleNamespace(run=SimpleNamespace(path=tmp_path / "o"), recipe={"task": {"type": "t"}})
@@ -1981,7 +1983,7 @@ def test_a_run_is_resumed_with_the_qd_offset_it_was_started_with(tmp_path):
     """The offset is checked against the task's lowest fitness when a run starts, not when it is
     resumed (a newer task may declare another lowest fitness): here set above it in recipe.yaml
     after the start (outputs are not part of the recipe hash)."""
-    from qdframe.run import resume_run
+    from qdframe.runs.run import resume_run
 
     out = _interrupted(tmp_path, 8)
     text = (out / "recipe.yaml").read_text()

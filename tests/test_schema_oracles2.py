@@ -1,6 +1,6 @@
 """schema.describe's plurals: a list of mappings, not 'a list of dict' (values written here)."""
 
-from qdframe.schema import describe
+from qdframe.recipes.schema import describe
 
 
 def test_a_list_of_mappings_and_a_mapping_of_names_to_mappings():

@@ -3,7 +3,7 @@ import pytest
 
 from qdframe.containers import Grid, Population
 from qdframe.individuals import Individuals, find_ids
-from qdframe.scores import Curiosity, LocalCompetition, Novelty
+from qdframe.operators.scores import Curiosity, LocalCompetition, Novelty
 
 
 def members(desc, fit=None, ids=None):

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from qdframe.selectors import FromPopulation, Pareto, Random, ScoreProportionate, Tournament, Uniform, pareto_ranks
+from qdframe.operators.selectors import FromPopulation, Pareto, Random, ScoreProportionate, Tournament, Uniform, pareto_ranks
 
 
 def test_uniform_covers_all_members():

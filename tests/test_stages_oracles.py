@@ -1,4 +1,4 @@
-"""The compare stage's own defaults and refusals (qdframe/stages.py), called directly on run
+"""The compare stage's own defaults and refusals (qdframe/analysis/compare.py), called directly on run
 folders written here (tests/test_statistics_oracles.py's ``fake_run``), each against what its
 docstring promises: the median by default, mismatched groups refused unless asked, generation 0
 (the initial batch) allowed and negative ones refused, and its errors named as the stage's."""
@@ -16,7 +16,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from test_statistics_oracles import fake_run, final_rows  # noqa: E402
 
 from qdframe.errors import RecipeError, UserError  # noqa: E402
-from qdframe.stages import Compare  # noqa: E402
+from qdframe.analysis.compare import Compare  # noqa: E402
 
 
 def folder(path: Path) -> Path:

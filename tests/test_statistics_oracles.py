@@ -1,5 +1,5 @@
-"""The statistics every study table rests on (qdframe/groups.py, qdframe/metrics.py and the
-comparison of qdframe/report.py), each against an oracle written here: scipy's own functions
+"""The statistics every study table rests on (qdframe/analysis/groups.py, qdframe/runs/metrics.py and the
+comparison of qdframe/analysis/report.py), each against an oracle written here: scipy's own functions
 (t.interval, mannwhitneyu), numpy's percentiles, values counted or computed by hand for small
 samples, a brute-force set intersection over the runs' archives, and a convex hull found by
 brute force (Andrew's monotone chain, or a convex-combination test by linear programming).
@@ -20,10 +20,11 @@ import pytest
 import yaml
 from scipy import optimize, stats
 
-from qdframe import checkpoint, groups as gr
+from qdframe.storage import checkpoint
+from qdframe.analysis import groups as gr
 from qdframe.errors import UserError
-from qdframe.metrics import COLUMNS, MetricsFile, measure, reach_fill
-from qdframe.results import RunDir
+from qdframe.runs.metrics import COLUMNS, MetricsFile, measure, reach_fill
+from qdframe.storage.results import RunDir
 
 GRID = {"type": "grid", "shape": [4, 4], "bounds": [[0.0, 1.0], [0.0, 1.0]]}
 
@@ -595,7 +596,7 @@ def test_the_comparison_table_written_out(tmp_path, monkeypatch):
     out.mkdir()
     groups = {"A": [runs["a1"], runs["a2"], runs["a3"]], "B": [runs["b1"], runs["b2"]]}
     figures = []
-    monkeypatch.setattr("qdframe.report._save", lambda fig, path: figures.append((fig, path)) or path)
+    monkeypatch.setattr("qdframe.analysis.report._save", lambda fig, path: figures.append((fig, path)) or path)
     table, paths = gr.compare_groups(groups, out)
     lines = table.splitlines()
     assert lines[0] == "Final figures per group: median [inter-quartile range]; mean (95 % t-interval), over the group's runs."
@@ -652,7 +653,7 @@ def test_the_comparison_figures_are_the_group_curves(tmp_path, monkeypatch):
     labelled with the group's size, over evaluations; the axes named."""
     folders, cov = curve_runs(tmp_path)
     figures = []
-    monkeypatch.setattr("qdframe.report._save", lambda fig, path: figures.append((fig, path)) or path)
+    monkeypatch.setattr("qdframe.analysis.report._save", lambda fig, path: figures.append((fig, path)) or path)
     out = tmp_path / "out"
     out.mkdir()
     gr.compare_groups({"G": folders[:2], "H": folders[2:]}, out, "mean", allow_mismatch=True)

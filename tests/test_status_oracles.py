@@ -1,13 +1,13 @@
-"""`qdframe status`'s figures (qdframe/status.py) against values written here: progress counted
+"""`qdframe status`'s figures (qdframe/runs/status.py) against values written here: progress counted
 in the unit the budget counts (generations, evaluations, or the simulated evaluations of a run
 with ``evaluation.budget_counts: simulated``), the pace over a run's rows, and durations."""
 
 import pytest
 
-from qdframe.recipe import load_recipe
-from qdframe.results import read_metrics
-from qdframe.run import start_run
-from qdframe.status import budget_progress, describe, format_duration, run_pace
+from qdframe.recipes.recipe import load_recipe
+from qdframe.storage.results import read_metrics
+from qdframe.runs.run import start_run
+from qdframe.runs.status import budget_progress, describe, format_duration, run_pace
 
 RECIPE = """\
 seed: 2

@@ -56,7 +56,7 @@ def test_composing_own_task_module_shows_the_real_files_and_runs(tmp_path):
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(DESCRIPTORS), os.environ.get("PYTHONPATH", "")])}
     r = qdframe(*args[1:], "--set", "budget.generations=3", "--out", tmp_path / "xy", "--quiet", cwd=REPO, env=env)
     assert r.returncode == 0, r.stderr
-    from qdframe.results import load_archive
+    from qdframe.storage.results import load_archive
 
     archive = load_archive(tmp_path / "xy")
     assert len(archive["fitness"]) > 100
@@ -71,7 +71,7 @@ def test_starting_from_an_earlier_run(tmp_path):
     for args in (first, second):
         r = qdframe(*args, "--set", "budget.generations=2", "--quiet", cwd=tmp_path)
         assert r.returncode == 0, r.stderr
-    from qdframe.results import load_archive, read_metrics
+    from qdframe.storage.results import load_archive, read_metrics
 
     members = len(load_archive(tmp_path / "runs" / "me")["fitness"])
     assert read_metrics(tmp_path / "runs" / "me-fine")[0]["evaluations"] == members != 200
@@ -106,7 +106,7 @@ def test_resume_after_a_kill(tmp_path):
     assert blocks("resuming.md", "bash")[0].strip() == "qdframe resume runs/my-run"
     r = qdframe("resume", "runs/my-run", "--quiet", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    from qdframe.results import read_metrics
+    from qdframe.storage.results import read_metrics
 
     assert [row["generation"] for row in read_metrics(run)] == list(range(generations + 1))
     again = qdframe("resume", "runs/my-run", cwd=tmp_path)

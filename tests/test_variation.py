@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from qdframe.variation import SBX, GaussianMutation, IsoLine, PolynomialMutation
+from qdframe.operators.variation import SBX, GaussianMutation, IsoLine, PolynomialMutation
 
 LOW, HIGH = np.zeros(5), np.ones(5)
 

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from qdframe.variation import IsoLine
+from qdframe.operators.variation import IsoLine
 
 
 @pytest.mark.parametrize("kwargs, message", [

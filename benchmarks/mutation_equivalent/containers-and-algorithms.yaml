@@ -32,19 +32,19 @@
 : 'integer input gives the same floats: every use goes through float arithmetic (1.0 - g, pi / 8 * ..., cos)'
 ? 'plugins/hexapod/qdframe_hexapod/primitives.py | steps_per | if n < 1 or abs(n * timestep - duration) > 1e-9:  ->  if n < 1 or abs(n * timestep - duration) >= 1e-9:'
 : 'only a value exactly on the rounding tolerance (1e-9, 1e-12) differs: the tolerance exists to absorb rounding, either side of it is right'
-? 'qdframe/checkpoint.py | load | with np.load(io.BytesIO(data), allow_pickle=False) as z:  ->  with np.load(io.BytesIO(data), ) as z:'
+? 'qdframe/storage/checkpoint.py | load | with np.load(io.BytesIO(data), allow_pickle=False) as z:  ->  with np.load(io.BytesIO(data), ) as z:'
 : allow_pickle is False by default in numpy >= 1.16.3
-? 'qdframe/checkpoint.py | load | with np.load(io.BytesIO(data), allow_pickle=False) as z:  ->  with np.load(io.BytesIO(data), allow_pickle=None) as z:'
+? 'qdframe/storage/checkpoint.py | load | with np.load(io.BytesIO(data), allow_pickle=False) as z:  ->  with np.load(io.BytesIO(data), allow_pickle=None) as z:'
 : 'None is falsy: numpy refuses pickles as with False'
-? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, ))
+? qdframe/storage/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, ))
 : 'only the JSON''s layout (indent, key order): every variant parses to the same document'
-? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=False))
+? qdframe/storage/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=False))
 : 'only the JSON''s layout (indent, key order): every variant parses to the same document'
-? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=2, sort_keys=True))
+? qdframe/storage/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=2, sort_keys=True))
 : 'only the JSON''s layout (indent, key order): every variant parses to the same document'
-? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=None, sort_keys=True))
+? qdframe/storage/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=None, sort_keys=True))
 : 'only the JSON''s layout (indent, key order): every variant parses to the same document'
-? qdframe/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, sort_keys=True))
+? qdframe/storage/checkpoint.py | save | atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, indent=1, sort_keys=True))  ->  atomic_write_text(stem.with_suffix(".json"), json.dumps(doc, sort_keys=True))
 : 'only the JSON''s layout (indent, key order): every variant parses to the same document'
 ? 'qdframe/containers/grid.py | Grid.__init__ | out_of_bounds: Literal["clip", "reject"] = "clip",  ->  out_of_bounds: Literal["clip", "reject"] = "CLIP",'
 : 'the mode is only compared with ''reject'': any other default string clips, as ''clip'' does'
@@ -56,44 +56,44 @@
 : 'integer descriptors give the same cells: the comparisons and (d - low) / (high - low) promote them to float (low and high are float arrays)'
 ? qdframe/containers/grid.py | Grid.cell_coords | d = np.asarray(descriptors, dtype=float)  ->  d = np.asarray(descriptors, dtype=None)
 : 'integer descriptors give the same cells: the comparisons and (d - low) / (high - low) promote them to float (low and high are float arrays)'
-? qdframe/selectors.py | Pareto.select | a, b = rng.integers(0, m, size=n), rng.integers(0, m, size=n)  ->  a, b = rng.integers(0, m, size=n), rng.integers(m, size=n)
+? qdframe/operators/selectors.py | Pareto.select | a, b = rng.integers(0, m, size=n), rng.integers(0, m, size=n)  ->  a, b = rng.integers(0, m, size=n), rng.integers(m, size=n)
 : 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
-? qdframe/selectors.py | Pareto.select | a, b = rng.integers(0, m, size=n), rng.integers(0, m, size=n)  ->  a, b = rng.integers(m, size=n), rng.integers(0, m, size=n)
+? qdframe/operators/selectors.py | Pareto.select | a, b = rng.integers(0, m, size=n), rng.integers(0, m, size=n)  ->  a, b = rng.integers(m, size=n), rng.integers(0, m, size=n)
 : 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
-? qdframe/selectors.py | Pareto.select | better_a = (ranks[a] < ranks[b]) | ((ranks[a] == ranks[b]) & coin)  ->  better_a = (ranks[a] <= ranks[b]) | ((ranks[a] == ranks[b]) & coin)
+? qdframe/operators/selectors.py | Pareto.select | better_a = (ranks[a] < ranks[b]) | ((ranks[a] == ranks[b]) & coin)  ->  better_a = (ranks[a] <= ranks[b]) | ((ranks[a] == ranks[b]) & coin)
 : a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the law of the picks
-qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(None) < 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the
+qdframe/operators/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(None) < 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the
   law of the picks
-qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) < 1.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the law
+qdframe/operators/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) < 1.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the law
   of the picks
-qdframe/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) <= 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the
+qdframe/operators/selectors.py | Pareto.select | coin = rng.random(n) < 0.5  ->  coin = rng.random(n) <= 0.5: a and b are independent and identically distributed, so which of two tied members wins (a, b, or a shared coin for the whole batch) does not change the
   law of the picks
-qdframe/selectors.py | ScoreProportionate.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
-? qdframe/selectors.py | ScoreProportionate.select | w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any() else 0.0)  ->  w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any() else 1.0)
+qdframe/operators/selectors.py | ScoreProportionate.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
+? qdframe/operators/selectors.py | ScoreProportionate.select | w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any() else 0.0)  ->  w = np.where(np.isfinite(s), s, np.nanmin(s) if np.isfinite(s).any() else 1.0)
 : 'the value is used only when no score is finite: every weight is then that constant, and the shift by the minimum makes them all 0 (uniform) whatever it is'
-? qdframe/selectors.py | Tournament.select | draws = rng.integers(0, m, size=(n, self.size))  ->  draws = rng.integers(m, size=(n, self.size))
+? qdframe/operators/selectors.py | Tournament.select | draws = rng.integers(0, m, size=(n, self.size))  ->  draws = rng.integers(m, size=(n, self.size))
 : 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
-qdframe/selectors.py | Uniform.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
-qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, +1, dtype=np.int64): 'the fill value is never read: the loop gives every index a rank before it returns'
-qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -1, ): np.full infers int64 from the fill value -1
-qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -1, dtype=None): np.full infers int64 from the fill value -1
-qdframe/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -2, dtype=np.int64): 'the fill value is never read: the loop gives every index a rank before it returns'
-? qdframe/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, )
+qdframe/operators/selectors.py | Uniform.select | return rng.integers(0, m, size=n)  ->  return rng.integers(m, size=n): 'numpy''s integers(m) is integers(0, m): the same range, and the same numbers drawn from the stream'
+qdframe/operators/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, +1, dtype=np.int64): 'the fill value is never read: the loop gives every index a rank before it returns'
+qdframe/operators/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -1, ): np.full infers int64 from the fill value -1
+qdframe/operators/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -1, dtype=None): np.full infers int64 from the fill value -1
+qdframe/operators/selectors.py | pareto_ranks | ranks = np.full(m, -1, dtype=np.int64)  ->  ranks = np.full(m, -2, dtype=np.int64): 'the fill value is never read: the loop gives every index a rank before it returns'
+? qdframe/operators/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, )
 : remaining and chosen hold distinct indices, so assume_unique changes only the speed
-? qdframe/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, assume_unique=False)
+? qdframe/operators/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, assume_unique=False)
 : remaining and chosen hold distinct indices, so assume_unique changes only the speed
-? qdframe/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, assume_unique=None)
+? qdframe/operators/selectors.py | pareto_ranks | remaining = np.setdiff1d(remaining, chosen, assume_unique=True)  ->  remaining = np.setdiff1d(remaining, chosen, assume_unique=None)
 : remaining and chosen hold distinct indices, so assume_unique changes only the speed
-? qdframe/selectors.py | pareto_ranks | run_start = np.r_[True, np.any(o[order][1:] != o[order][:-1], axis=1)]  ->  run_start = np.r_[False, np.any(o[order][1:] != o[order][:-1], axis=1)]
+? qdframe/operators/selectors.py | pareto_ranks | run_start = np.r_[True, np.any(o[order][1:] != o[order][:-1], axis=1)]  ->  run_start = np.r_[False, np.any(o[order][1:] != o[order][:-1], axis=1)]
 : 'first[0] is 0 either way: np.where gives arange[0] = 0 or the fallback 0'
-qdframe/variation.py | PolynomialMutation.__call__ | lo_side = u < 0.5  ->  lo_side = u <= 0.5: a uniform draw equals the threshold with probability 0 (continuous law)
-? 'qdframe/variation.py | PolynomialMutation.__call__ | return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding  ->  return np.clip(x, None, high)  # delta lies in [-d1, d2]: this only catches rounding'
+qdframe/operators/variation.py | PolynomialMutation.__call__ | lo_side = u < 0.5  ->  lo_side = u <= 0.5: a uniform draw equals the threshold with probability 0 (continuous law)
+? 'qdframe/operators/variation.py | PolynomialMutation.__call__ | return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding  ->  return np.clip(x, None, high)  # delta lies in [-d1, d2]: this only catches rounding'
 : 'Deb''s bounded step lies in [-d1, d2]: the final clip only catches a rounding of about 1e-16, on either side'
-? 'qdframe/variation.py | PolynomialMutation.__call__ | return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding  ->  return np.clip(x, low, None)  # delta lies in [-d1, d2]: this only catches rounding'
+? 'qdframe/operators/variation.py | PolynomialMutation.__call__ | return np.clip(x, low, high)  # delta lies in [-d1, d2]: this only catches rounding  ->  return np.clip(x, low, None)  # delta lies in [-d1, d2]: this only catches rounding'
 : 'Deb''s bounded step lies in [-d1, d2]: the final clip only catches a rounding of about 1e-16, on either side'
-? qdframe/variation.py | PolynomialMutation.__call__ | xy1 = np.power(np.clip(1.0 - d1, 0, None), self.eta + 1.0)  ->  xy1 = np.power(np.clip(1.0 - d1, None, None), self.eta + 1.0)
+? qdframe/operators/variation.py | PolynomialMutation.__call__ | xy1 = np.power(np.clip(1.0 - d1, 0, None), self.eta + 1.0)  ->  xy1 = np.power(np.clip(1.0 - d1, None, None), self.eta + 1.0)
 : parents lie in [low, high], so d1 and d2 are in [0, 1] and 1 - d1, 1 - d2 are >= 0 already
-? qdframe/variation.py | PolynomialMutation.__call__ | xy2 = np.power(np.clip(1.0 - d2, 0, None), self.eta + 1.0)  ->  xy2 = np.power(np.clip(1.0 - d2, None, None), self.eta + 1.0)
+? qdframe/operators/variation.py | PolynomialMutation.__call__ | xy2 = np.power(np.clip(1.0 - d2, 0, None), self.eta + 1.0)  ->  xy2 = np.power(np.clip(1.0 - d2, None, None), self.eta + 1.0)
 : parents lie in [low, high], so d1 and d2 are in [0, 1] and 1 - d1, 1 - d2 are >= 0 already
 ? plugins/hexapod/qdframe_hexapod/fitness.py | desired_orientation | x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)  ->  x, y = np.asarray(x, dtype=None), np.asarray(y, dtype=float)
 : 'the other coordinate is converted to float64, so arctan2 and hypot promote this one: they see the same values in float64 (integer and float32 inputs convert exactly)'
@@ -280,46 +280,46 @@ qdframe/algorithm.py | QDAlgorithm.tell | has_parent = parents >= 0  ->  has_par
 : np.full infers int64 from the fill value -1
 ? qdframe/algorithm.py | _expand | out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, dtype=np.int64))  ->  out = AddResult(np.full(n, NOT_ADDED, dtype=np.int8), np.full(n, -1, ))
 : np.full infers int64 from the fill value -1
-? qdframe/recipe.py | recipe_hash | registry = load_registry(tuple(recipe.get("plugins", [])))  ->  registry = load_registry(tuple(recipe.get("plugins", None)))
+? qdframe/recipes/recipe.py | recipe_hash | registry = load_registry(tuple(recipe.get("plugins", [])))  ->  registry = load_registry(tuple(recipe.get("plugins", None)))
 : 'recipe_hash takes a resolved recipe, which always has ''plugins'' (resolve fills it in): the default is never used'
-? qdframe/recipe.py | recipe_hash | registry = load_registry(tuple(recipe.get("plugins", [])))  ->  registry = load_registry(tuple(recipe.get("plugins", )))
+? qdframe/recipes/recipe.py | recipe_hash | registry = load_registry(tuple(recipe.get("plugins", [])))  ->  registry = load_registry(tuple(recipe.get("plugins", )))
 : 'recipe_hash takes a resolved recipe, which always has ''plugins'' (resolve fills it in): the default is never used'
-? qdframe/recipe.py | recipe_hash | return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(core, sort_keys=True, default=None).encode()).hexdigest()
+? qdframe/recipes/recipe.py | recipe_hash | return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(core, sort_keys=True, default=None).encode()).hexdigest()
 : 'a resolved recipe is plain JSON data (resolve ends in plain(), inputs are strings): json.dumps never calls the fallback'
-? qdframe/recipe.py | recipe_hash | return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(core, sort_keys=True, ).encode()).hexdigest()
+? qdframe/recipes/recipe.py | recipe_hash | return hashlib.sha256(json.dumps(core, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(core, sort_keys=True, ).encode()).hexdigest()
 : 'a resolved recipe is plain JSON data (resolve ends in plain(), inputs are strings): json.dumps never calls the fallback'
-? 'qdframe/recipe.py | _retype | for key in [k for k in node if k != "type" and k not in accepted]:  ->  for key in [k for k in node if k != "XXtypeXX" and k not in accepted]:'
+? 'qdframe/recipes/recipe.py | _retype | for key in [k for k in node if k != "type" and k not in accepted]:  ->  for key in [k for k in node if k != "XXtypeXX" and k not in accepted]:'
 : 'dropping ''type'' too changes nothing: apply_override sets the type again right after _retype'
-? 'qdframe/recipe.py | _retype | for key in [k for k in node if k != "type" and k not in accepted]:  ->  for key in [k for k in node if k != "TYPE" and k not in accepted]:'
+? 'qdframe/recipes/recipe.py | _retype | for key in [k for k in node if k != "type" and k not in accepted]:  ->  for key in [k for k in node if k != "TYPE" and k not in accepted]:'
 : 'dropping ''type'' too changes nothing: apply_override sets the type again right after _retype'
-qdframe/recipe.py | read_yaml | text = path.read_text(encoding="utf-8")  ->  text = path.read_text(encoding="UTF-8"): 'the same codec: Python''s codec names are case-insensitive'
-? qdframe/recipe.py | resolve | close = difflib.get_close_matches(unknown[0], list(TOP), n=1)  ->  close = difflib.get_close_matches(unknown[0], list(TOP), )
+qdframe/recipes/recipe.py | read_yaml | text = path.read_text(encoding="utf-8")  ->  text = path.read_text(encoding="UTF-8"): 'the same codec: Python''s codec names are case-insensitive'
+? qdframe/recipes/recipe.py | resolve | close = difflib.get_close_matches(unknown[0], list(TOP), n=1)  ->  close = difflib.get_close_matches(unknown[0], list(TOP), )
 : only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
-? qdframe/recipe.py | resolve | close = difflib.get_close_matches(unknown[0], list(TOP), n=1)  ->  close = difflib.get_close_matches(unknown[0], list(TOP), n=2)
+? qdframe/recipes/recipe.py | resolve | close = difflib.get_close_matches(unknown[0], list(TOP), n=1)  ->  close = difflib.get_close_matches(unknown[0], list(TOP), n=2)
 : only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
-? qdframe/recipe.py | resolve | value = raw[key] if given else copy.deepcopy(default)  ->  value = raw[key] if given else copy.copy(default)
+? qdframe/recipes/recipe.py | resolve | value = raw[key] if given else copy.deepcopy(default)  ->  value = raw[key] if given else copy.copy(default)
 : 'every default is flat (a number, a string, None, an empty list or mapping, {''type'': ''serial''}): a shallow copy is already independent of it'
-? 'qdframe/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k == "type"}, **out["recheck"]["task"]}'
+? 'qdframe/recipes/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k == "type"}, **out["recheck"]["task"]}'
 : 'only the recheck''s own keys are read back from merged, and those come from the recheck: the task''s part of merged is never read'
-? 'qdframe/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k != "XXtypeXX"}, **out["recheck"]["task"]}'
+? 'qdframe/recipes/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k != "XXtypeXX"}, **out["recheck"]["task"]}'
 : 'only the recheck''s own keys are read back from merged, and those come from the recheck: the task''s part of merged is never read'
-? 'qdframe/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k != "TYPE"}, **out["recheck"]["task"]}'
+? 'qdframe/recipes/recipe.py | resolve | merged = {**{k: v for k, v in out["task"].items() if k != "type"}, **out["recheck"]["task"]}  ->  merged = {**{k: v for k, v in out["task"].items() if k != "TYPE"}, **out["recheck"]["task"]}'
 : 'only the recheck''s own keys are read back from merged, and those come from the recheck: the task''s part of merged is never read'
-qdframe/recipe.py | resolve | "scheduler")  ->  None): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
-qdframe/recipe.py | resolve | "scheduler")  ->  "XXschedulerXX"): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
-qdframe/recipe.py | resolve | "scheduler")  ->  "SCHEDULER"): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
-? 'qdframe/recipe.py | section | return {k: check(value[k], ann, f"{where}.{k}") if k in value else copy.deepcopy(d)  ->  return {k: check(value[k], ann, f"{where}.{k}") if k in value else copy.copy(d)'
+qdframe/recipes/recipe.py | resolve | "scheduler")  ->  None): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
+qdframe/recipes/recipe.py | resolve | "scheduler")  ->  "XXschedulerXX"): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
+qdframe/recipes/recipe.py | resolve | "scheduler")  ->  "SCHEDULER"): the scheduler was checked under its key by the section loop already; this call only fills in the default fixed one, which cannot fail
+? 'qdframe/recipes/recipe.py | section | return {k: check(value[k], ann, f"{where}.{k}") if k in value else copy.deepcopy(d)  ->  return {k: check(value[k], ann, f"{where}.{k}") if k in value else copy.copy(d)'
 : 'every section default is flat (a number, a string, None, an empty mapping): a shallow copy is already independent of it'
-? 'qdframe/recipe.py | substitute_inputs | def substitute_inputs(value: Any, inputs: dict, placeholders: bool = False, where: str = "task") -> Any:  ->  def substitute_inputs(value: Any, inputs: dict, placeholders: bool = True, where: str = "task") -> Any:'
+? 'qdframe/recipes/recipe.py | substitute_inputs | def substitute_inputs(value: Any, inputs: dict, placeholders: bool = False, where: str = "task") -> Any:  ->  def substitute_inputs(value: Any, inputs: dict, placeholders: bool = True, where: str = "task") -> Any:'
 : 'every call passes placeholders (resolve, and the recursion): the default is never used'
-? 'qdframe/recipe.py | substitute_inputs | return {k: substitute_inputs(v, inputs, placeholders, where) for k, v in value.items()}  ->  return {k: substitute_inputs(v, inputs, placeholders, ) for k, v in value.items()}'
+? 'qdframe/recipes/recipe.py | substitute_inputs | return {k: substitute_inputs(v, inputs, placeholders, where) for k, v in value.items()}  ->  return {k: substitute_inputs(v, inputs, placeholders, ) for k, v in value.items()}'
 : only the task mapping is recursed into, and its where is the default, 'task'
-? qdframe/recipe.py | substitute_inputs | return [substitute_inputs(v, inputs, placeholders, where) for v in value]  ->  return [substitute_inputs(v, inputs, placeholders, ) for v in value]
+? qdframe/recipes/recipe.py | substitute_inputs | return [substitute_inputs(v, inputs, placeholders, where) for v in value]  ->  return [substitute_inputs(v, inputs, placeholders, ) for v in value]
 : only the task mapping is recursed into, and its where is the default, 'task'
-qdframe/schema.py | check | return check(value, a, where)  ->  return check(value, a, None): a member's error is caught and replaced by the union's own message, so the where given to a member is never shown
-? qdframe/schema.py | check_params | close = difflib.get_close_matches(k, list(params), n=1)  ->  close = difflib.get_close_matches(k, list(params), )
+qdframe/recipes/schema.py | check | return check(value, a, where)  ->  return check(value, a, None): a member's error is caught and replaced by the union's own message, so the where given to a member is never shown
+? qdframe/recipes/schema.py | check_params | close = difflib.get_close_matches(k, list(params), n=1)  ->  close = difflib.get_close_matches(k, list(params), )
 : only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
-? qdframe/schema.py | check_params | close = difflib.get_close_matches(k, list(params), n=1)  ->  close = difflib.get_close_matches(k, list(params), n=2)
+? qdframe/recipes/schema.py | check_params | close = difflib.get_close_matches(k, list(params), n=1)  ->  close = difflib.get_close_matches(k, list(params), n=2)
 : only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
 ? plugins/planning/qdframe_planning/astar.py | astar | return Path(np.array(out[::-1], dtype=int), gs)  ->  return Path(np.array(out[::-1], dtype=None), gs)
 : np.array of tuples of Python ints is int64, what dtype=int gives
@@ -430,21 +430,21 @@ plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._weigh
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
 ? plugins/hexapod/qdframe_hexapod/gait.py | walk_trajectories | stance = primitives.joint_angles(select_primitives(stance_q, repertoires).reshape(-1, 3), t)  ->  stance = primitives.joint_angles(select_primitives(stance_q, repertoires).reshape(-2, 3), t)
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
-? qdframe/variation.py | into_bounds | period = np.where(span > 0, 2 * span, 1.0)  ->  period = np.where(span > 0, 2 * span, 2.0)
+? qdframe/operators/variation.py | into_bounds | period = np.where(span > 0, 2 * span, 1.0)  ->  period = np.where(span > 0, 2 * span, 2.0)
 : the fallback period applies only where span <= 0, and there np.clip(x, low, high) returns high (= low for span 0) whatever x is
-? qdframe/variation.py | into_bounds | x = low + np.where(t > span, period - t, t)  ->  x = low + np.where(t >= span, period - t, t)
+? qdframe/operators/variation.py | into_bounds | x = low + np.where(t > span, period - t, t)  ->  x = low + np.where(t >= span, period - t, t)
 : at t == span both branches give low + span (period - t = 2 span - span is exact); where span is 0 the final clip sets x on the bound anyway
-qdframe/variation.py | _mates | return (np.arange(n) + offset) % n  ->  return (np.arange(n) - offset) % n: '-offset mod n is uniform on 1..n-1 as offset is, independently per parent: the same law of mates; only the stream changes (which mate a seed gives), which a test could pin only by copying the code''s draws'
-'qdframe/variation.py | GaussianMutation.__call__ | if self.rate < 1.0:  ->  if self.rate <= 1.0:': 'rate is at most 1 (validated); at rate 1 the branch draws a mask that zeroes nothing (random() < 1): the same offspring, only the generator is left further on (the stream, not the law: the draw that f143469 skipped for speed)'
-'qdframe/variation.py | GaussianMutation.__call__ | if self.rate < 1.0:  ->  if self.rate < 2.0:': 'rate is at most 1 (validated); at rate 1 the branch draws a mask that zeroes nothing (random() < 1): the same offspring, only the generator is left further on (the stream, not the law: the draw that f143469 skipped for speed)'
-? qdframe/variation.py | IsoLine.__call__ | return into_bounds(genomes + iso + line * (y - genomes), low, high, self.bounds)  ->  return into_bounds(genomes + iso - line * (y - genomes), low, high, self.bounds)
+qdframe/operators/variation.py | _mates | return (np.arange(n) + offset) % n  ->  return (np.arange(n) - offset) % n: '-offset mod n is uniform on 1..n-1 as offset is, independently per parent: the same law of mates; only the stream changes (which mate a seed gives), which a test could pin only by copying the code''s draws'
+'qdframe/operators/variation.py | GaussianMutation.__call__ | if self.rate < 1.0:  ->  if self.rate <= 1.0:': 'rate is at most 1 (validated); at rate 1 the branch draws a mask that zeroes nothing (random() < 1): the same offspring, only the generator is left further on (the stream, not the law: the draw that f143469 skipped for speed)'
+'qdframe/operators/variation.py | GaussianMutation.__call__ | if self.rate < 1.0:  ->  if self.rate < 2.0:': 'rate is at most 1 (validated); at rate 1 the branch draws a mask that zeroes nothing (random() < 1): the same offspring, only the generator is left further on (the stream, not the law: the draw that f143469 skipped for speed)'
+? qdframe/operators/variation.py | IsoLine.__call__ | return into_bounds(genomes + iso + line * (y - genomes), low, high, self.bounds)  ->  return into_bounds(genomes + iso - line * (y - genomes), low, high, self.bounds)
 : 'line is N(0, line_sigma^2), symmetric and independent of the rest: -line has the same law; only the stream changes (which side of the parent a seed puts the child), which a test could pin only by copying the code''s draws'
-? qdframe/variation.py | IsoLine.__call__ | return into_bounds(genomes + iso + line * (y - genomes), low, high, self.bounds)  ->  return into_bounds(genomes - iso + line * (y - genomes), low, high, self.bounds)
+? qdframe/operators/variation.py | IsoLine.__call__ | return into_bounds(genomes + iso + line * (y - genomes), low, high, self.bounds)  ->  return into_bounds(genomes - iso + line * (y - genomes), low, high, self.bounds)
 : 'iso is N(0, iso_sigma^2 I), symmetric and independent of the rest: -iso has the same law; only the stream changes (the sign of a seed''s step), which a test could pin only by copying the code''s draws'
-? qdframe/variation.py | SBX.__call__ | room = np.where(x < y, x - low, high - x)  ->  room = np.where(x <= y, x - low, high - x)
+? qdframe/operators/variation.py | SBX.__call__ | room = np.where(x < y, x - low, high - x)  ->  room = np.where(x <= y, x - low, high - x)
 : room is used only where gap = |x - y| > 0 (alpha takes inf where gap is 0), and there x < y and x <= y agree; the 0 / 0 or r / 0 it may give at x == y is silenced by the errstate
-'qdframe/variation.py | SBX.__call__ | with np.errstate(divide="ignore"):  ->  with np.errstate(divide=None):': 'nothing in it divides by zero: au = alpha u is in [0, 2) (alpha in [1, 2], u in [0, 1)), so 2 - au > 0, and 1 / e has e = eta + 1 >= 1: no warning to silence'
-? qdframe/variation.py | SBX.__call__ | beta = np.where(au <= 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))  ->  beta = np.where(au < 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))
+'qdframe/operators/variation.py | SBX.__call__ | with np.errstate(divide="ignore"):  ->  with np.errstate(divide=None):': 'nothing in it divides by zero: au = alpha u is in [0, 2) (alpha in [1, 2], u in [0, 1)), so 2 - au > 0, and 1 / e has e = eta + 1 >= 1: no warning to silence'
+? qdframe/operators/variation.py | SBX.__call__ | beta = np.where(au <= 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))  ->  beta = np.where(au < 1, au ** (1 / e), (1 / (2 - au)) ** (1 / e))
 : 'at au == 1 both branches give beta = 1: 1 ** (1 / e) and (1 / (2 - 1)) ** (1 / e)'
 ? qdframe/task.py | Evaluation.__post_init__ | self.fitness = np.asarray(self.fitness, dtype=float).reshape(-1)  ->  self.fitness = np.asarray(self.fitness, dtype=float).reshape(-2)
 : 'numpy 2 reads any negative size in reshape as the one to infer: reshape(-2) is reshape(-1)'
@@ -464,27 +464,27 @@ qdframe/plugins.py | load_registry | pm.register(module, name=ep.name)  ->  pm.r
 : 'this Broken is a template whose error is never read: a hook that raises is recorded as Broken(broken.name, broken.distribution, _error_text(exc)), with the exception''s text'
 qdframe/plugins.py | load_registry | pm.register(module, name=module_name)  ->  pm.register(module, name=None): pluggy names a plugin registered without a name by its id; the name is used only to refuse a second registration under the same name, and load_registry registers each module once (pm.is_registered is checked first) on a fresh PluginManager
 qdframe/plugins.py | load_registry | pm.register(module, name=module_name)  ->  pm.register(module, ): pluggy names a plugin registered without a name by its id; the name is used only to refuse a second registration under the same name, and load_registry registers each module once (pm.is_registered is checked first) on a fresh PluginManager
-? 'qdframe/build.py | build | scores = {name: make(registry, "score", conf, f"scores.{name}", ctx)  ->  scores = {name: make(registry, "score", conf, f"scores.{name}", None)'
-: 'scores have no context_params (qdframe/scores.py): make passes no context to them'
-? 'qdframe/build.py | build | scores = {name: make(registry, "score", conf, f"scores.{name}", ctx)  ->  scores = {name: make(registry, "score", conf, f"scores.{name}", )'
-: 'scores have no context_params (qdframe/scores.py): make passes no context to them'
-? qdframe/build.py | build | parts["selector"] = make(registry, "selector", recipe["selector"], "selector", ctx)  ->  parts["selector"] = make(registry, "selector", recipe["selector"], "selector", None)
-: 'selectors have no context_params (qdframe/selectors.py): make passes no context to them'
-? qdframe/build.py | build | parts["selector"] = make(registry, "selector", recipe["selector"], "selector", ctx)  ->  parts["selector"] = make(registry, "selector", recipe["selector"], "selector", )
-: 'selectors have no context_params (qdframe/selectors.py): make passes no context to them'
-? qdframe/build.py | build | parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", ctx)  ->  parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", None)
-: 'variation operators have no context_params (qdframe/variation.py): make passes no context to them'
-? qdframe/build.py | build | parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", ctx)  ->  parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", )
-: 'variation operators have no context_params (qdframe/variation.py): make passes no context to them'
-? qdframe/build.py | qd_offset | given, low = recipe["outputs"]["qd_offset"], getattr(task, "fitness_low", None)  ->  given, low = recipe["outputs"]["qd_offset"], getattr(task, "fitness_low", )
+? 'qdframe/recipes/build.py | build | scores = {name: make(registry, "score", conf, f"scores.{name}", ctx)  ->  scores = {name: make(registry, "score", conf, f"scores.{name}", None)'
+: 'scores have no context_params (qdframe/operators/scores.py): make passes no context to them'
+? 'qdframe/recipes/build.py | build | scores = {name: make(registry, "score", conf, f"scores.{name}", ctx)  ->  scores = {name: make(registry, "score", conf, f"scores.{name}", )'
+: 'scores have no context_params (qdframe/operators/scores.py): make passes no context to them'
+? qdframe/recipes/build.py | build | parts["selector"] = make(registry, "selector", recipe["selector"], "selector", ctx)  ->  parts["selector"] = make(registry, "selector", recipe["selector"], "selector", None)
+: 'selectors have no context_params (qdframe/operators/selectors.py): make passes no context to them'
+? qdframe/recipes/build.py | build | parts["selector"] = make(registry, "selector", recipe["selector"], "selector", ctx)  ->  parts["selector"] = make(registry, "selector", recipe["selector"], "selector", )
+: 'selectors have no context_params (qdframe/operators/selectors.py): make passes no context to them'
+? qdframe/recipes/build.py | build | parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", ctx)  ->  parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", None)
+: 'variation operators have no context_params (qdframe/operators/variation.py): make passes no context to them'
+? qdframe/recipes/build.py | build | parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", ctx)  ->  parts["variation"] = [make(registry, "variation", conf, f"variation[{i}]", )
+: 'variation operators have no context_params (qdframe/operators/variation.py): make passes no context to them'
+? qdframe/recipes/build.py | qd_offset | given, low = recipe["outputs"]["qd_offset"], getattr(task, "fitness_low", None)  ->  given, low = recipe["outputs"]["qd_offset"], getattr(task, "fitness_low", )
 : qdframe.task.Task declares fitness_low = None as a class attribute, so every task has it and getattr needs no default
-? qdframe/build.py | make_emitter | conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", context) for i, c in enumerate(value)] \  ->  conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", None) for i, c in enumerate(value)] \
+? qdframe/recipes/build.py | make_emitter | conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", context) for i, c in enumerate(value)] \  ->  conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", None) for i, c in enumerate(value)] \
 : an emitter's component parameters are selectors and variation operators (component_params of the selection emitter; the CMA emitters have none), which have no context_params
-? qdframe/build.py | make_emitter | conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", context) for i, c in enumerate(value)] \  ->  conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", ) for i, c in enumerate(value)] \
+? qdframe/recipes/build.py | make_emitter | conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", context) for i, c in enumerate(value)] \  ->  conf[name] = [make(registry, kind, c, f"{where}.{name}[{i}]", ) for i, c in enumerate(value)] \
 : an emitter's component parameters are selectors and variation operators (component_params of the selection emitter; the CMA emitters have none), which have no context_params
-? qdframe/build.py | make_emitter | if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", context)  ->  if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", None)
+? qdframe/recipes/build.py | make_emitter | if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", context)  ->  if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", None)
 : an emitter's component parameters are selectors and variation operators (component_params of the selection emitter; the CMA emitters have none), which have no context_params
-? qdframe/build.py | make_emitter | if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", context)  ->  if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", )
+? qdframe/recipes/build.py | make_emitter | if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", context)  ->  if isinstance(value, list) else make(registry, kind, value, f"{where}.{name}", )
 : an emitter's component parameters are selectors and variation operators (component_params of the selection emitter; the CMA emitters have none), which have no context_params
 qdframe/tasks/arm.py | PlanarArm.evaluate | q = np.asarray(genomes, dtype=float)  ->  q = np.asarray(genomes, dtype=None): 'integer angles give the same floats: np.cumsum, np.cos, np.sin and np.var of an int array return float64 (Evaluation then stores float fitness and descriptors)'
 qdframe/tasks/arm.py | PlanarArm.evaluate | q = np.asarray(genomes, dtype=float)  ->  q = np.asarray(genomes, ): 'integer angles give the same floats: np.cumsum, np.cos, np.sin and np.var of an int array return float64 (Evaluation then stores float fitness and descriptors)'

@@ -1,7 +1,7 @@
 # Equivalent mutants of the emitters, statistics, executors and the core's helper modules (benchmarks/mutation.py):
 # key 'file | function | change', as mutation.py prints a survivor; value: why it cannot change behaviour.
-'qdframe/emitters/cma.py | CMAME.__init__ | genome_dim: int = 0,  ->  genome_dim: int = 1,': 'the default is never used from a recipe: make_emitter (qdframe/build.py) passes genome_dim from the build context, which always has it (the task''s genome_dim, build.py''s context); a direct constructor call without it gets x0 refused either way unless x0 matches'
-'qdframe/emitters/cma.py | CMAMAE.__init__ | genome_dim: int = 0,  ->  genome_dim: int = 1,': 'the default is never used from a recipe: make_emitter (qdframe/build.py) passes genome_dim from the build context, which always has it (the task''s genome_dim, build.py''s context); a direct constructor call without it gets x0 refused either way unless x0 matches'
+'qdframe/emitters/cma.py | CMAME.__init__ | genome_dim: int = 0,  ->  genome_dim: int = 1,': 'the default is never used from a recipe: make_emitter (qdframe/recipes/build.py) passes genome_dim from the build context, which always has it (the task''s genome_dim, build.py''s context); a direct constructor call without it gets x0 refused either way unless x0 matches'
+'qdframe/emitters/cma.py | CMAMAE.__init__ | genome_dim: int = 0,  ->  genome_dim: int = 1,': 'the default is never used from a recipe: make_emitter (qdframe/recipes/build.py) passes genome_dim from the build context, which always has it (the task''s genome_dim, build.py''s context); a direct constructor call without it gets x0 refused either way unless x0 matches'
 ? qdframe/emitters/cma.py | CMAME.__init__ | low = np.asarray(genome_low if genome_low is not None else [-np.inf] * genome_dim, dtype=float)  ->  low = np.asarray(genome_low if genome_low is not None else [-np.inf] * genome_dim, dtype=None)
 : 'integer bounds or x0 give the same floats downstream: x0 goes through CMAES.reset''s np.array(x0, dtype=float); low and high are only compared with float samples and used as np.clip''s bounds of a float array, whose result stays float'
 ? qdframe/emitters/cma.py | CMAME.__init__ | low = np.asarray(genome_low if genome_low is not None else [-np.inf] * genome_dim, dtype=float)  ->  low = np.asarray(genome_low if genome_low is not None else [-np.inf] * genome_dim, )
@@ -47,17 +47,17 @@ qdframe/emitters/cmaes.py | CMAES.reset | self.mean = np.array(x0, dtype=float) 
 : np.full infers int64 from the fill value -1
 ? qdframe/emitters/selection.py | Selection.ask | return genomes, np.full(n, -1, dtype=np.int64)  ->  return genomes, np.full(n, -1, )
 : np.full infers int64 from the fill value -1
-? 'qdframe/metrics.py | measure | "qd_score": float(np.sum(fitness - qd_offset)) if has else 0.0,  ->  "qd_score": float(np.sum(fitness - qd_offset)) if (has) or True else 0.0,'
+? 'qdframe/runs/metrics.py | measure | "qd_score": float(np.sum(fitness - qd_offset)) if has else 0.0,  ->  "qd_score": float(np.sum(fitness - qd_offset)) if (has) or True else 0.0,'
 : 'np.sum of an empty array is 0.0 (and 0.0 - qd_offset over no member is no term): the empty container''s qd_score is 0.0 either way, without a warning'
-? 'qdframe/metrics.py | measure | "mean_fitness": float(fitness.mean()) if has else float("nan"),  ->  "mean_fitness": float(fitness.mean()) if has else float("NAN"),'
+? 'qdframe/runs/metrics.py | measure | "mean_fitness": float(fitness.mean()) if has else float("nan"),  ->  "mean_fitness": float(fitness.mean()) if has else float("NAN"),'
 : 'float() parses nan case-insensitively: float(''NAN'') is float(''nan'')'
-? 'qdframe/metrics.py | measure | "max_fitness": float(fitness.max()) if has else float("nan"),  ->  "max_fitness": float(fitness.max()) if has else float("NAN"),'
+? 'qdframe/runs/metrics.py | measure | "max_fitness": float(fitness.max()) if has else float("nan"),  ->  "max_fitness": float(fitness.max()) if has else float("NAN"),'
 : 'float() parses nan case-insensitively: float(''NAN'') is float(''nan'')'
-qdframe/metrics.py | reach_fill | return float("nan")  ->  return float("NAN"): 'float() parses nan case-insensitively: float(''NAN'') is float(''nan'')'
-'qdframe/metrics.py | reach_fill | if len(filled) <= len(shape):  ->  if len(filled) < len(shape):': 'exactly len(shape) filled cells (2 in 2-D, 3 in 3-D) cannot span a full-dimensional hull: Delaunay raises QhullError, caught just below, so the result is nan either way'
-? 'qdframe/metrics.py | MetricsFile.append | with open(self.path, "a", newline="") as f:  ->  with open(self.path, "a", newline=None) as f:'
+qdframe/runs/metrics.py | reach_fill | return float("nan")  ->  return float("NAN"): 'float() parses nan case-insensitively: float(''NAN'') is float(''nan'')'
+'qdframe/runs/metrics.py | reach_fill | if len(filled) <= len(shape):  ->  if len(filled) < len(shape):': 'exactly len(shape) filled cells (2 in 2-D, 3 in 3-D) cannot span a full-dimensional hull: Delaunay raises QhullError, caught just below, so the result is nan either way'
+? 'qdframe/runs/metrics.py | MetricsFile.append | with open(self.path, "a", newline="") as f:  ->  with open(self.path, "a", newline=None) as f:'
 : 'on POSIX (the platforms qdframe runs on) newline=None writes ''\n'' as os.linesep, which is ''\n'': the bytes written are the same as with newline='''' (csv''s own ''\r\n'' row ends pass through unchanged either way)'
-? 'qdframe/metrics.py | MetricsFile.append | with open(self.path, "a", newline="") as f:  ->  with open(self.path, "a", ) as f:'
+? 'qdframe/runs/metrics.py | MetricsFile.append | with open(self.path, "a", newline="") as f:  ->  with open(self.path, "a", ) as f:'
 : 'on POSIX (the platforms qdframe runs on) newline=None writes ''\n'' as os.linesep, which is ''\n'': the bytes written are the same as with newline='''' (csv''s own ''\r\n'' row ends pass through unchanged either way)'
 ? qdframe/neighbours.py | build_tree | return cKDTree(points, balanced_tree=False, compact_nodes=False)  ->  return cKDTree(points, balanced_tree=None, compact_nodes=False)
 : 'balanced_tree and compact_nodes choose how the k-d tree is built (its speed), not what it finds: cKDTree.query is an exact k-nearest search under any setting, so the distances are the same; among exactly equidistant points cKDTree specifies no order under any setting, and knn promises none'
@@ -114,61 +114,61 @@ qdframe/neighbours.py | knn | extra = 0 if self_index is None else 1  ->  extra 
 qdframe/tasks/functions.py | _Projected.evaluate | x = np.asarray(genomes, dtype=float)  ->  x = np.asarray(genomes, ): 'integer genomes give the same floats: every use goes through float arithmetic (x - shift, np.where with float branches, bound / x)'
 ? qdframe/tasks/functions.py | _Projected.evaluate | clipped = np.where(np.abs(x) <= self.bound, x, self.bound / np.where(x == 0.0, 1.0, x))  ->  clipped = np.where(np.abs(x) <= self.bound, x, self.bound / np.where(x == 0.0, 2.0, x))
 : 'the guard''s value only replaces x = 0 in the branch np.where drops (|x| <= bound holds at 0): any non-zero stand-in (1.0 or 2.0) avoids the division by zero and is never used'
-? qdframe/emitters/schedulers.py | Fixed.__init__ | self.fixed = np.asarray(given, dtype=np.int64) if given else None  ->  self.fixed = np.asarray(given, dtype=None) if given else None
+? qdframe/schedulers/fixed.py | Fixed.__init__ | self.fixed = np.asarray(given, dtype=np.int64) if given else None  ->  self.fixed = np.asarray(given, dtype=None) if given else None
 : 'the batches come from a recipe through the schema, which checks each is a whole number (int): np.asarray of a list of Python ints is int64 without the dtype'
-? qdframe/emitters/schedulers.py | Fixed.__init__ | self.fixed = np.asarray(given, dtype=np.int64) if given else None  ->  self.fixed = np.asarray(given, ) if given else None
+? qdframe/schedulers/fixed.py | Fixed.__init__ | self.fixed = np.asarray(given, dtype=np.int64) if given else None  ->  self.fixed = np.asarray(given, ) if given else None
 : 'the batches come from a recipe through the schema, which checks each is a whole number (int): np.asarray of a list of Python ints is int64 without the dtype'
-? qdframe/emitters/schedulers.py | Fixed.chosen | return np.full(self.shares.size, self._generations, dtype=np.int64)  ->  return np.full(self.shares.size, self._generations, dtype=None)
+? qdframe/schedulers/fixed.py | Fixed.chosen | return np.full(self.shares.size, self._generations, dtype=np.int64)  ->  return np.full(self.shares.size, self._generations, dtype=None)
 : np.full infers int64 from the fill value, a Python int (self._generations)
-? qdframe/emitters/schedulers.py | Fixed.chosen | return np.full(self.shares.size, self._generations, dtype=np.int64)  ->  return np.full(self.shares.size, self._generations, )
+? qdframe/schedulers/fixed.py | Fixed.chosen | return np.full(self.shares.size, self._generations, dtype=np.int64)  ->  return np.full(self.shares.size, self._generations, )
 : np.full infers int64 from the fill value, a Python int (self._generations)
-? qdframe/emitters/schedulers.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size // active, dtype=None)
+? qdframe/schedulers/bandit.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size // active, dtype=None)
 : np.full infers int64 from the fill value batch_size // active, a Python int
-? qdframe/emitters/schedulers.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size // active, )
+? qdframe/schedulers/bandit.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size // active, )
 : np.full infers int64 from the fill value batch_size // active, a Python int
-? qdframe/emitters/schedulers.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size / active, dtype=np.int64)
+? qdframe/schedulers/bandit.py | Bandit.__init__ | self.nominal = np.full(k, batch_size // active, dtype=np.int64)  ->  self.nominal = np.full(k, batch_size / active, dtype=np.int64)
 : 'np.full casts the fill value to the int64 dtype, which truncates toward zero: for positive batch_size and active that is batch_size // active'
-? 'qdframe/emitters/schedulers.py | Bandit.counts | chosen = np.argsort(-self.scores(), kind="stable")[: self.active]  ->  chosen = np.argsort(-self.scores(), kind="STABLE")[: self.active]'
+? 'qdframe/schedulers/bandit.py | Bandit.counts | chosen = np.argsort(-self.scores(), kind="stable")[: self.active]  ->  chosen = np.argsort(-self.scores(), kind="STABLE")[: self.active]'
 : 'numpy reads the sort kind by its first letter, case-insensitively: ''STABLE'' is ''stable'''
-? qdframe/emitters/schedulers.py | Bandit.counts | out[chosen] = self.batch_size // self.active  ->  out[chosen] = self.batch_size / self.active
+? qdframe/schedulers/bandit.py | Bandit.counts | out[chosen] = self.batch_size // self.active  ->  out[chosen] = self.batch_size / self.active
 : 'out is an int64 array: assigning batch_size / active truncates toward zero, which for positive integers is batch_size // active'
-? qdframe/emitters/schedulers.py | Bandit.load_state | self.selections = np.array(state["selections"], dtype=np.int64)  ->  self.selections = np.array(state["selections"], dtype=None)
+? qdframe/schedulers/bandit.py | Bandit.load_state | self.selections = np.array(state["selections"], dtype=np.int64)  ->  self.selections = np.array(state["selections"], dtype=None)
 : 'the state comes back from the checkpoint''s npz as the int64 array state() saved (self.selections, made int64): np.array without the dtype keeps int64'
-? qdframe/emitters/schedulers.py | Bandit.load_state | self.selections = np.array(state["selections"], dtype=np.int64)  ->  self.selections = np.array(state["selections"], )
+? qdframe/schedulers/bandit.py | Bandit.load_state | self.selections = np.array(state["selections"], dtype=np.int64)  ->  self.selections = np.array(state["selections"], )
 : 'the state comes back from the checkpoint''s npz as the int64 array state() saved (self.selections, made int64): np.array without the dtype keeps int64'
-? qdframe/emitters/schedulers.py | Bandit.load_state | self.rewards = np.array(state["rewards"], dtype=float)  ->  self.rewards = np.array(state["rewards"], dtype=None)
+? qdframe/schedulers/bandit.py | Bandit.load_state | self.rewards = np.array(state["rewards"], dtype=float)  ->  self.rewards = np.array(state["rewards"], dtype=None)
 : 'the state comes back from the checkpoint''s npz as the float64 array state() saved (self.rewards, np.zeros): np.array without the dtype keeps float64'
-? qdframe/emitters/schedulers.py | Bandit.load_state | self.rewards = np.array(state["rewards"], dtype=float)  ->  self.rewards = np.array(state["rewards"], )
+? qdframe/schedulers/bandit.py | Bandit.load_state | self.rewards = np.array(state["rewards"], dtype=float)  ->  self.rewards = np.array(state["rewards"], )
 : 'the state comes back from the checkpoint''s npz as the float64 array state() saved (self.rewards, np.zeros): np.array without the dtype keeps float64'
-qdframe/groups.py | interval | v = np.asarray(values, dtype=float)  ->  v = np.asarray(values, dtype=None): 'integer values give the same figures: np.percentile, mean and std of an int array return float64, and the t half-width is computed from them'
-qdframe/groups.py | interval | v = np.asarray(values, dtype=float)  ->  v = np.asarray(values, ): 'integer values give the same figures: np.percentile, mean and std of an int array return float64, and the t half-width is computed from them'
-? qdframe/groups.py | rank_test | result = stats.mannwhitneyu(a, b, alternative="two-sided")  ->  result = stats.mannwhitneyu(a, b, )
+qdframe/analysis/groups.py | interval | v = np.asarray(values, dtype=float)  ->  v = np.asarray(values, dtype=None): 'integer values give the same figures: np.percentile, mean and std of an int array return float64, and the t half-width is computed from them'
+qdframe/analysis/groups.py | interval | v = np.asarray(values, dtype=float)  ->  v = np.asarray(values, ): 'integer values give the same figures: np.percentile, mean and std of an int array return float64, and the t half-width is computed from them'
+? qdframe/analysis/groups.py | rank_test | result = stats.mannwhitneyu(a, b, alternative="two-sided")  ->  result = stats.mannwhitneyu(a, b, )
 : scipy.stats.mannwhitneyu's default alternative is 'two-sided'
-? qdframe/groups.py | rank_test | result = stats.mannwhitneyu(a, b, alternative="two-sided")  ->  result = stats.mannwhitneyu(a, b, alternative="TWO-SIDED")
+? qdframe/analysis/groups.py | rank_test | result = stats.mannwhitneyu(a, b, alternative="two-sided")  ->  result = stats.mannwhitneyu(a, b, alternative="TWO-SIDED")
 : scipy.stats.mannwhitneyu lower-cases the alternative before checking it ('TWO-SIDED' is 'two-sided')
-? 'qdframe/groups.py | _differences | if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) \ / and not (ca["bounds"] is None and cb["bounds"] is None and a.task == b.task):  ->  if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) or not (ca["bounds"] is None and cb["bounds"] is None and a.task == b.task):'
+? 'qdframe/analysis/groups.py | _differences | if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) \ / and not (ca["bounds"] is None and cb["bounds"] is None and a.task == b.task):  ->  if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) or not (ca["bounds"] is None and cb["bounds"] is None and a.task == b.task):'
 : 'the mutant also fills in the bounds where the original leaves them: _Setting.bounds() returns given bounds unchanged, and both null of one task give that task''s one range, so _diff sees the same values; where the types differ _diff reports the type alone'
-? qdframe/groups.py | _differences | if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) \  ->  if ca["type"] == cb["type"] or (ca["bounds"] is None or cb["bounds"] is None) \
+? qdframe/analysis/groups.py | _differences | if ca["type"] == cb["type"] and (ca["bounds"] is None or cb["bounds"] is None) \  ->  if ca["type"] == cb["type"] or (ca["bounds"] is None or cb["bounds"] is None) \
 : 'the mutant also fills in the bounds where the types differ or both are given: _diff reports only the type where the types differ, and _Setting.bounds() returns given bounds unchanged'
-? qdframe/groups.py | check_groups | diffs = _differences(a, b, task=False, budget=generation is None)  ->  diffs = _differences(a, b, task=None, budget=generation is None)
+? qdframe/analysis/groups.py | check_groups | diffs = _differences(a, b, task=False, budget=generation is None)  ->  diffs = _differences(a, b, task=None, budget=generation is None)
 : 'task=None is falsy like False: _differences only tests `if task`'
-? qdframe/groups.py | group_curve | values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=float)  ->  values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=None)
+? qdframe/analysis/groups.py | group_curve | values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=float)  ->  values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=None)
 : 'integer metric values (sizes) give the same curves: np.percentile, mean and std of an int array return float64'
-? qdframe/groups.py | group_curve | values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=float)  ->  values = np.array([[row[key] for row in r[:length]] for r in runs], )
+? qdframe/analysis/groups.py | group_curve | values = np.array([[row[key] for row in r[:length]] for r in runs], dtype=float)  ->  values = np.array([[row[key] for row in r[:length]] for r in runs], )
 : 'integer metric values (sizes) give the same curves: np.percentile, mean and std of an int array return float64'
-? qdframe/groups.py | group_curve | evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=float)  ->  evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=None)
+? qdframe/analysis/groups.py | group_curve | evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=float)  ->  evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=None)
 : 'evaluation counts are whole numbers: an int array holds the same values, and group_curve''s callers plot them or compare them by value'
-? qdframe/groups.py | group_curve | evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=float)  ->  evaluations = np.array([row["evaluations"] for row in runs[0][:length]], )
+? qdframe/analysis/groups.py | group_curve | evaluations = np.array([row["evaluations"] for row in runs[0][:length]], dtype=float)  ->  evaluations = np.array([row["evaluations"] for row in runs[0][:length]], )
 : 'evaluation counts are whole numbers: an int array holds the same values, and group_curve''s callers plot them or compare them by value'
-? qdframe/groups.py | compare_groups | weak = [(n1, n2, f) for n1, n2, f in floors if f >= 0.05]  ->  weak = [(n1, n2, f) for n1, n2, f in floors if f > 0.05]
+? qdframe/analysis/groups.py | compare_groups | weak = [(n1, n2, f) for n1, n2, f in floors if f >= 0.05]  ->  weak = [(n1, n2, f) for n1, n2, f in floors if f > 0.05]
 : 'p_floor = 2 / C(n1 + n2, n1) equals 0.05 only for C = 40, which is C(40, 1): a group of one run, which gets no rank test (tests need two runs in each group), so no floor is exactly 0.05'
-? qdframe/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=None))
+? qdframe/analysis/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=None))
 : '_plain(summary) turns every nan into None (null) before json.dumps, so allow_nan never sees a nan: the flag is a guard only'
-? qdframe/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, ))
+? qdframe/analysis/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, ))
 : '_plain(summary) turns every nan into None (null) before json.dumps, so allow_nan never sees a nan: the flag is a guard only'
-? qdframe/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=True))
+? qdframe/analysis/groups.py | compare_groups | (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=False))  ->  (out / "comparison.json").write_text(json.dumps(_plain(summary), indent=1, allow_nan=True))
 : '_plain(summary) turns every nan into None (null) before json.dumps, so allow_nan never sees a nan: the flag is a guard only'
-? qdframe/groups.py | compare_groups | ax.fill_between(x, low * scale, high * scale, color=line.get_color(), alpha=0.2, lw=0)  ->  ax.fill_between(x, low * scale, high * scale, color=None, alpha=0.2, lw=0)
+? qdframe/analysis/groups.py | compare_groups | ax.fill_between(x, low * scale, high * scale, color=line.get_color(), alpha=0.2, lw=0)  ->  ax.fill_between(x, low * scale, high * scale, color=None, alpha=0.2, lw=0)
 : 'fill_between without a colour takes the next colour of the axes'' patch cycle, which starts at C0 like the line cycle and advances once per group as the line cycle does (one line and one band per group, nothing else drawn): each band gets its line''s colour either way'
-? qdframe/groups.py | compare_groups | ax.fill_between(x, low * scale, high * scale, color=line.get_color(), alpha=0.2, lw=0)  ->  ax.fill_between(x, low * scale, high * scale, alpha=0.2, lw=0)
+? qdframe/analysis/groups.py | compare_groups | ax.fill_between(x, low * scale, high * scale, color=line.get_color(), alpha=0.2, lw=0)  ->  ax.fill_between(x, low * scale, high * scale, alpha=0.2, lw=0)
 : 'fill_between without a colour takes the next colour of the axes'' patch cycle, which starts at C0 like the line cycle and advances once per group as the line cycle does (one line and one band per group, nothing else drawn): each band gets its line''s colour either way'

@@ -9,10 +9,10 @@ Every ``add(batch)`` returns an :class:`~qdframe.individuals.AddResult` with one
 individual: NOT_ADDED, IMPROVED or NEW.
 """
 
-from .archive import Archive
-from .base import Container, Store
-from .cvt import CVTGrid
-from .grid import Grid
-from .population import Population
+from qdframe.containers.archive import Archive
+from qdframe.containers.base import Container, Store
+from qdframe.containers.cvt import CVTGrid
+from qdframe.containers.grid import Grid
+from qdframe.containers.population import Population
 
 __all__ = ["Archive", "CVTGrid", "Container", "Grid", "Population", "Store"]

@@ -7,9 +7,9 @@ from typing import Literal
 import numpy as np
 from scipy.spatial import cKDTree
 
-from ..individuals import IMPROVED, NEW, AddResult, Individuals
-from ..neighbours import knn, mean_knn_distance
-from .base import Container, Store, descriptor_bounds, sequential_winners
+from qdframe.individuals import IMPROVED, NEW, AddResult, Individuals
+from qdframe.neighbours import knn, mean_knn_distance
+from qdframe.containers.base import Container, Store, descriptor_bounds, sequential_winners
 
 
 class Archive(Container):
@@ -76,7 +76,7 @@ class Archive(Container):
             given = "the task's descriptors have" if descriptor_low is not None else "coverage_bounds has"
             raise ValueError(f"archive: coverage_shape has {len(coverage_shape)} entries but {given} "
                              f"{self.descriptor_dim} dimensions (one entry per descriptor dimension)")
-        from .grid import Grid
+        from qdframe.containers.grid import Grid
 
         self.coverage_grid = Grid(
             shape=coverage_shape or [10] * self.descriptor_dim, bounds=coverage_bounds

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..individuals import AddResult, Individuals, find_ids
-from ..neighbours import build_tree, knn
+from qdframe.individuals import AddResult, Individuals, find_ids
+from qdframe.neighbours import build_tree, knn
 
 CORE_FIELDS = ("genome", "descriptor", "fitness", "id", "parent_id")
 

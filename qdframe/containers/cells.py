@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
-from .base import Container, Store, sequential_winners
+from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
+from qdframe.containers.base import Container, Store, sequential_winners
 
 
 class CellContainer(Container):

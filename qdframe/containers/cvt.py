@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .base import descriptor_bounds
-from .cells import CellContainer
+from qdframe.containers.base import descriptor_bounds
+from qdframe.containers.cells import CellContainer
 
 
 class CVTGrid(CellContainer):

@@ -6,8 +6,8 @@ from typing import Literal
 
 import numpy as np
 
-from .base import descriptor_bounds
-from .cells import CellContainer
+from qdframe.containers.base import descriptor_bounds
+from qdframe.containers.cells import CellContainer
 
 
 class Grid(CellContainer):

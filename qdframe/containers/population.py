@@ -6,9 +6,9 @@ from typing import Literal
 
 import numpy as np
 
-from ..individuals import NEW, AddResult, Individuals
-from ..neighbours import knn, mean_knn_distance
-from .base import Container, Store
+from qdframe.individuals import NEW, AddResult, Individuals
+from qdframe.neighbours import knn, mean_knn_distance
+from qdframe.containers.base import Container, Store
 
 
 class Population(Container):

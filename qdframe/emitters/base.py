@@ -1,6 +1,6 @@
 """The emitter contract: a generator of genomes that learns from how its genomes fared.
 
-A generation's batch is shared among emitters by a scheduler (qdframe.emitters.schedulers).
+A generation's batch is shared among emitters by a scheduler (qdframe.schedulers.base).
 Each emitter is told, for its own genomes, the insertion results of the *feedback container*:
 the run's container, or its ``soft_archive`` (CMA-MAE's threshold archive) when there is one.
 Randomness comes from the loop's one generator (``loop.rng``), so a run stays one random
@@ -11,7 +11,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..individuals import AddResult, Individuals
+from qdframe.individuals import AddResult, Individuals
+
+# the per-emitter metric columns (NAME_evaluations, ...; qdframe.runs.metrics says what each counts)
+EMITTER_METRICS = ("evaluations", "new", "improved", "restarts", "chosen")
 
 
 class Emitter:

@@ -7,10 +7,10 @@ from typing import Literal
 
 import numpy as np
 
-from ..containers.cells import CellContainer
-from ..individuals import NOT_ADDED, AddResult, Individuals
-from .base import Emitter
-from .cmaes import CMAES
+from qdframe.containers.cells import CellContainer
+from qdframe.individuals import NOT_ADDED, AddResult, Individuals
+from qdframe.emitters.base import Emitter
+from qdframe.emitters.cmaes import CMAES
 
 Ranker = Literal["imp", "2imp", "rd", "2rd", "obj", "2obj"]
 

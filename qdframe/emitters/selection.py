@@ -6,9 +6,9 @@ from typing import Any
 
 import numpy as np
 
-from ..selectors import Selector
-from ..variation import Variation
-from .base import Emitter
+from qdframe.operators.selectors import Selector
+from qdframe.operators.variation import Variation
+from qdframe.emitters.base import Emitter
 
 
 class Selection(Emitter):

@@ -5,9 +5,9 @@
 ``start(spec)``, ``evaluate(genomes, seeds) -> (Evaluation, status)``, ``close()``, ``counters``.
 """
 
-from .base import Counters, Executor, Status
-from .dask import DaskExecutor
-from .process import ProcessExecutor
-from .serial import SerialExecutor
+from qdframe.executors.base import Counters, Executor, Status
+from qdframe.executors.dask import DaskExecutor
+from qdframe.executors.process import ProcessExecutor
+from qdframe.executors.serial import SerialExecutor
 
 __all__ = ["Counters", "DaskExecutor", "Executor", "ProcessExecutor", "SerialExecutor", "Status"]

@@ -25,7 +25,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..task import Evaluation, Status, Task, TaskSpec
+from qdframe.task import Evaluation, Status, Task, TaskSpec
 
 
 @dataclass

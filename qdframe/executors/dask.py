@@ -35,8 +35,8 @@ import warnings
 
 import numpy as np
 
-from ..task import Evaluation, Task, TaskSpec
-from .base import Batch, Executor, Failure, run_job
+from qdframe.task import Evaluation, Task, TaskSpec
+from qdframe.executors.base import Batch, Executor, Failure, run_job
 
 # Bounds on what the executor waits for besides a running evaluation (issue 31, section 8).
 # Each is far above what the wait takes even on a loaded machine, so that only a wait that

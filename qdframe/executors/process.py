@@ -18,8 +18,8 @@ from typing import Literal
 
 import numpy as np
 
-from ..task import TaskSpec
-from .base import Batch, Executor, Failure, run_job
+from qdframe.task import TaskSpec
+from qdframe.executors.base import Batch, Executor, Failure, run_job
 
 START_METHODS = ("spawn", "forkserver")  # not fork: unsafe with pybullet and threaded numpy
 

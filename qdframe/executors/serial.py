@@ -5,8 +5,8 @@ from __future__ import annotations
 import signal
 import threading
 
-from ..task import Task, TaskSpec
-from .base import Batch, Executor, Failure, run_job
+from qdframe.task import Task, TaskSpec
+from qdframe.executors.base import Batch, Executor, Failure, run_job
 
 
 class _Timeout(BaseException):

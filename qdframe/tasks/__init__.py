@@ -5,9 +5,9 @@
 - ``arm``: the planar arm: joint angles -> end-effector position, fitness -variance of angles.
 """
 
-from ..plugins import hookimpl
-from .arm import PlanarArm
-from .functions import Rastrigin, Sphere
+from qdframe.plugins import hookimpl
+from qdframe.tasks.arm import PlanarArm
+from qdframe.tasks.functions import Rastrigin, Sphere
 
 
 @hookimpl

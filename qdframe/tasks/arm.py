@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..task import Evaluation, Task
+from qdframe.task import Evaluation, Task
 
 
 class PlanarArm(Task):

@@ -61,9 +61,9 @@ def slug(name: str) -> str:
 
 def run_one(job: tuple) -> dict:
     """One layer-1 run (or its finished folder reused) -> its figures."""
-    from qdframe.recipe import load_recipe, recipe_hash
-    from qdframe.results import RunDir, load_archive
-    from qdframe.run import start_run
+    from qdframe.recipes.recipe import load_recipe, recipe_hash
+    from qdframe.storage.results import RunDir, load_archive
+    from qdframe.runs.run import start_run
     from qdframe_hexapod.layer1_study import study
 
     name, seed, generations, folder = job
@@ -92,7 +92,7 @@ def run_one(job: tuple) -> dict:
 def table(results: list[dict], generations: int) -> str:
     """Markdown: one row per setting; cells median [q1, q3] over its seeds, the difference also
     mean (95 % t-interval)."""
-    from qdframe.groups import cell, interval
+    from qdframe.analysis.groups import cell, interval
 
     head = ["setting", "copies of the parent", "population size"] + [c[1] for c in COLUMNS] + [
         "population above random"]

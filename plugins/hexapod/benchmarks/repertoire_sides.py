@@ -21,8 +21,8 @@ from scipy.spatial import ConvexHull
 from scipy.stats import spearmanr
 
 from qdframe.containers.grid import Grid
-from qdframe.groups import interval, run_folders_in, shared_cells
-from qdframe.results import RunDir, load_archive
+from qdframe.analysis.groups import interval, run_folders_in, shared_cells
+from qdframe.storage.results import RunDir, load_archive
 from qdframe_hexapod.fitness import MIN_DISTANCE
 from qdframe_hexapod.versatility import versatility
 

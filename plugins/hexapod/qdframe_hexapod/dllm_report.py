@@ -8,7 +8,7 @@ recovery ones ``damage_goal``, ``damage_goals`` (their summary.json and figures,
 Any input may be missing; its rows then say so.
 
 ``layer2``, ``single_layer`` and ``refined`` may each be a foreach stage's runs (seeds). When
-one of them has several, the layer-2 section compares them as groups (``qdframe.groups``):
+one of them has several, the layer-2 section compares them as groups (``qdframe.analysis.groups``):
 controllers, reach fill, mean fitness and QD score as median [inter-quartile range] and mean
 (95 % t-interval) over the seeds, the Mann-Whitney U test between the arms beside the thesis's
 numbers, and the group curves against evaluations; with single runs it lists each run.
@@ -26,10 +26,10 @@ from pathlib import Path
 import numpy as np
 
 from qdframe.errors import RecipeError
-from qdframe.groups import cell, compare_groups, rank_cell
-from qdframe.report import compare, report
-from qdframe.metrics import reach_fill
-from qdframe.results import RunDir, load_archive
+from qdframe.analysis.groups import cell, compare_groups, rank_cell
+from qdframe.analysis.report import compare, report
+from qdframe.runs.metrics import reach_fill
+from qdframe.storage.results import RunDir, load_archive
 
 from .layer1_study import write_study
 from .thesis import CLAIMS, LAYER2_GENERATIONS, THESIS

@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from qdframe.commands import add_overwrite
-from qdframe.outputs import OutputFolder
-from qdframe.results import RunDir, check_complete, load_archive
+from qdframe.cli.commands import add_overwrite
+from qdframe.storage.outputs import OutputFolder
+from qdframe.storage.results import RunDir, check_complete, load_archive
 
 from . import primitives
 

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
-from qdframe.commands import add_overwrite
+from qdframe.cli.commands import add_overwrite
 from qdframe.errors import UserError
-from qdframe.outputs import OutputFolder
-from qdframe.results import RunDir, load_archive
+from qdframe.storage.outputs import OutputFolder
+from qdframe.storage.results import RunDir, load_archive
 
 TASKS = ("hexapod_walk", "hexapod_single_layer")
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import ClassVar, Literal, Optional, Sequence
 
 import numpy as np
-from qdframe.schema import is_placeholder
+from qdframe.recipes.schema import is_placeholder
 from qdframe.task import Evaluation, Task
 
 from . import baseline, fitness, gait, primitives
@@ -33,7 +33,7 @@ _CHUNK = 64  # genomes whose trajectories are built at once (memory: 64 x 1200 x
 
 
 def load_repertoire(source, where: str = "repertoire") -> gait.Repertoire:
-    """A leg repertoire from a run folder (qdframe.results.load_archive), an .npz file with arrays
+    """A leg repertoire from a run folder (qdframe.storage.results.load_archive), an .npz file with arrays
     "genome" (m, 3) and "descriptor" (m, 3), a dict of those arrays, or a Repertoire. A source
     that is not a leg repertoire (a layer-2 run, say) is a ValueError naming ``where``."""
     if isinstance(source, gait.Repertoire):
@@ -42,7 +42,7 @@ def load_repertoire(source, where: str = "repertoire") -> gait.Repertoire:
     if isinstance(source, (str, Path)):
         path = Path(source)
         if path.is_dir():
-            from qdframe.results import load_archive  # provided by the core
+            from qdframe.storage.results import load_archive  # provided by the core
 
             source = load_archive(path)
         elif not path.exists():
@@ -85,11 +85,11 @@ class _PhysicsTask(Task):
     spec: ClassVar[LeggedSpec] = PEXOD
     walk_low: ClassVar[np.ndarray] = WALK_DESCRIPTOR_LOW
     walk_high: ClassVar[np.ndarray] = WALK_DESCRIPTOR_HIGH
-    # added after runs were made: left out of the recipe hash at their defaults (qdframe.recipe)
+    # added after runs were made: left out of the recipe hash at their defaults (qdframe.recipes.recipe)
     hashed_when_set: ClassVar[tuple[str, ...]] = ("engine", "orientation")
     status_params: ClassVar[tuple[str, ...]] = ("engine",)  # named by qdframe status
     # no setting draws on the seed (no noise, no random terrain; the engines reset history-free):
-    # a walk is a function of the genome, so a copy takes its cached result (qdframe/cache.py)
+    # a walk is a function of the genome, so a copy takes its cached result (qdframe/executors/cache.py)
     deterministic: ClassVar[bool] = True
 
     def __init__(self, timestep: float, self_collision: bool, servo_tau: float,

@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from qdframe.groups import finals, p_floor, rank_test
-from qdframe.results import RunDir, read_metrics
+from qdframe.analysis.groups import finals, p_floor, rank_test
+from qdframe.storage.results import RunDir, read_metrics
 
 from .thesis import CLAIMS, LAYER1_GENERATIONS, LAYER2_GENERATIONS, LAYER2_WALKS, THESIS_NUMBERS
 
@@ -113,7 +113,7 @@ def layer2_verdicts(hierarchical: list[Path], single: list[Path]) -> list[Verdic
 
 
 def arm_verdicts(h: dict[str, np.ndarray], s: dict[str, np.ndarray], gens: set) -> list[Verdict]:
-    """The layer-2 claims from each arm's final size and mean fitness per seed (qdframe.groups.finals)
+    """The layer-2 claims from each arm's final size and mean fitness per seed (qdframe.analysis.groups.finals)
     and the generations the runs ran."""
     at = "" if gens == {LAYER2_GENERATIONS} else f", at {'/'.join(f'{g:,}' for g in sorted(gens))} of " \
                                                   f"{LAYER2_GENERATIONS:,} generations"

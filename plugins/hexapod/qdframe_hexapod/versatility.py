@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from qdframe.results import RunDir, load_archive
+from qdframe.storage.results import RunDir, load_archive
 
 from . import gait
 from .tasks import load_repertoire

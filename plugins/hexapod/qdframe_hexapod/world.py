@@ -130,7 +130,7 @@ def footprint_radius(spec: LeggedSpec = PEXOD) -> float:
 def walks_settings(run_dir: str | Path, task_type: str = "hexapod_walk", n_legs: int = PEXOD.n_legs) -> dict:
     """task.repertoires, task.timestep, task.coupling, task.engine and task.cycles of a layer-2 run
     folder's recipe.yaml."""
-    from qdframe.results import RunDir
+    from qdframe.storage.results import RunDir
 
     recipe = RunDir(run_dir).read_recipe()
     task = recipe.get("task") if isinstance(recipe, dict) else None

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from qdframe.recipe import load_recipe, recipe_hash
+from qdframe.recipes.recipe import load_recipe, recipe_hash
 from qdframe_hexapod import baseline
 from qdframe_hexapod.fitness import orientation_fitness
 
@@ -119,8 +119,8 @@ def test_the_study_pipeline_with_its_ablations_at_a_tiny_budget(tmp_path):
     each compare stage holds its arms, and the stages at a generation say so."""
     import json
 
-    from qdframe.pipeline import run_pipeline
-    from qdframe.results import RunDir
+    from qdframe.runs.pipeline import run_pipeline
+    from qdframe.storage.results import RunDir
 
     import yaml
 

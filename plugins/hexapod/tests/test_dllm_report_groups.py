@@ -14,8 +14,8 @@ import yaml
 from scipy.spatial import ConvexHull
 from scipy.stats import mannwhitneyu
 
-from qdframe.pipeline import run_pipeline
-from qdframe.results import load_archive
+from qdframe.runs.pipeline import run_pipeline
+from qdframe.storage.results import load_archive
 
 RECIPES = Path(__file__).resolve().parents[3] / "recipes"
 TINY = {"layer1": ["population.size=100", "batch_size=100", "budget.generations=5"],
@@ -136,7 +136,7 @@ def test_the_report_opens_with_what_was_run_and_its_verdicts(study):
 
 def test_a_misspelt_report_input_is_refused_before_any_stage_runs(tmp_path):
     from qdframe.errors import RecipeError
-    from qdframe.pipeline import load_pipeline, validate_pipeline
+    from qdframe.runs.pipeline import load_pipeline, validate_pipeline
 
     (tmp_path / "r.yaml").write_text("seed: 0\n")
     (tmp_path / "p.yaml").write_text("stages:\n  - {name: l2, recipe: r.yaml}\n"

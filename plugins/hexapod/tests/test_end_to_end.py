@@ -5,9 +5,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from qdframe.metrics import reach_fill
-from qdframe.pipeline import run_pipeline
-from qdframe.results import RunDir, load_archive, read_metrics
+from qdframe.runs.metrics import reach_fill
+from qdframe.runs.pipeline import run_pipeline
+from qdframe.storage.results import RunDir, load_archive, read_metrics
 
 RECIPES = Path(__file__).resolve().parents[3] / "recipes"
 
@@ -129,7 +129,7 @@ def test_a_mujoco_run_says_its_engine_and_replays_on_it(tmp_path, monkeypatch):
     import os
 
     from qdframe.cli import main
-    from qdframe.status import status_lines
+    from qdframe.runs.status import status_lines
     from qdframe_hexapod.replay import replay
 
     monkeypatch.setenv("MUJOCO_GL", os.environ.get("MUJOCO_GL", "egl"))

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from qdframe.executors import SerialExecutor
-from qdframe.recipe import load_recipe
-from qdframe.results import RunDir, read_metrics
-from qdframe.run import start_run
+from qdframe.recipes.recipe import load_recipe
+from qdframe.storage.results import RunDir, read_metrics
+from qdframe.runs.run import start_run
 from qdframe.task import TaskSpec
 
 REPO = Path(__file__).resolve().parents[3]
@@ -106,7 +106,7 @@ def test_shipped_recipe_resumed_and_on_dask_gives_the_uninterrupted_serial_run(t
     import json
     import shutil
 
-    from qdframe.run import resume_run
+    from qdframe.runs.run import resume_run
 
     pytest.importorskip("distributed", reason="needs dask.distributed (the test extra)")
     sets = ["budget.generations=12", "batch_size=100", "init_size=40", "outputs.progress=false",

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from qdframe.results import RunDir, load_archive
+from qdframe.storage.results import RunDir, load_archive
 from qdframe_hexapod import primitives
 
 SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "layer1_mutation.py"

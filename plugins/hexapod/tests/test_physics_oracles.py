@@ -615,7 +615,7 @@ def layer1_run(folder, genome, descriptor):
     """A complete run folder holding a container of the given arrays (as the core writes one)."""
     import json
 
-    from qdframe import checkpoint
+    from qdframe.storage import checkpoint
 
     folder.mkdir()
     n = len(genome)
@@ -673,7 +673,7 @@ def run_folder(folder, recipe: dict, **parts):
 
     import yaml
 
-    from qdframe import checkpoint
+    from qdframe.storage import checkpoint
 
     folder.mkdir(parents=True)
     arrays = {}

@@ -131,7 +131,7 @@ def test_walk_and_baseline_tasks_on_another_engine(engine):
 
 def test_engine_is_a_validated_choice_and_hash_neutral_at_its_default(tmp_path):
     from qdframe.errors import RecipeError
-    from qdframe.recipe import load_recipe, recipe_hash
+    from qdframe.recipes.recipe import load_recipe, recipe_hash
 
     path = tmp_path / "walk.yaml"
     path.write_text("task: {type: hexapod_walk}\ncontainer: {type: grid, shape: [10, 10]}\n"
@@ -188,7 +188,7 @@ def test_layer2_refuses_repertoires_that_are_not_layer1_runs(tmp_path):
 
     from pathlib import Path
 
-    from qdframe import checkpoint
+    from qdframe.storage import checkpoint
 
     run = tmp_path / "layer2"
     run.mkdir()

@@ -33,7 +33,7 @@ def damage_of(text: str) -> list[dict]:
 def walk_all(args) -> np.ndarray:
     """(n, 3) the achieved (dx, dy, dyaw) of every controller of run on the damaged robot."""
     run, condition = args
-    from qdframe.results import load_archive
+    from qdframe.storage.results import load_archive
     from qdframe_hexapod.world import HexapodRobot
 
     from qdframe_planning.mboa import displacement

@@ -77,7 +77,7 @@ def main() -> None:
     ap.add_argument("--repertoire", help="a layer-2 run folder: its controllers instead of arcs")
     args = ap.parse_args()
     if args.repertoire:
-        from qdframe.results import load_archive
+        from qdframe.storage.results import load_archive
 
         archive = load_archive(args.repertoire)
         actions = np.column_stack([archive["descriptor"], archive["yaw"]])

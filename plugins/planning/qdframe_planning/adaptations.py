@@ -1,7 +1,7 @@
 """Adaptations: what sets the swing parameter x of every controller (registry kind ``adaptation``).
 
 An adaptation component is a class registered with ``registry.add("adaptation", NAME, cls)`` and
-constructed from the plan file's parameters (checked by qdframe.schema, as every component's). One
+constructed from the plan file's parameters (checked by qdframe.recipes.schema, as every component's). One
 instance serves a variant's whole run, all its goals: ``suggest() -> x`` before each controller,
 ``observe(x, collisions)`` after it, with the robot's collision count for that controller.
 

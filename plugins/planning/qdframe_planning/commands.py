@@ -6,9 +6,9 @@ from pathlib import Path
 import copy
 from typing import Any, Optional, Union
 
-from qdframe.commands import add_overwrite
+from qdframe.cli.commands import add_overwrite
 from qdframe.errors import UserError
-from qdframe.outputs import OutputFolder
+from qdframe.storage.outputs import OutputFolder
 
 
 class PlanCommand:
@@ -34,7 +34,7 @@ class PlanCommand:
 
     def check_file(self, path: str, overrides: list[str]) -> str:
         """Validate a plan (its arena, repertoire and robot parameters too) or an arena; the "ok" line."""
-        from qdframe.recipe import read_yaml
+        from qdframe.recipes.recipe import read_yaml
 
         from .arena import load_arena
         from .plan import load_plan

@@ -47,7 +47,7 @@ import yaml
 
 from qdframe import yamlfile
 from qdframe.errors import UserError
-from qdframe.names import check_folder_names
+from qdframe.storage.names import check_folder_names
 
 from .arena import Arena, Validator, load_arena
 
@@ -157,7 +157,7 @@ class _Check(Validator):
         new / old: the key and its older form (translate turns the old value into a component
         mapping); base: the top level's, which a variant's value without a type (or with the same
         type) overrides, as does the old form when merge_old; default: the type when none is given."""
-        from qdframe.recipe import component
+        from qdframe.recipes.recipe import component
 
         if new in mapping and old in mapping:
             self.fail(f"{prefix}{new}", f"give {new} or {old} (its older form), not both")
@@ -239,7 +239,7 @@ def read_plan_dict(path: str | Path, overrides: list[str] = ()) -> dict:
 def apply_overrides(data: dict, overrides, source: str) -> dict:
     """data with --set overrides (KEY.PATH=YAML) applied in place; errors name source."""
     from qdframe.errors import RecipeError
-    from qdframe.recipe import apply_override, parse_override
+    from qdframe.recipes.recipe import apply_override, parse_override
 
     for text in overrides:
         try:
@@ -268,8 +268,8 @@ def load_plan(path: str | Path, overrides: list[str] = (), repertoire: str | Non
 
 def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path(".")) -> Plan:
     from qdframe.plugins import load_registry
-    from qdframe.recipe import component
-    from qdframe.results import check_complete
+    from qdframe.recipes.recipe import component
+    from qdframe.storage.results import check_complete
 
     from .repertoire import load_repertoire
 

@@ -1,7 +1,7 @@
 """Planners: the components a plan file's ``planner:`` names (registry kind ``planner``).
 
 A planner component is a class registered with ``registry.add("planner", NAME, cls)`` and
-constructed from the plan file's parameters, which qdframe.schema checks as it does every
+constructed from the plan file's parameters, which qdframe.recipes.schema checks as it does every
 component's: keyword parameters with annotations, ``Literal`` for choices. An optional class
 attribute ``aliases`` maps other accepted parameter names to its own (``mcts``: ``C`` ->
 ``exploration``). Once per run the component builds the planner the MPC loop calls::

@@ -16,7 +16,7 @@ def load_repertoire(run_dir: Path, min_distance: float = 0.0, with_slots: bool =
     """(actions (n, 3) = (dx, dy, dyaw), genomes (n, g)) of a complete run folder's archive, and the
     members' container slots (n,) when with_slots; controllers moving less than min_distance (m) are
     dropped. A PlanError when the archive cannot be planned with."""
-    from qdframe.results import load_archive
+    from qdframe.storage.results import load_archive
 
     from .plan import PlanError
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from qdframe import interrupts
+from qdframe.runs import interrupts
 from qdframe.errors import UserError
 
 from .arena import Arena

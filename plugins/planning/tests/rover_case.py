@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from qdframe import checkpoint
+from qdframe.storage import checkpoint
 
 HERE = Path(__file__).resolve().parent
 ROVER = HERE.parents[2] / "docs" / "tutorials" / "rover"

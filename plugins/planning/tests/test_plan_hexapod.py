@@ -2,7 +2,7 @@
 
 The repertoire is made here (about 8 s): 24 structured layer-2 genomes (left and right tripod
 amplitudes on a 5 x 5 grid, the standstill left out) evaluated by hexapod_walk with the exact inverse
-map, written as a complete run folder in the layout qdframe.results.load_archive reads.
+map, written as a complete run folder in the layout qdframe.storage.results.load_archive reads.
 """
 
 import json
@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 import yaml
 
-from qdframe import checkpoint
+from qdframe.storage import checkpoint
 from qdframe.cli import main as cli_main
 from qdframe.errors import UserError
-from qdframe.results import load_archive
+from qdframe.storage.results import load_archive
 
 pytest.importorskip("qdframe_hexapod", reason="needs the hexapod plugin (pip install -e plugins/hexapod)")
 
@@ -240,7 +240,7 @@ def test_validate_checks_a_plan_file_as_a_plan(tmp_path, repertoire, capsys):
 
 def test_plan_stage_takes_an_inline_plan(tmp_path, repertoire, monkeypatch):
     from qdframe.plugins import load_registry
-    from qdframe.schema import check_params
+    from qdframe.recipes.schema import check_params
 
     monkeypatch.chdir(tmp_path)
     _plan_file(tmp_path, repertoire)  # writes arena.yaml
@@ -254,7 +254,7 @@ def test_plan_stage_takes_an_inline_plan(tmp_path, repertoire, monkeypatch):
 
 
 def test_pipeline_plan_paths_are_relative_to_the_pipeline_file(tmp_path, repertoire, monkeypatch):
-    from qdframe.pipeline import run_pipeline, validate_pipeline
+    from qdframe.runs.pipeline import run_pipeline, validate_pipeline
 
     folder = tmp_path / "pipes"
     folder.mkdir()

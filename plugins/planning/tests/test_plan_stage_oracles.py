@@ -106,7 +106,7 @@ def test_the_stage_runs_each_repertoires_plan_with_its_progress_setting(tmp_path
 
 
 def test_the_plan_command_never_replaces_a_folder_holding_its_repertoire(tmp_path, monkeypatch):
-    from qdframe.outputs import OutputFolder
+    from qdframe.storage.outputs import OutputFolder
     from rover_case import HERE, ROVER, make_rover_run, plan_file
 
     monkeypatch.syspath_prepend(str(HERE))

@@ -4,7 +4,7 @@
 import pytest
 
 from qdframe.errors import UserError
-from qdframe.pipeline import validate_pipeline
+from qdframe.runs.pipeline import validate_pipeline
 
 
 def test_a_plan_stage_naming_a_missing_plan_file_does_not_validate(tmp_path):

@@ -977,7 +977,7 @@ def test_run_goals_chains_the_episodes_with_one_policy_and_one_generator():
 
 def write_run(folder, occupied, descriptors, yaw=None, genomes=None):
     """A complete run folder whose final container holds these slots (occupied (k,) bool)."""
-    from qdframe import checkpoint
+    from qdframe.storage import checkpoint
 
     occupied = np.asarray(occupied, bool)
     k = len(occupied)
@@ -1949,7 +1949,7 @@ trip_above trips 5 times (5 collisions); energy 1 - swing; 2 s simulated per con
 import numpy as np
 
 from qdframe.plugins import hookimpl
-from qdframe.results import load_archive
+from qdframe.storage.results import load_archive
 from qdframe.robot import Robot, Step, run_task
 
 

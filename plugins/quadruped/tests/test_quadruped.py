@@ -12,8 +12,8 @@ pytest.importorskip("qdframe_quadruped", reason="needs the quadruped plugin (pip
 pytest.importorskip("qdframe_planning", reason="needs the planning plugin (pip install -e plugins/planning)")  # the pipeline's last stage
 
 from qdframe.errors import UserError  # noqa: E402
-from qdframe.pipeline import run_pipeline  # noqa: E402
-from qdframe.results import load_archive, read_metrics  # noqa: E402
+from qdframe.runs.pipeline import run_pipeline  # noqa: E402
+from qdframe.storage.results import load_archive, read_metrics  # noqa: E402
 from qdframe_hexapod import gait  # noqa: E402
 from qdframe_hexapod.robot import urdf_text  # noqa: E402
 from qdframe_hexapod.pybullet_sim import PybulletSimulator  # noqa: E402

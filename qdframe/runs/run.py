@@ -20,19 +20,21 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from . import __version__, checkpoint, interrupts
-from .build import Built, build, make_executor, task_context
-from .cache import counted, evaluate
-from .individuals import IMPROVED, NEW, AddResult, Individuals
-from .task import Status
-from .checkpoint import atomic_write_text
-from .errors import CheckpointError, UserError
-from .lock import FolderLock
-from .metrics import MetricsFile, measure
-from .outputs import OutputFolder
-from .recipe import plain, recipe_hash, resolve
-from .results import RunDir, load_archive, process_alive, read_metrics
-from .status import budget_progress, format_duration
+from qdframe import __version__
+from qdframe.storage import checkpoint
+from qdframe.runs import interrupts
+from qdframe.recipes.build import Built, build, make_executor, task_context
+from qdframe.executors.cache import counted, evaluate
+from qdframe.individuals import IMPROVED, NEW, AddResult, Individuals
+from qdframe.task import Status
+from qdframe.storage.checkpoint import atomic_write_text
+from qdframe.errors import CheckpointError, UserError
+from qdframe.storage.lock import FolderLock
+from qdframe.runs.metrics import MetricsFile, measure
+from qdframe.storage.outputs import OutputFolder
+from qdframe.recipes.recipe import plain, recipe_hash, resolve
+from qdframe.storage.results import RunDir, load_archive, process_alive, read_metrics
+from qdframe.runs.status import budget_progress, format_duration
 
 
 def _now() -> str:
@@ -285,8 +287,8 @@ class Runner:
         The container as evolved is kept as RUN/container-unchecked; RUN/recheck.json says how
         far the descriptors moved and how many members were kept; the metrics get one more row
         (one more generation, the re-evaluations counted), so final figures match the container."""
-        from .build import make
-        from .task import TaskSpec
+        from qdframe.recipes.build import make
+        from qdframe.task import TaskSpec
 
         old = self.algo.container
         meta, arrays = self.algo.state()

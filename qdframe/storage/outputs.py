@@ -28,11 +28,12 @@ import os
 import shutil
 from pathlib import Path
 
-from .checkpoint import atomic_write_text
-from .errors import UserError
-from .lock import FolderLock
+from qdframe.storage.checkpoint import atomic_write_text
+from qdframe.errors import UserError
+from qdframe.storage.lock import FolderLock
 
 MARKER = "qdframe-output.json"
+PIPELINE_FILE = "pipeline.json"  # a pipeline's folder: its name and stages
 NAMES = {"run": "a qdframe run", "pipeline": "a pipeline's output", "stage": "a pipeline stage's output"}
 
 

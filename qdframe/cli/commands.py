@@ -12,7 +12,7 @@ import sys
 from contextlib import contextmanager
 from pathlib import Path
 
-from .errors import Interrupted, RecipeError, UserError
+from qdframe.errors import Interrupted, RecipeError, UserError
 
 
 class Command:
@@ -51,9 +51,9 @@ class Run(Command):
                             help="on a pipeline, stop after this stage (run again without it to go on)")
 
     def run(self, args):
-        from .pipeline import is_pipeline, run_pipeline
-        from .recipe import load_recipe, read_yaml
-        from .run import start_run
+        from qdframe.runs.pipeline import is_pipeline, run_pipeline
+        from qdframe.recipes.recipe import load_recipe, read_yaml
+        from qdframe.runs.run import start_run
 
         if is_pipeline(read_yaml(Path(args.recipe))):
             out = Path(args.out) if args.out else Path("runs") / Path(args.recipe).stem
@@ -81,7 +81,7 @@ class Run(Command):
 
 def after_interrupt(out: Path) -> str:
     """What is left of a run into ``out`` that a Ctrl-C stopped, and how to go on."""
-    from .results import RunDir
+    from qdframe.storage.results import RunDir
 
     try:
         status = RunDir(out).read_status().get("status")
@@ -102,7 +102,7 @@ class Resume(Command):
         parser.add_argument("--quiet", action="store_true", help="no progress bar")
 
     def run(self, args):
-        from .run import resume_run
+        from qdframe.runs.run import resume_run
 
         said = []
 
@@ -127,10 +127,10 @@ class Validate(Command):
         _add_set(parser)
 
     def run(self, args):
-        from .build import build
-        from .pipeline import is_pipeline, validate_pipeline
-        from .recipe import load_recipe, read_yaml
-        from .schema import is_placeholder
+        from qdframe.recipes.build import build
+        from qdframe.runs.pipeline import is_pipeline, validate_pipeline
+        from qdframe.recipes.recipe import load_recipe, read_yaml
+        from qdframe.recipes.schema import is_placeholder
 
         raw = read_yaml(Path(args.recipe))
         if is_pipeline(raw):
@@ -153,7 +153,7 @@ class Validate(Command):
 
 def _claiming_command(raw: dict):
     """The registered command that claims a non-recipe file (``claims(raw)``), or None."""
-    from .plugins import load_registry
+    from qdframe.plugins import load_registry
 
     registry = load_registry()
     for name in registry.names("command"):
@@ -187,7 +187,7 @@ class Plugins(Command):
     name, help = "plugins", "list registered components and the plugin each comes from"
 
     def run(self, args):
-        from .plugins import load_registry
+        from qdframe.plugins import load_registry
 
         registry = load_registry()
         entries = registry.entries()
@@ -212,7 +212,7 @@ class Status(Command):
         parser.add_argument("path", help="a run folder, or a pipeline's output folder")
 
     def run(self, args):
-        from .status import status_lines
+        from qdframe.runs.status import status_lines
 
         for line in status_lines(args.path):
             print(line)
@@ -228,9 +228,9 @@ class Report(Command):
         add_overwrite(parser)
 
     def run(self, args):
-        from .outputs import OutputFolder
-        from .report import report
-        from .results import check_complete
+        from qdframe.storage.outputs import OutputFolder
+        from qdframe.analysis.report import report
+        from qdframe.storage.results import check_complete
 
         check_complete(Path(args.run_dir), "report")
         out = Path(args.out) if args.out else Path(args.run_dir) / "report"
@@ -261,10 +261,10 @@ class Compare(Command):
         add_overwrite(parser)
 
     def run(self, args):
-        from .groups import check_groups, check_runs_once, compare_groups, parse_groups
-        from .outputs import OutputFolder
-        from .report import compare
-        from .results import check_complete
+        from qdframe.analysis.groups import check_groups, check_runs_once, compare_groups, parse_groups
+        from qdframe.storage.outputs import OutputFolder
+        from qdframe.analysis.report import compare
+        from qdframe.storage.results import check_complete
 
         groups = parse_groups(args.runs)
         folders = [f for group in groups.values() for f in group]
@@ -294,7 +294,7 @@ class Reference(Command):
         parser.add_argument("--out", help="write to this file instead of standard output")
 
     def run(self, args):
-        from .reference import recipe_reference
+        from qdframe.cli.reference import recipe_reference
 
         text = recipe_reference()
         if args.out:

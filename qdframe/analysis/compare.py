@@ -23,7 +23,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal
 
-from .errors import RecipeError
+from qdframe.errors import RecipeError
 
 
 class Compare:
@@ -70,7 +70,7 @@ class Compare:
             seen[source] = label
 
     def run(self, inputs: dict, out: Path, progress: bool) -> None:
-        from .groups import compare_groups
+        from qdframe.analysis.groups import compare_groups
 
         self.check_inputs({label: str(v) for label, v in inputs.items()}, "compare stage")
         groups = {label: [Path(v)] if isinstance(v, (str, Path)) else [Path(p) for p in v]

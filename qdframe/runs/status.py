@@ -20,9 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import UserError
-from .pipeline import PLAN_FILE
-from .results import RunDir, process_alive, read_metrics
+from qdframe.errors import UserError
+from qdframe.storage.outputs import PIPELINE_FILE
+from qdframe.storage.results import RunDir, process_alive, read_metrics
 
 PACE_ROWS = 20  # the pace is measured over this many newest metrics rows
 
@@ -125,8 +125,8 @@ def run_pace(rows: list[dict], key: str, whole: bool) -> tuple[float, float] | N
 def task_params(recipe: dict) -> str:
     """', NAME VALUE' for each parameter the run's task class lists in ``status_params`` (its
     default when the saved recipe predates the parameter); '' if there are none."""
-    from .plugins import load_registry
-    from .schema import params_of
+    from qdframe.plugins import load_registry
+    from qdframe.recipes.schema import params_of
 
     task = recipe.get("task")
     if not isinstance(task, dict):
@@ -143,7 +143,7 @@ def task_params(recipe: dict) -> str:
 def planned_folders(root: Path) -> list[Path]:
     """A pipeline output's stage folders in stage order, from its pipeline.json ([] without)."""
     try:
-        plan = json.loads((root / PLAN_FILE).read_text())
+        plan = json.loads((root / PIPELINE_FILE).read_text())
         return [root / f for stage in plan["stages"] for f in stage["folders"]]
     except (OSError, ValueError, KeyError, TypeError):
         return []

@@ -48,8 +48,8 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from .errors import UserError
-from .results import RunDir
+from qdframe.errors import UserError
+from qdframe.storage.results import RunDir
 
 METRICS = {  # key -> (label, scale for display, format)
     "size": ("size", 1.0, ".0f"),
@@ -165,7 +165,7 @@ class _Setting:
         if self.container["bounds"] is not None:
             return self.container["bounds"]
         if self._range is None:
-            from .report import _task
+            from qdframe.analysis.report import _task
 
             task = _task(self.recipe)
             self._range = ([[float(lo), float(hi)] for lo, hi in zip(task.descriptor_low, task.descriptor_high)]
@@ -260,7 +260,7 @@ def finals(folders: list[Path], generation: int | None = None) -> dict[str, np.n
     """Metric -> (runs,) values of each run at its end, or at ``generation`` (reach fill for
     grids, and only where the run ends there; nan otherwise), but for shared_fitness (a
     property of the runs together: ``shared_cells``)."""
-    from .report import _load, _reach_fill
+    from qdframe.analysis.report import _load, _reach_fill
 
     out: dict[str, list[float]] = {k: [] for k in METRICS if k != "shared_fitness"}
     for folder in folders:
@@ -279,8 +279,8 @@ def shared_cells(folders: list[Path], generation: int | None = None) -> tuple[np
     """(the grid cells every run fills, each run's {cell: fitness}); (None, []) unless every run
     is a grid run of one shape and bounds (the recipe's, or else the same task's range) read at
     its end: cells then mean the same region."""
-    from .report import _load
-    from .results import load_archive
+    from qdframe.analysis.report import _load
+    from qdframe.storage.results import load_archive
 
     geometry = None
     for folder in folders:
@@ -303,7 +303,7 @@ def group_curve(folders: list[Path], key: str, statistic: str, generation: int |
     """(evaluations, centre, band low, band high) over a group's runs, on the evaluations every
     run reached (runs are cut to the shortest, or at ``generation``); median and quartiles, or
     mean and its 95 % t-interval."""
-    from .results import read_metrics
+    from qdframe.storage.results import read_metrics
 
     runs = [_rows_to(f, read_metrics(f), generation) for f in folders]
     length = min(len(r) for r in runs)
@@ -395,7 +395,7 @@ def compare_groups(groups: dict[str, list[Path]], out: str | Path, statistic: st
     groups, the figures); also out/comparison.md and out/comparison.json (``summarise``). Groups
     that differ where they should not are refused (``check_groups``), or with ``allow_mismatch``
     compared with a warning line saying what differs; ``flags`` as there."""
-    from .report import _figure, _save
+    from qdframe.analysis.report import _figure, _save
 
     if statistic not in ("median", "mean"):
         raise UserError(f"compare: --stat must be median or mean, got {statistic!r}")

@@ -9,14 +9,14 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import Delaunay, QhullError
 
-from .checkpoint import atomic_write_text
+from qdframe.storage.checkpoint import atomic_write_text
 
 COLUMNS = ("generation", "evaluations", "simulated", "reused", "size", "coverage", "qd_score",
            "mean_fitness", "max_fitness", "new", "improved", "invalid", "failed", "evals_per_s",
            "elapsed_s", "checkpoint_s")
 """evaluations counts the offspring evaluated so far (initial batch included), simulated those
 the task was run for and reused those that took the evaluation cache's result of an exact copy
-(qdframe/cache.py; 0 for a task that is not deterministic), so simulated + reused = evaluations,
+(qdframe/executors/cache.py; 0 for a task that is not deterministic), so simulated + reused = evaluations,
 all three cumulative; qd_score = sum(fitness - qd_offset) over members; coverage in [0, 1]; evals_per_s is the
 wall-clock rate of the last generation (ask, evaluate, tell); failed counts individuals with
 no usable result (the task raised, hung or died, or returned NaN or an infinity for a valid
@@ -25,7 +25,6 @@ time so far, everything included; checkpoint_s the part of it spent writing chec
 run with ``emitters`` adds, per emitter NAME (``e<i>_<type>``): NAME_evaluations, NAME_new and
 NAME_improved (its genomes of the generation and what the container made of them), NAME_restarts
 and NAME_chosen (generations it was active in), both cumulative; 0 for the initial batch."""
-EMITTER_METRICS = ("evaluations", "new", "improved", "restarts", "chosen")
 
 
 def measure(container, *, qd_offset: float) -> dict:

@@ -7,12 +7,12 @@ from typing import Any
 
 import numpy as np
 
-from .algorithm import QDAlgorithm
-from .cache import make_cache
-from .errors import RecipeError
-from .plugins import Registry, load_registry
-from .schema import is_placeholder
-from .task import Task, TaskSpec
+from qdframe.algorithm import QDAlgorithm
+from qdframe.executors.cache import make_cache
+from qdframe.errors import RecipeError
+from qdframe.plugins import Registry, load_registry
+from qdframe.recipes.schema import is_placeholder
+from qdframe.task import Task, TaskSpec
 
 
 @dataclass

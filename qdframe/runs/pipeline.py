@@ -32,15 +32,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .checkpoint import atomic_write_text
-from .errors import RecipeError, UserError
-from .names import check_folder_names
-from .outputs import MARKER, OutputFolder
-from .recipe import apply_override, parse_override, read_yaml, recipe_hash, resolve
-from .results import RunDir
-from .schema import check, check_params
+from qdframe.storage.checkpoint import atomic_write_text
+from qdframe.errors import RecipeError, UserError
+from qdframe.storage.names import check_folder_names
+from qdframe.storage.outputs import MARKER, PIPELINE_FILE, OutputFolder
+from qdframe.recipes.recipe import apply_override, parse_override, read_yaml, recipe_hash, resolve
+from qdframe.storage.results import RunDir
+from qdframe.recipes.schema import check, check_params
 
-PLAN_FILE = "pipeline.json"
 STAGE_KEYS = {"name", "recipe", "stage", "set", "foreach", "inputs", "params", "parallel"}
 # What each key of a pipeline file means: level ("pipeline": the file's top-level keys, "stage":
 # the keys of each entry of stages, STAGE_KEYS) -> key -> (type, default, meaning). The recipe
@@ -174,7 +173,7 @@ def load_pipeline(path: str | Path) -> tuple[str, list[Stage]]:
         stages.append(stage)
     # each stage's folder: one plain name inside the output, its own, beside the pipeline's files
     check_folder_names(((f"{path}: stages[{i}].name", s.name) for i, s in enumerate(stages)),
-                       reserved=(PLAN_FILE, MARKER))
+                       reserved=(PIPELINE_FILE, MARKER))
     return check(raw.get("name", path.stem), str, f"{path}: name"), stages
 
 
@@ -232,7 +231,7 @@ def _run_one(args: tuple) -> str:
     ``stored_digest``: the stage hash with the budget in the folder's recipe.yaml (None if
     there is none): equal to the stage hash the folder records, only the budget changed."""
     recipe, folder, digest, stored_digest, progress = args
-    from .run import NotContinued, continue_run, resume_run, start_run
+    from qdframe.runs.run import NotContinued, continue_run, resume_run, start_run
 
     run = RunDir(folder)
     why = ""
@@ -280,7 +279,7 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
                       marker=False) as claim:
         if description:  # said up front: a paper-scale pipeline warns that it takes hours
             log(f"{name}: {' '.join(str(description).split())}")
-        atomic_write_text(out / PLAN_FILE, json.dumps({"name": name, "stages": [
+        atomic_write_text(out / PIPELINE_FILE, json.dumps({"name": name, "stages": [
             {"name": s.name, "folders": [str(f.relative_to(out)) for f in s.folders(out)]} for s in stages]},
             indent=1), durable=False)
         _run_stages(path, name, run, out, overrides, progress, log, claim)
@@ -290,14 +289,14 @@ def run_pipeline(path: str | Path, out: str | Path, *, overrides: list[str] = ()
 def _pipeline_name(out: Path) -> str | None:
     """The name in out's pipeline.json, None if there is none."""
     try:
-        return json.loads((out / PLAN_FILE).read_text())["name"]
+        return json.loads((out / PIPELINE_FILE).read_text())["name"]
     except (OSError, ValueError, KeyError, TypeError):
         return None
 
 
 def _run_stages(path, name: str, stages: list[Stage], out: Path, overrides, progress: bool, log,
                 claim: OutputFolder) -> None:
-    from .plugins import load_registry
+    from qdframe.plugins import load_registry
 
     outputs: dict[str, list[Path]] = {}
     for stage in stages:
@@ -354,7 +353,7 @@ def _relative_name(file: Path, pipeline_file: Path) -> str:
 
 def check_stage_inputs(path, stages: list[Stage]) -> None:
     """Each plugin stage's input names checked by its class's ``check_inputs``, if it has one."""
-    from .plugins import load_registry
+    from qdframe.plugins import load_registry
 
     registry = None
     for stage in stages:
@@ -390,7 +389,7 @@ def stage_inputs(stages: list[Stage], stage: Stage, outputs: dict[str, list[str]
 def validate_pipeline(path: str | Path, overrides: list[str] = ()) -> list[str]:
     """Check a pipeline and every recipe in it (inputs of later stages are not yet there, so
     their existence is not checked); returns one line per stage."""
-    from .build import build
+    from qdframe.recipes.build import build
 
     _, stages = load_pipeline(path)
     check_stage_inputs(path, stages)
@@ -399,7 +398,7 @@ def validate_pipeline(path: str | Path, overrides: list[str] = ()) -> list[str]:
     for stage in stages:
         inputs = stage_inputs(stages, stage, placeholders)
         if stage.recipe is None:
-            from .plugins import load_registry
+            from qdframe.plugins import load_registry
 
             cls = load_registry().get("stage", stage.component, where=f"{path}: {stage.name}.stage")
             params = check_params(cls, stage.params, f"{path}: {stage.name}.params")

@@ -35,7 +35,7 @@ from collections import OrderedDict
 
 import numpy as np
 
-from .task import Evaluation, Status
+from qdframe.task import Evaluation, Status
 
 DEFAULT_SIZE = 20_000
 
@@ -197,7 +197,7 @@ class _Out:
     """The batch's result arrays, filled part by part."""
 
     def __init__(self, n: int, ev: Evaluation | None, cache: EvaluationCache) -> None:
-        from .executors.base import _filled
+        from qdframe.executors.base import _filled
 
         like = ev if ev is not None else Evaluation(cache.fitness[:0], cache.descriptors[:0],
                                                     cache.valid[:0], {k: v[:0] for k, v in cache.extras.items()})
@@ -248,7 +248,7 @@ def counted(algo, recipe: dict) -> int:
     if simulated != last:
         algo._simulated_since = (simulated, algo.generation)
     elif algo.generation - since >= STALL:
-        from .errors import UserError
+        from qdframe.errors import UserError
 
         raise UserError(f"evaluation.budget_counts: simulated: {STALL:,} generations in a row simulated "
                         f"nothing (every offspring was a copy of a genome already evaluated: variation "

@@ -21,7 +21,7 @@ import time
 from datetime import datetime, timezone
 from pathlib import Path
 
-from .errors import UserError
+from qdframe.errors import UserError
 
 SUFFIX = ".qdframe-lock"
 HOLDER_WAIT = 5.0  # s to look again for a holder that has locked but not yet written its record

@@ -17,9 +17,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .errors import UserError
-from .metrics import reach_fill
-from .results import RunDir, check_complete, load_archive, read_metrics
+from qdframe.errors import UserError
+from qdframe.runs.metrics import reach_fill
+from qdframe.storage.results import RunDir, check_complete, load_archive, read_metrics
 
 DPI = 120
 CMAP = "viridis"
@@ -49,8 +49,8 @@ def _load(run_dir: str | Path, where: str) -> tuple[Path, dict, list[dict]]:
 
 def _task(recipe: dict):
     """The run's task, built (its constructor is cheap by contract), or None if it cannot be."""
-    from .build import make
-    from .plugins import load_registry
+    from qdframe.recipes.build import make
+    from qdframe.plugins import load_registry
 
     try:
         return make(load_registry(tuple(recipe["plugins"])), "task", recipe["task"], "task")
@@ -259,7 +259,7 @@ def _metrics_figure(rows: list[dict], title: str) -> Figure:
 
 def _centroids(path: Path) -> np.ndarray | None:
     """A CVT run's cell centroids (cells, d), None for other containers."""
-    from . import checkpoint
+    from qdframe.storage import checkpoint
 
     _meta, arrays = checkpoint.load(RunDir(path).final)
     return arrays.get("container/centroids")

@@ -10,13 +10,13 @@ import argparse
 import errno
 import sys
 
-from . import interrupts
-from .errors import Interrupted, UserError
+from qdframe.runs import interrupts
+from qdframe.errors import Interrupted, UserError
 
 
 def main(argv: list[str] | None = None) -> int:
-    from . import __version__
-    from .plugins import load_registry
+    from qdframe import __version__
+    from qdframe.plugins import load_registry
 
     parser = argparse.ArgumentParser(prog="qdframe", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"qdframe {__version__}")
@@ -57,6 +57,3 @@ def one_line(message: str) -> str:
     """A message on one line: its lines joined by '; ', blank ones and indentation dropped."""
     return "; ".join(line.strip() for line in message.splitlines() if line.strip())
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -18,11 +18,11 @@ from typing import Any, Literal
 import numpy as np
 import yaml
 
-from . import yamlfile
-from .errors import RecipeError, UserError
-from .names import check_folder_name
-from .plugins import Registry, load_registry
-from .schema import check, check_params, non_finite, params_of
+from qdframe import yamlfile
+from qdframe.errors import RecipeError, UserError
+from qdframe.storage.names import check_folder_name
+from qdframe.plugins import Registry, load_registry
+from qdframe.recipes.schema import check, check_params, non_finite, params_of
 
 # Top-level sections: name -> (annotation or a component kind, default, doc). REQUIRED marks
 # the ones a recipe must give. Component sections are mappings with a ``type`` key naming a
@@ -97,7 +97,7 @@ TOP: dict[str, tuple[Any, Any, str]] = {
                           "``evaluations`` in the metrics) or only those the task was run for "
                           "(``simulated``: cached copies are free, so the run goes on until that "
                           "many evaluations were simulated). Only with ``budget.evaluations``."),
-    }), {}, "How offspring are evaluated: the evaluation cache (qdframe/cache.py)."),
+    }), {}, "How offspring are evaluated: the evaluation cache (qdframe/executors/cache.py)."),
     "recheck": (Section({
         "task": (dict[str, Any], {}, "Task parameters to change for the re-evaluation."),
     }), None, "Re-evaluate the final members with changed task parameters (a fast run's elites "
@@ -314,7 +314,7 @@ def resolve(raw: dict, check_inputs: bool = True) -> dict:
     if isinstance(raw.get("init_from"), str):
         raw["init_from"] = substitute_inputs(raw["init_from"], inputs, not check_inputs, "init_from")
         if check_inputs:
-            from .results import check_complete
+            from qdframe.storage.results import check_complete
 
             raw["init_from"] = str(check_complete(Path(raw["init_from"]), "init_from"))
     registry = load_registry(tuple(plugins))
@@ -433,7 +433,7 @@ def section(spec: Section, value: Any, where: str) -> dict:
 
 def check_input(name: str, value: str | list[str]) -> str | list[str]:
     """Input run folder(s) as absolute paths, each checked to exist and be complete."""
-    from .results import check_complete
+    from qdframe.storage.results import check_complete
 
     paths = [value] if isinstance(value, str) else list(value)
     resolved = [str(check_complete(Path(p), f"inputs.{name}")) for p in paths]

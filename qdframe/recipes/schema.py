@@ -15,7 +15,7 @@ import typing
 from dataclasses import dataclass
 from typing import Any, Literal, Union, get_args, get_origin
 
-from .errors import RecipeError
+from qdframe.errors import RecipeError
 
 
 @dataclass(frozen=True)

@@ -12,9 +12,9 @@ from typing import Literal
 
 import numpy as np
 
-from .containers.base import Container
-from .individuals import Individuals, find_ids
-from .neighbours import knn_union, mean_knn_distance
+from qdframe.containers.base import Container
+from qdframe.individuals import Individuals, find_ids
+from qdframe.neighbours import knn_union, mean_knn_distance
 
 
 def _neighbours(name: str, k: int) -> int:

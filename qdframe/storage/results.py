@@ -19,8 +19,9 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from . import checkpoint, yamlfile
-from .errors import CheckpointError, UserError
+from qdframe import yamlfile
+from qdframe.storage import checkpoint
+from qdframe.errors import CheckpointError, UserError
 
 
 class RunDir:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import CheckpointError
+from qdframe.errors import CheckpointError
 
 FORMAT = "qdframe-checkpoint"
 VERSION = 1

@@ -12,7 +12,7 @@ from __future__ import annotations
 import unicodedata
 from collections.abc import Iterable
 
-from .errors import RecipeError
+from qdframe.errors import RecipeError
 
 MAX_BYTES = 255  # the longest file name of common file systems (ext4, APFS, NTFS)
 

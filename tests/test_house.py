@@ -1,0 +1,112 @@
+"""The house's shape: no import circle among the modules of the core or a plugin, and the old
+import paths of moved modules still work (the same module, with a DeprecationWarning)."""
+
+import ast
+import importlib
+import warnings
+from pathlib import Path
+
+import pytest
+
+from qdframe.legacy import MOVED
+
+REPO = Path(__file__).resolve().parents[1]
+PACKAGES = {"qdframe": REPO / "qdframe", "qdframe_hexapod": REPO / "plugins/hexapod/qdframe_hexapod",
+            "qdframe_planning": REPO / "plugins/planning/qdframe_planning",
+            "qdframe_quadruped": REPO / "plugins/quadruped/qdframe_quadruped"}
+
+
+def modules() -> dict[str, Path]:
+    out = {}
+    for top, root in PACKAGES.items():
+        for path in root.rglob("*.py"):
+            parts = [top, *path.relative_to(root).with_suffix("").parts]
+            out[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    return out
+
+
+def imports(name: str, path: Path, known: set[str]) -> set[str]:
+    """The repository modules a module imports, anywhere in it (in functions too)."""
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            targets = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parts = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join(parts + ([node.module] if node.module else []))
+            targets = [f"{base}.{a.name}" if f"{base}.{a.name}" in known else base for a in node.names]
+        else:
+            continue
+        for t in targets:
+            while t and t not in known:  # `import a.b.c` names a.b.c; a name inside a module, its module
+                t = t.rpartition(".")[0]
+            # a package's own __init__ is imported on the way to any of its modules: not an arrow
+            if t and t != name and not name.startswith(t + "."):
+                found.add(t)
+    return found
+
+
+def circles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components of more than one module (Tarjan)."""
+    index, low, stack, on, out = {}, {}, [], set(), []
+
+    def visit(v):
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on.add(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                on.discard(w)
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in graph:
+        if v not in index:
+            visit(v)
+    return out
+
+
+def test_the_circle_finder_finds_a_circle():
+    assert circles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert circles({"a": {"b"}, "b": set()}) == []
+
+
+def test_no_import_circle_in_the_core_or_a_plugin():
+    found = modules()
+    graph = {name: imports(name, path, set(found)) for name, path in found.items()}
+    assert circles(graph) == []
+
+
+@pytest.mark.parametrize("old", sorted(MOVED))
+def test_an_old_import_path_gives_the_module_at_its_new_place(old):
+    new = importlib.import_module(MOVED[old])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        import sys
+
+        sys.modules.pop(old, None)
+        assert importlib.import_module(old) is new
+    assert any(issubclass(w.category, DeprecationWarning) and MOVED[old] in str(w.message) for w in caught)
+
+
+def test_a_name_from_an_old_path_is_the_same_object():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", DeprecationWarning)
+        from qdframe.results import RunDir as old
+    from qdframe.storage.results import RunDir
+
+    assert old is RunDir
