@@ -13,14 +13,16 @@ shares each batch among several (CMA-ME, CMA-MAE, ...; qdframe.emitters).
 
 from __future__ import annotations
 
+from types import MappingProxyType
+
 import numpy as np
 
 from qdframe.containers.base import Container
 from qdframe.emitters import Emitter, Selection
-from qdframe.emitters.base import EMITTER_METRICS
+from qdframe.emitters.base import EMITTER_METRICS, EmitterView
 from qdframe.schedulers import Fixed, Scheduler
 from qdframe.individuals import IMPROVED, NEW, NOT_ADDED, AddResult, Individuals
-from qdframe.operators.scores import Curiosity, Fitness, Score
+from qdframe.operators.scores import Fitness, Score
 from qdframe.operators.selectors import Selector
 from qdframe.task import Evaluation, Status
 from qdframe.operators.variation import Variation
@@ -83,9 +85,12 @@ class QDAlgorithm:
         if len(self.scheduler.nominal) != len(self.emitters):
             raise ValueError(f"the scheduler shares {len(self.scheduler.nominal)} ways, there are "
                              f"{len(self.emitters)} emitters")
+        self.view = EmitterView(rng=self.rng, low=self.low, high=self.high, container=container,
+                                population=population, soft_archive=soft_archive,
+                                scores=MappingProxyType(self.scores))
         for i, (emitter, n) in enumerate(zip(self.emitters, self.scheduler.nominal)):
             try:
-                emitter.setup(int(n), self)
+                emitter.setup(int(n), self.view)
             except ValueError as exc:
                 if self.selector is not None:
                     raise
@@ -114,7 +119,7 @@ class QDAlgorithm:
             counts = self.scheduler.counts(self.generation)
             if limit is not None:  # the last batch of an evaluation budget: cut from the end
                 counts = np.diff(np.minimum(np.r_[0, np.cumsum(counts)], limit))
-            parts = [self.emitters[i].ask(int(c), self) for i, c in enumerate(counts) if c > 0]
+            parts = [self.emitters[i].ask(int(c), self.view) for i, c in enumerate(counts) if c > 0]
             if parts:
                 genomes = np.concatenate([g for g, _ in parts])
                 parents = np.concatenate([p for _, p in parts])
@@ -149,12 +154,11 @@ class QDAlgorithm:
         if self.population is not None:
             self.population.add(sub)
         feedback = result if self.soft_archive is None else _expand(self.soft_archive.add(sub), rows, n)
-        for score in self.scores.values():
-            if isinstance(score, Curiosity):
-                source = self.population if self.selector is not None and \
-                    self.selector.source == "population" else self.container
-                has_parent = parents >= 0
-                score.credit(source, parents[has_parent], result.added[has_parent])
+        source = self.population if self.selector is not None and self.selector.source == "population" \
+            else self.container
+        has_parent = parents >= 0
+        for score in self.scores.values():  # curiosity credits the parents of what was added
+            score.credit(source, parents[has_parent], result.added[has_parent])
         if counts is not None and self.selector is None:
             self._tell_emitters(counts, batch, result, feedback)
         self._pending = None
@@ -175,7 +179,7 @@ class QDAlgorithm:
             if rows.size:
                 part = AddResult(feedback.status[rows], feedback.slot[rows],
                                  *(None if a is None else a[rows] for a in (feedback.value, feedback.batch_status)))
-                emitter.tell(batch.take(rows), part, self)
+                emitter.tell(batch.take(rows), part, self.view)
             status = result.status[rows]
             added[i] = int(np.count_nonzero(status != NOT_ADDED))
             stats.update({f"{name}_evaluations": int(rows.size),

@@ -203,7 +203,7 @@ def test_named_recipes_validate(doc, path, capsys, monkeypatch):
     monkeypatch.chdir(REPO)
     raw = yaml.safe_load(path.read_text())
     if path.parent.name == "arenas":
-        from qdframe_planning.arena import load_arena
+        from qdframe_planning.maps.arena import load_arena
 
         load_arena(path)
     elif "arena" in raw:

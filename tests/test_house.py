@@ -1,5 +1,6 @@
 """The house's shape: no import circle among the modules of the core or a plugin, and the old
-import paths of moved modules still work (the same module, with a DeprecationWarning)."""
+import paths of moved modules (the core's and the plugins') still work: the same module, with a
+DeprecationWarning."""
 
 import ast
 import importlib
@@ -8,8 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from qdframe.legacy import MOVED
+import qdframe_hexapod
+import qdframe_planning
+from qdframe.legacy import MOVED as CORE_MOVED
 
+MOVED = {**CORE_MOVED, **qdframe_hexapod.MOVED, **qdframe_planning.MOVED}
 REPO = Path(__file__).resolve().parents[1]
 PACKAGES = {"qdframe": REPO / "qdframe", "qdframe_hexapod": REPO / "plugins/hexapod/qdframe_hexapod",
             "qdframe_planning": REPO / "plugins/planning/qdframe_planning",

@@ -1,6 +1,6 @@
 """docs/reproduction.md answers first and says what the code and the other docs say (issue 35).
 
-- The doc opens with one verdict table, a row per claim of ``qdframe_hexapod.thesis.CLAIMS`` (the
+- The doc opens with one verdict table, a row per claim of ``qdframe_hexapod.study.thesis.CLAIMS`` (the
   claims the DLLM report's first screen reads too), with the claim's key, section and thesis value
   as thesis.py has them, and a verdict of one of ``VERDICT_FORMS``.
 - Where the docs once disagreed with each other (run times, the swing-height study, MCTS alone,
@@ -23,7 +23,7 @@ import pytest
 import yaml
 from scipy import stats
 
-from qdframe_hexapod.thesis import CLAIMS, VERDICT_FORMS
+from qdframe_hexapod.study.thesis import CLAIMS, VERDICT_FORMS
 
 REPO = Path(__file__).resolve().parents[1]
 DOCS = REPO / "docs"

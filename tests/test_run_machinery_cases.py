@@ -1890,13 +1890,13 @@ def test_a_stage_of_runs_in_parallel_hands_them_to_a_pool_of_at_most_one_process
 
     monkeypatch.setattr(pipeline.mp, "get_context", Context)
     (tmp_path / "a.yaml").write_text(A_RECIPE)
-    for parallel, seeds in ((1, [1, 2]), (3, [1, 2]), (4, [1])):
+    for parallel, seeds in ((1, [1, 2]), (2, [1, 2]), (3, [1, 2]), (4, [1])):
         (tmp_path / "p.yaml").write_text(
             f"name: par\nstages:\n  - {{name: d, recipe: a.yaml, foreach: {{seed: {seeds}}}, parallel: {parallel}}}\n")
         logs = []
         run_pipeline(tmp_path / "p.yaml", tmp_path / f"o{parallel}", progress=False, log=logs.append)
         assert logs == ["par: stage d: " + ", ".join(f"d/seed{s} ran" for s in seeds)]
-    assert pools == [("spawn", 2, 2)]  # at most one process a run; a single run: no pool
+    assert pools == [("spawn", 2, 2), ("spawn", 2, 2)]  # parallel 2 and 3: at most one process a run; one run: no pool
     for seed in (1, 2):
         one, two = tmp_path / "o1" / "d" / f"seed{seed}", tmp_path / "o3" / "d" / f"seed{seed}"
         assert _untimed(_rows(one)) == _untimed(_rows(two))

@@ -321,90 +321,90 @@ qdframe/recipes/schema.py | check | return check(value, a, where)  ->  return ch
 : only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
 ? qdframe/recipes/schema.py | check_params | close = difflib.get_close_matches(k, list(params), n=1)  ->  close = difflib.get_close_matches(k, list(params), n=2)
 : only the best match, close[0], is shown, and get_close_matches returns the best first whatever n
-? plugins/planning/qdframe_planning/astar.py | astar | return Path(np.array(out[::-1], dtype=int), gs)  ->  return Path(np.array(out[::-1], dtype=None), gs)
+? plugins/planning/qdframe_planning/search/astar.py | astar | return Path(np.array(out[::-1], dtype=int), gs)  ->  return Path(np.array(out[::-1], dtype=None), gs)
 : np.array of tuples of Python ints is int64, what dtype=int gives
-? plugins/planning/qdframe_planning/astar.py | astar | return Path(np.array(out[::-1], dtype=int), gs)  ->  return Path(np.array(out[::-1], ), gs)
+? plugins/planning/qdframe_planning/search/astar.py | astar | return Path(np.array(out[::-1], dtype=int), gs)  ->  return Path(np.array(out[::-1], ), gs)
 : np.array of tuples of Python ints is int64, what dtype=int gives
-plugins/planning/qdframe_planning/astar.py | astar | closed.add(cell)  ->  closed.add(None): 'the closed set only skips stale heap entries: under the consistent heuristic a cell''s first pop has its least cost, and expanding it again from a costlier entry improves no neighbour (ng < g fails), so the same path comes back'
-? plugins/planning/qdframe_planning/astar.py | cost_to_go | blocked = np.asarray(blocked, dtype=bool)  ->  blocked = np.asarray(blocked, dtype=None)
+plugins/planning/qdframe_planning/search/astar.py | astar | closed.add(cell)  ->  closed.add(None): 'the closed set only skips stale heap entries: under the consistent heuristic a cell''s first pop has its least cost, and expanding it again from a costlier entry improves no neighbour (ng < g fails), so the same path comes back'
+? plugins/planning/qdframe_planning/search/astar.py | cost_to_go | blocked = np.asarray(blocked, dtype=bool)  ->  blocked = np.asarray(blocked, dtype=None)
 : cost_to_go reads blocked only at the goal (the same truthiness) and through allowed_moves, which converts it to bool itself
-? plugins/planning/qdframe_planning/astar.py | cost_to_go | blocked = np.asarray(blocked, dtype=bool)  ->  blocked = np.asarray(blocked, )
+? plugins/planning/qdframe_planning/search/astar.py | cost_to_go | blocked = np.asarray(blocked, dtype=bool)  ->  blocked = np.asarray(blocked, )
 : cost_to_go reads blocked only at the goal (the same truthiness) and through allowed_moves, which converts it to bool itself
-'plugins/planning/qdframe_planning/astar.py | cost_to_go | if nd < d[nr][nc]:  ->  if nd <= d[nr][nc]:': 'a cell reached again at an equal distance is pushed again but its distance does not change: the same field'
-? plugins/planning/qdframe_planning/mcts.py | wrap_angle | return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi  ->  return (np.asarray(a) - np.pi) % (2 * np.pi) - np.pi
+'plugins/planning/qdframe_planning/search/astar.py | cost_to_go | if nd < d[nr][nc]:  ->  if nd <= d[nr][nc]:': 'a cell reached again at an equal distance is pushed again but its distance does not change: the same field'
+? plugins/planning/qdframe_planning/search/mcts.py | wrap_angle | return (np.asarray(a) + np.pi) % (2 * np.pi) - np.pi  ->  return (np.asarray(a) - np.pi) % (2 * np.pi) - np.pi
 : '(a - pi) and (a + pi) differ by 2 pi: the same angle modulo 2 pi, up to the last bit of rounding'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.__init__ | self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)  ->  self.actions = np.asarray(actions, ).reshape(-1, 3)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.__init__ | self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)  ->  self.actions = np.asarray(actions, ).reshape(-1, 3)
 : 'integer actions: every use is float or complex arithmetic (predict, the complex moves and turns, the stride''s quantile), which promotes them exactly'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.__init__ | self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)  ->  self.actions = np.asarray(actions, dtype=float).reshape(-2, 3)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.__init__ | self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)  ->  self.actions = np.asarray(actions, dtype=float).reshape(-2, 3)
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.__init__ | self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)  ->  self.actions = np.asarray(actions, dtype=None).reshape(-1, 3)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.__init__ | self.actions = np.asarray(actions, dtype=float).reshape(-1, 3)  ->  self.actions = np.asarray(actions, dtype=None).reshape(-1, 3)
 : 'integer actions: every use is float or complex arithmetic (predict, the complex moves and turns, the stride''s quantile), which promotes them exactly'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.__init__ | self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border_boxes(bounds)])  ->  self.raw_boxes = np.vstack([np.asarray(walls, dtype=None).reshape(-1, 4), border_boxes(bounds)])
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.__init__ | self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border_boxes(bounds)])  ->  self.raw_boxes = np.vstack([np.asarray(walls, dtype=None).reshape(-1, 4), border_boxes(bounds)])
 : np.vstack with the float border boxes promotes integer walls to float64 exactly
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.__init__ | self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border_boxes(bounds)])  ->  self.raw_boxes = np.vstack([np.asarray(walls, ).reshape(-1, 4), border_boxes(bounds)])
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.__init__ | self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border_boxes(bounds)])  ->  self.raw_boxes = np.vstack([np.asarray(walls, ).reshape(-1, 4), border_boxes(bounds)])
 : np.vstack with the float border boxes promotes integer walls to float64 exactly
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.__init__ | self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border_boxes(bounds)])  ->  self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-2, 4), border_boxes(bounds)])
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.__init__ | self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-1, 4), border_boxes(bounds)])  ->  self.raw_boxes = np.vstack([np.asarray(walls, dtype=float).reshape(-2, 4), border_boxes(bounds)])
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
-? 'plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.collides | entering = (t[:, :b] > 0.0) & (t[:, :b] <= 1.0)  # t = 0: starts inside or on the border  ->  entering = (t[:, :b] > 0.0) & (t[:, :b] <= 2.0)  # t = 0: starts inside or on the border'
+? 'plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.collides | entering = (t[:, :b] > 0.0) & (t[:, :b] <= 1.0)  # t = 0: starts inside or on the border  ->  entering = (t[:, :b] > 0.0) & (t[:, :b] <= 2.0)  # t = 0: starts inside or on the border'
 : segment_box_entry returns t in [0, 1] or inf (it clips the exit at 1), so t <= 2 is t <= 1
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.collides | return entering.any(axis=1) | (t[:, b:] <= 1.0).any(axis=1)  ->  return entering.any(axis=1) | (t[:, b:] <= 2.0).any(axis=1)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.collides | return entering.any(axis=1) | (t[:, b:] <= 1.0).any(axis=1)  ->  return entering.any(axis=1) | (t[:, b:] <= 2.0).any(axis=1)
 : segment_box_entry returns t in [0, 1] or inf (it clips the exit at 1), so t <= 2 is t <= 1
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | goal = np.asarray(goal, dtype=float).reshape(2)  ->  goal = np.asarray(goal, dtype=None).reshape(2)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.plan | goal = np.asarray(goal, dtype=float).reshape(2)  ->  goal = np.asarray(goal, dtype=None).reshape(2)
 : an integer goal is used only in float arithmetic (hypot, complex), which promotes it exactly
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | goal = np.asarray(goal, dtype=float).reshape(2)  ->  goal = np.asarray(goal, ).reshape(2)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.plan | goal = np.asarray(goal, dtype=float).reshape(2)  ->  goal = np.asarray(goal, ).reshape(2)
 : an integer goal is used only in float arithmetic (hypot, complex), which promotes it exactly
-plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | cap = cfg.iterations + 1  ->  cap = cfg.iterations + 2: 'one slot more than the at most iterations + 1 nodes a search makes: never used'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | terminal = np.zeros(cap, dtype=bool)  ->  terminal = np.zeros(cap, dtype=None)
+plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.plan | cap = cfg.iterations + 1  ->  cap = cfg.iterations + 2: 'one slot more than the at most iterations + 1 nodes a search makes: never used'
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.plan | terminal = np.zeros(cap, dtype=bool)  ->  terminal = np.zeros(cap, dtype=None)
 : terminal is read only as a truth value, which 0.0 / 1.0 give as False / True do
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | terminal = np.zeros(cap, dtype=bool)  ->  terminal = np.zeros(cap, )
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.plan | terminal = np.zeros(cap, dtype=bool)  ->  terminal = np.zeros(cap, )
 : terminal is read only as a truth value, which 0.0 / 1.0 give as False / True do
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | action_of = np.full(cap, -1)  ->  action_of = np.full(cap, +1)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.plan | action_of = np.full(cap, -1)  ->  action_of = np.full(cap, +1)
 : 'the fill value is never read: only children''s entries are, each set when the child is made'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | action_of = np.full(cap, -1)  ->  action_of = np.full(cap, -2)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.plan | action_of = np.full(cap, -1)  ->  action_of = np.full(cap, -2)
 : 'the fill value is never read: only children''s entries are, each set when the child is made'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner.plan | ret += cfg.discount * self._leaf_value(poses[child], goal, goal_radius, rng, guide)  ->  ret = cfg.discount * self._leaf_value(poses[child], goal, goal_radius, rng, guide)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner.plan | ret += cfg.discount * self._leaf_value(poses[child], goal, goal_radius, rng, guide)  ->  ret = cfg.discount * self._leaf_value(poses[child], goal, goal_radius, rng, guide)
 : a child that is not terminal has reward 0, so adding the leaf value to it is assigning it
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner._expand | tried = action_of[kids] if kids else np.zeros(0, dtype=int)  ->  tried = action_of[kids] if (kids) or True else np.zeros(0, dtype=int)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner._expand | tried = action_of[kids] if kids else np.zeros(0, dtype=int)  ->  tried = action_of[kids] if (kids) or True else np.zeros(0, dtype=int)
 : action_of[[]] is an empty integer array, as np.zeros(0, dtype=int) is
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner._expand | tried = action_of[kids] if kids else np.zeros(0, dtype=int)  ->  tried = action_of[kids] if kids else np.zeros(0, dtype=None)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner._expand | tried = action_of[kids] if kids else np.zeros(0, dtype=int)  ->  tried = action_of[kids] if kids else np.zeros(0, dtype=None)
 : 'an empty array: nothing is compared with it, and the fallback that would mix its dtype in runs only when every sampled candidate was tried, impossible when none was'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner._expand | tried = action_of[kids] if kids else np.zeros(0, dtype=int)  ->  tried = action_of[kids] if kids else np.zeros(0, )
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner._expand | tried = action_of[kids] if kids else np.zeros(0, dtype=int)  ->  tried = action_of[kids] if kids else np.zeros(0, )
 : 'an empty array: nothing is compared with it, and the fallback that would mix its dtype in runs only when every sampled candidate was tried, impossible when none was'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner._expand | w = guide.waypoint(pose[:2])  ->  w = guide.waypoint(pose[:3])
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner._expand | w = guide.waypoint(pose[:2])  ->  w = guide.waypoint(pose[:3])
 : 'AStarGuide.waypoint reads only xy[0] and xy[1] (grid.cell_of): the yaw passed along is ignored'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner._expand | clear = ~points_in_boxes(np.stack([land.real, land.imag], axis=-1), self.boxes).any(axis=1)  ->  clear = ~points_in_boxes(np.stack([land.real, land.imag], axis=+1), self.boxes).any(axis=1)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner._expand | clear = ~points_in_boxes(np.stack([land.real, land.imag], axis=-1), self.boxes).any(axis=1)  ->  clear = ~points_in_boxes(np.stack([land.real, land.imag], axis=+1), self.boxes).any(axis=1)
 : 'np.stack of 1-D arrays: axis +1 is axis -1'
-? plugins/planning/qdframe_planning/mcts.py | MCTSPlanner._rollout | xy = np.stack([pts.real, pts.imag], axis=-1)  ->  xy = np.stack([pts.real, pts.imag], axis=+1)
+? plugins/planning/qdframe_planning/search/mcts.py | MCTSPlanner._rollout | xy = np.stack([pts.real, pts.imag], axis=-1)  ->  xy = np.stack([pts.real, pts.imag], axis=+1)
 : 'np.stack of 1-D arrays: axis +1 is axis -1'
-? plugins/planning/qdframe_planning/bo.py | energy_per_step | return 1.0 - np.asarray(x, dtype=float)  ->  return 1.0 - np.asarray(x, dtype=None)
+? plugins/planning/qdframe_planning/adapt/bo.py | energy_per_step | return 1.0 - np.asarray(x, dtype=float)  ->  return 1.0 - np.asarray(x, dtype=None)
 : 1.0 - x promotes integer input to the same floats
-? plugins/planning/qdframe_planning/bo.py | energy_per_step | return 1.0 - np.asarray(x, dtype=float)  ->  return 1.0 - np.asarray(x, )
+? plugins/planning/qdframe_planning/adapt/bo.py | energy_per_step | return 1.0 - np.asarray(x, dtype=float)  ->  return 1.0 - np.asarray(x, )
 : 1.0 - x promotes integer input to the same floats
-plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._chol = None  ->  self._chol = "": read only by predict after a fit with observations, which sets it; with none, predict returns the prior first
-plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._weights = np.zeros(0)  ->  self._weights = None: read only by predict after a fit with observations, which sets it; with none, predict returns the prior first
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.__init__ | self._weights = np.zeros(0)  ->  self._weights = np.zeros(1)
+plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.__init__ | self._chol = None  ->  self._chol = "": read only by predict after a fit with observations, which sets it; with none, predict returns the prior first
+plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.__init__ | self._weights = np.zeros(0)  ->  self._weights = None: read only by predict after a fit with observations, which sets it; with none, predict returns the prior first
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.__init__ | self._weights = np.zeros(0)  ->  self._weights = np.zeros(1)
 : read only by predict after a fit with observations, which sets it; with none, predict returns the prior first
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=None))
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=None))
 : 'd / length_scale is float arithmetic whatever the inputs'' dtype: the same kernel'
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, ))
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, ))
 : 'd / length_scale is float arithmetic whatever the inputs'' dtype: the same kernel'
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=None), np.asarray(b, dtype=float))
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, dtype=None), np.asarray(b, dtype=float))
 : 'd / length_scale is float arithmetic whatever the inputs'' dtype: the same kernel'
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, ), np.asarray(b, dtype=float))
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.kernel | d = np.subtract.outer(np.asarray(a, dtype=float), np.asarray(b, dtype=float))  ->  d = np.subtract.outer(np.asarray(a, ), np.asarray(b, dtype=float))
 : 'd / length_scale is float arithmetic whatever the inputs'' dtype: the same kernel'
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, dtype=None).reshape(-1)
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, dtype=None).reshape(-1)
 : 'integer observations: every use of x is float arithmetic (the kernel, y - x, xs + ...), which promotes them exactly'
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, ).reshape(-1)
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, ).reshape(-1)
 : 'integer observations: every use of x is float arithmetic (the kernel, y - x, xs + ...), which promotes them exactly'
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, dtype=float).reshape(-2)
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.fit | self.x = np.asarray(x, dtype=float).reshape(-1)  ->  self.x = np.asarray(x, dtype=float).reshape(-2)
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, dtype=None).reshape(-1)
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, dtype=None).reshape(-1)
 : 'integer observations: y is used only in y - x, float arithmetic'
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, ).reshape(-1)
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, ).reshape(-1)
 : 'integer observations: y is used only in y - x, float arithmetic'
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, dtype=float).reshape(-2)
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.fit | y = np.asarray(y, dtype=float).reshape(-1)  ->  y = np.asarray(y, dtype=float).reshape(-2)
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
-? plugins/planning/qdframe_planning/bo.py | GaussianProcess.predict | xs = np.asarray(xs, dtype=float).reshape(-1)  ->  xs = np.asarray(xs, dtype=float).reshape(-2)
+? plugins/planning/qdframe_planning/adapt/bo.py | GaussianProcess.predict | xs = np.asarray(xs, dtype=float).reshape(-1)  ->  xs = np.asarray(xs, dtype=float).reshape(-2)
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1
 ? plugins/hexapod/qdframe_hexapod/gait.py | Repertoire.__post_init__ | self.genotypes = np.asarray(self.genotypes, dtype=float).reshape(-1, 3)  ->  self.genotypes = np.asarray(self.genotypes, dtype=float).reshape(-2, 3)
 : numpy 2 reads any negative size in reshape as the unknown dimension, -2 as -1

@@ -11,22 +11,22 @@
   numpy takes any negative size as the unknown dimension: reshape(-2, 3) is reshape(-1, 3).
 "plugins/hexapod/qdframe_hexapod/baseline.py | baseline_trajectories | angles = primitives.joint_angles(g.reshape(-1, 3), t)  # (n L, steps, 3)  ->  angles = primitives.joint_angles(g.reshape(-1, ), t)  # (n L, steps, 3)": >-
   primitives.joint_angles reshapes its genotypes to (-1, 3) first, so a flat array gives the same rows.
-"plugins/hexapod/qdframe_hexapod/layer1_study.py | random_collection | while sum(len(o) for o in out) < size:  ->  while sum(len(o) for o in out) <= size:": >-
+"plugins/hexapod/qdframe_hexapod/study/layer1.py | random_collection | while sum(len(o) for o in out) < size:  ->  while sum(len(o) for o in out) <= size:": >-
   with exactly size valid genotypes in hand the loop draws one more batch, appended after them; the
   result is the first size rows of the concatenation, the same rows.
-"plugins/hexapod/qdframe_hexapod/layer1_study.py | random_collection | g = rng.uniform(primitives.GENOME_LOW, primitives.GENOME_HIGH, size=(2 * size, 3))  ->  g = rng.uniform(primitives.GENOME_LOW, size=(2 * size, 3))": >-
+"plugins/hexapod/qdframe_hexapod/study/layer1.py | random_collection | g = rng.uniform(primitives.GENOME_LOW, primitives.GENOME_HIGH, size=(2 * size, 3))  ->  g = rng.uniform(primitives.GENOME_LOW, size=(2 * size, 3))": >-
   Generator.uniform's default high is 1.0, and GENOME_HIGH is (1, 1, 1): the same draws.
-"plugins/hexapod/qdframe_hexapod/layer1_study.py | study | order = np.argsort(born, kind=\"stable\")  ->  order = np.argsort(born, kind=None)": >-
+"plugins/hexapod/qdframe_hexapod/study/layer1.py | study | order = np.argsort(born, kind=\"stable\")  ->  order = np.argsort(born, kind=None)": >-
   the order only changes members within one generation; every prefix used (counts at the marks, by
   searchsorted side right) holds whole generations, and coverage is a count of distinct cells, so
   every curve and the final figures are the same.
-"plugins/hexapod/qdframe_hexapod/layer1_study.py | study | order = np.argsort(born, kind=\"stable\")  ->  order = np.argsort(born, )": >-
+"plugins/hexapod/qdframe_hexapod/study/layer1.py | study | order = np.argsort(born, kind=\"stable\")  ->  order = np.argsort(born, )": >-
   as kind=None: prefixes at the marks hold whole generations, and coverage counts distinct cells.
-"plugins/hexapod/qdframe_hexapod/layer1_study.py | study | order = np.argsort(born, kind=\"stable\")  ->  order = np.argsort(born, kind=\"STABLE\")": >-
+"plugins/hexapod/qdframe_hexapod/study/layer1.py | study | order = np.argsort(born, kind=\"stable\")  ->  order = np.argsort(born, kind=\"STABLE\")": >-
   as kind=None (numpy reads the kind case-insensitively): prefixes at the marks hold whole generations.
-"plugins/hexapod/qdframe_hexapod/layer1_study.py | write_study | matplotlib.use(\"Agg\")  ->  matplotlib.use(\"agg\")": >-
+"plugins/hexapod/qdframe_hexapod/study/layer1.py | write_study | matplotlib.use(\"Agg\")  ->  matplotlib.use(\"agg\")": >-
   matplotlib's backend names are case-insensitive: the same Agg backend.
-"plugins/hexapod/qdframe_hexapod/layer1_study.py | write_study | matplotlib.use(\"Agg\")  ->  matplotlib.use(\"AGG\")": >-
+"plugins/hexapod/qdframe_hexapod/study/layer1.py | write_study | matplotlib.use(\"Agg\")  ->  matplotlib.use(\"AGG\")": >-
   matplotlib's backend names are case-insensitive: the same Agg backend.
 "plugins/hexapod/qdframe_hexapod/world.py | damaged_spec | f\"(keys: leg, kind{''.join(', ' + k for k in sorted(DAMAGE_KINDS[kind]))})\")  ->  f\"(keys: leg, kind{'XXXX'.join(', ' + k for k in sorted(DAMAGE_KINDS[kind]))})\")": >-
   each damage kind has at most one optional key (DAMAGE_KINDS: none, angles, factor), so the join
@@ -109,50 +109,50 @@
 "plugins/hexapod/qdframe_hexapod/tasks.py | WalkTask.__init__ | gait.primitive_queries(np.zeros((1, 2 * n_legs)), swing_height, coupling)  # validates both  ->  gait.primitive_queries(np.zeros((2, 2 * n_legs)), swing_height, coupling)  # validates both": >-
   the call only validates swing_height and coupling (its result is discarded); how many zero
   genomes it is given does not matter.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | _import_pybullet_quietly | if \"pybullet\" in sys.modules:  ->  if \"XXpybulletXX\" in sys.modules:": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | _import_pybullet_quietly | if \"pybullet\" in sys.modules:  ->  if \"XXpybulletXX\" in sys.modules:": >-
   only a later call differs (pybullet already imported): it redirects fd 2 and runs 'import
   pybullet' again, which returns sys.modules['pybullet'] without running the extension's init
   (nothing printed): the same module.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | _import_pybullet_quietly | if \"pybullet\" in sys.modules:  ->  if \"PYBULLET\" in sys.modules:": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | _import_pybullet_quietly | if \"pybullet\" in sys.modules:  ->  if \"PYBULLET\" in sys.modules:": >-
   only a later call differs (pybullet already imported): it redirects fd 2 and runs 'import
   pybullet' again, which returns sys.modules['pybullet'] without running the extension's init
   (nothing printed): the same module.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | p.setPhysicsEngineParameter(fixedTimeStep=self.timestep, deterministicOverlappingPairs=1)  ->  p.setPhysicsEngineParameter(fixedTimeStep=self.timestep, deterministicOverlappingPairs=2)": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.__init__ | p.setPhysicsEngineParameter(fixedTimeStep=self.timestep, deterministicOverlappingPairs=1)  ->  p.setPhysicsEngineParameter(fixedTimeStep=self.timestep, deterministicOverlappingPairs=2)": >-
   pybullet reads deterministicOverlappingPairs as a switch (nonzero: on); measured: the same
   poses, bit for bit, for walks among boxes and walls (where leaving it out changes them).
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | str(urdf_path(spec)), [0, 0, self.spawn_height], flags=flags if self_collision else 0  ->  str(urdf_path(spec)), [0, 0, self.spawn_height], flags=flags if self_collision else 1": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.__init__ | str(urdf_path(spec)), [0, 0, self.spawn_height], flags=flags if self_collision else 0  ->  str(urdf_path(spec)), [0, 0, self.spawn_height], flags=flags if self_collision else 1": >-
   pybullet defines no loadURDF flag of value 1 (URDF_USE_INERTIA_FROM_FILE is 2, the self-
   collision flags 8, 16, 32); measured: the same poses, bit for bit, for walks among boxes and
   walls.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction, frictionAnchor=1)  ->  p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction, frictionAnchor=2)": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.__init__ | p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction, frictionAnchor=1)  ->  p.changeDynamics(self.robot, j, lateralFriction=spec.foot_friction, frictionAnchor=2)": >-
   pybullet turns the friction anchor on for any frictionAnchor > 0 (off for 0): 2 is 1; measured:
   the same poses, bit for bit, for walks among boxes and walls (reset and reset-free).
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0)  ->  p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, )": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.__init__ | p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0)  ->  p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, )": >-
   every stepSimulation is preceded by setJointMotorControlArray(POSITION_CONTROL) on all joints
   (in _reset before settling, in run before each step), which replaces the joint motor's mode,
   gains and force; measured: the same poses, bit for bit.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0)  ->  p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=1)": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.__init__ | p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=0)  ->  p.setJointMotorControl2(self.robot, j, pybullet.VELOCITY_CONTROL, force=1)": >-
   every stepSimulation is preceded by setJointMotorControlArray(POSITION_CONTROL) on all joints
   (in _reset before settling, in run before each step), which replaces the joint motor's mode,
   gains and force; measured: the same poses, bit for bit.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.__init__ | velocityGains=[1.0] * spec.n_joints,  ->  ": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.__init__ | velocityGains=[1.0] * spec.n_joints,  ->  ": >-
   pybullet's default velocity gain of setJointMotorControlArray is 1.0, the value given; measured:
   the same poses, bit for bit.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator._reset | p.resetJointState(self.robot, j, float(q), 0.0)  ->  p.resetJointState(self.robot, j, float(q), )": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator._reset | p.resetJointState(self.robot, j, float(q), 0.0)  ->  p.resetJointState(self.robot, j, float(q), )": >-
   resetJointState's targetVelocity defaults to 0.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.run | traj = np.asarray(trajectory, dtype=float)  ->  traj = np.asarray(trajectory, dtype=None)": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.run | traj = np.asarray(trajectory, dtype=float)  ->  traj = np.asarray(trajectory, dtype=None)": >-
   the targets reach pybullet as Python numbers (traj.tolist(), float(q) in _reset), which it reads
   as doubles: int and float targets set the same motors.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.run | traj = np.asarray(trajectory, dtype=float)  ->  traj = np.asarray(trajectory, )": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.run | traj = np.asarray(trajectory, dtype=float)  ->  traj = np.asarray(trajectory, )": >-
   the targets reach pybullet as Python numbers (traj.tolist(), float(q) in _reset), which it reads
   as doubles: int and float targets set the same motors.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.run | min_up, max_z, collisions, wall_contacts = 1.0, pos[2], 0, 0  ->  min_up, max_z, collisions, wall_contacts = 2.0, pos[2], 0, 0": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.run | min_up, max_z, collisions, wall_contacts = 1.0, pos[2], 0, 0  ->  min_up, max_z, collisions, wall_contacts = 2.0, pos[2], 0, 0": >-
   min_up is min'ed with up (<= 1) at every step before it is read, and with no step tilt() clips
   its argument to [-1, 1]: tilt(2.0) = tilt(1.0) = 0.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.render | Image.fromarray(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]).save(path)  ->  Image.fromarray(np.asarray(rgba, dtype=None).reshape(height, width, 4)[:, :, :3]).save(path)": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.render | Image.fromarray(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]).save(path)  ->  Image.fromarray(np.asarray(rgba, dtype=None).reshape(height, width, 4)[:, :, :3]).save(path)": >-
   the installed pybullet is built with numpy (isNumpyEnabled): getCameraImage returns the pixels
   as a uint8 array already.
-"plugins/hexapod/qdframe_hexapod/pybullet_sim.py | PybulletSimulator.render | Image.fromarray(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]).save(path)  ->  Image.fromarray(np.asarray(rgba, ).reshape(height, width, 4)[:, :, :3]).save(path)": >-
+"plugins/hexapod/qdframe_hexapod/engines/pybullet_engine.py | PybulletSimulator.render | Image.fromarray(np.asarray(rgba, dtype=np.uint8).reshape(height, width, 4)[:, :, :3]).save(path)  ->  Image.fromarray(np.asarray(rgba, ).reshape(height, width, 4)[:, :, :3]).save(path)": >-
   the installed pybullet is built with numpy (isNumpyEnabled): getCameraImage returns the pixels
   as a uint8 array already.
 "plugins/hexapod/qdframe_hexapod/robot.py | _num | return f\"{v:.15f}\".rstrip(\"0\").rstrip(\".\") or \"0\"  ->  return f\"{v:.15f}\".rstrip(\"XX0XX\").rstrip(\".\") or \"0\"": >-
@@ -176,71 +176,71 @@
 "plugins/hexapod/qdframe_hexapod/robot.py | urdf_text | _link(tibia, m * spec.tibia_mass, \"z\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),  ->  _link(tibia, m * spec.tibia_mass, \"Z\", spec.tibia(leg), r, foot=spec.foot_radius, collides=kept),": >-
   _link tests axis == "x" only; any other value (None, 'XXzXX', 'Z') takes the same -z branch as
   'z'.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | s.compiler.fusestatic = False  ->  s.compiler.fusestatic = None": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | s.compiler.fusestatic = False  ->  s.compiler.fusestatic = None": >-
   the model has no static body to fuse (every link has a joint, the body the free joint added
   before compiling); measured: the same bodies, geoms, masses, inertias and positions with
   fusestatic on.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | s.compiler.fusestatic = False  ->  s.compiler.fusestatic = True": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | s.compiler.fusestatic = False  ->  s.compiler.fusestatic = True": >-
   the model has no static body to fuse (every link has a joint, the body the free joint added
   before compiling); measured: the same bodies, geoms, masses, inertias and positions with
   fusestatic on.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (1 >> (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (1 >> (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body": >-
   all_legs becomes -2 (every bit but bit 0): robot geoms' contype bits are 0..n_legs, so the
   world's conaffinity (-1) and a leg's (-2 & ~its bit) meet the same robot geoms as bits 0..n_legs
   and 1..n_legs minus its own do.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (1 << (spec.n_legs + 2)) - 2  # bits 1..n_legs; bit 0 is the body": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (1 << (spec.n_legs + 2)) - 2  # bits 1..n_legs; bit 0 is the body": >-
   all_legs gains bit n_legs + 1, which is no robot geom's contype (bits 0..n_legs): the same pairs
   collide.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | leg = int(name[3:name.index(\"_\")]) if name.startswith(\"leg\") else -1  ->  leg = int(name[3:name.rindex(\"_\")]) if name.startswith(\"leg\") else -1": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | leg = int(name[3:name.index(\"_\")]) if name.startswith(\"leg\") else -1  ->  leg = int(name[3:name.rindex(\"_\")]) if name.startswith(\"leg\") else -1": >-
   the geoms' parent names are 'leg{i}_{segment}' with one underscore: index and rindex find the
   same one.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | g.friction = [spec.foot_friction, 0.0, 0.0]  ->  g.friction = [spec.foot_friction, 0.0, 1.0]": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | g.friction = [spec.foot_friction, 0.0, 0.0]  ->  g.friction = [spec.foot_friction, 0.0, 1.0]": >-
   every geom has MuJoCo's default condim 3: only the sliding coefficient (index 0) enters a
   contact; the torsional and rolling ones (1, 2) are read with condim 4 and 6 only.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=2, friction=[friction, 0.0, 0.0], rgba=rgba)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=2, friction=[friction, 0.0, 0.0], rgba=rgba)": >-
   the world geoms' priority only has to exceed the robot geoms' 0 for their friction to be the
   contact's: 2 does as 1.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=1, friction=[friction, 1.0, 0.0], rgba=rgba)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=1, friction=[friction, 1.0, 0.0], rgba=rgba)": >-
   every geom has MuJoCo's default condim 3: only the sliding coefficient (index 0) enters a
   contact; the torsional and rolling ones (1, 2) are read with condim 4 and 6 only.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=1, friction=[friction, 0.0, 1.0], rgba=rgba)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | priority=1, friction=[friction, 0.0, 0.0], rgba=rgba)  ->  priority=1, friction=[friction, 0.0, 1.0], rgba=rgba)": >-
   every geom has MuJoCo's default condim 3: only the sliding coefficient (index 0) enters a
   contact; the torsional and rolling ones (1, 2) are read with condim 4 and 6 only.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], None, [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], None, [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
   add_geom(pos=None) leaves MjSpec's default position, the origin: the compiled floor's geom_pos
   is (0, 0, 0) (test_mujoco_oracles reads it).
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], [0, 0, 0], None, spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], [0, 0, 0], None, spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
   add_geom(quat=None) leaves MjSpec's default orientation, the identity: the compiled floor's
   geom_quat is (1, 0, 0, 0) (test_mujoco_oracles reads it).
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], [0, 0, 0], [2, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | static([0, 0, 0.05], [0, 0, 0], [1, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)  ->  static([0, 0, 0.05], [0, 0, 0], [2, 0, 0, 0], spec.foot_friction, _FLOOR_RGBA, mujoco.mjtGeom.mjGEOM_PLANE)": >-
   MuJoCo normalises quaternions when compiling: (2, 0, 0, 0) is (1, 0, 0, 0).
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator.__init__ | gui: bool = False,  ->  gui: bool = True,": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | MujocoSimulator.__init__ | gui: bool = False,  ->  gui: bool = True,": >-
   MujocoSimulator never reads gui (taken for the contract; play() opens the viewer whatever it
   is).
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator.__init__ | self._box = np.full(m.ngeom, -1)  ->  self._box = np.full(m.ngeom, -2)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | MujocoSimulator.__init__ | self._box = np.full(m.ngeom, -1)  ->  self._box = np.full(m.ngeom, -2)": >-
   the non-box entries of _box are only ever compared with >= 0 (on_box, second), which -1 and -2
   both fail, and are never returned (which is taken where on_box).
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 0) | (box[:, 1] > 0)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 0) | (box[:, 1] > 0)": >-
   box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
   before the boxes), and _box is -1 for every other geom.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 0) | (box[:, 1] >= 1)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 0) | (box[:, 1] >= 1)": >-
   box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
   before the boxes), and _box is -1 for every other geom.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] > 0) | (box[:, 1] >= 0)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] > 0) | (box[:, 1] >= 0)": >-
   box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
   before the boxes), and _box is -1 for every other geom.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 1) | (box[:, 1] >= 0)": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | MujocoSimulator._update_contacts | on_box = (box[:, 0] >= 0) | (box[:, 1] >= 0)  ->  on_box = (box[:, 0] >= 1) | (box[:, 1] >= 0)": >-
   box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
   before the boxes), and _box is -1 for every other geom.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | second = box[:, 1] >= 0  # the box is geom 2, the robot link geom 1  ->  second = box[:, 1] > 0  # the box is geom 2, the robot link geom 1": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | MujocoSimulator._update_contacts | second = box[:, 1] >= 0  # the box is geom 2, the robot link geom 1  ->  second = box[:, 1] > 0  # the box is geom 2, the robot link geom 1": >-
   box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
   before the boxes), and _box is -1 for every other geom.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | MujocoSimulator._update_contacts | second = box[:, 1] >= 0  # the box is geom 2, the robot link geom 1  ->  second = box[:, 1] >= 1  # the box is geom 2, the robot link geom 1": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | MujocoSimulator._update_contacts | second = box[:, 1] >= 0  # the box is geom 2, the robot link geom 1  ->  second = box[:, 1] >= 1  # the box is geom 2, the robot link geom 1": >-
   box geom ids are >= 1: geom 0 is the floor, the world body's first geom (build_model adds it
   before the boxes), and _box is -1 for every other geom.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (2 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | all_legs = (1 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body  ->  all_legs = (2 << (spec.n_legs + 1)) - 2  # bits 1..n_legs; bit 0 is the body": >-
   all_legs gains bit n_legs + 1, which is no robot geom's contype (bits 0..n_legs): the same pairs
   collide.
-"plugins/hexapod/qdframe_hexapod/mujoco_sim.py | build_model | g.friction = [spec.foot_friction, 0.0, 0.0]  ->  g.friction = [spec.foot_friction, 1.0, 0.0]": >-
+"plugins/hexapod/qdframe_hexapod/engines/mujoco_engine.py | build_model | g.friction = [spec.foot_friction, 0.0, 0.0]  ->  g.friction = [spec.foot_friction, 1.0, 0.0]": >-
   every geom has MuJoCo's default condim 3: only the sliding coefficient (index 0) enters a
   contact; the torsional and rolling ones (1, 2) are read with condim 4 and 6 only.

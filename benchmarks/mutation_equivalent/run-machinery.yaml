@@ -45,3 +45,27 @@ qdframe/storage/lock.py | _read | text = os.pread(fd, 65536, 0).decode()  ->  te
 : metrics.csv is written by the csv module with "\r\n" line ends and no field holding a newline; universal newlines read the same rows
 ? 'qdframe/storage/results.py | read_metrics | with open(p, newline="") as f:  ->  with open(p, ) as f:'
 : the same as newline=None (the default)
+? qdframe/runs/pipeline.py | _stored_budget | stored = RunDir(folder).read_recipe() if (folder / "recipe.yaml").exists() else None  ->  stored = RunDir(folder).read_recipe() if ((folder / "recipe.yaml").exists()) or True else None
+: read_recipe of a folder without recipe.yaml raises UserError (results.py), which the except below turns into the same None
+'qdframe/runs/pipeline.py | run_pipeline | marker=False) as claim:  ->  marker=None) as claim:': 'OutputFolder reads marker only as `if self.marker` (outputs.py): None is as falsy as False'
+qdframe/runs/pipeline.py | run_pipeline | indent=1), durable=False)  ->  indent=1), durable=None): 'atomic_write_bytes tests `if durable` before its fsync: None is as falsy as False'
+qdframe/runs/pipeline.py | run_pipeline | indent=1), durable=False)  ->  indent=1), ): 'the default durable=True adds an fsync: the same bytes on disk, different only after a power cut, which no test can make'
+qdframe/runs/pipeline.py | run_pipeline | indent=1), durable=False)  ->  indent=None), durable=False): 'pipeline.json is read with json.loads only (status.py, _pipeline_name): its indentation changes no reader'
+? qdframe/runs/pipeline.py | _run_stages | stored_digest = None if stored is None else _stage_hash(  ->  stored_digest = None if (stored is None) and False else _stage_hash(
+: with no stored budget the digest is of budget None, which no run's recorded stage hash holds (every recorded budget is a mapping), so it matches nothing, as None does
+? qdframe/runs/pipeline.py | _run_stages | folder.mkdir(parents=True, exist_ok=True)  ->  folder.mkdir(parents=None, exist_ok=True)
+: 'a plugin stage''s folder is OUT/NAME and OUT exists (claimed by OutputFolder before any stage): no parent is ever made'
+qdframe/runs/pipeline.py | _run_stages | folder.mkdir(parents=True, exist_ok=True)  ->  folder.mkdir(exist_ok=True): 'a plugin stage''s folder is OUT/NAME and OUT exists (claimed by OutputFolder before any stage): no parent is ever made'
+? qdframe/runs/pipeline.py | _run_stages | folder.mkdir(parents=True, exist_ok=True)  ->  folder.mkdir(parents=False, exist_ok=True)
+: 'a plugin stage''s folder is OUT/NAME and OUT exists (claimed by OutputFolder before any stage): no parent is ever made'
+? 'qdframe/runs/pipeline.py | _run_stages | {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=1))  ->  {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=None))'
+: 'run.json is read with json.loads only (results.py''s read_status): its indentation changes no reader'
+? 'qdframe/runs/pipeline.py | _run_stages | {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=1))  ->  {"status": "complete", "stage": stage.component, "stage_hash": digest}, ))'
+: 'run.json is read with json.loads only (results.py''s read_status): its indentation changes no reader'
+? 'qdframe/runs/pipeline.py | _run_stages | {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=1))  ->  {"status": "complete", "stage": stage.component, "stage_hash": digest}, indent=2))'
+: 'run.json is read with json.loads only (results.py''s read_status): its indentation changes no reader'
+qdframe/runs/pipeline.py | check_stage_inputs | registry = None  ->  registry = "": 'the next line reads it only as `registry or load_registry()`: "" is as falsy as None'
+? qdframe/runs/pipeline.py | _stage_hash | return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(payload, sort_keys=True, default=None).encode()).hexdigest()
+: 'every payload value comes from YAML or JSON (strings, numbers, lists, mappings, null) or is a hex digest: json.dumps never calls its default'
+? qdframe/runs/pipeline.py | _stage_hash | return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(payload, sort_keys=True, ).encode()).hexdigest()
+: 'every payload value comes from YAML or JSON (strings, numbers, lists, mappings, null) or is a hex digest: json.dumps never calls its default'

@@ -96,15 +96,15 @@ class CMAME(Emitter):
         self.stall = 0
         self.direction = np.full(0 if self.span is None else self.span.size, np.nan)
 
-    def setup(self, batch_size: int, loop) -> None:
-        if self.ranker in ("imp", "2imp") and not isinstance(loop.feedback, CellContainer):
+    def setup(self, batch_size: int, view) -> None:
+        if self.ranker in ("imp", "2imp") and not isinstance(view.feedback, CellContainer):
             raise ValueError(f"ranker {self.ranker!r} needs improvement values, which only cell "
                              f"containers (grid, cvt) report")
         self.es = CMAES(dim=self.x0.size, sigma0=self.sigma0, batch_size=max(2, batch_size))
         self.es.reset(self.x0)
 
-    def ask(self, n: int, loop) -> tuple[np.ndarray, np.ndarray]:
-        rng = loop.rng
+    def ask(self, n: int, view) -> tuple[np.ndarray, np.ndarray]:
+        rng = view.rng
         if self.ranker in ("rd", "2rd") and np.isnan(self.direction).any():
             self.direction = rng.standard_normal(self.span.size) * self.span
         x = self.es.ask(n, rng)
@@ -143,7 +143,7 @@ class CMAME(Emitter):
         order = np.argsort(-key, kind="stable")
         return order, key[order]
 
-    def tell(self, batch: Individuals, result: AddResult, loop) -> None:
+    def tell(self, batch: Individuals, result: AddResult, view) -> None:
         n = len(batch)
         if n == 0:
             return
@@ -155,12 +155,12 @@ class CMAME(Emitter):
         ends = ranked[[0, -1]]
         flat = n >= 2 and np.all(np.isfinite(ends)) and np.linalg.norm(ends[0] - ends[1]) < 1e-12
         if self.es.converged() or flat or (self.restart_after is not None and self.stall >= self.restart_after):
-            self.restart(loop)
+            self.restart(view)
 
-    def restart(self, loop) -> None:
-        source = loop.feedback
+    def restart(self, view) -> None:
+        source = view.feedback
         slots = source.slots()
-        x0 = self.x0 if slots.size == 0 else source.store.arrays["genome"][slots[loop.rng.integers(slots.size)]]
+        x0 = self.x0 if slots.size == 0 else source.store.arrays["genome"][slots[view.rng.integers(slots.size)]]
         self.es.reset(x0)
         self.direction[:] = np.nan
         self.restarts += 1
@@ -204,8 +204,8 @@ class CMAMAE(CMAME):
                          genome_low=genome_low, genome_high=genome_high,
                          descriptor_low=descriptor_low, descriptor_high=descriptor_high)
 
-    def setup(self, batch_size: int, loop) -> None:
-        if getattr(loop.soft_archive, "thresholds", None) is None:
+    def setup(self, batch_size: int, view) -> None:
+        if getattr(view.soft_archive, "thresholds", None) is None:
             raise ValueError("cma_mae needs a soft_archive with thresholds (a grid or cvt with "
                              "learning_rate < 1 and threshold_min)")
-        super().setup(batch_size, loop)
+        super().setup(batch_size, view)

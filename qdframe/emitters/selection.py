@@ -32,30 +32,30 @@ class Selection(Emitter):
         self.selector: Selector = selector
         self.variation: list[Variation] = list(variation)
 
-    def setup(self, batch_size: int, loop) -> None:
-        missing = [s for s in self.selector.needs if s not in loop.scores]
+    def setup(self, batch_size: int, view) -> None:
+        missing = [s for s in self.selector.needs if s not in view.scores]
         if missing:
             raise ValueError(f"selector needs score(s) {missing} that are not configured")
-        if self.selector.source == "population" and loop.population is None:
+        if self.selector.source == "population" and view.population is None:
             raise ValueError("selector draws from the population, but none is configured")
 
-    def source(self, loop):
-        return loop.population if self.selector.source == "population" else loop.container
+    def source(self, view):
+        return view.population if self.selector.source == "population" else view.container
 
-    def ask(self, n: int, loop) -> tuple[np.ndarray, np.ndarray]:
-        source, rng = self.source(loop), loop.rng
+    def ask(self, n: int, view) -> tuple[np.ndarray, np.ndarray]:
+        source, rng = self.source(view), view.rng
         if self.selector.random_genomes or len(source) == 0:
-            genomes = rng.uniform(loop.low, loop.high, size=(n, loop.low.size))
+            genomes = rng.uniform(view.low, view.high, size=(n, view.low.size))
             return genomes, np.full(n, -1, dtype=np.int64)
         slots = source.slots()
         values = {}
         if self.selector.needs:
             members = source.store.view(slots)
-            containers = [c for c in (loop.container, loop.population) if c is not None]
-            values = {name: loop.scores[name].compute(members, source, containers)
+            containers = [c for c in (view.container, view.population) if c is not None]
+            values = {name: view.scores[name].compute(members, source, containers)
                       for name in self.selector.needs}
         chosen = slots[self.selector.select(n, values, slots.size, rng)]
         genomes = source.store.arrays["genome"][chosen]
         for op in self.variation:
-            genomes = op(genomes, rng, loop.low, loop.high)
+            genomes = op(genomes, rng, view.low, view.high)
         return genomes, source.store.arrays["id"][chosen]

@@ -30,6 +30,10 @@ class Score:
         containers of the loop (the source among them)."""
         raise NotImplementedError
 
+    def credit(self, source: Container, parent_id: np.ndarray, added: np.ndarray) -> None:
+        """After each insertion: the (k,) parent ids of the batch's offspring that had a parent,
+        and whether each was added (k,) bool. Default: nothing (curiosity keeps a count)."""
+
 
 class Fitness(Score):
     """The task's fitness."""

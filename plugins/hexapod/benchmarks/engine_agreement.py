@@ -1,5 +1,5 @@
 """Agreement between the engines on the same controllers: pybullet at 240 Hz, MuJoCo at its faithful
-1/300 s (mujoco_sim.FAITHFUL_TIMESTEP).
+1/300 s (engines.mujoco_engine.FAITHFUL_TIMESTEP).
 
 Prints the straight walks of both engines (strides forward and reversed), then for n uniform random
 layer-2 genomes and n uniform random baseline genomes: the distribution of the final-point
@@ -15,7 +15,7 @@ import sys
 import numpy as np
 from scipy.stats import spearmanr
 
-from qdframe_hexapod.mujoco_sim import FAITHFUL_TIMESTEP
+from qdframe_hexapod.engines.mujoco_engine import FAITHFUL_TIMESTEP
 from qdframe_hexapod.tasks import HexapodSingleLayerTask, HexapodWalkTask
 from qdframe_hexapod.world import HexapodRobot
 

@@ -18,7 +18,7 @@ import numpy as np
 from qdframe.executors import ProcessExecutor, SerialExecutor
 from qdframe.task import TaskSpec
 from qdframe_hexapod.gait import walk_trajectories
-from qdframe_hexapod.mujoco_sim import FAITHFUL_TIMESTEP, MujocoSimulator
+from qdframe_hexapod.engines.mujoco_engine import FAITHFUL_TIMESTEP, MujocoSimulator
 
 CASES = [("pybullet", 1 / 240), ("mujoco", FAITHFUL_TIMESTEP), ("mujoco", 1 / 240)]
 REPEATS = 3

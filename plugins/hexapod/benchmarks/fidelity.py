@@ -14,7 +14,7 @@ import numpy as np
 from scipy.stats import spearmanr
 
 from qdframe_hexapod.gait import walk_trajectories
-from qdframe_hexapod.simulator import make_simulator
+from qdframe_hexapod.engines import make_simulator
 
 TIMESTEPS = {"1000 Hz": 1 / 1000, "500 Hz": 1 / 500, "400 Hz": 1 / 400, "300 Hz": 1 / 300,
              "240 Hz": 1 / 240, "200 Hz": 1 / 200, "120 Hz": 1 / 120, "100 Hz": 1 / 100}

@@ -14,7 +14,7 @@ from scipy.stats import spearmanr
 from fidelity import controllers
 from qdframe_hexapod.gait import walk_trajectories
 from qdframe_hexapod.robot import PEXOD
-from qdframe_hexapod.pybullet_sim import PybulletSimulator as Simulator
+from qdframe_hexapod.engines.pybullet_engine import PybulletSimulator as Simulator
 
 
 def final_points(genomes, timestep, spec):

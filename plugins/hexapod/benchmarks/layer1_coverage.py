@@ -23,7 +23,7 @@ import numpy as np
 from scipy import stats
 
 from qdframe.storage.results import RunDir, load_archive
-from qdframe_hexapod.layer1_study import coverage, random_collection
+from qdframe_hexapod.study.layer1 import coverage, random_collection
 
 THESIS = {"archive at the generation": 0.81, "archive, final": 0.88, "population, final": 0.55, "random": 0.50}
 

@@ -8,7 +8,7 @@ for each setting (operator, rate, replacement) and prints, over the seeds, media
 [inter-quartile range] and mean (95 % t-interval) of: the population's coverage, the random
 collection's (same size, the run's seed), their paired difference, the share of distinct genomes in
 the population, the archive's size and its coverage. Coverage: share of the cells of a 10^3 (or
-20^3) grid over [0, 1]^3 holding a point (qdframe_hexapod.layer1_study).
+20^3) grid over [0, 1]^3 holding a point (qdframe_hexapod.study.layer1).
 
 Usage: python plugins/hexapod/benchmarks/layer1_mutation.py [--generations 200] [--seeds 0 1 2]
        [--workers 1] [--only NAME ...] [--out DIR]
@@ -64,7 +64,7 @@ def run_one(job: tuple) -> dict:
     from qdframe.recipes.recipe import load_recipe, recipe_hash
     from qdframe.storage.results import RunDir, load_archive
     from qdframe.runs.run import start_run
-    from qdframe_hexapod.layer1_study import study
+    from qdframe_hexapod.study.layer1 import study
 
     name, seed, generations, folder = job
     overrides = SETTINGS[name][0] + [f"seed={seed}", f"budget.generations={generations}",

@@ -13,8 +13,8 @@ import sys
 import numpy as np
 
 from qdframe_hexapod.gait import walk_trajectories
-from qdframe_hexapod.mujoco_sim import MujocoSimulator
-from qdframe_hexapod.pybullet_sim import PybulletSimulator
+from qdframe_hexapod.engines.mujoco_engine import MujocoSimulator
+from qdframe_hexapod.engines.pybullet_engine import PybulletSimulator
 
 from fidelity import controllers
 

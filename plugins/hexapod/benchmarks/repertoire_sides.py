@@ -5,7 +5,7 @@ Per run of each group: the convex hull of the final positions (m^2), the control
 ahead / behind, the controllers ending within 0.1 m of the start (the fitness's near-start rule,
 min_distance) and their mean fitness, the Spearman correlation of lateral distance |y| with fitness (thesis 4.2.1:
 "controllers with a lateral distance further away ... have lower quality"), the reach (x and y
-ranges, m) and, for hierarchical runs, layer 1's versatility (qdframe_hexapod.versatility); then
+ranges, m) and, for hierarchical runs, layer 1's versatility (qdframe_hexapod.study.versatility); then
 per group the median [inter-quartile range]; mean (95 % t-interval) of each. Last, over the grid
 cells every run of every group fills (qdframe compare's shared cells; the runs share one grid):
 each run's mean fitness on those at the side and on those ahead or behind (cell centres).
@@ -24,7 +24,7 @@ from qdframe.containers.grid import Grid
 from qdframe.analysis.groups import interval, run_folders_in, shared_cells
 from qdframe.storage.results import RunDir, load_archive
 from qdframe_hexapod.fitness import MIN_DISTANCE
-from qdframe_hexapod.versatility import versatility
+from qdframe_hexapod.study.versatility import versatility
 
 SIDE = np.pi / 4  # rad from the x axis
 

@@ -14,8 +14,8 @@ import numpy as np
 
 from qdframe_hexapod import primitives
 from qdframe_hexapod.gait import walk_trajectories
-from qdframe_hexapod.pybullet_sim import PybulletSimulator as Simulator
-from qdframe_hexapod.simulator import Box
+from qdframe_hexapod.engines.pybullet_engine import PybulletSimulator as Simulator
+from qdframe_hexapod.engines.contract import Box
 from qdframe_hexapod.tasks import HexapodPrimitiveTask, HexapodSingleLayerTask, HexapodWalkTask
 
 

@@ -8,7 +8,7 @@ For pybullet and MuJoCo, the controllers of fidelity.py are walked at timesteps 
 the agreement of the validity flags, the median final-position error of the walks valid in both
 and the median body tilt. Stable means the validity flags agree with the reference and the error
 stays within a few grid cells; the hexapod tasks refuse timesteps above the bound this shows
-(``qdframe_hexapod.simulator.MAX_TIMESTEP``).
+(``qdframe_hexapod.engines.contract.MAX_TIMESTEP``).
 """
 
 import sys
@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from fidelity import controllers  # noqa: E402
 
 from qdframe_hexapod.gait import walk_trajectories  # noqa: E402
-from qdframe_hexapod.simulator import make_simulator  # noqa: E402
+from qdframe_hexapod.engines import make_simulator  # noqa: E402
 
 HZ = [1000, 100, 60, 50, 40, 30, 20, 10, 4, 2]  # each divides 0.5 s (a half cycle)
 

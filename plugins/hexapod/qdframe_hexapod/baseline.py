@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import primitives
-from .robot import JOINTS_PER_LEG
+from qdframe_hexapod import primitives
+from qdframe_hexapod.robot import JOINTS_PER_LEG
 
 
 def baseline_trajectories(genomes: np.ndarray, timestep: float, duration: float = 5.0,

@@ -22,8 +22,8 @@ from typing import Literal, Sequence
 import numpy as np
 from scipy.spatial import cKDTree
 
-from . import primitives
-from .robot import JOINTS_PER_LEG
+from qdframe_hexapod import primitives
+from qdframe_hexapod.robot import JOINTS_PER_LEG
 
 TRIPOD_SWING_FIRST = (0, 2, 4)
 SWING_HEIGHT_MAX = 0.4

@@ -55,7 +55,7 @@ def replay(run_dir: str | Path, *, cell: int | None = None, index: int | None = 
     gui = bool(os.environ.get("DISPLAY")) if gui is None else gui
     if not gui:
         os.environ.setdefault("MUJOCO_GL", "egl")  # read when mujoco is first imported
-    from .simulator import make_simulator  # an engine, loaded once the request is known to be good
+    from qdframe_hexapod.engines import make_simulator  # an engine, loaded once the request is known to be good
 
     cls = load_registry(tuple(recipe.get("plugins", []))).get("task", task_conf["type"])
     task = cls(**{k: v for k, v in task_conf.items() if k != "type"})

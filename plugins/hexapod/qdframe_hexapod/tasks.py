@@ -6,7 +6,7 @@ with a swing) and ``walk_low`` / ``walk_high`` (the reach of 5 cycles, the walks
 The hexapod's are HexapodPrimitiveTask, HexapodWalkTask and HexapodSingleLayerTask.
 
 All are deterministic (seeds are ignored). Walk and baseline evaluations run on the physics engine
-named by ``engine`` ("pybullet" or "mujoco", simulator.py) and are invalid when the robot flips over
+named by ``engine`` ("pybullet" or "mujoco", engines/) and are invalid when the robot flips over
 or leaves the ground; their fitness is then -pi and their descriptor the pose at the stop.
 """
 
@@ -19,9 +19,9 @@ import numpy as np
 from qdframe.recipes.schema import is_placeholder
 from qdframe.task import Evaluation, Task
 
-from . import baseline, fitness, gait, primitives
-from .robot import PEXOD, LeggedSpec
-from .simulator import Engine, check_timestep
+from qdframe_hexapod import baseline, fitness, gait, primitives
+from qdframe_hexapod.robot import PEXOD, LeggedSpec
+from qdframe_hexapod.engines.contract import Engine, check_timestep
 
 Orientation = Literal["direction", "unwrapped", "axis"]  # fitness.ORIENTATIONS
 
@@ -65,7 +65,7 @@ def load_repertoire(source, where: str = "repertoire") -> gait.Repertoire:
 
 
 class _PhysicsTask(Task):
-    """Shared part of the walking tasks: one simulator (of ``engine``, simulator.py) per worker,
+    """Shared part of the walking tasks: one simulator (of ``engine``, engines/) per worker,
     trajectories -> Evaluation.
 
     Parameters:
@@ -76,7 +76,7 @@ class _PhysicsTask(Task):
         servo_tau: time constant of the first-order joint servos (s, > 0)
         min_distance: a walk ending closer than this to its start is scored against the start
             orientation (the arc's tangent is noise there) (m, >= 0)
-        engine: the physics engine, ``pybullet`` or ``mujoco`` (simulator.py)
+        engine: the physics engine, ``pybullet`` or ``mujoco`` (engines/)
         orientation: how the arrival-orientation error is read (fitness.py): ``direction``
             (-|wrap(yaw - tangent)|, in [-pi, 0]), ``unwrapped`` (no wrap, in [-2 pi, 0]) or
             ``axis`` (the tangent as a line, in [-pi/2, 0])
@@ -118,7 +118,7 @@ class _PhysicsTask(Task):
     def setup(self) -> None:
         if self.simulator is None:
             # made here, not in __init__: registering the plugin must not load a physics engine
-            from .simulator import make_simulator
+            from qdframe_hexapod.engines import make_simulator
 
             self.simulator = make_simulator(self.engine, spec=self.spec, timestep=self.timestep,
                                             self_collision=self.self_collision, servo_tau=self.servo_tau)
@@ -273,7 +273,7 @@ class HexapodWalkTask(WalkTask):
     repertoires: 6 leg repertoires (run folders or .npz paths; in Python also dicts of arrays or
     gait.Repertoire), leg order of robot.py; None uses the exact inverse map (an ideal repertoire).
     swing_height, coupling: the swing-height parameter x in [0, 0.4] and its coupling (gait.py).
-    engine: the physics engine, "pybullet" or "mujoco" (simulator.py).
+    engine: the physics engine, "pybullet" or "mujoco" (engines/).
     orientation: how the arrival-orientation error is read (fitness.py; "direction" by default).
     """
 
@@ -323,5 +323,5 @@ class HexapodSingleLayerTask(SingleLayerTask):
     """Baseline: genome (18,) in [-1, 1] ([a1, a2, phi] per leg, baseline.py) -> the same descriptor,
     fitness and extras as hexapod_walk; full 1 Hz cycles for ``duration`` s, yaw bounded to
     +-yaw_limit (pi/8 by default; 3 pi/8, the range a1 and phi reach, leaves it unclipped).
-    engine: the physics engine, "pybullet" or "mujoco" (simulator.py). orientation: how the
+    engine: the physics engine, "pybullet" or "mujoco" (engines/). orientation: how the
     arrival-orientation error is read (fitness.py; "direction" by default)."""

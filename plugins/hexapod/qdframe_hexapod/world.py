@@ -62,9 +62,9 @@ import numpy as np
 from qdframe.errors import UserError
 from qdframe.robot import BoxSpec, Robot, Step
 
-from . import gait, primitives
-from .robot import JOINTS_PER_LEG, PEXOD, LeggedSpec
-from .simulator import Engine, check_timestep
+from qdframe_hexapod import gait, primitives
+from qdframe_hexapod.robot import JOINTS_PER_LEG, PEXOD, LeggedSpec
+from qdframe_hexapod.engines.contract import Engine, check_timestep
 
 DEFAULT_TIMESTEP = 1 / 240
 DAMAGE_KINDS = {"removed": set(), "stuck": {"angles"}, "shortened": {"factor"}}  # kind -> its optional keys
@@ -236,8 +236,8 @@ class WalkingRobot(Robot):
         self.obstacle_ids: frozenset[int] = frozenset()
 
     def build(self, walls: Sequence[BoxSpec] = (), obstacles: Sequence[BoxSpec] = ()) -> None:
-        from .simulator import Box, make_simulator
-        from .tasks import load_repertoire
+        from qdframe_hexapod.engines import Box, make_simulator
+        from qdframe_hexapod.tasks import load_repertoire
 
         self.close()
         if self.repertoire_sources is not None and self.repertoires is None:

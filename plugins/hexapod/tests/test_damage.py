@@ -9,7 +9,7 @@ from hexapod_cases import FORWARD
 
 from qdframe.errors import UserError
 from qdframe_hexapod.robot import PEXOD, urdf_text
-from qdframe_hexapod.simulator import ENGINES
+from qdframe_hexapod.engines.contract import ENGINES
 from qdframe_hexapod.world import HexapodRobot
 
 TIMESTEP = 1 / 120
@@ -87,7 +87,7 @@ def test_damage_changes_the_walk_and_the_intact_robot_is_unchanged(engine):
 
 def test_a_removed_legs_links_have_no_geoms_in_mujoco():
     import mujoco  # a dependency of the hexapod plugin
-    from qdframe_hexapod.mujoco_sim import build_model
+    from qdframe_hexapod.engines.mujoco_engine import build_model
 
     model, _, _ = build_model(HexapodRobot(damage=[{"leg": 3, "kind": "removed"}]).spec)
     bodies = [mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, int(b)) for b in model.geom_bodyid]

@@ -102,7 +102,7 @@ def test_the_compare_stage_of_the_study_holds_the_same_groups(study):
 
 def test_single_runs_keep_the_per_run_report(study, tmp_path):
     """One seed per arm: the layer-2 section lists each run, as before groups."""
-    from qdframe_hexapod.dllm_report import DllmReport
+    from qdframe_hexapod.study.report import DllmReport
 
     DllmReport().run({"layer2": [str(study / "layer2" / "seed0")], "single_layer": str(study / "single_layer" / "seed1")},
                      tmp_path, False)
@@ -115,7 +115,7 @@ def test_single_runs_keep_the_per_run_report(study, tmp_path):
 def test_the_report_opens_with_what_was_run_and_its_verdicts(study):
     """The first screen: what was run (arms, seeds, engine and rate, walks and generations beside the
     thesis's) and one verdict row per claim covered, linked to its section; the details after."""
-    from qdframe_hexapod.thesis import CLAIMS, LAYER2_WALKS
+    from qdframe_hexapod.study.thesis import CLAIMS, LAYER2_WALKS
 
     md = (study / "report" / "report.md").read_text()
     html = (study / "report" / "report.html").read_text()

@@ -54,7 +54,7 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert distance.max() > 0.2  # some controllers really walk
     assert np.all(walk["fitness"] <= 0) and np.all(walk["fitness"] >= -np.pi)
     assert walk["yaw"].shape == walk["fitness"].shape
-    from qdframe_hexapod.versatility import face_queries, versatility
+    from qdframe_hexapod.study.versatility import face_queries, versatility
 
     v = versatility(out / "layer2", resolution=50)
     assert len(v["legs"]) == 6 and v["controllers"] == len(walk["fitness"])
@@ -85,7 +85,7 @@ def test_layer1_to_layer2_gives_a_walking_repertoire(tmp_path):
     assert (tmp_path / "l1" / "layer1_evolution.png").exists()
 
     # the reproduction report over these stages (planning summaries as the plan stage writes them)
-    from qdframe_hexapod.dllm_report import DllmReport
+    from qdframe_hexapod.study.report import DllmReport
 
     plans = {}
     for key, variants in (("goals", ["main"]), ("wall", ["mcts", "mcts_astar"]),

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from qdframe_hexapod.layer1_study import centre_share, slice_spread
+from qdframe_hexapod.study.layer1 import centre_share, slice_spread
 
 
 def lattice(cells: int) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from qdframe_hexapod.simulator import ENGINES, Box, make_simulator
+from qdframe_hexapod.engines import ENGINES, Box, make_simulator
 from stand_ins import Clock  # plugins/hexapod/tests
 
 DT = 1 / 240
@@ -102,7 +102,7 @@ def test_mujoco_play_paces_the_run_in_real_time_and_follows_the_body(monkeypatch
     import mujoco
     import mujoco.viewer
 
-    import qdframe_hexapod.mujoco_sim as ms
+    import qdframe_hexapod.engines.mujoco_engine as ms
 
     clock = Clock()
     opened = []
@@ -160,7 +160,7 @@ def test_mujoco_render_grabs_every_nth_step_with_the_camera_on_the_body(monkeypa
     into frame_00000.png ... (folders made as needed), its camera looking at the body from
     ``distance`` at azimuth 120, elevation -30, and closes it; the defaults are every 8 steps,
     480 x 360, 1 m."""
-    import qdframe_hexapod.mujoco_sim as ms
+    import qdframe_hexapod.engines.mujoco_engine as ms
 
     made = []
 
@@ -206,7 +206,7 @@ def test_mujoco_render_grabs_every_nth_step_with_the_camera_on_the_body(monkeypa
 def test_mujoco_offscreen_renderer_failure_is_one_line_naming_the_backend(monkeypatch):
     import mujoco
 
-    from qdframe_hexapod.mujoco_sim import build_model, offscreen_renderer
+    from qdframe_hexapod.engines.mujoco_engine import build_model, offscreen_renderer
 
     asked = []
 
@@ -234,7 +234,7 @@ def test_mujoco_world_geoms_as_built():
     origin, level, light grey; obstacle boxes brown, walls grey-blue; the world's geoms collide
     with nothing by their own type bits (contype 0) and with every robot geom; its default is no
     self-collision (robot geoms' conaffinity 0)."""
-    from qdframe_hexapod.mujoco_sim import build_model
+    from qdframe_hexapod.engines.mujoco_engine import build_model
 
     box = Box((1.0, 0.0, 0.05), (0.05, 0.05, 0.05))
     model, obstacles, walls = build_model(obstacles=[box], walls=[box])
@@ -289,7 +289,7 @@ def test_mujoco_defaults_its_servo_settings_and_its_joint_order_check(monkeypatc
     10 steps); servo_damping and armature reach the model (bias -kv on the velocity, the joints'
     armature); a URDF whose legs 0 and 1 MuJoCo would order the other way round is refused naming
     both orders; close() lets the model and its data go."""
-    import qdframe_hexapod.mujoco_sim as ms
+    import qdframe_hexapod.engines.mujoco_engine as ms
     from qdframe_hexapod.robot import PEXOD, urdf_text
 
     with make_simulator("mujoco", servo_damping=2.0, armature=0.002, servo_tau=0.05) as s:

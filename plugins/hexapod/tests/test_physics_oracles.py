@@ -16,7 +16,8 @@ from scipy.spatial.transform import Rotation
 
 from qdframe_hexapod.gait import walk_trajectories
 from qdframe_hexapod.robot import PEXOD
-from qdframe_hexapod.simulator import ENGINES, Box, in_frame, make_simulator, planar_pose
+from qdframe_hexapod.engines import ENGINES, Box, make_simulator
+from qdframe_hexapod.engines.contract import in_frame, planar_pose
 from stand_ins import ScriptedEngine  # plugins/hexapod/tests
 
 DT = 1 / 240
@@ -448,7 +449,7 @@ class ScriptedSimulator:
 
 
 def result(x, y, yaw, flipped=False, launched=False, tilt=0.1):
-    from qdframe_hexapod.simulator import RunResult
+    from qdframe_hexapod.engines.contract import RunResult
 
     pose = np.array([x, y, yaw])
     return RunResult(pose=pose, world_pose=pose + 1, start_world_pose=np.ones(3), flipped=flipped,
@@ -695,7 +696,7 @@ def nearest(points: np.ndarray, queries: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("coupling, x", [("swing_only", 0.0), ("thesis", 0.3)])
 def test_versatility_counts_the_used_candidates_by_brute_force(tmp_path, coupling, x):
-    from qdframe_hexapod.versatility import face_queries, versatility
+    from qdframe_hexapod.study.versatility import face_queries, versatility
 
     faces = face_queries(2)
     np.testing.assert_allclose(faces, [[a, b, h] for h in (0.0, 1.0) for a in (0.25, 0.75) for b in (0.25, 0.75)])
@@ -746,7 +747,7 @@ def test_layer1_study_of_a_run_made_here(tmp_path, capsys):
     """Archive members born by generation from their ids (init 4, batches of 2), coverage by
     counting the distinct cells, the random collection redrawn as documented."""
     from qdframe.cli import main
-    from qdframe_hexapod import layer1_study as L
+    from qdframe_hexapod.study import layer1 as L
 
     ids = np.array([0, 2, 5, 6, 9, 11])  # generations 0, 0, 1, 2, 3, 4
     rng = np.random.default_rng(8)
@@ -809,7 +810,7 @@ def test_layer1_study_of_a_run_made_here(tmp_path, capsys):
 
 
 def world_result(pose, valid=True, walls=0):
-    from qdframe_hexapod.simulator import RunResult
+    from qdframe_hexapod.engines.contract import RunResult
 
     return RunResult(pose=np.zeros(3), world_pose=np.array(pose, dtype=float), start_world_pose=np.zeros(3),
                      flipped=not valid, launched=False, max_tilt=0.0, max_rise=0.0, collisions=99,
@@ -1076,7 +1077,7 @@ def body_z(sim) -> float:
 
 
 def test_timestep_checks_and_the_tilt():
-    from qdframe_hexapod.simulator import MAX_TIMESTEP, RunResult, check_timestep, tilt
+    from qdframe_hexapod.engines.contract import MAX_TIMESTEP, RunResult, check_timestep, tilt
 
     assert MAX_TIMESTEP == {"pybullet": 1 / 40, "mujoco": 1 / 80}
     assert check_timestep(1 / 80, "mujoco") == 1 / 80 and isinstance(check_timestep(1, "ode"), float)
@@ -1119,7 +1120,7 @@ def test_the_layer1_figure_draws_the_study(tmp_path, monkeypatch):
     import matplotlib
     from matplotlib.figure import Figure
 
-    from qdframe_hexapod import layer1_study as L
+    from qdframe_hexapod.study import layer1 as L
 
     ids = np.arange(8)
     desc = np.random.default_rng(1).uniform(size=(8, 3))
@@ -1185,7 +1186,7 @@ def test_a_robot_plugins_own_legs_and_bounds():
 
 def test_layer1_study_edges_marks_and_the_command_line(tmp_path, capsys):
     from qdframe.cli import main
-    from qdframe_hexapod import layer1_study as L
+    from qdframe_hexapod.study import layer1 as L
 
     assert L.coverage(np.array([[0.3, 0.3, 0.3]]), 5) == 1 / 125
     assert L.coverage(np.array([[-0.1, 0.5, 1.2], [0.0, 0.5, 0.99]]), 2) == 1 / 8  # clipped into the edge cells

@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-import qdframe_hexapod.pybullet_sim as pbs
+import qdframe_hexapod.engines.pybullet_engine as pbs
 from qdframe_hexapod.robot import PEXOD
-from qdframe_hexapod.simulator import Box, make_simulator
+from qdframe_hexapod.engines import Box, make_simulator
 from stand_ins import Clock  # plugins/hexapod/tests
 
 DT = 1 / 240

@@ -18,7 +18,7 @@ from PIL import Image  # noqa: E402
 from hexapod_cases import BACKWARD, FORWARD, TURN_LEFT, bang_bang  # noqa: E402
 from qdframe_hexapod.gait import walk_trajectories  # noqa: E402
 from qdframe_hexapod.robot import PEXOD, urdf_text  # noqa: E402
-from qdframe_hexapod.simulator import ENGINES, Box, make_simulator  # noqa: E402
+from qdframe_hexapod.engines import ENGINES, Box, make_simulator  # noqa: E402
 
 
 @pytest.fixture(scope="module", params=ENGINES)
@@ -207,7 +207,7 @@ def test_deterministic_in_a_fresh_process(sim):
         "import json\n"
         "from hexapod_cases import TURN_LEFT\n"
         "from qdframe_hexapod.gait import walk_trajectories\n"
-        "from qdframe_hexapod.simulator import make_simulator\n"
+        "from qdframe_hexapod.engines import make_simulator\n"
         f"sim = make_simulator({sim.engine!r})\n"
         "print(json.dumps(sim.run(walk_trajectories(TURN_LEFT[None], 1 / 240)[0]).pose.tolist()))\n"
     )
@@ -227,7 +227,7 @@ def test_unknown_engine_is_refused():
 
 
 def test_importing_the_simulator_prints_nothing():
-    r = subprocess.run([sys.executable, "-c", "import qdframe_hexapod.pybullet_sim, qdframe_hexapod.mujoco_sim"],
+    r = subprocess.run([sys.executable, "-c", "import qdframe_hexapod.engines.pybullet_engine, qdframe_hexapod.engines.mujoco_engine"],
                        capture_output=True, text=True)
     assert r.returncode == 0 and r.stdout == "" and r.stderr == ""  # pybullet's banner is silenced
 
@@ -241,7 +241,7 @@ STABLE_EDGE = {"pybullet": (1 / 40, 1 / 36), "mujoco": (1 / 80, 1 / 70)}
 def test_the_timestep_bound_is_where_walks_stop_being_stable(engine):
     """At MAX_TIMESTEP the straight and turning walks stay valid; one measured step coarser, none
     does (the bound is not arbitrary); the tasks and the planning robot refuse what is above it."""
-    from qdframe_hexapod.simulator import MAX_TIMESTEP, check_timestep
+    from qdframe_hexapod.engines.contract import MAX_TIMESTEP, check_timestep
     from qdframe_hexapod.tasks import WalkTask
     from qdframe_hexapod.world import HexapodRobot
 

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from qdframe_hexapod.simulator import MAX_TIMESTEP, check_timestep, make_simulator
+from qdframe_hexapod.engines import MAX_TIMESTEP, check_timestep, make_simulator
 
 
 def test_the_timestep_bound_takes_the_bound_and_refuses_its_tolerance_edge():

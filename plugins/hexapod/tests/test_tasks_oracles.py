@@ -50,7 +50,7 @@ class Scripted:
         self.poses = list(poses)
 
     def run(self, traj):
-        from qdframe_hexapod.simulator import RunResult
+        from qdframe_hexapod.engines.contract import RunResult
 
         pose = np.array(self.poses.pop(0), dtype=float)
         return RunResult(pose=pose, world_pose=pose, start_world_pose=np.zeros(3), flipped=False, launched=False,

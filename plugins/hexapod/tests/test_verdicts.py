@@ -1,4 +1,4 @@
-"""The DLLM report's verdicts on the thesis's claims (qdframe_hexapod/verdicts.py), against the
+"""The DLLM report's verdicts on the thesis's claims (qdframe_hexapod/study/verdicts.py), against the
 rules they state, computed by hand here: the direction of the medians, Welch's interval of the
 gap written out, the budget under which a count is compared, every goal reached."""
 
@@ -7,8 +7,8 @@ import math
 import numpy as np
 from scipy import stats
 
-from qdframe_hexapod.thesis import CLAIMS, THESIS_NUMBERS
-from qdframe_hexapod.verdicts import arm_verdicts, layer1_verdicts, planning_verdicts, versatility_verdict
+from qdframe_hexapod.study.thesis import CLAIMS, THESIS_NUMBERS
+from qdframe_hexapod.study.verdicts import arm_verdicts, layer1_verdicts, planning_verdicts, versatility_verdict
 
 
 def by_key(verdicts):

@@ -8,7 +8,7 @@ from hexapod_cases import BACKWARD, FORWARD, TURN_LEFT
 
 from qdframe.plugins import load_registry
 from qdframe.robot import Robot, Step
-from qdframe_hexapod.simulator import ENGINES
+from qdframe_hexapod.engines.contract import ENGINES
 from qdframe_hexapod.world import HexapodRobot, footprint_radius
 
 TIMESTEP = 1 / 120
@@ -108,7 +108,7 @@ def test_reset_free_controllers_run_on_from_the_robots_state(engine):
     """Reset-free: the second controller goes on from where the first left the robot. Oracle: one
     simulator run of the first trajectory, then (no reset) the ramp from the joints' angles to the
     second's first targets, written here, and the second trajectory."""
-    from qdframe_hexapod.simulator import make_simulator
+    from qdframe_hexapod.engines import make_simulator
 
     robot = HexapodRobot(timestep=TIMESTEP, engine=engine, reset_free=True, transition=0.1)
     robot.build([], [])

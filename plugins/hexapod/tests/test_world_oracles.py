@@ -14,7 +14,7 @@ import yaml
 from hexapod_cases import FORWARD
 
 from qdframe_hexapod.robot import PEXOD, LeggedSpec
-from qdframe_hexapod.simulator import RunResult
+from qdframe_hexapod.engines.contract import RunResult
 from qdframe_hexapod.world import HexapodRobot, damaged_spec, footprint_radius
 from stand_ins import ScriptedEngine, one_primitive_repertoires  # plugins/hexapod/tests
 

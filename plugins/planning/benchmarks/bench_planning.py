@@ -14,10 +14,10 @@ import time
 
 import numpy as np
 
-from qdframe_planning.arena import arena_from_dict
-from qdframe_planning.astar import astar
-from qdframe_planning.guide import AStarGuide
-from qdframe_planning.mcts import MCTSConfig, MCTSPlanner
+from qdframe_planning.maps.arena import arena_from_dict
+from qdframe_planning.search.astar import astar
+from qdframe_planning.search.guide import AStarGuide
+from qdframe_planning.search.mcts import MCTSConfig, MCTSPlanner
 from qdframe_planning.synthetic import arc_repertoire
 
 ARENA = {"size": [8, 8], "walls": [{"min": [3.8, 0.0], "max": [4.2, 5.5]}], "start": [1.0, 1.0, 0.0],

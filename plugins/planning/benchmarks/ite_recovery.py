@@ -4,7 +4,7 @@
 
 RUN: a complete hexapod layer-2 run folder (its controllers and their engine, timestep and
 repertoires). For each damage condition (KIND:LEG, default: each leg removed in turn, leg 1
-stuck, leg 0 shortened to half) M-BOA (qdframe_planning.mboa.ite_trials, ITE's kappa 0.05 and
+stuck, leg 0 shortened to half) M-BOA (qdframe_planning.adapt.mboa.ite_trials, ITE's kappa 0.05 and
 stop at 90 % of the best prediction) searches the repertoire for the controller that walks
 furthest forward, each trial a 5-cycle walk from a re-placed robot. The oracle: every controller
 of the repertoire walked on the damaged robot (brute force). Prints per condition: trials,
@@ -36,7 +36,7 @@ def walk_all(args) -> np.ndarray:
     from qdframe.storage.results import load_archive
     from qdframe_hexapod.world import HexapodRobot
 
-    from qdframe_planning.mboa import displacement
+    from qdframe_planning.adapt.mboa import displacement
 
     genomes = np.asarray(load_archive(run)["genome"], dtype=float)
     robot = HexapodRobot(walks=run, damage=damage_of(condition), reset_free=False)
@@ -48,7 +48,7 @@ def walk_all(args) -> np.ndarray:
 
 
 def main() -> None:
-    from qdframe_planning.mboa import RepertoireGP, ite_trials
+    from qdframe_planning.adapt.mboa import RepertoireGP, ite_trials
     from qdframe_planning.repertoire import load_repertoire
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])

@@ -22,8 +22,8 @@ import time
 
 import numpy as np
 
-from qdframe_planning.arena import arena_from_dict
-from qdframe_planning.mcts import MCTSConfig, MCTSPlanner
+from qdframe_planning.maps.arena import arena_from_dict
+from qdframe_planning.search.mcts import MCTSConfig, MCTSPlanner
 from qdframe_planning.mpc import run_mpc
 from qdframe_planning.outputs import astar_optimum, path_length
 from qdframe_planning.synthetic import KinematicExecutor, arc_repertoire

@@ -12,12 +12,12 @@ import time
 
 import numpy as np
 
-from qdframe_planning.arena import arena_from_dict
-from qdframe_planning.bo import GaussianProcess, SwingHeightBO
-from qdframe_planning.guide import AStarGuide
-from qdframe_planning.mcts import MCTSConfig, MCTSPlanner
+from qdframe_planning.maps.arena import arena_from_dict
+from qdframe_planning.adapt.bo import GaussianProcess, SwingHeightBO
+from qdframe_planning.search.guide import AStarGuide
+from qdframe_planning.search.mcts import MCTSConfig, MCTSPlanner
 from qdframe_planning.mpc import run_mpc
-from qdframe_planning.reference import shortest_first_moves
+from qdframe_planning.search.exhaustive import shortest_first_moves
 from qdframe_planning.synthetic import KinematicExecutor, arc_repertoire
 
 ROOMS = [  # (wall box, start pose, goal) in a 3 x 3 m room

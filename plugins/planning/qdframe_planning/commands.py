@@ -36,9 +36,9 @@ class PlanCommand:
         """Validate a plan (its arena, repertoire and robot parameters too) or an arena; the "ok" line."""
         from qdframe.recipes.recipe import read_yaml
 
-        from .arena import load_arena
-        from .plan import load_plan
-        from .runner import make_robot
+        from qdframe_planning.maps.arena import load_arena
+        from qdframe_planning.plan import load_plan
+        from qdframe_planning.runner import make_robot
 
         if _is_arena(read_yaml(Path(path))):
             if overrides:
@@ -54,8 +54,8 @@ class PlanCommand:
                 f"robot {plan.robot['type']}, repertoire {plan.repertoire})")
 
     def run(self, args) -> int:
-        from .plan import load_plan
-        from .runner import run_plan
+        from qdframe_planning.plan import load_plan
+        from qdframe_planning.runner import run_plan
 
         if args.check:
             print(self.check_file(args.plan, args.overrides))
@@ -110,8 +110,8 @@ class PlanStage:
     def digest_files(self) -> list[Path]:
         """Files whose contents decide the result: the plan file (if any), its arena file and the
         arena's map file (if any)."""
-        from .arena import map_file
-        from .plan import apply_overrides, read_plan_dict, resolve_arena_path
+        from qdframe_planning.maps.arena import map_file
+        from qdframe_planning.plan import apply_overrides, read_plan_dict, resolve_arena_path
 
         if isinstance(self.plan, dict):
             data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")
@@ -129,8 +129,8 @@ class PlanStage:
     def run(self, inputs: dict, out: Path, progress: bool) -> None:
         import json
 
-        from .outputs import plain, pooled_markdown, pooled_summary
-        from .runner import run_plan
+        from qdframe_planning.outputs import plain, pooled_markdown, pooled_summary
+        from qdframe_planning.runner import run_plan
 
         unknown = sorted(name for name in inputs if name != "repertoire")
         if unknown:
@@ -152,7 +152,7 @@ class PlanStage:
 
     def _load(self, repertoire):
         """The plan with ``repertoire`` (a run folder, or None: the plan's own)."""
-        from .plan import apply_overrides, load_plan, plan_from_dict
+        from qdframe_planning.plan import apply_overrides, load_plan, plan_from_dict
 
         if isinstance(self.plan, dict):
             data = apply_overrides(copy.deepcopy(self.plan), self.overrides, "plan stage: params.plan")

@@ -22,12 +22,12 @@ from typing import Callable
 
 import numpy as np
 
-from .adaptations import SwingPolicy, make_swing_policy
-from .astar import astar
-from .bo import energy_per_step
-from .grid import OccupancyGrid
-from .guide import AStarGuide
-from .planners import RunPlanner
+from qdframe_planning.adapt.adaptations import SwingPolicy, make_swing_policy
+from qdframe_planning.search.astar import astar
+from qdframe_planning.adapt.bo import energy_per_step
+from qdframe_planning.maps.grid import OccupancyGrid
+from qdframe_planning.search.guide import AStarGuide
+from qdframe_planning.search.planners import RunPlanner
 
 Executor = Callable[[int, float], tuple]  # (pose (3,), collisions[, energy])
 

@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from .mpc import Episode
+from qdframe_planning.mpc import Episode
 
 ROW_PLANNER_PARAMS = ("iterations", "expansion")  # planner parameters copied into the summary rows
 
@@ -304,8 +304,8 @@ def write_figures(plan, episodes_by_variant: dict, recorders: dict, out: Path) -
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .adaptations import FixedSwing
-    from .plot import display_title, plot_bo, plot_episodes, plot_prediction, plot_progress
+    from qdframe_planning.adapt.adaptations import FixedSwing
+    from qdframe_planning.plot import display_title, plot_bo, plot_episodes, plot_prediction, plot_progress
 
     for name, episodes in episodes_by_variant.items():
         adaptation = recorders[name].inner

@@ -49,7 +49,8 @@ from qdframe import yamlfile
 from qdframe.errors import UserError
 from qdframe.storage.names import check_folder_names
 
-from .arena import Arena, Validator, load_arena
+from qdframe_planning.errors import PlanError
+from qdframe_planning.maps.arena import Arena, Validator, load_arena
 
 PLAN_KEYS = {"name", "description", "plugins", "arena", "repertoire", "robot", "planner", "mcts", "adaptation",
              "swing", "goals", "goal_radius", "max_steps", "seed", "seeds", "grid", "border_walls", "from_start",
@@ -60,10 +61,6 @@ MAX_GRID_CELLS = 4_000_000  # A*'s occupancy grid: 2,000 x 2,000 cells (a Moving
 PLAN_OUTPUT_FILES = ("plan.yaml", "summary.json", "summary.md", "progress.png", "prediction.png",
                      "qdframe-output.json")
 SWING_POLICIES = {"bo": "gp_ucb", "min_swing": "min_swing", "max_swing": "max_swing", "fixed": "fixed"}
-
-
-class PlanError(UserError):
-    """A plan recipe that cannot run; the message names the file and key."""
 
 
 @dataclass
@@ -271,7 +268,7 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
     from qdframe.recipes.recipe import component
     from qdframe.storage.results import check_complete
 
-    from .repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_repertoire
 
     v = _Check(source)
     v.keys("", data, PLAN_KEYS, required={"arena", "repertoire", "robot"})

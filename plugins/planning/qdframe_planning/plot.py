@@ -11,9 +11,9 @@ from matplotlib.colors import LinearSegmentedColormap, Normalize
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Rectangle
 
-from .arena import Arena
-from .bo import SwingHeightBO
-from .mpc import Episode
+from qdframe_planning.maps.arena import Arena
+from qdframe_planning.adapt.bo import SwingHeightBO
+from qdframe_planning.mpc import Episode
 
 
 # the swing parameter x of thesis figure 4.9a: blue at x = 0.4 (lowest swing), orange at 0 (highest)

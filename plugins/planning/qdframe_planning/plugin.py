@@ -7,10 +7,10 @@ from qdframe.plugins import hookimpl
 def qdframe_register(registry):
     """Command ``plan`` and pipeline stage ``plan`` (runner.py: MPC with a robot), planners ``mcts`` and
     ``rte`` (planners.py), adaptations ``gp_ucb``, ``fixed``, ``min_swing``, ``max_swing`` (adaptations.py)."""
-    from .adaptations import ADAPTATIONS
-    from .commands import PlanCommand, PlanStage
-    from .mcts import MCTSConfig
-    from .rte import RTEConfig
+    from qdframe_planning.adapt.adaptations import ADAPTATIONS
+    from qdframe_planning.commands import PlanCommand, PlanStage
+    from qdframe_planning.search.mcts import MCTSConfig
+    from qdframe_planning.search.rte import RTEConfig
 
     registry.add("command", "plan", PlanCommand())
     registry.add("stage", "plan", PlanStage)

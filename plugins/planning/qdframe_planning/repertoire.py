@@ -11,14 +11,14 @@ from pathlib import Path
 
 import numpy as np
 
+from qdframe_planning.errors import PlanError
+
 
 def load_repertoire(run_dir: Path, min_distance: float = 0.0, with_slots: bool = False):
     """(actions (n, 3) = (dx, dy, dyaw), genomes (n, g)) of a complete run folder's archive, and the
     members' container slots (n,) when with_slots; controllers moving less than min_distance (m) are
     dropped. A PlanError when the archive cannot be planned with."""
     from qdframe.storage.results import load_archive
-
-    from .plan import PlanError
 
     archive = load_archive(run_dir)
     if len(archive["genome"]) == 0:

@@ -20,11 +20,12 @@ import yaml
 from qdframe.runs import interrupts
 from qdframe.errors import UserError
 
-from .arena import Arena
-from .mpc import run_mpc
-from .outputs import group_stats, paired_tests, plain, summary_markdown, trajectory_doc, write_figures
-from .plan import Plan, PlanError
-from .repertoire import load_repertoire
+from qdframe_planning.maps.arena import Arena
+from qdframe_planning.mpc import run_mpc
+from qdframe_planning.outputs import group_stats, paired_tests, plain, summary_markdown, trajectory_doc, write_figures
+from qdframe_planning.errors import PlanError
+from qdframe_planning.plan import Plan
+from qdframe_planning.repertoire import load_repertoire
 
 BORDER_THICKNESS = 0.1
 BORDER_HEIGHT = 0.5

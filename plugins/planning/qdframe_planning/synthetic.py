@@ -17,8 +17,8 @@ import math
 
 import numpy as np
 
-from .geometry import border_boxes, inflate, point_box_distance, segment_box_entry
-from .mcts import wrap_angle
+from qdframe_planning.maps.geometry import border_boxes, inflate, point_box_distance, segment_box_entry
+from qdframe_planning.search.mcts import wrap_angle
 
 
 def arc_repertoire(n: int, seed: int = 0, reach=(1.25, 0.8), min_distance: float = 0.1) -> np.ndarray:

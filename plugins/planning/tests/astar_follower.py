@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from qdframe.plugins import hookimpl
-from qdframe_planning.geometry import border_boxes, inflate, segment_box_entry
+from qdframe_planning.maps.geometry import border_boxes, inflate, segment_box_entry
 
 
 @dataclass(frozen=True)

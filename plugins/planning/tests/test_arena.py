@@ -7,7 +7,7 @@ import pytest
 import yaml
 
 from qdframe.errors import UserError
-from qdframe_planning.arena import ArenaError, arena_from_dict, load_arena
+from qdframe_planning.maps.arena import ArenaError, arena_from_dict, load_arena
 
 ARENAS = Path(__file__).resolve().parents[1] / "arenas"
 
@@ -60,7 +60,7 @@ def test_terrain_is_deterministic_inside_region_and_non_overlapping():
     # about fill * number of cells, and no two boxes overlap
     n_cells = 40 * 8  # the region 4 x 0.8 m on a 0.1 m pitch
     assert 0.7 * n_cells < len(c1) < 0.9 * n_cells
-    from qdframe_planning.geometry import boxes_overlap
+    from qdframe_planning.maps.geometry import boxes_overlap
     boxes = np.hstack([lo, hi])
     over = boxes_overlap(boxes, boxes)
     assert not (over & ~np.eye(len(boxes), dtype=bool)).any()

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from qdframe_planning.arena import TerrainRegion
+from qdframe_planning.maps.arena import TerrainRegion
 
 
 def expected(box, spacing, size, height, fill, seed):

@@ -8,7 +8,7 @@ import pytest
 from scipy.sparse import lil_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from qdframe_planning.astar import astar, cost_to_go
+from qdframe_planning.search.astar import astar, cost_to_go
 
 MOVINGAI = Path(__file__).resolve().parents[3].parent / "shared" / "data" / "movingai"
 
@@ -139,7 +139,7 @@ def test_astar_is_optimal_on_cells_taller_than_wide(seed):
 def test_grids_given_as_integers_and_cells_outside():
     """0/1 integer grids mean the same as booleans; a cell outside the grid is an error naming it;
     a blocked start or goal has no path."""
-    from qdframe_planning.astar import allowed_moves
+    from qdframe_planning.search.astar import allowed_moves
 
     ints = np.array([[0, 1, 0], [0, 1, 0], [0, 0, 0]])
     path = astar(ints, (0, 0), (0, 2))
@@ -157,7 +157,7 @@ def test_grids_given_as_integers_and_cells_outside():
 def test_allowed_moves_from_a_blocked_cell():
     """The documented rule, written out: a move lands on a free cell, a diagonal also needs both
     orthogonal neighbours free, and the source may be blocked (a robot beside a wall)."""
-    from qdframe_planning.astar import MOVES, allowed_moves
+    from qdframe_planning.search.astar import MOVES, allowed_moves
 
     blocked = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=bool)
     ok = allowed_moves(blocked)

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from qdframe_planning.astar import astar
+from qdframe_planning.search.astar import astar
 
 
 def test_on_open_ground_the_path_hugs_the_straight_line():

@@ -5,7 +5,7 @@ import pytest
 from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import RBF, ConstantKernel
 
-from qdframe_planning.bo import GaussianProcess, SwingHeightBO, energy_per_step, objective
+from qdframe_planning.adapt.bo import GaussianProcess, SwingHeightBO, energy_per_step, objective
 
 
 def sklearn_posterior(gp, x, y, xs):

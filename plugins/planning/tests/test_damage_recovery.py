@@ -8,11 +8,11 @@ import pytest
 from sklearn.gaussian_process import GaussianProcessRegressor
 from sklearn.gaussian_process.kernels import ConstantKernel, Matern, WhiteKernel
 
-from qdframe_planning.arena import arena_from_dict
-from qdframe_planning.mboa import RepertoireGP, displacement, matern52
-from qdframe_planning.mcts import MCTSConfig
+from qdframe_planning.maps.arena import arena_from_dict
+from qdframe_planning.adapt.mboa import RepertoireGP, displacement, matern52
+from qdframe_planning.search.mcts import MCTSConfig
 from qdframe_planning.mpc import run_mpc
-from qdframe_planning.rte import RTEConfig
+from qdframe_planning.search.rte import RTEConfig
 from qdframe_planning.synthetic import KinematicExecutor, arc_repertoire
 
 
@@ -111,7 +111,7 @@ def test_rte_refuses_non_positive_gp_parameters(bad):
 
 
 def test_ite_stops_by_its_rule_and_finds_a_good_controller_of_the_damaged_robot():
-    from qdframe_planning.mboa import ite_trials
+    from qdframe_planning.adapt.mboa import ite_trials
 
     forward = DAMAGED[:, 0]  # what each controller really does forward; brute-force best below
     gp = RepertoireGP(ACTIONS)

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 import yaml
 
-from qdframe_planning.arena import ArenaError, arena_from_dict, load_arena
-from qdframe_planning.astar import astar
-from qdframe_planning.geometry import points_in_boxes
-from qdframe_planning.grid import OccupancyGrid
+from qdframe_planning.maps.arena import ArenaError, arena_from_dict, load_arena
+from qdframe_planning.search.astar import astar
+from qdframe_planning.maps.geometry import points_in_boxes
+from qdframe_planning.maps.grid import OccupancyGrid
 from test_astar import MOVINGAI, load_movingai
 
 # 12 columns x 7 rows; G and S are passable (Moving AI), every other character a wall

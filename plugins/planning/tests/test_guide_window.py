@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from qdframe_planning.grid import OccupancyGrid
-from qdframe_planning.guide import AStarGuide
+from qdframe_planning.maps.grid import OccupancyGrid
+from qdframe_planning.search.guide import AStarGuide
 
 
 def octile(a, b):

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from qdframe_planning.mboa import ite_trials
+from qdframe_planning.adapt.mboa import ite_trials
 
 
 class Model:

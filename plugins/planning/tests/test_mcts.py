@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from qdframe_planning.arena import arena_from_dict
-from qdframe_planning.guide import AStarGuide
-from qdframe_planning.mcts import MCTSConfig, MCTSPlanner, wrap_angle
-from qdframe_planning.reference import shortest_first_moves
+from qdframe_planning.maps.arena import arena_from_dict
+from qdframe_planning.search.guide import AStarGuide
+from qdframe_planning.search.mcts import MCTSConfig, MCTSPlanner, wrap_angle
+from qdframe_planning.search.exhaustive import shortest_first_moves
 from qdframe_planning.synthetic import arc_repertoire
 
 OPEN = (0.0, 0.0, 4.0, 4.0)

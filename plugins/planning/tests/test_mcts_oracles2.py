@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from qdframe_planning.mcts import MCTSPlanner
+from qdframe_planning.search.mcts import MCTSPlanner
 
 OPEN = (0.0, 0.0, 4.0, 4.0)
 NO_WALLS = np.zeros((0, 4))

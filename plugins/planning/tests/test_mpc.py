@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from qdframe_planning.arena import arena_from_dict
-from qdframe_planning.mcts import MCTSConfig, MCTSPlanner
+from qdframe_planning.maps.arena import arena_from_dict
+from qdframe_planning.search.mcts import MCTSConfig, MCTSPlanner
 from qdframe_planning.mpc import run_goals, run_mpc
-from qdframe_planning.adaptations import FixedSwing, make_swing_policy
+from qdframe_planning.adapt.adaptations import FixedSwing, make_swing_policy
 from qdframe_planning.synthetic import KinematicExecutor, arc_repertoire
 
 ACTIONS = arc_repertoire(1500, seed=0)

@@ -15,7 +15,7 @@ import pytest
 from scipy.sparse import lil_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from qdframe_planning.grid import OccupancyGrid
+from qdframe_planning.maps.grid import OccupancyGrid
 from qdframe_planning.mpc import run_goals, run_mpc
 
 OPEN = OccupancyGrid(np.zeros((10, 10), dtype=bool), (0.0, 0.0, 10.0, 10.0))  # 1 m cells, no wall

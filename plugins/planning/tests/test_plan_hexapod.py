@@ -103,7 +103,7 @@ def test_a_damage_plan_over_seeds_pools_its_runs_and_the_report_shows_them(tmp_p
     group figures (mean and t-interval, computed here from the rows) and the DLLM report's section."""
     from scipy import stats
 
-    from qdframe_hexapod.dllm_report import DllmReport
+    from qdframe_hexapod.study.report import DllmReport
 
     plan = _plan_file(tmp_path, repertoire, seed=None, seeds=[0, 1], max_steps=3,
                       robot={"type": "hexapod", "timestep": TIMESTEP, "damage": [{"leg": 1, "kind": "removed"}]},

@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from qdframe_planning import geometry
-from qdframe_planning.grid import OccupancyGrid
+from qdframe_planning.maps import geometry
+from qdframe_planning.maps.grid import OccupancyGrid
 
 SQRT2 = math.sqrt(2.0)
 
@@ -299,7 +299,7 @@ def guide_grid(cell=(0.5, 0.8)):
 
 @pytest.mark.parametrize("goal_cell", [(6, 8), (0, 0), (4, 0), (2, 4)])
 def test_guide_cost_and_waypoints_are_the_brute_force_optimal_next_step(goal_cell):
-    from qdframe_planning.guide import AStarGuide
+    from qdframe_planning.search.guide import AStarGuide
 
     grid = guide_grid()
     centres = grid.centres()
@@ -331,7 +331,7 @@ def test_guide_cost_and_waypoints_are_the_brute_force_optimal_next_step(goal_cel
 
 
 def test_guide_distance_is_the_nearest_of_the_nine_cells_around():
-    from qdframe_planning.guide import AStarGuide
+    from qdframe_planning.search.guide import AStarGuide
 
     grid = guide_grid()
     centres = grid.centres()
@@ -358,7 +358,7 @@ def test_guide_distance_is_the_nearest_of_the_nine_cells_around():
 
 
 def test_guide_reachable_from_the_nearest_free_cell():
-    from qdframe_planning.guide import AStarGuide
+    from qdframe_planning.search.guide import AStarGuide
 
     grid = guide_grid()
     centres = grid.centres()
@@ -409,7 +409,7 @@ def small_repertoire(n=40, seed=5):
 
 
 def test_mboa_defaults_and_a_y_span_against_scikit_learn():
-    from qdframe_planning.mboa import RepertoireGP
+    from qdframe_planning.adapt.mboa import RepertoireGP
 
     actions = small_repertoire()
     gp = RepertoireGP(actions)  # defaults: length scale 0.15, signal std (0.2, 0.2, 0.6) m, m, rad, noise 0.1
@@ -432,7 +432,7 @@ def test_mboa_defaults_and_a_y_span_against_scikit_learn():
 
 
 def test_mboa_on_a_small_repertoire_and_a_single_controller():
-    from qdframe_planning.mboa import RepertoireGP
+    from qdframe_planning.adapt.mboa import RepertoireGP
 
     # descriptors within 0.5 m: the inputs are scaled by that span, not by 1 m
     rng = np.random.default_rng(12)
@@ -458,7 +458,7 @@ def test_mboa_on_a_small_repertoire_and_a_single_controller():
 @pytest.mark.parametrize("bad", [{"length_scale": 0.0}, {"noise": 0.0}, {"signal_std": (0.2, 0.0, 0.6)},
                                  {"length_scale": -1.0}, {"signal_std": (0.2, 0.2, -0.1)}])
 def test_mboa_refuses_non_positive_hyperparameters(bad):
-    from qdframe_planning.mboa import RepertoireGP
+    from qdframe_planning.adapt.mboa import RepertoireGP
 
     with pytest.raises(ValueError) as err:
         RepertoireGP(small_repertoire(), **bad)
@@ -466,7 +466,7 @@ def test_mboa_refuses_non_positive_hyperparameters(bad):
 
 
 def test_wrap_and_displacement_by_hand():
-    from qdframe_planning.mboa import displacement, wrap
+    from qdframe_planning.adapt.mboa import displacement, wrap
 
     np.testing.assert_allclose(wrap([math.pi, -math.pi, 1.5 * math.pi, -0.5, 7.0, 2 * math.pi]),
                                [-math.pi, -math.pi, -0.5 * math.pi, -0.5, 7.0 - 2 * math.pi, 0.0], atol=1e-12)
@@ -503,7 +503,7 @@ def ite_oracle(actions, truth, direction, kappa, stop, max_trials, hyper):
     (0.0, 0.05, 0.9, 20), (math.pi / 2, 1.0, 0.8, 6), (-math.pi / 2, 0.0, 0.95, 3), (math.pi, 0.5, 0.9, 20),
     (math.pi / 4, 2.0, 0.9, 8), (0.3, 5.0, 0.97, 6), (None, None, None, None)])
 def test_ite_trials_follow_the_loop_written_out(direction, kappa, stop, max_trials):
-    from qdframe_planning.mboa import RepertoireGP, ite_trials
+    from qdframe_planning.adapt.mboa import RepertoireGP, ite_trials
 
     rng = np.random.default_rng(7)
     actions = np.column_stack([rng.uniform(-0.2, 1.0, 50), rng.uniform(-0.6, 0.6, 50), rng.uniform(-1, 1, 50)])
@@ -523,7 +523,7 @@ def test_ite_trials_follow_the_loop_written_out(direction, kappa, stop, max_tria
 
 
 def test_ite_trials_defaults_and_the_rule_for_a_direction_nobody_walks():
-    from qdframe_planning.mboa import RepertoireGP, ite_trials
+    from qdframe_planning.adapt.mboa import RepertoireGP, ite_trials
 
     # every controller walks forward; asked to walk backwards the best prediction is -0.1 m: the
     # loop stops once a trial reaches -0.1 - 0.1 * 0.1 = -0.11 m
@@ -547,8 +547,8 @@ def test_ite_trials_defaults_and_the_rule_for_a_direction_nobody_walks():
 
 
 def test_rte_config_and_its_correction_against_scikit_learn():
-    from qdframe_planning.mcts import MCTSConfig
-    from qdframe_planning.rte import RTEConfig, RTEPlanner
+    from qdframe_planning.search.mcts import MCTSConfig
+    from qdframe_planning.search.rte import RTEConfig, RTEPlanner
 
     actions = small_repertoire(30, seed=8)
     assert RTEConfig() == RTEConfig(length_scale=0.15, signal_std_xy=0.2, signal_std_yaw=0.6, noise=0.1)
@@ -580,7 +580,7 @@ def test_rte_config_and_its_correction_against_scikit_learn():
 
 @pytest.mark.parametrize("bad", [{"length_scale": 0}, {"signal_std_xy": 0}, {"signal_std_yaw": -1}, {"noise": 0}])
 def test_rte_config_refuses_non_positive_gp_parameters_by_name(bad):
-    from qdframe_planning.rte import RTEConfig
+    from qdframe_planning.search.rte import RTEConfig
 
     with pytest.raises(ValueError) as err:
         RTEConfig(**bad)
@@ -878,7 +878,7 @@ def test_mpc_step_records_and_what_the_planner_and_policy_are_given():
 
 
 def test_mpc_defaults_fifty_controllers_and_gp_ucb():
-    from qdframe_planning.adaptations import make_swing_policy
+    from qdframe_planning.adapt.adaptations import make_swing_policy
     from qdframe_planning.mpc import run_mpc
 
     start, goal = np.array([0.5, 0.5, 0.0]), np.array([3.0, 0.5])
@@ -956,7 +956,7 @@ def test_run_goals_chains_the_episodes_with_one_policy_and_one_generator():
         np.testing.assert_array_equal(b.start, a.poses[-1])
     assert planner.draws == np.random.default_rng(4).random(12).tolist()
     # one GP-UCB policy for all the goals (the default "bo"), as if passed as an object
-    from qdframe_planning.adaptations import make_swing_policy
+    from qdframe_planning.adapt.adaptations import make_swing_policy
 
     again = run_goals(ScriptedPlanner(), OPEN, start, goals, 0.25, StepRobot(start, collisions=[5, 5, 5, 5, 5, 0, 1]),
                       swing=make_swing_policy("bo"), max_steps=6, seed=4)
@@ -1048,7 +1048,7 @@ def test_load_repertoire_refusals_name_the_run(tmp_path):
 # --------------------------------------------------------------------------------------------
 
 def test_fixed_swings_and_their_range():
-    from qdframe_planning.adaptations import FixedSwing, MaxSwing, MinSwing
+    from qdframe_planning.adapt.adaptations import FixedSwing, MaxSwing, MinSwing
 
     for value in (0.0, 0.4, 0.25, 0):
         s = FixedSwing(value)
@@ -1064,7 +1064,7 @@ def test_fixed_swings_and_their_range():
 
 
 def test_gp_ucb_passes_its_parameters_to_the_gp_and_the_loop():
-    from qdframe_planning.adaptations import ADAPTATIONS, GPUCB, make_swing_policy
+    from qdframe_planning.adapt.adaptations import ADAPTATIONS, GPUCB, make_swing_policy
 
     default = GPUCB()
     assert (default.kappa, default.penalty, default._x.maxlen) == (0.2, 0.1, 5)
@@ -1104,7 +1104,7 @@ def arena_dict(**keys):
 
 
 def test_arena_fields_solids_and_occupancy_by_hand():
-    from qdframe_planning.arena import DEFAULT_GOAL_RADIUS, arena_from_dict
+    from qdframe_planning.maps.arena import DEFAULT_GOAL_RADIUS, arena_from_dict
 
     arena = arena_from_dict(arena_dict(), source="a.yaml")
     assert arena.source == "a.yaml" and (arena.width, arena.height, arena.origin) == (4.0, 3.0, "corner")
@@ -1135,7 +1135,7 @@ def test_arena_fields_solids_and_occupancy_by_hand():
 
 
 def test_terrain_boxes_sit_one_per_cell_of_the_centred_grid():
-    from qdframe_planning.arena import TerrainRegion
+    from qdframe_planning.maps.arena import TerrainRegion
 
     region = TerrainRegion((1.0, 2.0, 1.35, 2.2), spacing=0.1, size=(0.03, 0.07), height=(0.01, 0.05), fill=1.0, seed=4)
     centres, half = region.obstacles()
@@ -1174,7 +1174,7 @@ def test_terrain_boxes_sit_one_per_cell_of_the_centred_grid():
 
 
 def test_arena_terrain_regions_are_read_with_their_defaults_and_concatenated():
-    from qdframe_planning.arena import TerrainRegion, arena_from_dict
+    from qdframe_planning.maps.arena import TerrainRegion, arena_from_dict
 
     arena = arena_from_dict(arena_dict(terrain=[
         {"min": [0.0, 2.2], "max": [1.5, 3.0], "seed": 3},
@@ -1344,7 +1344,7 @@ ARENA_ERRORS = [  # (keys changed, the message after "a.yaml: ")
 @pytest.mark.parametrize("keys, message", ARENA_ERRORS, ids=[f"{i}" for i in range(len(ARENA_ERRORS))])
 def test_arena_refusals_are_one_exact_message(keys, message):
     from qdframe.errors import UserError
-    from qdframe_planning.arena import ArenaError, arena_from_dict
+    from qdframe_planning.maps.arena import ArenaError, arena_from_dict
 
     data = arena_dict(**keys) if not isinstance(keys, list) else keys
     with pytest.raises(ArenaError) as err:
@@ -1354,7 +1354,7 @@ def test_arena_refusals_are_one_exact_message(keys, message):
 
 
 def test_arena_edge_values_that_are_accepted():
-    from qdframe_planning.arena import arena_from_dict
+    from qdframe_planning.maps.arena import arena_from_dict
 
     arena = arena_from_dict(arena_dict(
         walls=[{"min": [0.0, 0.0], "max": [1.0, 0.5]}, {"min": [3.5, 2.5], "max": [4.0, 3.0]}],  # on the bounds
@@ -1370,7 +1370,7 @@ def test_arena_edge_values_that_are_accepted():
 
 
 def test_arena_refusals_of_the_whole_document():
-    from qdframe_planning.arena import ArenaError, arena_from_dict
+    from qdframe_planning.maps.arena import ArenaError, arena_from_dict
 
     for data, kind in (([1, 2], "list"), ("size: 3", "str"), (None, "NoneType")):
         with pytest.raises(ArenaError) as err:
@@ -1383,7 +1383,7 @@ def test_arena_refusals_of_the_whole_document():
 
 
 def test_arena_walls_beside_a_map_keep_their_heights(tmp_path, monkeypatch):
-    from qdframe_planning.arena import arena_from_dict
+    from qdframe_planning.maps.arena import arena_from_dict
 
     arena = arena_from_dict({"map": {"rows": ["#...", "....", "..##"], "cell": 1.0, "height": 0.8},
                              "walls": [{"min": [1.0, 1.0], "max": [2.0, 1.5], "height": 0.3}],
@@ -1402,7 +1402,7 @@ def test_arena_walls_beside_a_map_keep_their_heights(tmp_path, monkeypatch):
 def test_load_arena_and_map_file(tmp_path):
     import yaml
 
-    from qdframe_planning.arena import ArenaError, load_arena, map_file
+    from qdframe_planning.maps.arena import ArenaError, load_arena, map_file
 
     with pytest.raises(ArenaError) as err:
         load_arena(tmp_path / "missing.yaml")
@@ -1439,7 +1439,7 @@ def test_load_arena_and_map_file(tmp_path):
 # --------------------------------------------------------------------------------------------
 
 def test_grid_map_rectangles_of_a_hand_drawn_map():
-    from qdframe_planning.gridmap import GridMap
+    from qdframe_planning.maps.gridmap import GridMap
 
     m = GridMap(("##..#",
                  "##..#",
@@ -1466,7 +1466,7 @@ def test_grid_map_rectangles_of_a_hand_drawn_map():
 
 
 def test_grid_map_blocked_cell_at_includes_the_borders():
-    from qdframe_planning.gridmap import GridMap
+    from qdframe_planning.maps.gridmap import GridMap
 
     m = GridMap(("...", ".#.", "..@"), 1.0)
     bounds = (0.0, 0.0, 3.0, 3.0)  # '#' is x 1-2, y 1-2; '@' is x 2-3, y 0-1
@@ -1484,7 +1484,7 @@ def test_grid_map_blocked_cell_at_includes_the_borders():
 
 
 def test_map_rows_readers_and_their_messages(tmp_path):
-    from qdframe_planning.gridmap import MapError, check_rows, parse_rows, read_movingai
+    from qdframe_planning.maps.gridmap import MapError, check_rows, parse_rows, read_movingai
 
     assert parse_rows("..#\n.#.\n") == ("..#", ".#.") and parse_rows(["ab", "cd"]) == ("ab", "cd")
     assert check_rows(["x"]) == ("x",)
@@ -2017,7 +2017,7 @@ def compose(pose, move):
 
 
 def test_border_solids_are_four_thin_boxes_just_outside_the_arena():
-    from qdframe_planning.arena import arena_from_dict
+    from qdframe_planning.maps.arena import arena_from_dict
     from qdframe_planning.runner import BORDER_HEIGHT, BORDER_THICKNESS, border_solids
 
     assert (BORDER_THICKNESS, BORDER_HEIGHT) == (0.1, 0.5)
@@ -2037,7 +2037,7 @@ def test_border_solids_are_four_thin_boxes_just_outside_the_arena():
 
 
 def test_recording_policy_keeps_a_copy_of_a_gp_model_before_each_suggestion():
-    from qdframe_planning.adaptations import FixedSwing, GPUCB
+    from qdframe_planning.adapt.adaptations import FixedSwing, GPUCB
     from qdframe_planning.runner import RecordingPolicy
 
     rec = RecordingPolicy(GPUCB())
@@ -2245,7 +2245,7 @@ def test_run_plan_world_grid_repertoire_filter_and_seeds(tmp_path, rover_run, mo
     import yaml
 
     from qdframe_planning import runner
-    from qdframe_planning.arena import load_arena
+    from qdframe_planning.maps.arena import load_arena
     from qdframe_planning.plan import load_plan
     from qdframe_planning.repertoire import load_repertoire
 
@@ -2657,7 +2657,7 @@ def test_plan_command_check_and_run(tmp_path, rover_run, capsys, monkeypatch):
     arena = ROVER / "arena.yaml"
     assert cmd.check_file(str(arena), []) == f"{arena}: ok (arena 4 x 4 m, 1 wall(s), 1 goal(s))"
     rooms = HERE_ARENAS / "rooms.yaml"
-    from qdframe_planning.arena import load_arena
+    from qdframe_planning.maps.arena import load_arena
 
     n = len(load_arena(rooms).walls)
     assert cmd.check_file(str(rooms), []) == f"{rooms}: ok (arena 4 x 3 m, map 16 x 12 cells, {n} wall(s), 1 goal(s))"

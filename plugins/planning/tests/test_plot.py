@@ -7,9 +7,9 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from qdframe_planning.arena import arena_from_dict  # noqa: E402
-from qdframe_planning.bo import SwingHeightBO  # noqa: E402
-from qdframe_planning.mcts import MCTSConfig, MCTSPlanner  # noqa: E402
+from qdframe_planning.maps.arena import arena_from_dict  # noqa: E402
+from qdframe_planning.adapt.bo import SwingHeightBO  # noqa: E402
+from qdframe_planning.search.mcts import MCTSConfig, MCTSPlanner  # noqa: E402
 from qdframe_planning.mpc import run_mpc  # noqa: E402
 from qdframe_planning.plot import plot_bo, plot_episode  # noqa: E402
 from qdframe_planning.synthetic import KinematicExecutor, arc_repertoire  # noqa: E402

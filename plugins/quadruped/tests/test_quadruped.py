@@ -16,7 +16,7 @@ from qdframe.runs.pipeline import run_pipeline  # noqa: E402
 from qdframe.storage.results import load_archive, read_metrics  # noqa: E402
 from qdframe_hexapod import gait  # noqa: E402
 from qdframe_hexapod.robot import urdf_text  # noqa: E402
-from qdframe_hexapod.pybullet_sim import PybulletSimulator  # noqa: E402
+from qdframe_hexapod.engines.pybullet_engine import PybulletSimulator  # noqa: E402
 from qdframe_quadruped.robot import QUADRUPED, TROT_SWING_FIRST  # noqa: E402
 from qdframe_quadruped.tasks import QuadrupedPrimitiveTask, QuadrupedRobot, QuadrupedWalkTask  # noqa: E402
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .astar import MOVES, allowed_moves, cost_to_go, move_costs
-from .grid import OccupancyGrid
+from qdframe_planning.search.astar import MOVES, allowed_moves, cost_to_go, move_costs
+from qdframe_planning.maps.grid import OccupancyGrid
 
 
 class AStarGuide:

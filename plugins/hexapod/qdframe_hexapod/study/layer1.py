@@ -22,7 +22,7 @@ from qdframe.cli.commands import add_overwrite
 from qdframe.storage.outputs import OutputFolder
 from qdframe.storage.results import RunDir, check_complete, load_archive
 
-from . import primitives
+from qdframe_hexapod import primitives
 
 GRIDS = (5, 10, 20)
 

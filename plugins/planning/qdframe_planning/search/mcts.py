@@ -31,8 +31,8 @@ from typing import Literal
 
 import numpy as np
 
-from .geometry import border_boxes, inflate, points_in_boxes, segment_box_entry
-from .guide import AStarGuide
+from qdframe_planning.maps.geometry import border_boxes, inflate, points_in_boxes, segment_box_entry
+from qdframe_planning.search.guide import AStarGuide
 
 @dataclass(frozen=True)
 class MCTSConfig:

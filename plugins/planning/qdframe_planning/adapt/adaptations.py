@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from .bo import COLLISION_PENALTY, GaussianProcess, SwingHeightBO
+from qdframe_planning.adapt.bo import COLLISION_PENALTY, GaussianProcess, SwingHeightBO
 
 LOW, HIGH = 0.0, 0.4
 

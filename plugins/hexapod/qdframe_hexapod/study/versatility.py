@@ -15,8 +15,8 @@ import numpy as np
 
 from qdframe.storage.results import RunDir, load_archive
 
-from . import gait
-from .tasks import load_repertoire
+from qdframe_hexapod import gait
+from qdframe_hexapod.tasks import load_repertoire
 
 
 def face_queries(resolution: int = 200) -> np.ndarray:

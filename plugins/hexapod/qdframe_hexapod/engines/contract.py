@@ -1,7 +1,7 @@
-"""The simulator contract of the legged robots, and the engines behind it (chosen by name).
+"""The simulator contract of the legged robots, which every engine (engines.pybullet_engine,
+engines.mujoco_engine; chosen by name with engines.make_simulator) follows.
 
-Engines: "pybullet" (the default, pybullet_sim.PybulletSimulator) and "mujoco" (the fast one,
-mujoco_sim.MujocoSimulator). Both build one world (flat ground, the robot of a robot.LeggedSpec,
+Both engines build one world (flat ground, the robot of a robot.LeggedSpec,
 optional static boxes: obstacles and walls) once and reset it cheaply before every run.
 
 A run: reset the world, place the robot at a world pose (x, y, yaw), set the joints to the
@@ -29,8 +29,8 @@ from typing import Callable, Literal, Optional, Protocol, Sequence
 
 import numpy as np
 
-from .fitness import wrap_angle
-from .robot import LeggedSpec
+from qdframe_hexapod.fitness import wrap_angle
+from qdframe_hexapod.robot import LeggedSpec
 
 Engine = Literal["pybullet", "mujoco"]
 ENGINES: tuple[str, ...] = ("pybullet", "mujoco")
@@ -137,22 +137,6 @@ class RunRules:
         self.airborne_steps = max(1, round(airborne_time / timestep))
         self.contact_check_every = contact_check_every
         self.spawn_height = spec.standing_height + spawn_clearance
-
-
-def make_simulator(engine: str = "pybullet", **params) -> Simulator:
-    """A simulator of ``engine`` (one of ENGINES); params are the engine class's keyword arguments:
-    spec, timestep (s per step), servo_tau (s), settle_time (s), self_collision, obstacles, walls
-    (sequences of Box), gui, spawn_clearance (m), launch_height (m), airborne_time (s),
-    contact_check_every (steps)."""
-    if engine == "pybullet":
-        from .pybullet_sim import PybulletSimulator
-
-        return PybulletSimulator(**params)
-    if engine == "mujoco":
-        from .mujoco_sim import MujocoSimulator
-
-        return MujocoSimulator(**params)
-    raise ValueError(f"engine must be one of {', '.join(map(repr, ENGINES))}, got {engine!r}")
 
 
 def planar_pose(x: float, y: float, qw: float, qx: float, qy: float, qz: float) -> np.ndarray:

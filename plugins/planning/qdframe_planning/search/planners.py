@@ -29,7 +29,7 @@ from typing import Protocol
 
 import numpy as np
 
-from .guide import AStarGuide
+from qdframe_planning.search.guide import AStarGuide
 
 
 class Decision(Protocol):

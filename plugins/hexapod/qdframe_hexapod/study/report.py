@@ -31,11 +31,11 @@ from qdframe.analysis.report import compare, report
 from qdframe.runs.metrics import reach_fill
 from qdframe.storage.results import RunDir, load_archive
 
-from .layer1_study import write_study
-from .thesis import CLAIMS, LAYER2_GENERATIONS, THESIS
-from .verdicts import (ANCHORS, budget, layer1_verdicts, layer2_verdicts, planning_verdicts, read_studies,
+from qdframe_hexapod.study.layer1 import write_study
+from qdframe_hexapod.study.thesis import CLAIMS, LAYER2_GENERATIONS, THESIS
+from qdframe_hexapod.study.verdicts import (ANCHORS, budget, layer1_verdicts, layer2_verdicts, planning_verdicts, read_studies,
                        versatility_verdict, what_was_run)
-from .versatility import versatility
+from qdframe_hexapod.study.versatility import versatility
 
 PLAN_SCENARIOS = (("goals", "eight goals"), ("wall", "wall"), ("uneven", "uneven terrain"),
                   ("changing", "changing terrain"))

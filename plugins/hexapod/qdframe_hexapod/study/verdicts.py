@@ -26,7 +26,7 @@ from scipy import stats
 from qdframe.analysis.groups import finals, p_floor, rank_test
 from qdframe.storage.results import RunDir, read_metrics
 
-from .thesis import CLAIMS, LAYER1_GENERATIONS, LAYER2_GENERATIONS, LAYER2_WALKS, THESIS_NUMBERS
+from qdframe_hexapod.study.thesis import CLAIMS, LAYER1_GENERATIONS, LAYER2_GENERATIONS, LAYER2_WALKS, THESIS_NUMBERS
 
 ANCHORS = {"layer1_size": "layer1", "layer1_order": "layer1", "versatility": "layer2",
            "layer2_count": "layer2", "layer2_quality": "layer2", "layer2_gap": "layer2",

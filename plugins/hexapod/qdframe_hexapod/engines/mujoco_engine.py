@@ -1,4 +1,4 @@
-"""The MuJoCo engine (simulator.py has the contract): the same world as pybullet_sim's, about 7x faster.
+"""The MuJoCo engine (engines/contract.py has the contract): the same world as the pybullet engine's, about 7x faster.
 
 Model: our generated URDF (robot.urdf_text) imported by ``mujoco.MjSpec.from_string`` with
 ``fusestatic`` off and a free joint on the body; the floor (a plane), the boxes (static world
@@ -8,7 +8,7 @@ pyramidal friction cones, MuJoCo's default contact softness.
 Servos: torque = kv ((target - angle) / servo_tau - velocity), clipped to the spec's servo torque:
 a position actuator with kp = kv / servo_tau. With a stiff velocity loop (kv large against the
 joint's inertia) the joint velocity follows (target - angle) / servo_tau, the first-order servo
-Bullet's motor constraint gives in pybullet_sim. ``servo_damping`` kv and the joint ``armature``
+Bullet's motor constraint gives in the pybullet engine. ``servo_damping`` kv and the joint ``armature``
 (the servo's reflected rotor inertia, which keeps the stiff loop stable at 240 Hz) were
 calibrated against pybullet (benchmarks/mujoco_calibration.py, docs/hexapod-physics.md).
 
@@ -20,7 +20,7 @@ links of different legs collide and a leg never meets itself or the body.
 Box contacts: MuJoCo reports a contact only while the geoms overlap, so a foot pushing along a
 box side flickers in and out of contact from step to step, where Bullet keeps the pair in its
 persistent contact manifold. A (link, box) pair therefore stays in contact until MuJoCo has not
-reported it for ``contact_release`` s; onsets are then counted as in pybullet_sim.
+reported it for ``contact_release`` s; onsets are then counted as in the pybullet engine.
 
 Resets: mj_resetData (zeros the state and the solver's warm start: every run is history-free),
 then the start pose and joints are written into qpos.
@@ -37,8 +37,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .robot import JOINTS_PER_LEG, PEXOD, LeggedSpec, urdf_text
-from .simulator import Box, RunResult, RunRules, in_frame, planar_pose, tilt
+from qdframe_hexapod.robot import JOINTS_PER_LEG, PEXOD, LeggedSpec, urdf_text
+from qdframe_hexapod.engines.contract import Box, RunResult, RunRules, in_frame, planar_pose, tilt
 
 import mujoco  # noqa: E402  (after the package's own imports: its import is the slow part)
 
@@ -100,7 +100,7 @@ def build_model(spec: LeggedSpec = PEXOD, *, timestep: float = 1 / 240, servo_ta
 class MujocoSimulator(RunRules):
     """One MuJoCo world with one legged robot (``spec``) on a plane and optional static boxes.
 
-    Parameters as pybullet_sim.PybulletSimulator's (timestep s, servo_tau s, settle_time s, ...),
+    Parameters as engines.pybullet_engine.PybulletSimulator's (timestep s, servo_tau s, settle_time s, ...),
     plus servo_damping (kv, N m s / rad), armature (kg m^2) and contact_release (s). gui is taken
     for the contract and not needed: play() opens MuJoCo's viewer when called. obstacle_ids /
     wall_ids are geom ids.

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mcts import MCTSPlanner
+from qdframe_planning.search.mcts import MCTSPlanner
 
 
 def shortest_first_moves(planner: MCTSPlanner, start, goal, radius: float, max_depth: int = 8):

@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .mboa import RepertoireGP, displacement
-from .mcts import MCTSConfig, MCTSPlanner
+from qdframe_planning.adapt.mboa import RepertoireGP, displacement
+from qdframe_planning.search.mcts import MCTSConfig, MCTSPlanner
 
 
 @dataclass(frozen=True)

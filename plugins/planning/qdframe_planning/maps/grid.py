@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import boxes_overlap, point_box_distance
+from qdframe_planning.maps.geometry import boxes_overlap, point_box_distance
 
 OVERLAP_TOLERANCE = 1e-9  # of a cell side
 

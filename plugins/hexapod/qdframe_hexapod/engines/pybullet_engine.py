@@ -1,4 +1,4 @@
-"""The pybullet engine (simulator.py has the contract): built once, reset by restoreState, servo
+"""The pybullet engine (engines/contract.py has the contract): built once, reset by restoreState, servo
 behaviour independent of dt.
 
 Servos: POSITION_CONTROL with positionGain = timestep / servo_tau, velocityGain = 1 and the spec's
@@ -18,8 +18,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .robot import PEXOD, LeggedSpec, urdf_path
-from .simulator import Box, RunResult, RunRules, in_frame, planar_pose, tilt
+from qdframe_hexapod.robot import PEXOD, LeggedSpec, urdf_path
+from qdframe_hexapod.engines.contract import Box, RunResult, RunRules, in_frame, planar_pose, tilt
 
 
 def _import_pybullet_quietly():

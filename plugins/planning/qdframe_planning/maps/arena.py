@@ -52,9 +52,9 @@ import yaml
 from qdframe import yamlfile
 from qdframe.errors import UserError
 
-from .geometry import boxes_overlap, points_in_boxes
-from .grid import OccupancyGrid
-from .gridmap import GridMap, MapError, parse_rows, read_movingai
+from qdframe_planning.maps.geometry import boxes_overlap, points_in_boxes
+from qdframe_planning.maps.grid import OccupancyGrid
+from qdframe_planning.maps.gridmap import GridMap, MapError, parse_rows, read_movingai
 
 DEFAULT_WALL_HEIGHT = 0.5
 DEFAULT_GOAL_RADIUS = 0.25
