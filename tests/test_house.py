@@ -114,3 +114,38 @@ def test_a_name_from_an_old_path_is_the_same_object():
     from qdframe.storage.results import RunDir
 
     assert old is RunDir
+
+
+def test_the_public_api_names_the_objects_of_their_modules_and_imports_nothing_on_its_own():
+    import subprocess
+    import sys
+
+    import qdframe
+
+    checks = {"Grid": "qdframe.containers.grid", "QDAlgorithm": "qdframe.algorithm", "CMAMAE": "qdframe.emitters.cma",
+              "Bandit": "qdframe.schedulers.bandit", "hookimpl": "qdframe.plugins", "start_run": "qdframe.runs.run",
+              "load_archive": "qdframe.storage.results", "DaskExecutor": "qdframe.executors.dask"}
+    for name, module in checks.items():
+        assert getattr(qdframe, name) is getattr(importlib.import_module(module), name)
+    assert all(getattr(qdframe, name) is not None for name in qdframe.__all__)
+    with pytest.raises(AttributeError, match="no attribute 'nonesuch'"):
+        qdframe.nonesuch
+    # in a fresh interpreter: `import qdframe` loads no component module and no dask
+    code = "import sys, qdframe; print(sorted(m for m in sys.modules if m.startswith(('qdframe.', 'dask'))))"
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert loaded.strip() == "['qdframe.legacy']"
+
+
+def test_every_folder_of_modules_is_a_package():
+    """A folder without __init__.py imports (a namespace package) but is left out of a wheel by
+    setuptools' package discovery and skipped by pkgutil: every folder of modules has one, in git
+    too (a folder named like the ignored run folders, qdframe/runs/, once had it ignored)."""
+    import subprocess
+
+    tracked = set(subprocess.run(["git", "ls-files"], cwd=REPO, capture_output=True, text=True).stdout.split())
+    for root in PACKAGES.values():
+        for folder in {p.parent for p in root.rglob("*.py")}:
+            init = folder / "__init__.py"
+            assert init.exists(), f"{folder} has no __init__.py"
+            if tracked:  # a git checkout
+                assert init.relative_to(REPO).as_posix() in tracked, f"{init} is not in git (.gitignore?)"

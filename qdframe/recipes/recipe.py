@@ -121,14 +121,20 @@ TOP: dict[str, tuple[Any, Any, str]] = {
     }), {}, "What the run writes."),
 }
 
-# Sections that do not change results: excluded from the recipe hash, so a run may be resumed
-# on another executor, with another checkpoint period or a longer budget.
+# THE RECIPE HASH, the whole rule (recipe_hash below; docs/tutorials/robot-plugin.md says it to
+# plugin authors, tests/test_recipe_hashes.py pins the hash of every shipped recipe). The hash
+# decides whether a folder may be resumed and whether a pipeline reuses a stage. It is the sha256
+# of the resolved recipe's canonical JSON, less:
+#  1. the sections that do not change results (UNHASHED), so a run may be resumed on another
+#     executor, with another checkpoint period or a longer budget;
+#  2. the top-level keys added after runs were made (HASHED_WHEN_SET), while they are unset;
+#  3. a component's parameters added after runs were made, named in its class attribute
+#     ``hashed_when_set``, while they are at their default;
+#  4. a component's parameters whose new default changed the results, named in its class
+#     attribute ``hashed_unless`` (name -> the value earlier runs had), while they have that value;
+# plus ``budget_counts`` when an evaluation budget counts simulated walks (where the run ends).
+# So a new parameter of a component keeps every earlier run's hash only if it is named in 3 or 4.
 UNHASHED = ("executor", "checkpoint", "budget", "outputs", "evaluation")
-# Keys added after runs were made: hashed only when set, so those runs keep their hashes (and
-# can still be resumed and reused by pipelines). A component's parameters added later are named
-# in its class attribute ``hashed_when_set``: hashed only when they differ from their default;
-# those in ``hashed_unless`` (name -> value) only when they differ from the value the earlier
-# runs had, for a parameter whose new default changed the results.
 HASHED_WHEN_SET = ("init_from", "emitters", "scheduler", "soft_archive")
 
 
