@@ -235,6 +235,7 @@ LEFT_OUT.update(dict.fromkeys((
     "a package's __init__: imports and names only"))
 LEFT_OUT.update({
     "qdframe/cli/__main__.py": "python -m qdframe.cli: one call of main",
+    "qdframe/runs/progress.py": "printing: a tqdm bar or progress lines on stderr (tests/test_pipeline_oracles2.py and test_cli.py read them)",
     "qdframe/legacy.py": "the old import paths of moved modules: a table and an import hook; tests/test_house.py imports every one",
     "plugins/planning/qdframe_planning/errors.py": "an exception class only",
 })

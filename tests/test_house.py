@@ -149,3 +149,21 @@ def test_every_folder_of_modules_is_a_package():
             assert init.exists(), f"{folder} has no __init__.py"
             if tracked:  # a git checkout
                 assert init.relative_to(REPO).as_posix() in tracked, f"{init} is not in git (.gitignore?)"
+
+
+@pytest.mark.parametrize("module, old, new", [
+    ("qdframe_planning", "Path", "GridPath"), ("qdframe_planning", "Plan", "SearchResult"),
+    ("qdframe_planning", "Executor", "Execute"), ("qdframe_planning.repertoire", "load_repertoire", "load_actions"),
+    ("qdframe_hexapod.tasks", "load_repertoire", "load_leg_repertoire")])
+def test_a_renamed_name_still_gives_its_object_with_a_warning(module, old, new):
+    """Names that clashed (with pathlib.Path, plan.Plan, qdframe's executors, the other plugin's
+    load_repertoire) were renamed; the old name still works, and says the new one."""
+    mod = importlib.import_module(module)
+    with pytest.warns(DeprecationWarning, match=new):
+        assert getattr(mod, old) is getattr(mod, new)
+
+
+def test_a_module_above_350_lines_says_why_in_its_docstring():
+    long = {name: path for name, path in modules().items() if len(path.read_text().splitlines()) > 350}
+    silent = [name for name, path in long.items() if "\nLength: " not in (ast.get_docstring(ast.parse(path.read_text())) or "")]
+    assert not silent, f"above 350 lines with no 'Length:' paragraph in the docstring: {silent}"

@@ -63,10 +63,10 @@
 "plugins/hexapod/qdframe_hexapod/world.py | WalkingRobot.execute | pose_after = np.asarray(result.world_pose, dtype=float)  ->  pose_after = np.asarray(result.world_pose, )": >-
   result.world_pose is simulator.planar_pose's float64 array in both engines: asarray without a
   dtype returns the same array.
-"plugins/hexapod/qdframe_hexapod/tasks.py | load_repertoire | genome, descriptor = (np.asarray(source.get(k, np.zeros((0, 0)))) for k in (\"genome\", \"descriptor\"))  ->  genome, descriptor = (np.asarray(source.get(k, np.zeros((1, 0)))) for k in (\"genome\", \"descriptor\"))": >-
+"plugins/hexapod/qdframe_hexapod/tasks.py | load_leg_repertoire | genome, descriptor = (np.asarray(source.get(k, np.zeros((0, 0)))) for k in (\"genome\", \"descriptor\"))  ->  genome, descriptor = (np.asarray(source.get(k, np.zeros((1, 0)))) for k in (\"genome\", \"descriptor\"))": >-
   a missing array becomes zeros((1, 0)) instead of zeros((0, 0)): both are 2-D with 0 columns, so
   the same refusal with the same message ('its genomes have 0 values').
-"plugins/hexapod/qdframe_hexapod/tasks.py | load_repertoire | if genome.ndim != 2 or descriptor.ndim != 2 or genome.shape[1:] != (3,) or descriptor.shape[1:] != (3,):  ->  if genome.ndim != 2 and descriptor.ndim != 2 or genome.shape[1:] != (3,) or descriptor.shape[1:] != (3,):": >-
+"plugins/hexapod/qdframe_hexapod/tasks.py | load_leg_repertoire | if genome.ndim != 2 or descriptor.ndim != 2 or genome.shape[1:] != (3,) or descriptor.shape[1:] != (3,):  ->  if genome.ndim != 2 and descriptor.ndim != 2 or genome.shape[1:] != (3,) or descriptor.shape[1:] != (3,):": >-
   shape[1:] == (3,) holds only for a 2-D array, so the shape tests alone refuse every array the
   ndim tests refuse; the message's ndim test is unchanged.
 "plugins/hexapod/qdframe_hexapod/tasks.py | _PhysicsTask.evaluate | g = np.asarray(genomes, dtype=float).reshape(-1, self.genome_dim)  ->  g = np.asarray(genomes, dtype=float).reshape(-2, self.genome_dim)": >-

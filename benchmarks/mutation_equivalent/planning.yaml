@@ -43,13 +43,13 @@
 : int() of the true quotient differs from the floor only for negative quotients (truncated towards 0), and max(..., 0) makes every negative index 0 either way; nan and inf raise in int() either way
 ? plugins/planning/qdframe_planning/maps/grid.py | OccupancyGrid.cell_of | row = min(max(int((xy[1] - self.bounds[1]) // cy), 0), rows - 1)  ->  row = min(max(int((xy[1] - self.bounds[1]) / cy), 0), rows - 1)
 : int() of the true quotient differs from the floor only for negative quotients (truncated towards 0), and max(..., 0) makes every negative index 0 either way; nan and inf raise in int() either way
-? plugins/planning/qdframe_planning/repertoire.py | load_repertoire | desc = np.asarray(archive["descriptor"], dtype=float)  ->  desc = np.asarray(archive["descriptor"], dtype=None)
+? plugins/planning/qdframe_planning/repertoire.py | load_actions | desc = np.asarray(archive["descriptor"], dtype=float)  ->  desc = np.asarray(archive["descriptor"], dtype=None)
 : 'integer descriptors give the same values: the yaw column is still converted to float, so np.column_stack makes the actions float; the shape check and the distance filter read the same numbers'
-? plugins/planning/qdframe_planning/repertoire.py | load_repertoire | desc = np.asarray(archive["descriptor"], dtype=float)  ->  desc = np.asarray(archive["descriptor"], )
+? plugins/planning/qdframe_planning/repertoire.py | load_actions | desc = np.asarray(archive["descriptor"], dtype=float)  ->  desc = np.asarray(archive["descriptor"], )
 : 'integer descriptors give the same values: the yaw column is still converted to float, so np.column_stack makes the actions float; the shape check and the distance filter read the same numbers'
-? plugins/planning/qdframe_planning/repertoire.py | load_repertoire | actions = np.column_stack([desc, np.asarray(archive["yaw"], dtype=float)])  ->  actions = np.column_stack([desc, np.asarray(archive["yaw"], dtype=None)])
+? plugins/planning/qdframe_planning/repertoire.py | load_actions | actions = np.column_stack([desc, np.asarray(archive["yaw"], dtype=float)])  ->  actions = np.column_stack([desc, np.asarray(archive["yaw"], dtype=None)])
 : 'integer yaws give the same values: desc is already float, so np.column_stack makes the actions float'
-? plugins/planning/qdframe_planning/repertoire.py | load_repertoire | actions = np.column_stack([desc, np.asarray(archive["yaw"], dtype=float)])  ->  actions = np.column_stack([desc, np.asarray(archive["yaw"], )])
+? plugins/planning/qdframe_planning/repertoire.py | load_actions | actions = np.column_stack([desc, np.asarray(archive["yaw"], dtype=float)])  ->  actions = np.column_stack([desc, np.asarray(archive["yaw"], )])
 : 'integer yaws give the same values: desc is already float, so np.column_stack makes the actions float'
 ? 'plugins/planning/qdframe_planning/maps/gridmap.py | GridMap.rectangles | for r, line in enumerate(list(self.blocked) + [np.zeros(self.shape[1], dtype=bool)]):  ->  for r, line in enumerate(list(self.blocked) + [np.zeros(self.shape[1], dtype=None)]):'
 : 'the closing row of zeros is only compared (padded[1:] != padded[:-1]): 0.0 and False compare alike, so the runs and rectangles are the same'

@@ -36,6 +36,8 @@ groups the runs share the container and, unless read at ``generation``, the budg
 differ: that is what groups compare). A mismatch is one UserError naming the two runs and what
 differs, unless ``allow_mismatch``: then the table and comparison.json say what differs
 (``mismatch``, ``warnings``). Fewer than 30 shared cells (but some) is a warning too.
+
+Length: grouping runs, the refusals of groups that could mislead, and each group's and pair's statistics make one comparison; the statistics are scipy's.
 """
 
 from __future__ import annotations

@@ -5,6 +5,8 @@ pairwise projections for 3-D, the first two dimensions beyond), the metric curve
 run with ``emitters``, the per-emitter curves.
 ``compare(run_dirs, out)`` tabulates the final metrics of several runs (Markdown) and overlays
 their curves. Figures are drawn on matplotlib's Agg canvas (no pyplot, no display needed).
+
+Length: the two commands' figures share their axes, colours and table formats; split, each half would import the other's helpers.
 """
 
 from __future__ import annotations

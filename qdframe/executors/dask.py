@@ -18,6 +18,8 @@ saying what it waited for: starting the LocalCluster's workers, connecting, each
 scheduler, a worker's task setup (``setup_limit``, at ``start`` and on a replacement worker),
 and each step of ``close``. Only a running evaluation waits as long as it takes when no
 ``timeout`` is set.
+
+Length: its fault tolerance (deadlines, retries, dead and replaced workers, setup on join) is one state machine over one client and its workers.
 """
 
 from __future__ import annotations

@@ -4,6 +4,8 @@
 key against the schema (top-level sections below, component parameters from the registry) and
 returns the resolved recipe: a plain dict with every default filled in, which is what a run
 folder saves and hashes. ``build(recipe)`` turns a resolved recipe into live objects.
+
+Length: the recipe schema (every top-level key with its type, default and meaning) is a table of about 100 lines, and the recipe hash's rule is beside it.
 """
 
 from __future__ import annotations

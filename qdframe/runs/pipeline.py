@@ -19,6 +19,8 @@ file's folder, to resolve the relative paths in its params against (as recipe st
 inputs (name -> source stage) checked before any stage runs (RecipeError). Every stage folder's run.json records the ``stage_hash`` that
 makes this decision. Every key's meaning is in PIPELINE_KEYS below (docs/recipes.md, Pipeline
 keys, renders it with the inputs each plugin stage reads).
+
+Length: the pipeline file's keys, its validation and the stage-reuse rule (what a stage's hash covers) are one contract, read together.
 """
 
 from __future__ import annotations

@@ -3,15 +3,15 @@
 ``start_run(recipe, out)`` refuses an existing folder unless ``overwrite``; ``resume_run(out)``
 continues from the newest checkpoint and, the executors being deterministic, ends exactly
 where the uninterrupted run would have.
+
+Length: the runner and the ways a run starts, resumes, continues or is extended share the checks of a folder's state (its recipe hash, checkpoints and metrics); the progress display is in progress.py.
 """
 
 from __future__ import annotations
 
 import json
 import os
-import shutil
 import socket
-import sys
 import time
 from collections import Counter
 from datetime import datetime, timezone
@@ -34,7 +34,7 @@ from qdframe.runs.metrics import MetricsFile, measure
 from qdframe.storage.outputs import OutputFolder
 from qdframe.recipes.recipe import plain, recipe_hash, resolve
 from qdframe.storage.results import RunDir, load_archive, process_alive, read_metrics
-from qdframe.runs.status import budget_progress, format_duration
+from qdframe.runs.progress import progress_display
 
 
 def _now() -> str:
@@ -203,7 +203,7 @@ class Runner:
             and time.perf_counter() - last >= policy["min_seconds"] and not self.done()
 
     def _loop(self, progress: bool) -> None:
-        bar = _progress(self.recipe, self.algo.generation, counted(self.algo, self.recipe), progress)
+        bar = progress_display(self.recipe, self.algo.generation, counted(self.algo, self.recipe), progress)
         executor = make_executor(self.recipe, self.built.registry)
         last_checkpoint = time.perf_counter()
         try:
@@ -333,75 +333,6 @@ class Runner:
             "added": int(added.added.sum()),
         }
         atomic_write_text(self.run.recheck_report, json.dumps(report, indent=1))
-
-
-def _progress(recipe: dict, generation: int, evaluations: int, enabled: bool):
-    """The run's progress display: a tqdm bar on a terminal, progress lines on stderr otherwise,
-    or None when disabled."""
-    if not (enabled and recipe["outputs"]["progress"]):
-        return None
-    if sys.stderr.isatty():
-        return _Bar(recipe, generation)
-    return _Lines(recipe, generation, evaluations, recipe["outputs"]["progress_every"])
-
-
-class _Bar:
-    """A tqdm bar over generations."""
-
-    def __init__(self, recipe: dict, initial: int) -> None:
-        from tqdm import tqdm
-
-        b = recipe["budget"]
-        total = b["generations"] + 1 if b["generations"] is not None else None
-        size = shutil.get_terminal_size((100, 20))  # a terminal may report 0 x 0, which hides tqdm
-        self.bar = tqdm(total=total, initial=initial, desc=recipe["name"], unit="gen",
-                        ncols=size.columns, nrows=size.lines)
-
-    def update(self, row: dict) -> None:
-        self.bar.update(1)
-        self.bar.set_postfix(evals_s=f"{row['evals_per_s']:.0f}", size=row["size"],
-                             coverage=f"{row['coverage']:.1%}", refresh=False)
-
-    def close(self) -> None:
-        self.bar.close()
-
-
-class _Lines:
-    """One line on stderr at most every ``interval`` s, for logs: generation / budget, size,
-    coverage, evaluations/s and the time left at this session's pace; a last line at the end
-    if any was written."""
-
-    def __init__(self, recipe: dict, generation: int, evaluations: int, interval: float) -> None:
-        self.name, self.budget, self.interval = recipe["name"], recipe["budget"], interval
-        self.counts = (recipe.get("evaluation") or {}).get("budget_counts", "offspring")
-        self.start = self.last = time.monotonic()
-        self.first_generation, self.first_evaluations = generation, evaluations
-        self.row: dict | None = None
-        self.written = 0
-
-    def update(self, row: dict) -> None:
-        self.row = row
-        now = time.monotonic()
-        if now - self.last >= self.interval:
-            self.last = now
-            self.write(now)
-
-    def write(self, now: float) -> None:
-        row = self.row
-        done, total, unit = budget_progress(row, self.budget, self.counts)
-        made = done - (self.first_generation if unit == "generation" else self.first_evaluations)
-        left = (total - done) * (now - self.start) / made if made > 0 else float("nan")
-        if done >= total:
-            left = 0.0
-        share = done / total if total else 1.0  # a budget of 0 generations: the initial batch only
-        print(f"{self.name}: {unit} {done:,}/{total:,} ({share:.0%}), {row['evaluations']:,} "
-              f"evaluations, {row['size']:,} members, coverage {row['coverage']:.1%}, "
-              f"{row['evals_per_s']:,.1f} evals/s, {format_duration(left)} left", file=sys.stderr, flush=True)
-        self.written += 1
-
-    def close(self) -> None:
-        if self.written and self.row is not None:
-            self.write(time.monotonic())
 
 
 def seed_initial(recipe: dict, built: Built) -> None:

@@ -32,7 +32,7 @@ WALK_DESCRIPTOR_HIGH = np.array([1.25, 0.8])
 _CHUNK = 64  # genomes whose trajectories are built at once (memory: 64 x 1200 x 18 floats)
 
 
-def load_repertoire(source, where: str = "repertoire") -> gait.Repertoire:
+def load_leg_repertoire(source, where: str = "repertoire") -> gait.Repertoire:
     """A leg repertoire from a run folder (qdframe.storage.results.load_archive), an .npz file with arrays
     "genome" (m, 3) and "descriptor" (m, 3), a dict of those arrays, or a Repertoire. A source
     that is not a leg repertoire (a layer-2 run, say) is a ValueError naming ``where``."""
@@ -249,7 +249,7 @@ class WalkTask(_PhysicsTask):
         # read (and checked) here, before any worker starts: a run of the wrong kind is refused;
         # folders a pipeline has not made yet (validation only) are placeholders
         self.repertoires = None if repertoires is None or any(map(is_placeholder, repertoires)) else [
-            load_repertoire(s, f"repertoires[{leg}]") for leg, s in enumerate(repertoires)]
+            load_leg_repertoire(s, f"repertoires[{leg}]") for leg, s in enumerate(repertoires)]
         self.swing_height = swing_height
         self.coupling = coupling
         if cycles < 1:
@@ -325,3 +325,12 @@ class HexapodSingleLayerTask(SingleLayerTask):
     +-yaw_limit (pi/8 by default; 3 pi/8, the range a1 and phi reach, leaves it unclipped).
     engine: the physics engine, "pybullet" or "mujoco" (engines/). orientation: how the
     arrival-orientation error is read (fitness.py; "direction" by default)."""
+
+
+def __getattr__(name: str):
+    if name == "load_repertoire":  # its name until the planning plugin's repertoires took it
+        import warnings
+
+        warnings.warn("qdframe_hexapod.tasks.load_repertoire is now load_leg_repertoire", DeprecationWarning, stacklevel=2)
+        return load_leg_repertoire
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -237,11 +237,11 @@ class WalkingRobot(Robot):
 
     def build(self, walls: Sequence[BoxSpec] = (), obstacles: Sequence[BoxSpec] = ()) -> None:
         from qdframe_hexapod.engines import Box, make_simulator
-        from qdframe_hexapod.tasks import load_repertoire
+        from qdframe_hexapod.tasks import load_leg_repertoire
 
         self.close()
         if self.repertoire_sources is not None and self.repertoires is None:
-            self.repertoires = [load_repertoire(s) for s in self.repertoire_sources]
+            self.repertoires = [load_leg_repertoire(s) for s in self.repertoire_sources]
         wall_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in walls]
         obstacle_boxes = [Box(tuple(map(float, c)), tuple(map(float, h))) for c, h in obstacles]
         top = max((b.centre[2] + b.half_extents[2] for b in obstacle_boxes), default=0.0)

@@ -628,14 +628,14 @@ def layer1_run(folder, genome, descriptor):
 
 
 def test_load_repertoire_reads_run_folders_and_names_what_is_wrong(tmp_path):
-    from qdframe_hexapod.tasks import load_repertoire
+    from qdframe_hexapod.tasks import load_leg_repertoire
 
     d = np.array([[0.1, 0.9, 1.0], [0.5, 0.5, 0.0]])
     g = np.array([[0.8, -1.0, 0.8], [0.0, 1.0, 0.0]])
-    rep = load_repertoire(layer1_run(tmp_path / "leg0", g, d))
+    rep = load_leg_repertoire(layer1_run(tmp_path / "leg0", g, d))
     np.testing.assert_array_equal(rep.genotypes, g)
     np.testing.assert_array_equal(rep.descriptors, d)
-    one = load_repertoire({"genome": g[:1], "descriptor": d[:1]})  # one primitive is a repertoire
+    one = load_leg_repertoire({"genome": g[:1], "descriptor": d[:1]})  # one primitive is a repertoire
     assert len(one.genotypes) == 1
     np.savez(tmp_path / "wide.npz", genome=np.zeros((3, 12)), descriptor=np.zeros((3, 2)))
     (tmp_path / "junk.npz").write_text("not numpy")
@@ -655,10 +655,10 @@ def test_load_repertoire_reads_run_folders_and_names_what_is_wrong(tmp_path):
     ]
     for source, message in cases:
         with pytest.raises(ValueError) as err:
-            load_repertoire(source, "legs")
+            load_leg_repertoire(source, "legs")
         assert str(err.value).startswith(message), (str(err.value), message)
     with pytest.raises(ValueError, match=r"^repertoire: the given arrays has no primitives$"):
-        load_repertoire({"genome": np.zeros((0, 3)), "descriptor": np.zeros((0, 3))})
+        load_leg_repertoire({"genome": np.zeros((0, 3)), "descriptor": np.zeros((0, 3))})
     from qdframe_hexapod.tasks import HexapodWalkTask
 
     with pytest.raises(ValueError, match=r"^repertoires\[0\]: .* does not exist$"):

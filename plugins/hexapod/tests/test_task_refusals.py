@@ -9,7 +9,7 @@ import pytest
 
 from qdframe_hexapod.baseline import baseline_trajectories
 from qdframe_hexapod.tasks import (HexapodPrimitiveTask, HexapodSingleLayerTask, HexapodWalkTask,
-                                   load_repertoire)
+                                   load_leg_repertoire)
 
 
 def refused(call, message: str) -> None:
@@ -42,24 +42,24 @@ def test_the_walks_parameters_are_refused_by_name():
 
 def test_a_repertoire_that_is_not_one_is_refused_naming_where_and_what(tmp_path):
     missing = tmp_path / "nowhere.npz"
-    refused(lambda: load_repertoire(str(missing), "repertoires[2]"), f"repertoires[2]: {missing} does not exist")
+    refused(lambda: load_leg_repertoire(str(missing), "repertoires[2]"), f"repertoires[2]: {missing} does not exist")
     junk = tmp_path / "junk.npz"
     junk.write_text("not an archive")
     with pytest.raises(ValueError) as e:
-        load_repertoire(str(junk), "repertoires[0]")
+        load_leg_repertoire(str(junk), "repertoires[0]")
     assert re.fullmatch(rf"repertoires\[0\]: {re.escape(str(junk))} is not a run folder or an \.npz file \(.+\)",
                         str(e.value)), str(e.value)
     layer2 = {"genome": np.zeros((4, 12)), "descriptor": np.zeros((4, 2))}
-    refused(lambda: load_repertoire(layer2, "repertoires[1]"),
+    refused(lambda: load_leg_repertoire(layer2, "repertoires[1]"),
             "repertoires[1]: the given arrays is not a layer-1 leg repertoire: its genomes have 12 values and its "
             "descriptors 2 (a leg repertoire, a run of a primitive task, has 3 and 3)")
     flat = {"genome": np.zeros(3), "descriptor": np.zeros((1, 3))}
-    refused(lambda: load_repertoire(flat),
+    refused(lambda: load_leg_repertoire(flat),
             "repertoire: the given arrays is not a layer-1 leg repertoire: its genomes have ? values and its "
             "descriptors 3 (a leg repertoire, a run of a primitive task, has 3 and 3)")
-    refused(lambda: load_repertoire({"descriptor": np.zeros((2, 3))}),
+    refused(lambda: load_leg_repertoire({"descriptor": np.zeros((2, 3))}),
             "repertoire: the given arrays is not a layer-1 leg repertoire: its genomes have 0 values and its "
             "descriptors 3 (a leg repertoire, a run of a primitive task, has 3 and 3)")
     empty = tmp_path / "empty.npz"
     np.savez(empty, genome=np.zeros((0, 3)), descriptor=np.zeros((0, 3)))
-    refused(lambda: load_repertoire(str(empty), "repertoires[5]"), f"repertoires[5]: {empty} has no primitives")
+    refused(lambda: load_leg_repertoire(str(empty), "repertoires[5]"), f"repertoires[5]: {empty} has no primitives")

@@ -167,17 +167,17 @@ def test_loading_the_plugin_prints_nothing():
 
 def test_load_repertoire_accepts_arrays_and_objects(tmp_path):
     from qdframe_hexapod.gait import Repertoire
-    from qdframe_hexapod.tasks import load_repertoire
+    from qdframe_hexapod.tasks import load_leg_repertoire
 
     d = np.random.default_rng(1).random((50, 3))
     arrays = {"genome": P.genotypes_from_descriptors(d), "descriptor": d}
-    rep = load_repertoire(arrays)
+    rep = load_leg_repertoire(arrays)
     assert isinstance(rep, Repertoire) and rep.genotypes.shape == (50, 3)
-    assert load_repertoire(rep) is rep
+    assert load_leg_repertoire(rep) is rep
     np.savez(tmp_path / "r.npz", **arrays)
-    np.testing.assert_array_equal(load_repertoire(str(tmp_path / "r.npz")).descriptors, d)
+    np.testing.assert_array_equal(load_leg_repertoire(str(tmp_path / "r.npz")).descriptors, d)
     with pytest.raises(ValueError):
-        load_repertoire({"genome": np.zeros((3, 3)), "descriptor": np.zeros((2, 3))})
+        load_leg_repertoire({"genome": np.zeros((3, 3)), "descriptor": np.zeros((2, 3))})
 
 
 def test_layer2_refuses_repertoires_that_are_not_layer1_runs(tmp_path):

@@ -49,7 +49,7 @@ def walk_all(args) -> np.ndarray:
 
 def main() -> None:
     from qdframe_planning.adapt.mboa import RepertoireGP, ite_trials
-    from qdframe_planning.repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_actions
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run")
@@ -57,7 +57,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--max-trials", type=int, default=20)
     args = parser.parse_args()
-    actions, _ = load_repertoire(__import__("pathlib").Path(args.run))
+    actions, _ = load_actions(__import__("pathlib").Path(args.run))
     t0 = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:
         truth = list(pool.map(walk_all, [(args.run, c) for c in args.damage]))

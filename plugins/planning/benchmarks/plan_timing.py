@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from qdframe_planning import AStarGuide, MCTSConfig, MCTSPlanner, load_arena
-from qdframe_planning.repertoire import load_repertoire
+from qdframe_planning.repertoire import load_actions
 
 
 def main() -> None:
@@ -24,7 +24,7 @@ def main() -> None:
     ap.add_argument("--radius", type=float, default=0.309)
     ap.add_argument("--poses", type=int, default=20)
     args = ap.parse_args()
-    actions, _ = load_repertoire(args.run_dir)
+    actions, _ = load_actions(args.run_dir)
     arena = load_arena(args.arena)
     grid = arena.occupancy((10, 10), args.radius)
     guide = AStarGuide(grid, arena.goals[0])

@@ -29,7 +29,7 @@ from qdframe_planning.maps.grid import OccupancyGrid
 from qdframe_planning.search.guide import AStarGuide
 from qdframe_planning.search.planners import RunPlanner
 
-Executor = Callable[[int, float], tuple]  # (pose (3,), collisions[, energy])
+Execute = Callable[[int, float], tuple]  # execute(action, x) -> (pose (3,), collisions[, energy])
 
 
 @dataclass(frozen=True)
@@ -74,7 +74,7 @@ class Episode:
         return float(sum(s.energy for s in self.steps))
 
 
-def run_mpc(planner: RunPlanner, grid: OccupancyGrid, start, goal, goal_radius: float, execute: Executor,
+def run_mpc(planner: RunPlanner, grid: OccupancyGrid, start, goal, goal_radius: float, execute: Execute,
             *, swing: str | SwingPolicy = "bo", max_steps: int = 50, seed=0) -> Episode:
     """Drive from start (x, y, yaw) to goal (x, y) with planner on grid; seed: int or numpy Generator."""
     start = np.asarray(start, dtype=float).reshape(3)
@@ -127,7 +127,7 @@ def run_mpc(planner: RunPlanner, grid: OccupancyGrid, start, goal, goal_radius: 
     return episode
 
 
-def run_goals(planner: RunPlanner, grid: OccupancyGrid, start, goals, goal_radius: float, execute: Executor,
+def run_goals(planner: RunPlanner, grid: OccupancyGrid, start, goals, goal_radius: float, execute: Execute,
               *, swing: str | SwingPolicy = "bo", max_steps: int = 50, seed=0) -> list[Episode]:
     """One Episode per goal (g, 2), in order; each starts at the pose where the previous one ended."""
     policy = make_swing_policy(swing) if isinstance(swing, str) else swing

@@ -34,6 +34,8 @@ gp_ucb, min_swing, max_swing or fixed with the same parameters; giving both form
 variant's planner (or mcts) without a type, or with the top level's type, overrides only the
 parameters it names; its adaptation likewise, while a variant's ``swing`` replaces the adaptation.
 Every problem is a PlanError (a UserError) ``<file>: <key>: <problem>``.
+
+Length: the plan schema's example above is a third of it; the checks follow the keys one by one.
 """
 
 from __future__ import annotations
@@ -268,7 +270,7 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
     from qdframe.recipes.recipe import component
     from qdframe.storage.results import check_complete
 
-    from qdframe_planning.repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_actions
 
     v = _Check(source)
     v.keys("", data, PLAN_KEYS, required={"arena", "repertoire", "robot"})
@@ -361,7 +363,7 @@ def plan_from_dict(data: dict, source: str = "<plan>", base_dir: Path = Path("."
     except UserError as exc:
         raise PlanError(f"{source}: {exc}") from None
     try:  # a repertoire that cannot be planned with is refused before anything runs
-        load_repertoire(repertoire, min_distance)
+        load_actions(repertoire, min_distance)
     except UserError as exc:
         raise PlanError(f"{source}: repertoire: {exc}") from None
     return Plan(source=source, name=name, arena=arena, arena_path=arena_path, repertoire=repertoire, robot=robot,

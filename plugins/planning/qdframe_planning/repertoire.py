@@ -14,7 +14,7 @@ import numpy as np
 from qdframe_planning.errors import PlanError
 
 
-def load_repertoire(run_dir: Path, min_distance: float = 0.0, with_slots: bool = False):
+def load_actions(run_dir: Path, min_distance: float = 0.0, with_slots: bool = False):
     """(actions (n, 3) = (dx, dy, dyaw), genomes (n, g)) of a complete run folder's archive, and the
     members' container slots (n,) when with_slots; controllers moving less than min_distance (m) are
     dropped. A PlanError when the archive cannot be planned with."""
@@ -37,3 +37,12 @@ def load_repertoire(run_dir: Path, min_distance: float = 0.0, with_slots: bool =
     if with_slots:
         return actions[keep], genomes[keep], np.asarray(archive["slot"])[keep]
     return actions[keep], genomes[keep]
+
+
+def __getattr__(name: str):
+    if name == "load_repertoire":  # its name until the hexapod's leg repertoires took it
+        import warnings
+
+        warnings.warn("qdframe_planning.repertoire.load_repertoire is now load_actions", DeprecationWarning, stacklevel=2)
+        return load_actions
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

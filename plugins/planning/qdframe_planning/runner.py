@@ -25,7 +25,7 @@ from qdframe_planning.mpc import run_mpc
 from qdframe_planning.outputs import group_stats, paired_tests, plain, summary_markdown, trajectory_doc, write_figures
 from qdframe_planning.errors import PlanError
 from qdframe_planning.plan import Plan
-from qdframe_planning.repertoire import load_repertoire
+from qdframe_planning.repertoire import load_actions
 
 BORDER_THICKNESS = 0.1
 BORDER_HEIGHT = 0.5
@@ -114,7 +114,7 @@ def run_plan(plan: Plan, out: str | Path, progress: bool = True, log=print) -> d
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "plan.yaml").write_text(yaml.safe_dump(plain(plan.raw), sort_keys=False))
-    actions, genomes, slots = load_repertoire(plan.repertoire, plan.min_distance, with_slots=True)
+    actions, genomes, slots = load_actions(plan.repertoire, plan.min_distance, with_slots=True)
     robot = make_robot(plan)
     adapted = adapted_parameter(plan, robot)
     arena = plan.arena

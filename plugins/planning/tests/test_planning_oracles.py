@@ -993,39 +993,39 @@ def write_run(folder, occupied, descriptors, yaw=None, genomes=None):
 
 
 def test_load_repertoire_reads_descriptor_and_yaw_as_actions(tmp_path):
-    from qdframe_planning.repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_actions
 
     desc = [[0.3, 0.4], [9.0, 9.0], [0.06, 0.08], [-1.0, 0.0], [0.0, 0.0], [0.6, -0.8]]
     yaw = [0.1, 9.0, -0.2, 3.0, 0.0, -1.0]
     run = write_run(tmp_path / "run", [1, 0, 1, 1, 1, 1], desc, yaw)  # slot 1 empty
-    actions, genomes = load_repertoire(run)
+    actions, genomes = load_actions(run)
     np.testing.assert_array_equal(actions, [[0.3, 0.4, 0.1], [0.06, 0.08, -0.2], [-1.0, 0.0, 3.0], [0.0, 0.0, 0.0],
                                             [0.6, -0.8, -1.0]])
     np.testing.assert_array_equal(genomes, [[0, 1], [4, 5], [6, 7], [8, 9], [10, 11]])
     # min_distance: |(dx, dy)| >= it stays (0.1 m exactly stays: 0.06, 0.08 is 0.1 m)
-    actions, genomes, slots = load_repertoire(run, 0.1, with_slots=True)
+    actions, genomes, slots = load_actions(run, 0.1, with_slots=True)
     np.testing.assert_array_equal(slots, [0, 2, 3, 5])
     np.testing.assert_array_equal(actions[:, 2], [0.1, -0.2, 3.0, -1.0])
     np.testing.assert_array_equal(genomes[:, 0], [0, 4, 6, 10])
-    actions, _, slots = load_repertoire(run, 0.5, with_slots=True)
+    actions, _, slots = load_actions(run, 0.5, with_slots=True)
     np.testing.assert_array_equal(slots, [0, 3, 5])  # 0.5 m exactly (0.3, 0.4) stays
-    assert len(load_repertoire(run, 0.0, with_slots=False)) == 2
+    assert len(load_actions(run, 0.0, with_slots=False)) == 2
 
 
 def test_load_repertoire_gives_floats_from_an_archive_of_integers(tmp_path):
-    from qdframe_planning.repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_actions
 
     # a grid repertoire stored as integers (metres and radians rounded, a discrete genome)
     run = write_run(tmp_path / "run", [1, 1, 1], np.array([[1, 0], [0, 2], [-1, -1]]), np.array([0, 1, -2]),
                     genomes=np.array([[1, 2], [3, 4], [5, 6]]))
-    actions, genomes = load_repertoire(run, 1.2)
+    actions, genomes = load_actions(run, 1.2)
     assert actions.dtype == float and genomes.dtype == float
     assert actions.tolist() == [[0.0, 2.0, 1.0], [-1.0, -1.0, -2.0]] and genomes.tolist() == [[3.0, 4.0], [5.0, 6.0]]
 
 
 def test_load_repertoire_refusals_name_the_run(tmp_path):
     from qdframe_planning.plan import PlanError
-    from qdframe_planning.repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_actions
 
     cases = [
         (write_run(tmp_path / "empty", [0, 0], [[0.3, 0.0], [0.1, 0.0]], [0.0, 0.0]), {},
@@ -1039,7 +1039,7 @@ def test_load_repertoire_refusals_name_the_run(tmp_path):
     ]
     for run, kw, message in cases:
         with pytest.raises(PlanError) as err:
-            load_repertoire(run, **kw)
+            load_actions(run, **kw)
         assert str(err.value) == f"{run}: {message}"
 
 
@@ -2108,7 +2108,7 @@ def test_run_plan_executes_the_repertoire_and_records_every_controller(tmp_path,
 
     from qdframe_planning import runner
     from qdframe_planning.plan import load_plan
-    from qdframe_planning.repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_actions
 
     figures = []
     monkeypatch.setattr(runner, "write_figures", lambda *a: figures.append(a))
@@ -2120,7 +2120,7 @@ def test_run_plan_executes_the_repertoire_and_records_every_controller(tmp_path,
     lines = []
     out = tmp_path / "out"
     summary = runner.run_plan(plan, out, log=lines.append)
-    actions, _, slots = load_repertoire(rover_run, with_slots=True)
+    actions, _, slots = load_actions(rover_run, with_slots=True)
     by_slot = dict(zip(slots.tolist(), actions))
     traj = json.loads((out / "main" / "trajectory.json").read_text())
     assert traj["planner"] == {"type": "astar_follow", "lookahead": 1} and traj["adaptation"]["type"] == "gp_ucb"
@@ -2247,7 +2247,7 @@ def test_run_plan_world_grid_repertoire_filter_and_seeds(tmp_path, rover_run, mo
     from qdframe_planning import runner
     from qdframe_planning.maps.arena import load_arena
     from qdframe_planning.plan import load_plan
-    from qdframe_planning.repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_actions
 
     monkeypatch.setattr(runner, "write_figures", lambda *a: None)
     from oracle_rover import ExactRover
@@ -2261,7 +2261,7 @@ def test_run_plan_world_grid_repertoire_filter_and_seeds(tmp_path, rover_run, mo
     plan = load_plan(exact_plan(tmp_path, rover_run, arena=str(tmp_path / "arena.yaml"), grid=[16, 16],
                                 min_distance=0.5, max_steps=30, adaptation={"type": "fixed", "value": 0.0}))
     summary = runner.run_plan(plan, tmp_path / "out", progress=False)
-    actions, _ = load_repertoire(rover_run)
+    actions, _ = load_actions(rover_run)
     assert summary["actions"] == int((np.hypot(actions[:, 0], actions[:, 1]) >= 0.5).sum()) < len(actions)
     ((walls, obstacles),) = ExactRover.built
     centres, half = load_arena(tmp_path / "arena.yaml").terrain_obstacles()
@@ -2294,9 +2294,9 @@ ROVER_ARENA = __import__("pathlib").Path(__file__).resolve().parents[3] / "docs"
 
 
 def by_slot_move(run, slot):
-    from qdframe_planning.repertoire import load_repertoire
+    from qdframe_planning.repertoire import load_actions
 
-    actions, _, slots = load_repertoire(run, with_slots=True)
+    actions, _, slots = load_actions(run, with_slots=True)
     return actions[list(slots).index(slot)]
 
 

@@ -12,6 +12,8 @@ one of them has several, the layer-2 section compares them as groups (``qdframe.
 controllers, reach fill, mean fitness and QD score as median [inter-quartile range] and mean
 (95 % t-interval) over the seeds, the Mann-Whitney U test between the arms beside the thesis's
 numbers, and the group curves against evaluations; with single runs it lists each run.
+
+Length: one section per thesis chapter-4 result, each reading its own stage folders; the verdicts and the thesis's figures are in verdicts.py and thesis.py.
 """
 
 from __future__ import annotations

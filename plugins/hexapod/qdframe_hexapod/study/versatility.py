@@ -16,7 +16,7 @@ import numpy as np
 from qdframe.storage.results import RunDir, load_archive
 
 from qdframe_hexapod import gait
-from qdframe_hexapod.tasks import load_repertoire
+from qdframe_hexapod.tasks import load_leg_repertoire
 
 
 def face_queries(resolution: int = 200) -> np.ndarray:
@@ -34,7 +34,7 @@ def versatility(layer2_run: str | Path, resolution: int = 200) -> dict:
     sources = task.get("repertoires")
     if not sources:
         raise ValueError(f"{layer2_run}: the run names no layer-1 repertoires (task.repertoires)")
-    repertoires = [load_repertoire(s) for s in sources]
+    repertoires = [load_leg_repertoire(s) for s in sources]
     genomes = load_archive(layer2_run)["genome"]
     swing, stance = gait.primitive_queries(genomes, task.get("swing_height", 0.0),
                                            task.get("coupling", "swing_only"))

@@ -36,6 +36,8 @@ boxes in ``Arena.walls``); a start or goal in one is refused naming the cell (ro
 character. ``Arena.map_cells`` is the map's (cols, rows), the default grid of a plan, and
 ``Arena.map_occupancy()`` the occupancy grid at the map's resolution (its blocked cells, with
 robot radius 0).
+
+Length: the arena schema's example and its checks, key by key, as plan.py's; the geometry is in geometry.py.
 """
 
 from __future__ import annotations

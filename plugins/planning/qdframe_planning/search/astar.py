@@ -20,7 +20,7 @@ MOVES = ((-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1))
 
 
 @dataclass(frozen=True)
-class Path:
+class GridPath:
     """cells: (k, 2) int (row, col) from start to goal inclusive; length in cell_size units."""
 
     cells: np.ndarray
@@ -33,7 +33,7 @@ def move_costs(cell_size=(1.0, 1.0)) -> tuple[float, ...]:
     return tuple(math.hypot(dc * cx, dr * cy) for dr, dc in MOVES)
 
 
-def astar(blocked: np.ndarray, start, goal, cell_size=(1.0, 1.0)) -> Path | None:
+def astar(blocked: np.ndarray, start, goal, cell_size=(1.0, 1.0)) -> GridPath | None:
     """Optimal path from start to goal (row, col), or None when a cell is blocked or no path exists."""
     blocked = np.asarray(blocked, dtype=bool)
     rows, cols = blocked.shape
@@ -64,7 +64,7 @@ def astar(blocked: np.ndarray, start, goal, cell_size=(1.0, 1.0)) -> Path | None
             while cell in parent:
                 cell = parent[cell]
                 out.append(cell)
-            return Path(np.array(out[::-1], dtype=int), gs)
+            return GridPath(np.array(out[::-1], dtype=int), gs)
         closed.add(cell)
         r, c = cell
         for (dr, dc), step in zip(MOVES, costs):

@@ -92,7 +92,7 @@ class MCTSConfig:
 
 
 @dataclass(frozen=True)
-class Plan:
+class SearchResult:
     """Result of one search. root_actions/visits/values: (k,) per root child, in expansion order."""
 
     action: int
@@ -153,7 +153,7 @@ class MCTSPlanner:
         entering = (t[:, :b] > 0.0) & (t[:, :b] <= 1.0)  # t = 0: starts inside or on the border
         return entering.any(axis=1) | (t[:, b:] <= 1.0).any(axis=1)
 
-    def plan(self, pose, goal, goal_radius: float, rng, guide: AStarGuide | None = None) -> Plan:
+    def plan(self, pose, goal, goal_radius: float, rng, guide: AStarGuide | None = None) -> SearchResult:
         """Search from pose (3,) towards goal (2,); rng: numpy Generator or seed. Most visited root action."""
         t_start = time.perf_counter()
         rng = np.random.default_rng(rng)
@@ -216,7 +216,7 @@ class MCTSPlanner:
         kids = np.array(children[0])
         mean = value_sum[kids] / visits[kids]
         best = kids[np.lexsort((-mean, -visits[kids]))[0]]
-        return Plan(
+        return SearchResult(
             action=int(action_of[best]),
             predicted_pose=self.predict(pose, int(action_of[best])),
             root_actions=action_of[kids].copy(),
