@@ -8,7 +8,10 @@
 
 Each module is mutated alone in a scratch copy of the repository (``--work``, a temporary folder
 by default), and each mutant is run against that module's fast targeted test files only (below),
-never the whole suite; mutmut further runs only the tests that call the mutated function. Needs
+never the whole suite; mutmut further runs only the tests that call the mutated function. A
+core module's copy still imports the plugins from where they are installed (this checkout), so
+a change to what the plugins import while a run goes makes their tests fail and counts the
+mutants they run as killed: leave the tree alone until the run ends, or work in another. Needs
 the mutation extra (``pip install -e ".[mutation]"``). Prints killed / total and the score per
 module, then every surviving mutant (file:line and the change). Mutants listed in
 ``benchmarks/mutation_equivalent/*.yaml`` (keyed by file, function and change, with the reason

@@ -30,12 +30,26 @@ def test_a_corrupt_recipe_names_its_line_column_and_what_yaml_found(tmp_path):
     assert "line 3" in where and problem  # the unclosed flow sequence, found on the next line
 
 
+def test_a_recipe_yaml_cannot_even_read_is_corrupt_with_yamls_own_words(tmp_path):
+    """A character YAML refuses to read (a reader error: no line and column, no problem text)."""
+    import yaml
+
+    (tmp_path / "recipe.yaml").write_text("name: x\x07\n")
+    with pytest.raises(yaml.YAMLError) as oracle:
+        yaml.safe_load((tmp_path / "recipe.yaml").read_text())
+    assert not hasattr(oracle.value, "problem_mark")
+    with pytest.raises(CheckpointError) as err:
+        RunDir(tmp_path).read_recipe()
+    assert str(err.value) == f"{tmp_path / 'recipe.yaml'}: corrupt, not valid YAML: {oracle.value}"
+
+
 def test_a_live_run_process_is_seen_alive_and_left_running():
     child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"])
     try:
         status = {"status": "running", "pid": child.pid, "host": socket.gethostname()}
         assert process_alive(status) is True
-        assert child.poll() is None  # asked with signal 0: nothing was sent to it
+        with pytest.raises(subprocess.TimeoutExpired):  # asked with signal 0: nothing was sent to it
+            child.wait(timeout=0.5)
     finally:
         child.kill()
         child.wait()

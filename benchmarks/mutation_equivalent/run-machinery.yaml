@@ -69,3 +69,5 @@ qdframe/runs/pipeline.py | check_stage_inputs | registry = None  ->  registry = 
 : 'every payload value comes from YAML or JSON (strings, numbers, lists, mappings, null) or is a hex digest: json.dumps never calls its default'
 ? qdframe/runs/pipeline.py | _stage_hash | return hashlib.sha256(json.dumps(payload, sort_keys=True, default=str).encode()).hexdigest()  ->  return hashlib.sha256(json.dumps(payload, sort_keys=True, ).encode()).hexdigest()
 : 'every payload value comes from YAML or JSON (strings, numbers, lists, mappings, null) or is a hex digest: json.dumps never calls its default'
+? 'qdframe/runs/pipeline.py | validate_pipeline | placeholders = {s.name: [f"<{s.name}/{f.name}>" for f in s.folders(Path("."))] for s in stages}  ->  placeholders = {s.name: [f"<{s.name}/{f.name}>" for f in s.folders(Path("XX.XX"))] for s in stages}'
+: a placeholder takes only each folder's name (f.name), which Stage.folders builds from the stage's name and foreach values under any base folder
