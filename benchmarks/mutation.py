@@ -171,7 +171,7 @@ MODULES: dict[str, tuple[str, str, list[str]]] = {
     "tasks": (f"{HEXAPOD}/qdframe_hexapod/tasks.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_physics_oracles.py", f"{HEXAPOD}/tests/test_tasks_oracles.py"]),
     "baseline": (f"{HEXAPOD}/qdframe_hexapod/baseline.py", HEXAPOD, [f"{HEXAPOD}/tests/test_tasks.py", f"{HEXAPOD}/tests/test_task_refusals.py", f"{HEXAPOD}/tests/test_gait.py", f"{HEXAPOD}/tests/test_physics_oracles.py"]),
     "thesis": (f"{HEXAPOD}/qdframe_hexapod/study/thesis.py", HEXAPOD, [f"{HEXAPOD}/tests/test_verdicts.py", f"{HEXAPOD}/tests/test_dllm_report_groups.py"]),
-    "verdicts": (f"{HEXAPOD}/qdframe_hexapod/study/verdicts.py", HEXAPOD, [f"{HEXAPOD}/tests/test_verdicts.py"]),
+    "verdicts": (f"{HEXAPOD}/qdframe_hexapod/study/verdicts.py", HEXAPOD, [f"{HEXAPOD}/tests/test_verdicts.py", f"{HEXAPOD}/tests/test_verdicts_oracles.py"]),
     "dllm_report": (f"{HEXAPOD}/qdframe_hexapod/study/report.py", HEXAPOD, [f"{HEXAPOD}/tests/test_dllm_report_groups.py"]),
     # -- the planning plugin ------------------------------------------------------------------
     "mboa": (f"{PLANNING}/qdframe_planning/adapt/mboa.py", PLANNING, [f"{PLANNING}/tests/test_damage_recovery.py", f"{PLANNING}/tests/test_planning_oracles.py", f"{PLANNING}/tests/test_mboa_defaults.py"]),
