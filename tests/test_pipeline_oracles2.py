@@ -136,3 +136,13 @@ def test_a_plugin_stages_bad_parameter_is_refused_at_run_time_naming_the_stage(t
     with pytest.raises((RecipeError, ValueError)) as e:
         run_pipeline(path, tmp_path / "out", progress=False, log=lambda s: None)
     assert str(e.value).startswith(f"{path}: arms.params"), str(e.value)
+
+
+def test_a_missing_input_of_the_recipe_itself_is_not_blamed_on_set(tmp_path):
+    """The recipe's own input folder is gone: the file alone fails as well, so the message does
+    not say the value came from the stage's set:."""
+    path = write(tmp_path, "  - name: runs\n    recipe: r2.yaml\n    set: [budget.generations=2]\n")
+    (tmp_path / "r2.yaml").write_text(RECIPE + f"inputs: {{gone: {tmp_path / 'nowhere'}}}\ninit_from: ${{inputs.gone}}\n")
+    with pytest.raises(Exception) as e:
+        run_pipeline(path, tmp_path / "out", progress=False, log=lambda s: None)
+    assert "nowhere" in str(e.value) and "a value of the stage's set" not in str(e.value), str(e.value)

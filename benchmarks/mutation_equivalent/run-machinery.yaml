@@ -71,3 +71,10 @@ qdframe/runs/pipeline.py | check_stage_inputs | registry = None  ->  registry = 
 : 'every payload value comes from YAML or JSON (strings, numbers, lists, mappings, null) or is a hex digest: json.dumps never calls its default'
 ? 'qdframe/runs/pipeline.py | validate_pipeline | placeholders = {s.name: [f"<{s.name}/{f.name}>" for f in s.folders(Path("."))] for s in stages}  ->  placeholders = {s.name: [f"<{s.name}/{f.name}>" for f in s.folders(Path("XX.XX"))] for s in stages}'
 : a placeholder takes only each folder's name (f.name), which Stage.folders builds from the stage's name and foreach values under any base folder
+qdframe/runs/pipeline.py | run_pipeline | indent=1), durable=False)  ->  ), durable=False): 'pipeline.json is read with json.loads only (status.py, _pipeline_name): its indentation changes no reader'
+qdframe/runs/pipeline.py | run_pipeline | indent=1), durable=False)  ->  indent=2), durable=False): 'pipeline.json is read with json.loads only (status.py, _pipeline_name): its indentation changes no reader'
+qdframe/runs/pipeline.py | run_pipeline | indent=1), durable=False)  ->  indent=1), durable=True): 'durable adds an fsync: the same bytes on disk, different only after a power cut, which no test can make'
+? 'qdframe/runs/pipeline.py | _run_stages | cls = registry.get("stage", stage.component, where=f"{path}: {stage.name}.stage")  ->  cls = registry.get("stage", stage.component, where=None)'
+: 'run_pipeline calls check_stage_inputs first, which looks up every plugin stage''s type with the same where and refuses an unknown one there: this get always finds the type and never uses its where'
+? 'qdframe/runs/pipeline.py | _run_stages | cls = registry.get("stage", stage.component, where=f"{path}: {stage.name}.stage")  ->  cls = registry.get("stage", stage.component, )'
+: 'run_pipeline calls check_stage_inputs first, which looks up every plugin stage''s type with the same where and refuses an unknown one there: this get always finds the type and never uses its where'
