@@ -1180,7 +1180,7 @@ OFFSPRING = {"budget_counts": "offspring"}  # what budget.evaluations counts, as
 def test_progress_lines_say_the_share_done_and_the_time_left_at_this_sessions_pace(capsys):
     """One line: name, generations (or evaluations) done of the budget, the evaluations, size,
     coverage, pace and the time left, worked out by hand from the numbers below."""
-    from qdframe.runs.run import _Lines
+    from qdframe.runs.progress import Lines as _Lines
 
     row = {"generation": 6, "evaluations": 1400, "size": 1234, "coverage": 0.4251, "evals_per_s": 1234.56}
     lines = _Lines({"name": "r", "budget": {"generations": 10, "evaluations": None}, "evaluation": OFFSPRING}, 2, 600, 30.0)
@@ -1210,7 +1210,7 @@ def test_progress_lines_say_the_share_done_and_the_time_left_at_this_sessions_pa
 
 def test_progress_lines_come_at_most_every_interval_and_a_last_one_if_any_came(capsys, monkeypatch):
     from qdframe.runs import run as run_module
-    from qdframe.runs.run import _Lines
+    from qdframe.runs.progress import Lines as _Lines
 
     clock = [1000.0]
     monkeypatch.setattr(run_module.time, "monotonic", lambda: clock[0])
@@ -1233,7 +1233,7 @@ def test_progress_lines_come_at_most_every_interval_and_a_last_one_if_any_came(c
 
 
 def test_the_progress_display_is_a_bar_on_a_terminal_lines_in_a_log_or_nothing(tmp_path, monkeypatch):
-    from qdframe.runs.run import _Bar, _Lines, _progress
+    from qdframe.runs.progress import Bar as _Bar, Lines as _Lines, progress_display as _progress
 
     recipe = _recipe(tmp_path, ["budget.generations=12", "outputs.progress_every=7"])
     monkeypatch.setattr(sys.stderr, "isatty", lambda: False, raising=False)

@@ -97,3 +97,76 @@ def test_planning_counts_only_mcts_with_astar_on_the_wall_and_skips_what_is_miss
     assert (goals.key, goals.ours, goals.verdict) == ("goals", "1 of 2 goals reached", "differs")
     assert (wall.key, wall.ours, wall.verdict) == ("wall", "2 of 2 runs of MCTS + A* reached", "agrees")
     assert V.planning_verdicts({"goals": None, "wall": {"rows": [{"status": "x", "expansion": "uniform"}]}}) == []
+
+
+def fake_run(folder, *, generations, walks, task, recheck=None):
+    """A run folder as far as the verdicts read it: recipe.yaml and metrics.csv, written here."""
+    import yaml
+
+    folder.mkdir(parents=True)
+    recipe = {"task": task, "budget": {"generations": generations}}
+    if recheck is not None:
+        recipe["recheck"] = {"task": recheck}
+    (folder / "recipe.yaml").write_text(yaml.safe_dump(recipe))
+    (folder / "metrics.csv").write_text(f"generation,evaluations\n0,100\n{generations},{walks}\n")
+    return folder
+
+
+def test_what_was_run_reads_each_arms_engine_rate_walks_and_generations(tmp_path):
+    h = [fake_run(tmp_path / f"h{i}", generations=1_000, walks=90_100 + i, task={"type": "hexapod_walk", "engine": "mujoco",
+                                                                                 "timestep": 1 / 80}) for i in (0, 1)]
+    s = [fake_run(tmp_path / "s0", generations=1_000, walks=90_100, task={"type": "hexapod_single_layer", "timestep": 1 / 40},
+                  recheck={"timestep": 1 / 240})]
+    legs = [fake_run(tmp_path / f"leg{i}", generations=500, walks=50_000, task={"type": "hexapod_primitive", "timestep": 0.01})
+            for i in range(2)]
+    assert V.budget(s[0]) == {"engine": "pybullet", "timestep": 1 / 240, "generations": 1_000, "walks": 90_100}
+    rows = V.what_was_run({"hierarchical": h, "single layer": s, "empty": []}, legs)
+    assert rows == [
+        ["layer 1 (Novelty Search)", "2 legs", "kinematic", "500 generations a leg", f"{LAYER1_GENERATIONS:,} generations"],
+        ["hierarchical", "2", "mujoco, 80 Hz", "90,100/90,101 walks (1,000 generations)", "180,100 walks (2,000 generations)"],
+        ["single layer", "1", "pybullet, 240 Hz", "90,100 walks (1,000 generations)", "180,100 walks (2,000 generations)"]]
+    assert V.what_was_run({}, []) == []
+
+
+def test_the_layer1_studies_are_read_for_each_leg_that_has_one(tmp_path):
+    import json
+
+    for leg in (0, 2):
+        (tmp_path / "layer1" / f"leg{leg}").mkdir(parents=True)
+        (tmp_path / "layer1" / f"leg{leg}" / "layer1_study.json").write_text(json.dumps({"final": {"leg": leg}, "curve": []}))
+    assert V.read_studies(tmp_path, 3) == [{"leg": 0}, {"leg": 2}]
+    assert V.read_studies(tmp_path, 1) == [{"leg": 0}]
+
+
+@pytest.mark.filterwarnings("ignore:Precision loss:RuntimeWarning")  # Welch on two equal arms
+def test_ties_are_not_a_direction_and_the_interval_bounds_count_as_inside():
+    h = {"size": np.array([5.0, 6.0]), "mean_fitness": np.array([-0.2, -0.2])}
+    count, quality, _ = V.arm_verdicts(h, dict(h), {LAYER2_GENERATIONS})
+    assert count.verdict == quality.verdict == "differs"  # equal medians: neither fewer nor better
+    # a gap whose interval ends exactly at the thesis's value: inside (low <= value <= high)
+    thesis = THESIS_NUMBERS["layer2_gap"]
+    a = np.array([thesis + 0.1, thesis - 0.1, thesis + 0.3, thesis - 0.3])
+    b = np.zeros(4)
+    low, high = welch(a, b)
+    shift = thesis - high  # move a so that the interval's top is the thesis's value
+    *_, gap = V.arm_verdicts({"size": a, "mean_fitness": a + shift}, {"size": b, "mean_fitness": b}, {LAYER2_GENERATIONS})
+    low2, high2 = welch(a + shift, b)
+    assert high2 == pytest.approx(thesis)
+    assert gap.verdict.startswith("agrees") == (low2 <= thesis <= high2)
+
+
+def test_layer1_order_needs_strictly_more_on_every_leg():
+    thesis = THESIS_NUMBERS["layer1_size"]
+    tied = [study(thesis, 0.6, 0.6, 0.5), study(thesis, 0.9, 0.7, 0.7)]
+    assert V.layer1_verdicts(tied, LAYER1_GENERATIONS)[1].verdict == "differs (not on every leg)"
+
+
+def test_layer2_verdicts_read_the_arms_final_figures_and_their_generations(tmp_path, monkeypatch):
+    finals = {"h": {"size": np.array([100.0, 120.0]), "mean_fitness": np.array([-0.1, -0.12])},
+              "s": {"size": np.array([300.0, 320.0]), "mean_fitness": np.array([-0.3, -0.25])}}
+    h = [fake_run(tmp_path / f"h{i}", generations=2_000, walks=180_100, task={"timestep": 1 / 80}) for i in (0, 1)]
+    s = [fake_run(tmp_path / f"s{i}", generations=1_500, walks=135_100, task={"timestep": 1 / 80}) for i in (0, 1)]
+    monkeypatch.setattr(V, "finals", lambda folders: finals["h" if folders == h else "s"])
+    count, quality, gap = V.layer2_verdicts(h, s)
+    assert count.ours.endswith(f", at 1,500/2,000 of {LAYER2_GENERATIONS:,} generations")
+    assert count.verdict == "agrees in direction" and gap.verdict.startswith("not comparable")
