@@ -15,16 +15,9 @@ from qdframe.runs.pipeline import run_pipeline, validate_pipeline
 from qdframe.runs.run import start_run
 from qdframe.recipes.recipe import load_recipe
 
-RECIPE = """\
-seed: 4
-task: {type: sphere, dim: 4}
-container: {type: grid, shape: [6, 6]}
-selector: {type: uniform}
-variation: [{type: gaussian, sigma: 0.1}]
-batch_size: 8
-budget: {generations: 1}
-outputs: {progress_every: 0}
-"""
+from test_pipeline_oracles import RECIPE as FOUR_GENERATIONS  # noqa: E402
+
+RECIPE = FOUR_GENERATIONS.replace("generations: 4", "generations: 1")
 
 
 def sha(payload: dict) -> str:
