@@ -62,7 +62,6 @@ class QDAlgorithm:
         if (selector is None) == (emitters is None):
             raise ValueError("give either a selector (and variation) or a list of emitters")
         self.container, self.population, self.soft_archive = container, population, soft_archive
-        self.feedback = soft_archive if soft_archive is not None else container
         self.selector, self.variation = selector, list(variation)
         self.scores = {"fitness": Fitness(), **(scores or {})}
         self.low = np.asarray(genome_low, dtype=float)
@@ -96,6 +95,11 @@ class QDAlgorithm:
                     raise
                 raise ValueError(f"emitters[{i}]: {exc}") from None
         self.emitter_stats: dict[str, float] = {}
+
+    @property
+    def feedback(self) -> Container:
+        """The container whose insertion results the emitters are told: the soft archive if any."""
+        return self.view.feedback
 
     # -- ask ---------------------------------------------------------------------------------
     def initial(self) -> bool:
