@@ -3,7 +3,8 @@
 ``import qdframe.run`` (and ``from qdframe.results import RunDir``, ``qdframe.emitters.schedulers``)
 still works: it gives the module at its new place, the same object, with a DeprecationWarning
 naming that place. Checkpoints pickled before the move load unchanged. One table, for the core
-and for plugins (which call :func:`alias` with their own).
+and for plugins (which call :func:`alias` with their own); :func:`renamed` does the same for
+names renamed inside a module.
 """
 
 from __future__ import annotations
@@ -62,6 +63,17 @@ class _Finder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
 
 
 _FINDER = _Finder()
+
+
+def renamed(module: str, table: dict[str, str]):
+    """A module-level ``__getattr__`` for ``module`` whose old names (``table``: old -> new) give
+    the object under its new name, with a DeprecationWarning naming it."""
+    def __getattr__(name: str):
+        if name in table:
+            warnings.warn(f"{module}.{name} is now {table[name]}", DeprecationWarning, stacklevel=2)
+            return getattr(sys.modules[module], table[name])
+        raise AttributeError(f"module {module!r} has no attribute {name!r}")
+    return __getattr__
 
 
 def alias(table: dict[str, str]) -> None:

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import ClassVar, Literal, Optional, Sequence
 
 import numpy as np
+from qdframe.legacy import renamed
 from qdframe.recipes.schema import is_placeholder
 from qdframe.task import Evaluation, Task
 
@@ -327,10 +328,4 @@ class HexapodSingleLayerTask(SingleLayerTask):
     arrival-orientation error is read (fitness.py; "direction" by default)."""
 
 
-def __getattr__(name: str):
-    if name == "load_repertoire":  # its name until the planning plugin's repertoires took it
-        import warnings
-
-        warnings.warn("qdframe_hexapod.tasks.load_repertoire is now load_leg_repertoire", DeprecationWarning, stacklevel=2)
-        return load_leg_repertoire
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = renamed(__name__, {"load_repertoire": "load_leg_repertoire"})  # its name until the planning plugin's repertoires took it

@@ -22,7 +22,7 @@ Public API (one concept per module), by folder:
 See docs/planning.md for the decisions behind each.
 """
 
-from qdframe.legacy import alias
+from qdframe.legacy import alias, renamed
 from qdframe_planning.adapt.adaptations import GPUCB, FixedSwing, MaxSwing, MinSwing, SwingPolicy, make_swing_policy
 from qdframe_planning.maps.arena import Arena, ArenaError, TerrainRegion, arena_from_dict, load_arena
 from qdframe_planning.search.astar import GridPath, astar, cost_to_go
@@ -46,14 +46,7 @@ alias(MOVED)
 # names renamed so as not to clash (with pathlib.Path, plan.Plan, qdframe's executors)
 RENAMED = {"Path": "GridPath", "Plan": "SearchResult", "Executor": "Execute"}
 
-
-def __getattr__(name: str):
-    if name in RENAMED:
-        import warnings
-
-        warnings.warn(f"qdframe_planning.{name} is now {RENAMED[name]}", DeprecationWarning, stacklevel=2)
-        return globals()[RENAMED[name]]
-    raise AttributeError(f"module 'qdframe_planning' has no attribute {name!r}")
+__getattr__ = renamed(__name__, RENAMED)
 
 __all__ = [
     "Arena", "ArenaError", "TerrainRegion", "arena_from_dict", "load_arena", "GridMap",

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from qdframe.legacy import renamed
 from qdframe_planning.errors import PlanError
 
 
@@ -39,10 +40,4 @@ def load_actions(run_dir: Path, min_distance: float = 0.0, with_slots: bool = Fa
     return actions[keep], genomes[keep]
 
 
-def __getattr__(name: str):
-    if name == "load_repertoire":  # its name until the hexapod's leg repertoires took it
-        import warnings
-
-        warnings.warn("qdframe_planning.repertoire.load_repertoire is now load_actions", DeprecationWarning, stacklevel=2)
-        return load_actions
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = renamed(__name__, {"load_repertoire": "load_actions"})  # its name until the hexapod's leg repertoires took it
