@@ -239,7 +239,7 @@ LEFT_OUT.update(dict.fromkeys((
 LEFT_OUT.update({
     "qdframe/cli/__main__.py": "python -m qdframe.cli: one call of main",
     "qdframe/runs/progress.py": "printing: a tqdm bar or progress lines on stderr (tests/test_pipeline_oracles2.py and test_cli.py read them)",
-    "qdframe/legacy.py": "the old import paths of moved modules: a table and an import hook; tests/test_house.py imports every one",
+    "qdframe/legacy.py": "the old import paths of moved modules and renamed names: a table, an import hook and a __getattr__ maker; tests/test_house.py tries every one",
     "plugins/planning/qdframe_planning/errors.py": "an exception class only",
 })
 # what a module's tests may read: the core, every test folder (helpers beside the tests), the
