@@ -5,5 +5,5 @@
 - :mod:`~qdframe.runs.pipeline`: stages of runs, reused when nothing they read changed.
 - :mod:`~qdframe.runs.metrics`: the per-generation metrics file and the QD measures.
 - :mod:`~qdframe.runs.status`: what a folder holds and how far its runs got.
-- :mod:`~qdframe.runs.interrupts`: Ctrl-C and SIGTERM turned into a saved checkpoint.
+- :mod:`~qdframe.runs.interrupts`: a Ctrl-C (SIGINT) that is never lost: the run stops at its next generation, resumable.
 """
